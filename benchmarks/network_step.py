@@ -1,0 +1,113 @@
+"""µs per GollumNetwork.step, with and without the motor gradient, vs K.
+
+Prints a table and writes JSON with keys ``us_per_step``,
+``us_per_step_with_grad`` (K → µs) and ``params_per_subnetwork``.
+Reference (issue): the authors' PyTorch network takes 260–425 µs per
+forward + backward step on one CPU thread; goal K = 4 step + gradient ≤ 26 µs
+and K = 256 at most 20× the cost of K = 16.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+from pathlib import Path
+
+import numpy as np
+
+from gollum.network import GollumNetwork, OutputSpec, gradients
+
+N_FEEDBACK, N_JOINTS = 21, 18
+KS = (1, 4, 16, 64, 256)
+
+
+def build(k: int) -> GollumNetwork:
+    """A K-subnetwork MORF-sized network (each grown from the previous)."""
+    net = GollumNetwork(N_FEEDBACK, OutputSpec.uniform(N_JOINTS))
+    rng = np.random.default_rng(0)
+    for source in range(k - 1):
+        net.grow(source)
+    net.params.W_M[:] = rng.normal(0, 0.3, net.params.W_M.shape)
+    net.reset()
+    return net
+
+
+EPISODE = 30
+
+
+def time_per_step(net: GollumNetwork, grad: str, repeat: int) -> float:
+    """Best-of-5 mean µs per step.
+
+    ``grad``: ``"none"``; ``"call"`` = ``motor_gradient()`` after every step;
+    ``"episode"`` = what the learner does: keep raw and M each step and take
+    |∂M/∂W_M| for the whole 30-step episode in one vectorised call.
+    """
+    fb = np.random.default_rng(1).normal(size=N_FEEDBACK)
+    best = np.inf
+    repeat -= repeat % EPISODE
+    for _ in range(5):
+        t0 = time.perf_counter()
+        for _ in range(repeat // EPISODE):
+            raws, ms = [], []
+            for _ in range(EPISODE):
+                net.step(fb)
+                if grad == "call":
+                    net.motor_gradient()
+                elif grad == "episode":
+                    raws.append(net.premotor_raw)
+                    ms.append(net.signals_M)
+            if grad == "episode":
+                gradients.motor_gradient(np.array(raws), np.array(ms), net.output.gains)
+        best = min(best, (time.perf_counter() - t0) / repeat)
+    return best * 1e6
+
+
+def params_per_subnetwork() -> dict[str, int]:
+    """Non-zero-capable parameters one growth adds (W_PM cross entries excluded
+    in ``sparse``: they are all zero until supplementary learning uses them)."""
+    one, two = build(1), build(2)
+    added = {
+        name: int(getattr(two.params, name).size - getattr(one.params, name).size)
+        for name in one.params.arrays()
+    }
+    w_pm_cross = added.pop("W_PM") - 4  # the new block's fixed identity diagonal
+    sparse = sum(added.values())
+    return {"sparse": sparse, "W_PM_cross_entries": w_pm_cross, **added}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="write results here")
+    parser.add_argument("--repeat", type=int, default=2000)
+    args = parser.parse_args()
+    plain, grad, call = {}, {}, {}
+    print(f"{'K':>5} {'µs/step':>10} {'+grad (episode)':>16} {'+grad (per call)':>17}")
+    for k in KS:
+        net = build(k)
+        plain[k] = time_per_step(net, "none", args.repeat)
+        grad[k] = time_per_step(net, "episode", args.repeat)
+        call[k] = time_per_step(net, "call", args.repeat)
+        print(f"{k:>5} {plain[k]:>10.1f} {grad[k]:>16.1f} {call[k]:>17.1f}")
+    per_sub = params_per_subnetwork()
+    ratio = grad[256] / grad[16]
+    print(f"K=256 / K=16 (with grad): {ratio:.1f}x;  params per subnetwork: {per_sub}")
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        result = {
+            "us_per_step": {str(k): round(v, 2) for k, v in plain.items()},
+            "us_per_step_with_grad": {str(k): round(v, 2) for k, v in grad.items()},
+            "us_per_step_with_grad_per_call": {str(k): round(v, 2) for k, v in call.items()},
+            "ratio_k256_over_k16": round(ratio, 2),
+            "params_per_subnetwork": per_sub,
+            "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+            "python": platform.python_version(),
+            "numpy": np.__version__,
+        }
+        args.json.write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,324 @@
+"""GollumNetwork: the interpretable neural control (paper §Interpretable Neural Control).
+
+One call of :meth:`GollumNetwork.step` advances the seven layers in order:
+
+    FB  →  I' = σ(W_Ip FB + b_Ip)                                   (Eq. ip1)
+           I[t+1] = ReLU(w_IC C + τ I' + (1 − τ) I − 1)              (Eq. ip2)
+           C[t+1] = σ(w_CC C + w_CB B + w_CI I + b)                  (Eq. zpg)
+           B[t+1] = min(1, ReLU(w_BC C + (1 − τ) B))                 (Eq. tb)
+           PM = W_PM B / ΣB                                           (Eq. pmn)
+           M = tanh(g ⊙ (W_Mᵀ PM / ΣPM)),  q = clip(q₀ + M, q_lo, q_hi)  (Eq. mn)
+
+and, read on demand from B, the critics V = W_V·B/ΣB, V_δ = max(ε, W_Vd·B/ΣB),
+O = W_Oᵀ B/ΣB, O_δ = max(ε, W_Odᵀ B/ΣB) (Eqs. vn, vcn, on, ocn). The ΣB and
+ΣPM normalisations and the tanh are the authors' code (DESIGN §4, facts).
+Every signal is readable by name through :attr:`GollumNetwork.signals`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from gollum.network import gradients
+from gollum.network.layers import (
+    DENSE_LIMIT,
+    BasisInhibition,
+    NeuronConstants,
+    sigmoid,
+    transition_matrix,
+)
+from gollum.network.output import OutputSpec
+from gollum.network.parameters import Parameters
+from gollum.network.structure import Structure
+
+SIGNALS = ("FB", "I_prime", "I", "C", "B", "PM", "M", "V", "V_delta", "O", "O_delta")
+"""Names of the probeable signals, in layer order."""
+
+_TINY = 1e-9
+ACTIVE = 1e-5
+"""Bases below this are treated as silent when N > DENSE_LIMIT (the sigmoid
+tails of silent C neurons leave B ≈ σ(−13) ≈ 1e-6, never exactly 0)."""
+
+
+@dataclass(frozen=True)
+class NetworkConfig:
+    """Fixed hyper-parameters of the network.
+
+    Attributes:
+        tau: τ, propagation speed of the C/B/I layers; sets the walking
+            frequency (authors' code: 0.18).
+        basis_inhibition: off-diagonal w_BC shaping, ``"code"`` (default:
+            chosen by measurement, see docs/network.md) or ``"paper"``
+            (see :func:`gollum.network.layers.w_bc`).
+        warmup_steps: steps run by :meth:`GollumNetwork.reset` before waiting
+            for a subnetwork's first neuron to lead (authors' code: 20).
+        constants: the C-layer constants and the bound floor ε.
+    """
+
+    tau: float = 0.18
+    basis_inhibition: BasisInhibition = "code"
+    warmup_steps: int = 20
+    constants: NeuronConstants = field(default_factory=NeuronConstants)
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.tau < 1.0:
+            raise ValueError(f"NetworkConfig.tau must be in (0, 1), got {self.tau}")
+        if self.basis_inhibition not in ("paper", "code"):
+            raise ValueError(
+                "NetworkConfig.basis_inhibition must be 'paper' or 'code', "
+                f"got {self.basis_inhibition!r}"
+            )
+        if self.warmup_steps < 0:
+            raise ValueError(f"NetworkConfig.warmup_steps must be >= 0, got {self.warmup_steps}")
+
+
+class GollumNetwork:
+    """The growable interpretable controller.
+
+    Args:
+        n_feedback: F, length of the observation vector FB.
+        output: the robot's joints, gains, standing offsets and limits.
+        config: fixed hyper-parameters.
+        structure: κ; one ring if omitted.
+        params: learnable weights; the paper's initial values if omitted.
+    """
+
+    def __init__(
+        self,
+        n_feedback: int,
+        output: OutputSpec,
+        config: NetworkConfig | None = None,
+        structure: Structure | None = None,
+        params: Parameters | None = None,
+    ) -> None:
+        if n_feedback < 1:
+            raise ValueError(f"n_feedback must be >= 1, got {n_feedback}")
+        self.n_feedback = n_feedback
+        self.output = output
+        self.config = config or NetworkConfig()
+        self.structure = structure or Structure.single()
+        n = self.structure.n_neurons
+        self.params = params or Parameters.initial(n, n_feedback, output.n_joints)
+        self.params.check_shapes(n, n_feedback, output.n_joints)
+        self._x = self._blank_state(n)
+        self._derive()
+        self._clear_outputs()
+
+    # ----------------------------------------------------------------- structure
+    @property
+    def n_neurons(self) -> int:
+        """N = 4K."""
+        return self.structure.n_neurons
+
+    @property
+    def n_subnetworks(self) -> int:
+        """K."""
+        return self.structure.n_subnetworks
+
+    @property
+    def tau(self) -> float:
+        """τ (propagation speed)."""
+        return self.config.tau
+
+    def _derive(self) -> None:
+        """Rebuild the κ-derived fixed weights (after growth or retiming)."""
+        c = self.config
+        self._a = transition_matrix(self.structure, c.tau, c.constants, c.basis_inhibition)
+        self._tau, self._restart = c.tau, c.constants.restart
+        o = self.output
+        # tanh keeps M in (−1, 1): clip only joints whose limits are tighter
+        self._clip = bool(np.any(o.offsets - 1 < o.lower) or np.any(o.offsets + 1 > o.upper))
+
+    def retime(self, tau: float) -> None:
+        """Change τ, hence the walking frequency, without touching the weights."""
+        from dataclasses import replace
+
+        self.config = replace(self.config, tau=tau)
+        self._derive()
+
+    def grow(self, source: int) -> int:
+        """Add a subnetwork copied from ``source``; return its index.
+
+        The ring state of the existing neurons is kept; the new ones start at 0.
+        """
+        self.structure = self.structure.grow(source)
+        self.params = self.params.grow(source)
+        c, b, i = np.split(self._x[:-1], 3)
+        pad = np.zeros(self.n_neurons - c.size)
+        self._x = np.concatenate([c, pad, b, pad, i, pad, [1.0]])
+        self._derive()
+        self._clear_outputs()
+        return self.n_subnetworks - 1
+
+    # --------------------------------------------------------------------- state
+    @staticmethod
+    def _blank_state(n: int) -> np.ndarray:
+        """[C, B, I, 1] at rest; the trailing 1 carries the biases of A."""
+        x = np.zeros(3 * n + 1)
+        x[-1] = 1.0
+        return x
+
+    @property
+    def state(self) -> np.ndarray:
+        """The recurrent state [C, B, I] (a copy)."""
+        return self._x[:-1].copy()
+
+    @state.setter
+    def state(self, x: np.ndarray) -> None:
+        x = np.asarray(x, dtype=float)
+        if x.shape != (3 * self.n_neurons,) or not np.isfinite(x).all():
+            raise ValueError(f"state must be finite with shape ({3 * self.n_neurons},)")
+        self._x = np.append(x, 1.0)
+        self._clear_outputs()
+
+    def _clear_outputs(self) -> None:
+        n = self.n_neurons
+        self._fb = np.zeros(self.n_feedback)
+        self._ip = np.zeros(n)
+        self._raw = np.zeros(n)
+        self._m = np.zeros(self.output.n_joints)
+        self._q = self.output.offsets.copy()
+
+    def reset(self, fb: np.ndarray | None = None) -> np.ndarray:
+        """Clear the state and warm the rings up (DESIGN §4, facts).
+
+        Runs ``warmup_steps`` steps, then on until the strongest basis is a
+        subnetwork's first neuron, so every episode starts at a stance onset.
+        Returns the joint targets of the last warm-up step.
+        """
+        fb = np.zeros(self.n_feedback) if fb is None else fb
+        self._x = self._blank_state(self.n_neurons)
+        self._clear_outputs()
+        firsts = set(self.structure.first_neurons().tolist())
+        for _ in range(self.config.warmup_steps):
+            self.step(fb)
+        for _ in range(50 * 4 * int(1 + 1 / self.tau)):
+            if int(np.argmax(self.B)) in firsts:
+                break
+            self.step(fb)
+        return self._q.copy()
+
+    # ---------------------------------------------------------------------- step
+    def _check_feedback(self, fb: np.ndarray) -> np.ndarray:
+        fb = np.asarray(fb, dtype=float)
+        if fb.shape != (self.n_feedback,):
+            raise ValueError(f"feedback must have length {self.n_feedback}, got shape {fb.shape}")
+        # one reduction on the hot path; the element test only if it is not finite
+        if not math.isfinite(np.add.reduce(fb)) and not np.isfinite(fb).all():
+            bad = np.flatnonzero(~np.isfinite(fb)).tolist()
+            raise ValueError(f"feedback contains NaN or Inf at indices {bad}")
+        return fb
+
+    def step(self, fb: np.ndarray) -> np.ndarray:
+        """Advance one control step with feedback ``fb``; return joint targets q."""
+        fb = self._check_feedback(fb)
+        p, n, x = self.params, self.n_neurons, self._x
+        ip = sigmoid(p.W_Ip @ fb + p.b_Ip)
+        pre = self._a @ x
+        sigmoid(pre[:n], out=x[:n])
+        np.minimum(np.maximum(pre[n : 2 * n], 0.0), 1.0, out=x[n : 2 * n])
+        np.maximum(pre[2 * n :] + self._tau * ip, 0.0, out=x[2 * n : 3 * n])
+        if x[:n].max() < self._restart:
+            x[0] = 1.0
+        self._fb, self._ip = fb, ip
+        self._motor()
+        return self._q.copy()
+
+    def _motor(self) -> None:
+        """M and q from the current bases (Eqs. pmn, mn).
+
+        With raw = W_PM B, PM = raw / ΣB and ΣPM = Σraw / ΣB, so
+        u = W_Mᵀ PM / ΣPM = W_Mᵀ raw / Σraw: ΣB cancels on the hot path.
+        """
+        n = self.n_neurons
+        b = self._x[n : 2 * n]
+        if n > DENSE_LIMIT:  # B is sparse: only the active columns of W_PM count
+            active = np.flatnonzero(b > ACTIVE)
+            self._raw = raw = self.params.W_PM[:, active] @ b[active]
+        else:
+            self._raw = raw = self.params.W_PM @ b
+        s = np.add.reduce(raw)
+        o = self.output
+        self._m = np.tanh((raw @ self.params.W_M) * (o.gains / (s if abs(s) > _TINY else _TINY)))
+        q = o.offsets + self._m
+        self._q = np.minimum(np.maximum(q, o.lower), o.upper) if self._clip else q
+
+    # ------------------------------------------------------------------ signals
+    @property
+    def C(self) -> np.ndarray:
+        """Sequential central pattern (discrete internal state)."""
+        return self._x[: self.n_neurons]
+
+    @property
+    def B(self) -> np.ndarray:
+        """Triangular bases (smooth internal state)."""
+        n = self.n_neurons
+        return self._x[n : 2 * n]
+
+    @property
+    def I(self) -> np.ndarray:  # noqa: E743 - the paper's symbol
+        """Selection signals."""
+        return self._x[2 * self.n_neurons : 3 * self.n_neurons]
+
+    def _normalised_bases(self) -> np.ndarray:
+        b = self.B
+        return b / max(b.sum(), _TINY)
+
+    def critics(self) -> dict[str, np.ndarray]:
+        """V, V_δ, O, O_δ for the current bases (Eqs. vn, vcn, on, ocn)."""
+        bn, p, eps = self._normalised_bases(), self.params, self.config.constants.epsilon
+        return {
+            "V": np.asarray(p.W_V @ bn),
+            "V_delta": np.asarray(max(eps, float(p.W_Vd @ bn))),
+            "O": bn @ p.W_O,
+            "O_delta": np.maximum(eps, bn @ p.W_Od),
+        }
+
+    @property
+    def signals(self) -> dict[str, np.ndarray]:
+        """Every layer's signal after the last step, by name (copies)."""
+        out: dict[str, Any] = {
+            "FB": self._fb,
+            "I_prime": self._ip,
+            "I": self.I,
+            "C": self.C,
+            "B": self.B,
+            "PM": self._raw / max(self.B.sum(), _TINY),
+            "M": self._m,
+        }
+        out.update(self.critics())
+        return {k: np.array(v, dtype=float) for k, v in out.items()}
+
+    @property
+    def joint_targets(self) -> np.ndarray:
+        """q of the last step."""
+        return self._q.copy()
+
+    # ---------------------------------------------------------------- gradients
+    def motor_gradient(self) -> tuple[np.ndarray, np.ndarray]:
+        """|∂M_j/∂W_M[k, j]| = ``rows[k] * cols[j]`` at the last step
+        (:func:`gollum.network.gradients.motor_gradient`)."""
+        rows, cols = gradients.motor_gradient(self._raw[None], self._m[None], self.output.gains)
+        return rows[0], cols[0]
+
+    def premotor_gradient(self) -> tuple[np.ndarray, np.ndarray]:
+        """Σ_j |∂M_j/∂W_PM[i, k]| = ``rows[i] * cols[k]`` at the last step
+        (:func:`gollum.network.gradients.premotor_gradient`)."""
+        rows, cols = gradients.premotor_gradient(
+            self._raw[None], self._m[None], self.B[None], self.params.W_M, self.output.gains
+        )
+        return rows[0], cols[0]
+
+    @property
+    def signals_M(self) -> np.ndarray:
+        """M of the last step (a copy), without building the other signals."""
+        return self._m.copy()
+
+    @property
+    def premotor_raw(self) -> np.ndarray:
+        """raw = W_PM B of the last step (what the gradients are built from)."""
+        return self._raw.copy()

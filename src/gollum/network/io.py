@@ -1,0 +1,106 @@
+"""Save and load a GollumNetwork as one versioned ``.npz`` file.
+
+The file holds κ, the recurrent state [C, B, I], every learnable array and a
+JSON metadata record (format version, F, network config, output spec). It is
+written to a temporary file and renamed, so a crash never leaves half a file;
+loading validates everything before building the network, so a bad file
+raises :class:`NetworkFileError` and never yields a half-loaded network.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+import zipfile
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gollum.network.control import GollumNetwork, NetworkConfig
+from gollum.network.layers import NeuronConstants
+from gollum.network.output import OutputSpec
+from gollum.network.parameters import NAMES, Parameters
+from gollum.network.structure import Structure
+
+FORMAT = "gollum-network"
+FORMAT_VERSION = 1
+
+
+class NetworkFileError(ValueError):
+    """A network file is missing, corrupted or of an incompatible version."""
+
+
+def network_arrays(net: GollumNetwork) -> dict[str, np.ndarray]:
+    """Everything needed to rebuild ``net``, as named arrays (meta as JSON)."""
+    meta = {
+        "format": FORMAT,
+        "version": FORMAT_VERSION,
+        "n_feedback": net.n_feedback,
+        "config": asdict(net.config),
+        "output": net.output.to_dict(),
+    }
+    arrays = {f"param/{k}": v for k, v in net.params.arrays().items()}
+    arrays.update(kappa=net.structure.kappa, state=net.state, meta=np.array(json.dumps(meta)))
+    return arrays
+
+
+def network_from_arrays(arrays: dict[str, Any], source: str = "arrays") -> GollumNetwork:
+    """Inverse of :func:`network_arrays`; raises :class:`NetworkFileError`."""
+    try:
+        meta = json.loads(str(arrays["meta"]))
+        if meta.get("format") != FORMAT:
+            raise NetworkFileError(f"{source}: not a GOLLUM network file")
+        if meta.get("version") != FORMAT_VERSION:
+            raise NetworkFileError(
+                f"{source}: format version {meta.get('version')} is not supported "
+                f"(this GOLLUM reads version {FORMAT_VERSION})"
+            )
+        cfg = dict(meta["config"])
+        cfg["constants"] = NeuronConstants(**cfg["constants"])
+        params = Parameters(**{k: np.array(arrays[f"param/{k}"], dtype=float) for k in NAMES})
+        net = GollumNetwork(
+            n_feedback=int(meta["n_feedback"]),
+            output=OutputSpec.from_dict(meta["output"]),
+            config=NetworkConfig(**cfg),
+            structure=Structure(np.array(arrays["kappa"])),
+            params=params,
+        )
+        net.state = np.array(arrays["state"])
+    except NetworkFileError:
+        raise
+    except (KeyError, TypeError, ValueError, json.JSONDecodeError) as e:
+        raise NetworkFileError(f"{source}: invalid network data ({e})") from e
+    return net
+
+
+def save(net: GollumNetwork, path: str | os.PathLike[str]) -> Path:
+    """Write ``net`` to ``path`` atomically; return the path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez_compressed(f, **network_arrays(net))  # type: ignore[arg-type]
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load(path: str | os.PathLike[str]) -> GollumNetwork:
+    """Read a network written by :func:`save`."""
+    path = Path(path)
+    if not path.is_file():
+        raise NetworkFileError(f"{path}: no such network file")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: data[k] for k in data.files}
+    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as e:
+        raise NetworkFileError(f"{path}: unreadable network file ({e})") from e
+    return network_from_arrays(arrays, source=str(path))

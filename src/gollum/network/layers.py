@@ -1,0 +1,132 @@
+"""The fixed weights of the I, C and B layers, derived from κ.
+
+Paper §Interpretable Neural Control, Eqs. (ip2), (zpg), (tb). Every function
+here is a pure function of the structure κ and the propagation speed τ; the
+network never stores these weights, it rebuilds them after growth or retiming.
+
+Legend: N neurons; κ[k, i] = 1 for the transition C_k → C_i; τ propagation
+speed (walking frequency); "predecessor of i" = any k with κ[k, i]; "successor
+of i" = any j with κ[i, j].
+
+The three recurrent layers are stacked into one state x = [C, B, I] (3N) so
+that one sparse mat-vec advances them all (:func:`transition_matrix`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.special import expit
+
+from gollum.network.structure import Structure
+
+BasisInhibition = Literal["paper", "code"]
+
+DENSE_LIMIT = 48
+"""Up to this many neurons the stacked transition matrix is dense (faster for
+tiny N); above it, CSR sparse, so the cost grows linearly with K."""
+
+
+@dataclass(frozen=True)
+class NeuronConstants:
+    """Constants of the C layer and the output bounds (paper, Eq. zpg).
+
+    Attributes:
+        recurrent: w_{C_i,C_i}, self-excitation that holds a state on.
+        bias: b_{C_i}.
+        forward: w_{C_i,C_k} for a predecessor C_k (κ[k, i] = 1).
+        backward: w_{C_i,C_k} for a successor C_k (κ[i, k] = 1), inhibition.
+        trigger: w_{C_i,B_k} (feedback-independent) or w_{C_i,I_i}
+            (feedback-dependent), the input that fires the next state.
+        epsilon: ε_v = ε_o, the floor of the bounds V_δ and O_δ.
+        restart: if every C_i is below this, the first neuron is set to 1.
+    """
+
+    recurrent: float = 20.0
+    bias: float = -13.0
+    forward: float = 7.0
+    backward: float = -26.0
+    trigger: float = 7.0
+    epsilon: float = 0.02
+    restart: float = 0.05
+
+
+def w_cc(s: Structure, k: NeuronConstants) -> np.ndarray:
+    """w_{C_i,C_k}: recurrent on the diagonal, forward from predecessors,
+    backward inhibition from successors (Eq. zpg)."""
+    kappa = s.kappa.astype(float)
+    w = k.forward * kappa.T + k.backward * kappa
+    np.fill_diagonal(w, k.recurrent)
+    return w
+
+
+def w_cb(s: Structure, k: NeuronConstants) -> np.ndarray:
+    """w_{C_i,B_k} = trigger if κ[k, i] and C_k is not a branch.
+
+    The trigger is chosen per transition: leaving a feedback-independent
+    neuron (one successor) is triggered by its basis, leaving a branch by the
+    selection signal of the chosen successor (paper Fig. cpgtwotypes).
+    """
+    return k.trigger * (s.kappa.T & ~s.branches()[None, :])
+
+
+def w_ci(s: Structure, k: NeuronConstants) -> np.ndarray:
+    """w_{C_i,I_i} = trigger if C_i is feedback-dependent (a successor of a
+    branch), shape (N,)."""
+    return k.trigger * s.feedback_dependent().astype(float)
+
+
+def w_ic(s: Structure) -> np.ndarray:
+    """w_{I_i,C_k} = 1 if C_k is a branch and κ[k, i] (Eq. ip2)."""
+    return (s.kappa.T & s.branches()[None, :]).astype(float)
+
+
+def w_bc(s: Structure, tau: float, inhibition: BasisInhibition) -> np.ndarray:
+    """w_{B_i,C_k}: τ on the diagonal, negative off-diagonal shaping (Eq. tb).
+
+    ``"paper"``: −0.5τ from each predecessor of i, −0.25τ from each successor.
+    ``"code"`` (authors' public code): −0.5τ from each successor of i and
+    −0.25τ from each successor's successor.
+    """
+    kappa = s.kappa.astype(float)
+    if inhibition == "paper":
+        w = -0.5 * tau * kappa.T - 0.25 * tau * kappa
+    elif inhibition == "code":
+        second = (kappa @ kappa > 0).astype(float)
+        np.fill_diagonal(second, 0.0)
+        w = -0.5 * tau * kappa - 0.25 * tau * second
+    else:
+        raise ValueError(f"basis inhibition must be 'paper' or 'code', got {inhibition!r}")
+    np.fill_diagonal(w, tau)
+    return w
+
+
+def transition_matrix(
+    s: Structure, tau: float, k: NeuronConstants, inhibition: BasisInhibition
+) -> np.ndarray | sp.csr_array:
+    """The stacked affine part A of the recurrent layers, pre = A x.
+
+    The state is x = [C, B, I, 1] (3N + 1, the last entry a constant 1 that
+    carries the biases). Rows are ordered [C, B, I]:
+
+    - C_pre = w_CC C + w_CB B + w_CI ⊙ I + b       (then σ)
+    - B_pre = w_BC C + (1 − τ) B                    (then ReLU, capped at 1)
+    - I_pre = w_IC C + (1 − τ) I − 1                (then + τ I', ReLU)
+    """
+    n = s.n_neurons
+    decay = sp.eye_array(n, format="csr") * (1.0 - tau)
+    bias = np.concatenate([np.full(n, k.bias), np.zeros(n), np.full(n, -1.0)])[:, None]
+    blocks = [
+        [sp.csr_array(w_cc(s, k)), sp.csr_array(w_cb(s, k)), sp.diags_array(w_ci(s, k))],
+        [sp.csr_array(w_bc(s, tau, inhibition)), decay, None],
+        [sp.csr_array(w_ic(s)), None, decay],
+    ]
+    a = sp.hstack([sp.block_array(blocks), sp.csr_array(bias)], format="csr")
+    return a.toarray() if n <= DENSE_LIMIT else a
+
+
+sigmoid = expit
+"""σ(x) = 1 / (1 + e^{−x}) (scipy's overflow-safe ufunc)."""

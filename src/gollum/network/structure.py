@@ -1,0 +1,122 @@
+"""The connection matrix κ and the subnetwork (column) bookkeeping.
+
+Paper §Interpretable Neural Control: the network is parameterised by a Boolean
+matrix κ ∈ {0,1}^{N×N}; κ[r, c] = 1 means the transition C_r → C_c. Subnetwork
+k owns the neurons 4k … 4k+3, connected in a ring. A neuron with more than one
+successor is a *branch*; its successors are *feedback-dependent*: the
+transition from the branch into them is triggered by the selection signal I.
+Every other transition is *feedback-independent*, triggered by the
+predecessor's basis.
+
+Every fixed weight of the C, B and I layers is derived from κ
+(:mod:`gollum.network.layers`); nothing here stores weights.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+NEURONS_PER_SUBNETWORK = 4
+"""Four actions per subnetwork: two for swing, two for stance (paper)."""
+
+
+def ring(n_subnetworks: int) -> np.ndarray:
+    """κ of ``n_subnetworks`` disconnected rings (i → i+1 within each column)."""
+    n = NEURONS_PER_SUBNETWORK * n_subnetworks
+    kappa = np.zeros((n, n), dtype=bool)
+    for first in range(0, n, NEURONS_PER_SUBNETWORK):
+        for j in range(NEURONS_PER_SUBNETWORK):
+            kappa[first + j, first + (j + 1) % NEURONS_PER_SUBNETWORK] = True
+    return kappa
+
+
+class Structure:
+    """κ plus the derived notions the layers need.
+
+    Args:
+        kappa: Boolean N×N transition matrix, N a multiple of 4, each
+            subnetwork's ring present.
+    """
+
+    def __init__(self, kappa: np.ndarray) -> None:
+        kappa = np.asarray(kappa)
+        if kappa.ndim != 2 or kappa.shape[0] != kappa.shape[1]:
+            raise ValueError(f"kappa must be square, got shape {kappa.shape}")
+        if kappa.shape[0] == 0 or kappa.shape[0] % NEURONS_PER_SUBNETWORK:
+            raise ValueError(
+                f"kappa size must be a positive multiple of {NEURONS_PER_SUBNETWORK}, "
+                f"got {kappa.shape[0]}"
+            )
+        if not np.isin(kappa, (0, 1)).all():
+            raise ValueError("kappa must be Boolean (0/1)")
+        kappa = kappa.astype(bool)
+        if np.diag(kappa).any():
+            raise ValueError("kappa must have no self-transitions (zero diagonal)")
+        if not (kappa >= ring(kappa.shape[0] // NEURONS_PER_SUBNETWORK)).all():
+            raise ValueError("kappa must contain every subnetwork's ring")
+        self.kappa = kappa
+
+    @classmethod
+    def single(cls) -> Structure:
+        """One subnetwork: a ring of four neurons."""
+        return cls(ring(1))
+
+    @property
+    def n_neurons(self) -> int:
+        """N = 4K."""
+        return self.kappa.shape[0]
+
+    @property
+    def n_subnetworks(self) -> int:
+        """K, the number of columns."""
+        return self.n_neurons // NEURONS_PER_SUBNETWORK
+
+    def neurons(self, subnetwork: int) -> slice:
+        """The neuron indices of one subnetwork."""
+        self._check_subnetwork(subnetwork)
+        first = NEURONS_PER_SUBNETWORK * subnetwork
+        return slice(first, first + NEURONS_PER_SUBNETWORK)
+
+    def subnetwork_of(self) -> np.ndarray:
+        """Subnetwork index of each neuron, shape (N,)."""
+        return np.arange(self.n_neurons) // NEURONS_PER_SUBNETWORK
+
+    def first_neurons(self) -> np.ndarray:
+        """Index of each subnetwork's first neuron, shape (K,)."""
+        return np.arange(0, self.n_neurons, NEURONS_PER_SUBNETWORK)
+
+    def branches(self) -> np.ndarray:
+        """Mask of branch neurons (more than one successor), shape (N,)."""
+        return self.kappa.sum(axis=1) > 1
+
+    def feedback_dependent(self) -> np.ndarray:
+        """Mask of neurons entered from a branch: entering them from that
+        branch needs their selection signal I."""
+        return (self.kappa & self.branches()[:, None]).any(axis=0)
+
+    def same_subnetwork(self) -> np.ndarray:
+        """N×N mask, True where row and column neuron share a subnetwork."""
+        sub = self.subnetwork_of()
+        return sub[:, None] == sub[None, :]
+
+    def grow(self, source: int) -> Structure:
+        """κ with one more ring, linked to ``source`` (DESIGN §4, facts).
+
+        With a = first neuron of the source and n = first neuron of the new
+        subnetwork, κ gains the ring of n and the links a → n and n+2 → a+2.
+        So a and n+2 become branches: leaving the source ring at a, and
+        leaving the new ring at n+2, both depend on the selection signal.
+        """
+        self._check_subnetwork(source)
+        n_old = self.n_neurons
+        kappa = np.zeros((n_old + NEURONS_PER_SUBNETWORK,) * 2, dtype=bool)
+        kappa[:n_old, :n_old] = self.kappa
+        kappa[n_old:, n_old:] = ring(1)
+        a = NEURONS_PER_SUBNETWORK * source
+        kappa[a, n_old] = True
+        kappa[n_old + 2, a + 2] = True
+        return Structure(kappa)
+
+    def _check_subnetwork(self, subnetwork: int) -> None:
+        if not 0 <= subnetwork < self.n_subnetworks:
+            raise ValueError(f"subnetwork {subnetwork} out of range 0..{self.n_subnetworks - 1}")

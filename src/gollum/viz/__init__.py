@@ -1,0 +1,1 @@
+"""Figures: neural activity, learning curves, reports."""

@@ -1,0 +1,106 @@
+"""Properties of the ring, bases and switching (paper §Interpretable Neural Control)."""
+
+import numpy as np
+import pytest
+
+from gollum.network import GollumNetwork, NetworkConfig, OutputSpec
+from gollum.network.examples import LEVEL, SLOPE, two_skill_network
+
+
+def run(net: GollumNetwork, steps: int, fb: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    fb = np.zeros(net.n_feedback) if fb is None else fb
+    rows = []
+    for _ in range(steps):
+        net.step(fb)
+        rows.append((net.C.copy(), net.B.copy()))
+    return {"C": np.array([r[0] for r in rows]), "B": np.array([r[1] for r in rows])}
+
+
+def single(tau: float = 0.18, inhibition: str = "code") -> GollumNetwork:
+    net = GollumNetwork(
+        3, OutputSpec.uniform(2), NetworkConfig(tau=tau, basis_inhibition=inhibition)
+    )
+    net.reset()
+    return net
+
+
+def onsets(lead: np.ndarray, neuron: int) -> np.ndarray:
+    return np.flatnonzero((lead[1:] == neuron) & (lead[:-1] != neuron)) + 1
+
+
+@pytest.mark.parametrize("inhibition", ["paper", "code"])
+def test_ring_propagates_in_order_forever(inhibition):
+    lead = run(single(inhibition=inhibition), 600)["C"].argmax(axis=1)
+    changes = lead[np.flatnonzero(np.diff(lead)) + 1]
+    assert len(changes) > 80
+    assert np.all(np.diff(changes) % 4 == 1), "C must step 0→1→2→3→0 and never skip"
+
+
+def test_one_state_active_at_a_time():
+    c = run(single(), 400)["C"]
+    assert np.all((c > 0.5).sum(axis=1) <= 2)
+    assert np.mean((c > 0.5).sum(axis=1) == 1) > 0.85
+
+
+def test_period_shortens_as_tau_grows():
+    periods = []
+    for tau in (0.1, 0.18, 0.3):
+        lead = run(single(tau), 400)["C"].argmax(axis=1)
+        periods.append(np.diff(onsets(lead, 0)).mean())
+    assert periods[0] > periods[1] > periods[2]
+
+
+@pytest.mark.parametrize("inhibition", ["paper", "code"])
+def test_bases_triangular_and_overlap_only_neighbours(inhibition):
+    b = run(single(inhibition=inhibition), 400)["B"][100:]
+    non_neighbour = np.minimum(b[:, [0, 1]], b[:, [2, 3]])
+    assert non_neighbour.max() < 0.05
+    assert np.all((b > 0.05).sum(axis=1) <= 2)
+    # one dominant basis at a time, each peak reached by a rise then a fall
+    for i in range(4):
+        d = np.sign(np.diff(b[:, i]))
+        d = d[d != 0]
+        rises_to_falls = np.sum((d[:-1] > 0) & (d[1:] < 0))
+        cycles = len(onsets(b.argmax(axis=1), i))
+        assert abs(rises_to_falls - cycles) <= 1, "each basis is one triangle per cycle"
+
+
+def test_about_half_the_neurons_active():
+    b = run(single(), 400)["B"][100:]
+    share = (b > 1e-3).sum(axis=1).mean() / 4
+    assert 0.4 <= share <= 0.7
+
+
+def switching_run(schedule: list[tuple[int, float]]) -> np.ndarray:
+    net = two_skill_network()
+    net.reset(np.array([LEVEL]))
+    leads = []
+    for steps, theta in schedule:
+        leads.append(run(net, steps, np.array([theta]))["C"].argmax(axis=1))
+    return np.concatenate(leads)
+
+
+def test_second_skill_takes_over_at_the_branch_and_cycles_there():
+    lead = switching_run([(40, LEVEL), (120, SLOPE)])
+    assert set(lead[:40]) <= {0, 1, 2, 3}
+    tail = lead[80:]
+    assert set(tail) == {4, 5, 6, 7}, "activity cycles inside the second ring"
+    first_new = np.flatnonzero(lead >= 4)[0]
+    assert lead[first_new] == 4 and lead[first_new - 1] == 0, "entered at the branch a → n"
+
+
+def test_first_skill_comes_back():
+    lead = switching_run([(30, LEVEL), (90, SLOPE), (120, LEVEL)])
+    assert set(lead[-60:]) == {0, 1, 2, 3}
+    back = np.flatnonzero((lead[1:] < 4) & (lead[:-1] >= 4))[-1]
+    assert (lead[back], lead[back + 1]) == (6, 2), "returned through n+2 → a+2"
+
+
+def test_no_input_holds_the_branch():
+    """With no subnetwork classified, activity waits at the branch."""
+    net = two_skill_network()
+    net.reset(np.array([LEVEL]))
+    net.params.b_Ip[:] = -20.0
+    net.params.W_Ip[:] = 0.0
+    lead = run(net, 200, np.array([LEVEL]))["C"].argmax(axis=1)
+    assert np.all(lead[-50:] == 0)
