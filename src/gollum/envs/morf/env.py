@@ -1,0 +1,261 @@
+"""``gollum/MORF-v0``: the MORF hexapod in MuJoCo with the paper's conditions."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+from gymnasium import spaces
+from gymnasium.envs.mujoco import MujocoEnv
+from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
+
+from gollum.envs.conditions import Condition
+from gollum.envs.ground import Ground, apply_ground
+from gollum.envs.morf import constants as K
+from gollum.envs.morf.model import START_HEIGHT
+from gollum.envs.morf.servo import electrical_power
+from gollum.envs.terrains import get_terrain
+
+MODEL_PATH = Path(__file__).parent / "assets" / "morf.xml"
+CONTROL_HZ = 20
+FRAME_SKIP = 10  # 10 × 5 ms physics steps per 50 ms control step
+OBSERVATION_NAMES = ("pitch", *(f"{j}_dysfunction" for j in K.JOINTS), "hue_mean", "hue_std")
+AREA_LENGTH = 1.5
+"""Length of the confined test area along the slope (m)."""
+AREA_HALF_WIDTH = 0.45
+FALL_COS = 0.3
+"""A robot whose up axis leans more than ≈ 72° from the ground normal fell over."""
+
+
+class MorfEnv(MujocoEnv):
+    """The MORF hexapod learning to walk (paper §Experimental Robotics Platform).
+
+    ## Action space
+    ``Box(18)``: target angles (rad) of the joints in
+    :data:`gollum.envs.morf.constants.JOINTS` order (LF, LM, LH, RF, RM, RH ×
+    TC, CF, FT), bounded by the joint limits (the CPG-RBF clamps). Each is
+    tracked by an XM430-W350 position servo (kp 20 N·m/rad, ±4.1 N·m,
+    back-EMF damping 0.851 N·m·s/rad). Angles are 0 in the scene's saved
+    pose; +TC swings a leg backward, +CF raises the femur, +FT swings the
+    tibia inward. The standing posture is TC 0, CF −0.4, FT −0.4.
+
+    ## Observation space
+    ``Box(21)``, the paper's feedback, named by :attr:`observation_structure`:
+
+    | index | name | unit |
+    |---|---|---|
+    | 0 | pitch: body pitch, nose up positive (tracking camera) | rad |
+    | 1–18 | ``<joint>_dysfunction``: 1 if that motor is frozen, else 0 | — |
+    | 19 | hue_mean: mean hue of the ground under the body (ground camera) | 0–1 |
+    | 20 | hue_std: standard deviation of that hue | 0–1 |
+
+    ## Reward
+    ``reward = forward``: the body's displacement during the step projected on
+    its heading at the start of the step, in the ground plane, per second
+    (m/s): (Δs cos ψ + Δy sin ψ) / dt. A robot that turns earns no negative
+    reward for it. ``info["reward_terms"]`` holds the terms (they add up to
+    the reward); the cost of transport is computed from ``info["power"]`` by
+    :mod:`gollum.rewards`.
+
+    ## Info
+    ``pose`` (world x, y, z, yaw), ``ground_pose`` (s along the slope, y
+    across, heading ψ), ``velocity`` (the forward reward, m/s),
+    ``joint_torque`` and ``joint_velocity`` (per joint, last physics step),
+    ``power`` (electrical W per motor, mean over the step, no credit for
+    regeneration), ``terrain``, ``slope_deg``, ``frozen``, ``fell`` and
+    ``carried_back`` (events of this step), ``reward_terms``.
+
+    ## Conditions and the test area
+    ``terrain``, ``slope_deg`` and ``frozen`` are constructor arguments and
+    can change at run time through :meth:`set_condition` without resetting
+    the joints (a terrain or slope change carries the robot to the start of
+    the new ground, as in the paper). The test area is 1.5 m long: when the
+    body passes its end (or leaves it sideways) the robot is carried back to
+    the start, joints untouched; a robot that falls over is set back upright
+    where it lies. Both are reported in ``info``.
+
+    ## Episodes
+    The env never terminates: continual learners run it without resets. For
+    episodic learners ``gymnasium.make("gollum/MORF-v0",
+    max_episode_steps=30)`` truncates and :meth:`reset` puts the robot
+    standing at the start.
+
+    ## Version history
+    - v0: first version (MuJoCo 4.0.1; 5 ms physics, 20 Hz control).
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": CONTROL_HZ}
+
+    def __init__(
+        self,
+        terrain: str = "flat",
+        slope_deg: float = 0.0,
+        frozen: tuple[str, ...] = (),
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 360,
+    ) -> None:
+        self._condition = Condition(terrain, slope_deg, tuple(frozen))
+        high = np.concatenate([[np.pi / 2], np.ones(len(K.JOINTS) + 2)])
+        low = np.concatenate([[-np.pi / 2], np.zeros(len(K.JOINTS) + 2)])
+        observation_space = spaces.Box(low, high, dtype=np.float64)
+        super().__init__(
+            str(MODEL_PATH),
+            FRAME_SKIP,
+            observation_space,
+            render_mode=render_mode,
+            width=width,
+            height=height,
+            camera_name="track",
+        )
+        m = self.model
+        self._trunk = m.body("trunk").id
+        self._qadr = np.array([m.joint(j).qposadr[0] for j in K.JOINTS])
+        self._dadr = np.array([m.joint(j).dofadr[0] for j in K.JOINTS])
+        self._eq = {j: m.equality(f"freeze_{j}").id for j in K.JOINTS}
+        self._lower, self._upper = m.actuator_ctrlrange.T.copy()
+        self._frozen: dict[str, float] = {}
+        self._ground: Ground = apply_ground(m, get_terrain(terrain), slope_deg)
+        self._new_renderer()
+        self.observation_structure = {name: i for i, name in enumerate(OBSERVATION_NAMES)}
+
+    # ------------------------------------------------------------- conditions
+    @property
+    def condition(self) -> Condition:
+        """The current condition."""
+        return self._condition
+
+    def set_condition(self, condition: Condition) -> None:
+        """Change terrain, slope and dysfunction now, without a reset."""
+        old = self._condition
+        if (condition.terrain, condition.slope_deg) != (old.terrain, old.slope_deg):
+            self._ground = apply_ground(
+                self.model, get_terrain(condition.terrain), condition.slope_deg
+            )
+            self._new_renderer()
+            self._place(0.0, 0.0, 0.0)
+        self._condition = condition
+        self._apply_dysfunction()
+
+    def _apply_dysfunction(self) -> None:
+        """Freeze newly frozen joints at their angle now; repair the others."""
+        wanted = set(self._condition.frozen)
+        for j in list(self._frozen):
+            if j not in wanted:
+                self.data.eq_active[self._eq[j]] = 0
+                del self._frozen[j]
+        for j in wanted - set(self._frozen):
+            q = float(self.data.qpos[self.model.joint(j).qposadr[0]])
+            self.model.eq_data[self._eq[j], 0] = q
+            self.data.eq_active[self._eq[j]] = 1
+            self._frozen[j] = q
+
+    def _new_renderer(self) -> None:
+        """A renderer that has uploaded the current ground texture and relief."""
+        self.mujoco_renderer.close()
+        self.mujoco_renderer = MujocoRenderer(
+            self.model, self.data, None, self.width, self.height, 1000, None, "track", {}
+        )
+
+    # ------------------------------------------------------------- placement
+    def _ground_pose(self) -> tuple[float, float, float, float]:
+        """(s, y, height, ψ) of the trunk in the ground frame, now."""
+        r = self._ground.rotation
+        p = r.T @ self.data.xpos[self._trunk]
+        forward = r.T @ self.data.xmat[self._trunk, [0, 3, 6]]
+        return float(p[0]), float(p[1]), float(p[2]), float(np.arctan2(forward[1], forward[0]))
+
+    def _place(self, s: float, y: float, psi: float) -> None:
+        """Set the trunk upright at (s, y) with heading ψ, at rest; joints kept."""
+        r = self._ground.rotation
+        height = self._ground.surface(s, y) + START_HEIGHT
+        rot = r @ np.array(
+            [[np.cos(psi), -np.sin(psi), 0.0], [np.sin(psi), np.cos(psi), 0.0], [0.0, 0.0, 1.0]]
+        )
+        quat = np.zeros(4)
+        mujoco.mju_mat2Quat(quat, rot.ravel())
+        self.data.qpos[:3] = r @ np.array([s, y, height])
+        self.data.qpos[3:7] = quat
+        self.data.qvel[:] = 0.0
+        mujoco.mj_forward(self.model, self.data)
+        self._pose = self._ground_pose()
+
+    def _settle(self, seconds: float = 0.5) -> None:
+        self.data.ctrl[:] = K.standing_pose()
+        mujoco.mj_step(self.model, self.data, nstep=int(seconds / self.model.opt.timestep))
+        self._pose = self._ground_pose()
+
+    # ------------------------------------------------------------------ gym API
+    def reset_model(self) -> np.ndarray:
+        """Stand at the start of the area (joints at the standing posture)."""
+        self._frozen.clear()
+        self.data.qpos[self._qadr] = K.standing_pose()
+        self._place(0.0, 0.0, 0.0)
+        self._settle()
+        self._apply_dysfunction()
+        return self._observe()
+
+    def step(  # type: ignore[override]
+        self, action: np.ndarray
+    ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """act → simulate → observe → reward terms → events → info."""
+        ctrl = np.clip(np.asarray(action, dtype=float), self._lower, self._upper)
+        for j, q in self._frozen.items():
+            ctrl[K.JOINTS.index(j)] = q  # the protected motor holds its angle
+        s0, y0, _, psi0 = self._pose
+        power = np.zeros(len(K.JOINTS))
+        self.data.ctrl[:] = ctrl
+        for _ in range(self.frame_skip):
+            mujoco.mj_step(self.model, self.data)
+            p = electrical_power(self.data.actuator_force, self.data.actuator_velocity)
+            power += np.maximum(p, 0.0)
+        power /= self.frame_skip
+        self._pose = s1, y1, _, psi1 = self._ground_pose()
+        observation = self._observe()
+        forward = ((s1 - s0) * np.cos(psi0) + (y1 - y0) * np.sin(psi0)) / self.dt
+        terms = {"forward": float(forward)}
+        info = self._info(power, terms)
+        info["fell"], info["carried_back"] = self._events(s1, y1, psi1)
+        if self.render_mode == "human":
+            self.render()
+        return observation, float(sum(terms.values())), False, False, info
+
+    def _events(self, s: float, y: float, psi: float) -> tuple[bool, bool]:
+        up = self.data.xmat[self._trunk, [2, 5, 8]]
+        fell = bool(up @ self._ground.rotation[:, 2] < FALL_COS)
+        if fell:
+            self._place(s, y, psi)
+        outside = s > AREA_LENGTH or s < -0.4 or abs(y) > AREA_HALF_WIDTH
+        if outside:
+            self._place(0.0, 0.0, 0.0)
+        return fell, outside
+
+    def _observe(self) -> np.ndarray:
+        pitch = np.arcsin(np.clip(self.data.xmat[self._trunk, 6], -1.0, 1.0))
+        flags = np.array([1.0 if j in self._frozen else 0.0 for j in K.JOINTS])
+        s, y, _, _ = self._pose
+        hue_mean, hue_std = self._ground.camera.features(s, y)
+        return np.concatenate([[pitch], flags, [hue_mean, hue_std]])
+
+    def _info(self, power: np.ndarray, terms: dict[str, float]) -> dict[str, Any]:
+        d = self.data
+        quat = d.body("trunk").xquat
+        yaw = np.arctan2(
+            2 * (quat[0] * quat[3] + quat[1] * quat[2]), 1 - 2 * (quat[2] ** 2 + quat[3] ** 2)
+        )
+        s, y, _, psi = self._pose
+        return {
+            "pose": np.array([*d.body("trunk").xpos, yaw]),
+            "ground_pose": np.array([s, y, psi]),
+            "velocity": terms["forward"],
+            "joint_torque": d.actuator_force.copy(),
+            "joint_velocity": d.qvel[self._dadr].copy(),
+            "joint_position": d.qpos[self._qadr].copy(),
+            "power": power,
+            "terrain": self._condition.terrain,
+            "slope_deg": self._condition.slope_deg,
+            "frozen": self._condition.frozen,
+            "reward_terms": terms,
+        }

@@ -1,0 +1,242 @@
+"""The six terrains of the paper, as MuJoCo ground models with colour.
+
+Each terrain has distinct contact physics and a distinct colour texture. The
+texture is an RGB array generated here, written into the model's texture (so
+it is what renders) and read back by the ground camera of
+:func:`hue_features` (so sensing and pictures agree).
+
+| name            | physics (MuJoCo)                                        | colour            |
+|-----------------|---------------------------------------------------------|-------------------|
+| flat            | rigid plane, friction 1.0                               | light blue-grey   |
+| thin_mat        | soft half-space 5 mm above a rigid plane (≈2 mm sink)   | blue              |
+| thick_sponge    | soft half-space 40 mm above a rigid plane (≈38 mm sink, | yellow            |
+|                 | feet sink and stick: friction 2; tripod gait −13 %)     |                   |
+| rough_paver     | height field: 20×10 cm stones ±3 mm, 8 mm joints 3 mm   | red-brown stones  |
+| inclined_paver  | the rough paver tilted 10° up the walking direction     | grey-orange       |
+| gravel          | height field of random 1–3 cm stones, friction 0.5     | mottled green-grey|
+
+Soft ground follows ../shared/reference/mujoco-facts.md §2(b) (a soft plane
+with priority over a rigid one: sink depth is set by solref/solimp);
+height fields follow §2(c)/(d).
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
+
+CELL = 0.01
+"""Height-field and texture resolution (m per cell / pixel)."""
+ARENA_X = (-0.6, 2.2)
+"""Ground extent along the walking direction (m, in the ground's own frame)."""
+ARENA_Y = (-0.7, 0.7)
+CAMERA_FOOTPRINT = 0.2
+"""Side of the ground patch the body's ground camera sees (m)."""
+
+
+@dataclass(frozen=True)
+class Terrain:
+    """A ground type.
+
+    Attributes:
+        name: the terrain's id.
+        kind: ``plane`` (rigid), ``soft`` (soft layer over rigid), ``hfield``.
+        friction: sliding friction of the ground (it wins over the feet's).
+        thickness: soft layer thickness (m), ``soft`` only.
+        solref: contact time constant and damping ratio of the ground.
+        solimp: contact impedance of the ground.
+        relief: height-field generator, ``paver`` or ``gravel``.
+        incline_deg: built-in incline of the terrain itself (deg).
+        hue: mean hue of the texture (0–1).
+        hue_spread: standard deviation of the texture's hue.
+        saturation: texture saturation.
+        value: texture brightness.
+    """
+
+    name: str
+    kind: Literal["plane", "soft", "hfield"]
+    friction: float
+    thickness: float = 0.0
+    solref: tuple[float, float] = (0.02, 1.0)
+    solimp: tuple[float, ...] = (0.9, 0.95, 0.001, 0.5, 2.0)
+    relief: Literal["", "paver", "gravel"] = ""
+    incline_deg: float = 0.0
+    hue: float = 0.5
+    hue_spread: float = 0.01
+    saturation: float = 0.5
+    value: float = 0.7
+
+
+TERRAINS: dict[str, Terrain] = {
+    t.name: t
+    for t in (
+        Terrain("flat", "plane", 1.0, hue=0.58, hue_spread=0.008, saturation=0.15, value=0.8),
+        Terrain(
+            "thin_mat",
+            "soft",
+            1.0,
+            0.005,
+            (0.02, 1.0),
+            (0.5, 0.9, 0.005, 0.5, 2.0),
+            hue=0.64,
+            hue_spread=0.01,
+            saturation=0.7,
+            value=0.7,
+        ),
+        Terrain(
+            "thick_sponge",
+            "soft",
+            2.0,
+            0.040,
+            (0.03, 1.0),
+            (0.7, 0.95, 0.04, 0.5, 2.0),
+            hue=0.15,
+            hue_spread=0.015,
+            saturation=0.8,
+            value=0.9,
+        ),
+        Terrain(
+            "rough_paver",
+            "hfield",
+            0.9,
+            relief="paver",
+            hue=0.06,
+            hue_spread=0.012,
+            saturation=0.6,
+            value=0.55,
+        ),
+        Terrain(
+            "inclined_paver",
+            "hfield",
+            0.9,
+            relief="paver",
+            incline_deg=10.0,
+            hue=0.11,
+            hue_spread=0.03,
+            saturation=0.35,
+            value=0.6,
+        ),
+        Terrain(
+            "gravel",
+            "hfield",
+            0.5,
+            relief="gravel",
+            hue=0.3,
+            hue_spread=0.06,
+            saturation=0.2,
+            value=0.55,
+        ),
+    )
+}
+
+
+def get_terrain(name: str) -> Terrain:
+    """The terrain called ``name``; a clear error listing the known names."""
+    try:
+        return TERRAINS[name]
+    except KeyError:
+        raise ValueError(f"unknown terrain {name!r}; choose one of {sorted(TERRAINS)}") from None
+
+
+def grid_shape() -> tuple[int, int]:
+    """(rows along y, columns along x) of height fields and textures."""
+    ny = round((ARENA_Y[1] - ARENA_Y[0]) / CELL)
+    nx = round((ARENA_X[1] - ARENA_X[0]) / CELL)
+    return ny, nx
+
+
+def paver_heights(rng: np.random.Generator) -> np.ndarray:
+    """Running-bond stones 20 × 10 cm, ±3 mm offsets, 8 mm joints 3 mm deep (m).
+
+    Deeper joints (6 mm over a 1 cm grid) make 30° facets on which a standing
+    robot creeps downhill on the inclined paver (5.7 cm in 10 s); 3 mm keeps
+    it within 2 mm."""
+    ny, nx = grid_shape()
+    y, x = np.mgrid[0:ny, 0:nx] * CELL
+    row = np.floor(y / 0.10).astype(int)
+    col = np.floor((x + 0.10 * (row % 2)) / 0.20).astype(int)
+    offsets = rng.uniform(-0.003, 0.003, size=(row.max() + 1, col.max() + 1))
+    h = offsets[row, col]
+    joint = ((y % 0.10) < 0.008) | (((x + 0.10 * (row % 2)) % 0.20) < 0.008)
+    return np.where(joint, h - 0.003, h)
+
+
+def gravel_heights(rng: np.random.Generator) -> np.ndarray:
+    """Random stones of 1–3 cm: the maximum of many small domes (m)."""
+    ny, nx = grid_shape()
+    h = np.zeros((ny, nx))
+    n = int(ny * nx * CELL * CELL / 0.0004)  # one stone per 2 × 2 cm
+    cy, cx = rng.uniform(0, ny, n), rng.uniform(0, nx, n)
+    radius = rng.uniform(0.5, 1.5, n)  # cells
+    height = rng.uniform(0.004, 0.015, n)
+    for yy, xx, r, z in zip(cy, cx, radius, height, strict=True):
+        y0, y1 = max(0, int(yy - r)), min(ny, int(yy + r) + 2)
+        x0, x1 = max(0, int(xx - r)), min(nx, int(xx + r) + 2)
+        gy, gx = np.mgrid[y0:y1, x0:x1]
+        d2 = ((gy - yy) ** 2 + (gx - xx) ** 2) / (r * r + 1e-9)
+        dome = z * np.sqrt(np.clip(1 - d2, 0, None))
+        h[y0:y1, x0:x1] = np.maximum(h[y0:y1, x0:x1], dome)
+    return h
+
+
+@functools.lru_cache(maxsize=16)
+def heights(terrain: Terrain, seed: int = 0) -> np.ndarray | None:
+    """Height field of ``terrain`` (rows along y, m), None for planes."""
+    rng = np.random.default_rng(seed)
+    generator = {"paver": paver_heights, "gravel": gravel_heights}.get(terrain.relief)
+    if generator is None:
+        return None
+    h = generator(rng)
+    h.setflags(write=False)
+    return h
+
+
+@functools.lru_cache(maxsize=16)
+def texture(terrain: Terrain, seed: int = 0) -> np.ndarray:
+    """RGB texture (rows along y, uint8) with the terrain's hue statistics."""
+    rng = np.random.default_rng(seed + 1)
+    ny, nx = grid_shape()
+    coarse = rng.normal(size=(ny // 4 + 1, nx // 4 + 1))
+    blotch = np.kron(coarse, np.ones((4, 4)))[:ny, :nx]
+    fine = rng.normal(size=(ny, nx))
+    hue = terrain.hue + terrain.hue_spread * (0.8 * blotch + 0.6 * fine)
+    sat = np.clip(terrain.saturation + 0.05 * fine, 0, 1)
+    val = np.clip(terrain.value + 0.06 * blotch, 0, 1)
+    rgb = (hsv_to_rgb(np.stack([hue % 1.0, sat, val], axis=-1)) * 255).round().astype(np.uint8)
+    rgb.setflags(write=False)
+    return rgb
+
+
+class GroundCamera:
+    """Hue mean and standard deviation of the ground under the body.
+
+    Stands for the paper's camera looking at the ground (COG): it reads the
+    pixels of the terrain texture in a ``CAMERA_FOOTPRINT`` square centred
+    under the body and returns the mean and standard deviation of their hue
+    (from summed-area tables, so a query costs four lookups).
+    """
+
+    def __init__(self, rgb: np.ndarray) -> None:
+        hue = rgb_to_hsv(rgb.astype(float) / 255.0)[..., 0]
+        self.hue = hue
+        self._sum = np.pad(hue, ((1, 0), (1, 0))).cumsum(0).cumsum(1)
+        self._sq = np.pad(hue**2, ((1, 0), (1, 0))).cumsum(0).cumsum(1)
+        self._half = round(CAMERA_FOOTPRINT / CELL / 2)
+
+    def features(self, s: float, y: float) -> tuple[float, float]:
+        """(hue mean, hue std) at ground coordinates (s along, y across)."""
+        ny, nx = self.hue.shape
+        h = self._half
+        c = int(min(max((s - ARENA_X[0]) / CELL, h), nx - h))
+        r = int(min(max((y - ARENA_Y[0]) / CELL, h), ny - h))
+        n = 4 * h * h
+
+        def box(t: np.ndarray) -> float:
+            return float(t[r + h, c + h] - t[r - h, c + h] - t[r + h, c - h] + t[r - h, c - h])
+
+        mean = box(self._sum) / n
+        return mean, float(np.sqrt(max(box(self._sq) / n - mean * mean, 0.0)))

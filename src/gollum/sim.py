@@ -1,0 +1,74 @@
+"""``gollum sim``: drive the MORF env with a fixed policy, optionally filmed."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from gollum.envs.conditions import Condition
+from gollum.envs.morf import constants as K
+from gollum.envs.morf.env import MorfEnv
+from gollum.envs.morf.gaits import Tripod
+from gollum.viz.video import Policy, record_policy, write_video
+
+
+@dataclass(frozen=True)
+class SimResult:
+    """What a fixed-policy run measured."""
+
+    seconds: float
+    progress_m: float
+    video: Path | None
+
+    @property
+    def speed_cm_s(self) -> float:
+        """Mean forward speed."""
+        return 100.0 * self.progress_m / self.seconds
+
+
+def make_policy(name: str) -> Policy:
+    """``tripod``, ``stand``, or the path of a saved GOLLUM network (run as is)."""
+    if name == "tripod":
+        gait = Tripod()
+        return lambda obs, t: gait(t)
+    if name == "stand":
+        return lambda obs, t: K.standing_pose()
+    from gollum.network import load
+
+    net = load(name)
+    net.reset()
+    return lambda obs, t: net.step(obs)
+
+
+def simulate(
+    condition: Condition,
+    policy: str = "tripod",
+    seconds: float = 5.0,
+    video: Path | None = None,
+    size: tuple[int, int] = (480, 360),
+) -> SimResult:
+    """Run ``policy`` on ``condition`` for ``seconds``; film it if ``video``."""
+    if seconds <= 0:
+        raise ValueError(f"seconds must be positive, got {seconds}")
+    act = make_policy(policy)
+    env = MorfEnv(
+        condition.terrain,
+        condition.slope_deg,
+        condition.frozen,
+        render_mode="rgb_array" if video else None,
+        width=size[0],
+        height=size[1],
+    )
+    obs, _ = env.reset(seed=0)
+    if video:
+        frames, progress = record_policy(env, act, seconds)
+        write_video(frames, video)
+    else:
+        progress = 0.0
+        for i in range(int(seconds * 20)):
+            obs, reward, *_ = env.step(act(obs, i * env.dt))
+            progress += reward * env.dt
+    env.close()
+    return SimResult(seconds, float(np.asarray(progress)), video)

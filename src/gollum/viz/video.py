@@ -1,0 +1,74 @@
+"""Videos of the robot from the tracking camera (GIF or MP4)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import imageio.v2 as imageio
+import numpy as np
+
+from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
+
+Policy = Callable[[np.ndarray, float], np.ndarray]
+"""(observation, time in s) → joint targets."""
+
+
+def write_video(frames: list[Any], path: str | Path, fps: int = CONTROL_HZ) -> Path:
+    """Write RGB frames as ``.gif`` or ``.mp4`` (chosen by the suffix)."""
+    path = Path(path)
+    if not frames:
+        raise ValueError("no frames to write")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    if path.suffix == ".gif":
+        imageio.mimsave(path, frames, duration=1000 / fps, loop=0)
+    elif path.suffix == ".mp4":
+        imageio.mimsave(path, frames, fps=fps, codec="libx264", macro_block_size=8)
+    else:
+        raise ValueError(f"video must end in .gif or .mp4, got {path.name!r}")
+    return path
+
+
+def record_policy(env: MorfEnv, policy: Policy, seconds: float) -> tuple[list[np.ndarray], float]:
+    """Run ``policy`` from the env's current state; return frames and the
+    forward progress (m). ``env`` must have ``render_mode="rgb_array"``."""
+    if env.render_mode != "rgb_array":
+        raise ValueError("record_policy needs an env made with render_mode='rgb_array'")
+    obs = env._observe()
+    frames, progress = [env.render().copy()], 0.0
+    for i in range(int(seconds * CONTROL_HZ)):
+        obs, reward, _, _, _ = env.step(policy(obs, i * env.dt))
+        progress += reward * env.dt
+        frames.append(env.render().copy())
+    return frames, progress
+
+
+def terrain_gallery(
+    path: str | Path, seconds: float = 1.0, size: tuple[int, int] = (320, 240)
+) -> Path:
+    """One still per terrain (the tripod gait after ``seconds``), as a PNG grid."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from gollum.envs.morf.gaits import Tripod
+    from gollum.envs.terrains import TERRAINS
+
+    gait = Tripod()
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6.4))
+    for ax, name in zip(axes.ravel(), TERRAINS, strict=True):
+        env = MorfEnv(name, render_mode="rgb_array", width=size[0], height=size[1])
+        env.reset(seed=0)
+        frames, _ = record_policy(env, lambda obs, t: gait(t), seconds)
+        env.close()
+        ax.imshow(frames[-1])
+        ax.set_title(name)
+        ax.axis("off")
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+    return path

@@ -1,0 +1,195 @@
+"""gollum/MORF-v0: API, conditions, physics properties (issue: MuJoCo MORF)."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import gollum.envs  # noqa: F401 - registers the env
+from gollum.envs.conditions import Condition
+from gollum.envs.morf import constants as K
+from gollum.envs.morf.env import OBSERVATION_NAMES, MorfEnv
+from gollum.envs.morf.gaits import Tripod
+from gollum.envs.terrains import TERRAINS
+
+
+def walk(env: MorfEnv, seconds: float, gait=None) -> tuple[float, list[dict]]:
+    """Run ``gait`` (default: tripod); return forward progress (m) and infos."""
+    gait = gait or Tripod()
+    dist, infos = 0.0, []
+    for i in range(int(seconds * 20)):
+        _, r, _, _, info = env.step(gait(i * env.dt))
+        dist += r * env.dt
+        infos.append(info)
+    return dist, infos
+
+
+def fresh(**kwargs) -> MorfEnv:
+    env = MorfEnv(**kwargs)
+    env.reset(seed=0)
+    return env
+
+
+def test_gymnasium_api():
+    env = gym.make("gollum/MORF-v0")
+    check_env(env.unwrapped, skip_render_check=True)
+    obs, _ = env.reset(seed=1)
+    assert obs.shape == (21,) and env.action_space.shape == (18,)
+    assert env.unwrapped.observation_structure["hue_std"] == 20
+    assert OBSERVATION_NAMES[1] == "LF_TC_dysfunction"
+
+
+def test_render_smoke():
+    env = MorfEnv(render_mode="rgb_array", width=160, height=120)
+    env.reset(seed=0)
+    env.step(K.standing_pose())
+    img = env.render()
+    assert img.shape == (120, 160, 3) and img.std() > 5
+    env.set_condition(Condition("gravel"))
+    assert env.render().shape == (120, 160, 3)
+    env.close()
+
+
+@pytest.mark.parametrize("terrain", sorted(TERRAINS))
+def test_stands_ten_seconds_on_every_terrain(terrain):
+    env = fresh(terrain=terrain)
+    start = env.data.body("trunk").xpos.copy()
+    _, infos = walk(env, 10.0, gait=lambda t: K.standing_pose())
+    end = env.data.body("trunk").xpos
+    assert np.all(np.isfinite(env.data.qpos))
+    assert not any(i["fell"] or i["carried_back"] for i in infos)
+    assert np.linalg.norm(end - start) < 0.02
+    assert env._ground_pose()[2] > 0.05, "did not sink through the ground"
+
+
+def test_tripod_walks_and_conditions_slow_it():
+    flat, _ = walk(fresh(), 10.0)
+    assert flat / 10.0 >= 0.05, f"flat tripod speed {flat / 10:.3f} m/s below 5 cm/s"
+    sponge, _ = walk(fresh(terrain="thick_sponge"), 10.0)
+    slope15, _ = walk(fresh(slope_deg=15), 10.0)
+    assert sponge < 0.9 * flat
+    assert slope15 < 0.97 * flat
+    # 25°: at the limit of the robot (see docs/environment.md): it slips and
+    # yaws off its heading, and makes well under the flat progress
+    env = fresh(slope_deg=25)
+    slope25, infos = walk(env, 10.0)
+    assert slope25 < 0.65 * flat
+    headings = [abs(i["ground_pose"][2]) for i in infos]
+    assert max(headings) > 0.3
+
+
+def test_frozen_joint_holds_under_any_command():
+    env = fresh()
+    walk(env, 1.0)
+    env.set_condition(Condition(frozen=("RF2",)))
+    joint = env.data.joint("RF_CF")
+    q = float(joint.qpos[0])
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        obs, *_ = env.step(rng.uniform(env.action_space.low, env.action_space.high))
+        assert abs(joint.qpos[0] - q) < 0.01
+    assert obs[1 + K.JOINTS.index("RF_CF")] == 1.0 and obs[1:19].sum() == 1.0
+    env.set_condition(Condition())
+    target = K.standing_pose()
+    target[K.JOINTS.index("RF_CF")] = q + 0.3
+    for _ in range(20):
+        obs, *_ = env.step(target)
+    assert obs[1:19].sum() == 0.0
+    assert joint.qpos[0] - q > 0.2, "repair frees the joint"
+
+
+@pytest.mark.parametrize("slope", [0.0, 10.0, 15.0, 25.0])
+def test_pitch_sensor_reads_the_slope(slope):
+    env = fresh(slope_deg=slope)
+    walk(env, 1.0, gait=lambda t: K.standing_pose())
+    obs, *_ = env.step(K.standing_pose())
+    assert abs(np.rad2deg(obs[0]) - slope) < 1.0
+
+
+def test_hue_features_separate_the_six_terrains():
+    env = fresh()
+    ranges = {}
+    for name in TERRAINS:
+        env.set_condition(Condition(name))
+        hues = np.array([env.step(Tripod()(i * env.dt))[0][19:21] for i in range(40)])
+        ranges[name] = (hues.min(axis=0), hues.max(axis=0))
+    names = sorted(ranges)
+    for a in names:
+        for b in names:
+            if a < b:
+                lo_a, hi_a = ranges[a]
+                lo_b, hi_b = ranges[b]
+                disjoint = (hi_a < lo_b) | (hi_b < lo_a)
+                assert disjoint.any(), f"{a} and {b} overlap in both hue features"
+
+
+def test_same_seed_same_trajectory():
+    runs = []
+    for _ in range(2):
+        env = fresh(terrain="gravel")
+        walk(env, 2.0)
+        runs.append(env.data.qpos.copy())
+    np.testing.assert_array_equal(*runs)
+
+
+def test_reward_terms_add_up_and_info_is_complete():
+    env = fresh()
+    _, infos = walk(env, 1.0)
+    for info in infos:
+        assert info["velocity"] == pytest.approx(sum(info["reward_terms"].values()))
+        assert info["power"].shape == (18,) and np.all(info["power"] >= 0)
+        for key in ("pose", "ground_pose", "joint_torque", "joint_velocity", "terrain", "frozen"):
+            assert key in info
+    assert np.mean([i["power"].sum() for i in infos]) > 1.0
+
+
+def test_confined_area_carries_the_robot_back():
+    env = fresh()
+    env._place(1.45, 0.0, 0.0)
+    _, infos = walk(env, 3.0)
+    assert any(i["carried_back"] for i in infos)
+    assert env._ground_pose()[0] < 1.0
+
+
+def test_fallen_robot_is_set_upright():
+    env = fresh()
+    env.data.qpos[3:7] = [0.0, 1.0, 0.0, 0.0]  # upside down
+    env.data.qpos[2] = 0.3
+    _, infos = walk(env, 1.0, gait=lambda t: K.standing_pose())
+    assert infos[0]["fell"] or any(i["fell"] for i in infos)
+    assert env.data.xmat[env._trunk, 8] > 0.9
+
+
+def test_condition_change_keeps_joint_state():
+    env = fresh()
+    walk(env, 0.5)
+    q = env.data.qpos[env._qadr].copy()
+    env.set_condition(Condition("rough_paver", slope_deg=10))
+    np.testing.assert_array_equal(env.data.qpos[env._qadr], q)
+    assert env.condition.terrain == "rough_paver"
+
+
+def test_bad_conditions_are_clear_errors():
+    with pytest.raises(ValueError, match="unknown joint"):
+        Condition(frozen=("XX9",))
+    with pytest.raises(ValueError, match="terrain 'lava' unknown"):
+        Condition("lava")
+    with pytest.raises(ValueError, match="slope_deg"):
+        Condition(slope_deg=80)
+
+
+def test_checked_in_model_matches_the_builder():
+    from gollum.envs.morf.env import MODEL_PATH
+    from gollum.envs.morf.model import build_xml
+
+    assert MODEL_PATH.read_text() == build_xml(), "run `python -m gollum.envs.morf`"
+
+
+def test_model_mass_and_joints():
+    env = fresh()
+    m = env.model
+    trunk = m.body("trunk").id
+    assert m.body_subtreemass[trunk] == pytest.approx(4.7, abs=0.01)
+    assert [m.actuator(i).name for i in range(m.nu)] == list(K.JOINTS)
+    lo, hi = K.joint_limits()
+    np.testing.assert_allclose(m.actuator_ctrlrange, np.stack([lo, hi], axis=1), atol=1e-5)
