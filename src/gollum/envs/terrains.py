@@ -74,7 +74,7 @@ class Terrain:
 TERRAINS: dict[str, Terrain] = {
     t.name: t
     for t in (
-        Terrain("flat", "plane", 1.0, hue=0.58, hue_spread=0.008, saturation=0.15, value=0.8),
+        Terrain("flat", "plane", 1.0, hue=0.58, hue_spread=0.008, saturation=0.35, value=0.8),
         Terrain(
             "thin_mat",
             "soft",
@@ -204,7 +204,7 @@ def texture(terrain: Terrain, seed: int = 0) -> np.ndarray:
     blotch = np.kron(coarse, np.ones((4, 4)))[:ny, :nx]
     fine = rng.normal(size=(ny, nx))
     hue = terrain.hue + terrain.hue_spread * (0.8 * blotch + 0.6 * fine)
-    sat = np.clip(terrain.saturation + 0.05 * fine, 0, 1)
+    sat = np.clip(terrain.saturation + 0.03 * fine, 0.25, 1)  # low saturation: ill-defined hue
     val = np.clip(terrain.value + 0.06 * blotch, 0, 1)
     rgb = (hsv_to_rgb(np.stack([hue % 1.0, sat, val], axis=-1)) * 255).round().astype(np.uint8)
     rgb.setflags(write=False)

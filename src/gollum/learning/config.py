@@ -1,0 +1,119 @@
+"""Every constant of the learner in one frozen dataclass (DESIGN §4)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Any
+
+from gollum.rewards import RewardName, ReturnMode
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    """Dual learning, critics and neurogenesis (paper §Dual Layer Learning,
+    §Neurogenesis; defaults from the authors' code where the paper is silent).
+
+    Attributes:
+        steps_per_episode: control steps per episode (paper: 30 at 20 Hz).
+        replay: N, episodes kept and replayed by every update.
+        reward: ``speed`` (r = v) or ``cot`` (inverse cost of transport).
+        return_mode: ``mean_to_end`` (authors' code) or ``horizon`` (paper).
+        horizon: H of the paper's return.
+        cut: last steps of an episode left out (returns cut short).
+        primary_lr: lr of W_M; effective step η = lr · step_scale.
+        primary_sigma: initial σ of W_M exploration.
+        primary_sigma_min: lower bound of that σ.
+        primary_sigma_max: upper bound of that σ.
+        supplementary_lr: lr of the cross-subnetwork W_PM entries.
+        supplementary_sigma: initial σ of W_PM exploration.
+        supplementary_sigma_min: lower bound of that σ.
+        supplementary_sigma_max: upper bound of that σ.
+        step_scale: η = lr · step_scale on the sum of Eq. (rpg).
+        sigma_step_scale: σ step = lr · sigma_step_scale on Eq. (rpg_sigma).
+        step_clip: each parameter step is clipped to ±step_clip.
+        negative_advantage_scale: negative advantages are multiplied by this.
+        advantage_clip: advantages are clipped to ±this.
+        mask_epsilon: ε of the primary mask 𝓜 (bases above it are active).
+        value_lr: gradient-descent lr of W_V (MSE to R).
+        value_iterations: iterations of that fit per episode.
+        bound_lr: lr of W_Vd and W_Od (toward the largest deviation).
+        observation_lr: lr of W_O (MSE to FB).
+        mismatch_floor: floor of the mismatch thresholds (DESIGN: 0.01).
+        neurogenesis: grow new subnetworks (ablation: False).
+        supplementary: learn the cross-subnetwork W_PM (ablation: False).
+        transfer: ``previous`` (copy the previously active subnetwork, direct
+            transfer) or ``first`` (naive initialisation: copy subnetwork 0).
+        reset_each_episode: reset (warm up) the network at each episode start.
+        max_subnetworks: growth stops here.
+    """
+
+    steps_per_episode: int = 30
+    replay: int = 8
+    reward: RewardName = "speed"
+    return_mode: ReturnMode = "mean_to_end"
+    horizon: int = 14
+    cut: int = 5
+    primary_lr: float = 0.5
+    primary_sigma: float = 0.03
+    primary_sigma_min: float = 0.001
+    primary_sigma_max: float = 0.05
+    supplementary_lr: float = 0.05
+    supplementary_sigma: float = 0.001
+    supplementary_sigma_min: float = 0.0001
+    supplementary_sigma_max: float = 0.005
+    step_scale: float = 2e-4
+    sigma_step_scale: float = 1e-6
+    step_clip: float = 0.1
+    negative_advantage_scale: float = 0.1
+    advantage_clip: float = 3.0
+    mask_epsilon: float = 0.02
+    value_lr: float = 2.0
+    value_iterations: int = 5
+    bound_lr: float = 1.0
+    observation_lr: float = 1.0
+    mismatch_floor: float = 0.01
+    neurogenesis: bool = True
+    supplementary: bool = True
+    transfer: str = "previous"
+    reset_each_episode: bool = False
+    max_subnetworks: int = 64
+
+    def __post_init__(self) -> None:
+        positive = (
+            "steps_per_episode replay horizon primary_lr primary_sigma supplementary_lr "
+            "supplementary_sigma step_scale sigma_step_scale step_clip advantage_clip "
+            "value_lr value_iterations bound_lr observation_lr max_subnetworks"
+        ).split()
+        for name in positive:
+            if not getattr(self, name) > 0:
+                raise ValueError(f"LearnerConfig.{name} must be > 0, got {getattr(self, name)}")
+        for prefix in ("primary", "supplementary"):
+            lo, s0, hi = (getattr(self, f"{prefix}_sigma{x}") for x in ("_min", "", "_max"))
+            if not 0 < lo <= s0 <= hi:
+                raise ValueError(
+                    f"LearnerConfig.{prefix}_sigma must satisfy 0 < min <= sigma <= max, "
+                    f"got {lo}, {s0}, {hi}"
+                )
+        if not 0 <= self.cut < self.steps_per_episode:
+            raise ValueError("LearnerConfig.cut must be in [0, steps_per_episode)")
+        if self.return_mode == "horizon" and self.horizon >= self.steps_per_episode:
+            raise ValueError("LearnerConfig.horizon must be below steps_per_episode")
+        if self.return_mode not in ("horizon", "mean_to_end"):
+            raise ValueError(f"LearnerConfig.return_mode unknown: {self.return_mode!r}")
+        if self.reward not in ("speed", "cot"):
+            raise ValueError(f"LearnerConfig.reward must be 'speed' or 'cot', got {self.reward!r}")
+        if self.transfer not in ("previous", "first"):
+            raise ValueError(
+                f"LearnerConfig.transfer must be 'previous' or 'first', got {self.transfer!r}"
+            )
+        if not 0 <= self.negative_advantage_scale <= 1:
+            raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")
+
+    @classmethod
+    def from_dict(cls, values: dict[str, Any]) -> LearnerConfig:
+        """Build from a mapping; unknown keys are a clear error."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise ValueError(f"unknown LearnerConfig field(s): {', '.join(unknown)}")
+        return cls(**values)

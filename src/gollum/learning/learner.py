@@ -1,0 +1,249 @@
+"""GollumLearner: the episode loop glue of dual learning, critics and neurogenesis.
+
+Per episode (paper §Dual Layer Learning, §Neurogenesis; DESIGN §4):
+
+1. :meth:`begin_episode` draws one noise sample for W_M (primary) and the
+   cross-subnetwork W_PM (supplementary) and explores θ' = θ + ε;
+2. :meth:`act` steps the network and keeps the trace (B, raw PM, M, FB);
+   :meth:`reward` keeps r;
+3. :meth:`end_episode` puts the episode into the replay (last N), restores θ
+   and then either grows the network (no weight update that episode) or
+   fits the critics and applies both PGPE rules on the replay, and returns
+   the episode's record.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from gollum.learning import critics
+from gollum.learning.config import LearnerConfig
+from gollum.learning.contributions import primary_contribution, supplementary_contribution
+from gollum.learning.neurogenesis import Decision, decide
+from gollum.learning.pgpe import PGPE, Sample
+from gollum.learning.replay import Episode, Replay
+from gollum.network import gradients
+from gollum.network.classifier import fit_selection
+from gollum.network.control import GollumNetwork
+from gollum.rewards import complete_steps, returns
+
+
+class GollumLearner:
+    """Online continual learner around one :class:`GollumNetwork`.
+
+    Args:
+        network: the controller; its W_M and W_PM are the learner's θ.
+        config: every constant of the learner.
+        seed: seed of the exploration noise.
+        observation_names: names of FB, for the records.
+    """
+
+    def __init__(
+        self,
+        network: GollumNetwork,
+        config: LearnerConfig | None = None,
+        seed: int = 0,
+        observation_names: tuple[str, ...] | None = None,
+    ) -> None:
+        self.net = network
+        self.config = c = config or LearnerConfig()
+        self.rng = np.random.default_rng(seed)
+        self.observation_names = observation_names or tuple(
+            f"fb{i}" for i in range(network.n_feedback)
+        )
+        n, na = network.n_neurons, network.output.n_joints
+        self.theta_M = network.params.W_M.copy()
+        self.theta_PM = network.params.W_PM.copy()
+        self.sigma_M = np.full((n, na), c.primary_sigma)
+        self.sigma_PM = np.full((n, n), c.supplementary_sigma)
+        self.replay = Replay(c.replay)
+        self.primary = PGPE(
+            c.primary_lr, c.step_scale, c.sigma_step_scale, c.step_clip,
+            c.primary_sigma_min, c.primary_sigma_max,
+        )
+        self.supplementary = PGPE(
+            c.supplementary_lr, c.step_scale, c.sigma_step_scale, c.step_clip,
+            c.supplementary_sigma_min, c.supplementary_sigma_max,
+        )
+        self.episode = 0
+        self._trace: dict[str, list[np.ndarray]] | None = None
+        self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
+        network.reset()
+
+    # ------------------------------------------------------------ episode
+    def _cross(self) -> np.ndarray:
+        return ~self.net.structure.same_subnetwork()
+
+    def begin_episode(self, fb: np.ndarray | None = None) -> None:
+        """Explore: θ' = θ + ε with one draw ε ~ N(0, σ²) for the episode."""
+        if self.config.reset_each_episode:
+            self.net.reset(fb)
+        eps_m = self.primary.explore(self.sigma_M, self.rng)
+        eps_pm = self.supplementary.explore(self.sigma_PM, self.rng) * self._cross()
+        if not self.config.supplementary:
+            eps_pm[:] = 0.0
+        self.net.params.W_M[:] = self.theta_M + eps_m
+        self.net.params.W_PM[:] = self.theta_PM + eps_pm
+        self._noise = (eps_m, eps_pm)
+        self._trace = {"B": [], "raw": [], "M": [], "FB": [], "r": []}
+
+    def act(self, fb: np.ndarray) -> np.ndarray:
+        """One control step: joint targets for feedback ``fb``."""
+        if self._trace is None:
+            raise RuntimeError("call begin_episode() before act()")
+        q = self.net.step(fb)
+        tr = self._trace
+        tr["B"].append(self.net.B.copy())
+        tr["raw"].append(self.net.premotor_raw)
+        tr["M"].append(self.net.signals_M)
+        tr["FB"].append(np.asarray(fb, dtype=float))
+        return q
+
+    def reward(self, r: float) -> None:
+        """The reward of the last step."""
+        if self._trace is None:
+            raise RuntimeError("call begin_episode() before reward()")
+        self._trace["r"].append(float(r))
+
+    def end_episode(self) -> dict[str, Any]:
+        """Learn from the replay (or grow); return the episode's record."""
+        tr = self._trace
+        if tr is None or len(tr["r"]) != len(tr["B"]) or not tr["r"]:
+            raise RuntimeError("each act() needs one reward() before end_episode()")
+        eps_m, eps_pm = self._noise
+        episode = Episode(
+            B=np.array(tr["B"]), raw=np.array(tr["raw"]), M=np.array(tr["M"]),
+            FB=np.array(tr["FB"]), r=np.array(tr["r"]), eps_M=eps_m,
+            W_M=self.net.params.W_M.copy(), eps_PM=eps_pm,
+        )
+        self._trace = None
+        self.replay.add(episode)
+        self.net.params.W_M[:] = self.theta_M
+        self.net.params.W_PM[:] = self.theta_PM
+        active = int(primary_contribution(episode.B).mean(axis=0).argmax())
+        decision = decide(self.net, episode, self._returns(episode), active, self.config)
+        record = self._record(episode, active, decision)
+        if decision.kind == "grow":
+            self._grow(decision.subnetwork, episode)
+        else:
+            self._learn(episode)
+        record["growth/n_subnetworks"] = self.net.n_subnetworks
+        self.episode += 1
+        return record
+
+    # ------------------------------------------------------------ learning
+    def _returns(self, e: Episode) -> np.ndarray:
+        c = self.config
+        t = complete_steps(len(e.r), c.return_mode, c.horizon, c.cut)
+        with_min = c.reward == "cot"
+        return returns(e.r, c.return_mode, c.horizon, with_min)[:t]
+
+    def _advantages(self, samples: list[Episode]) -> list[np.ndarray]:
+        """A = (R − V) / rms(R − V), clipped, negatives scaled (DESIGN §4)."""
+        c = self.config
+        gaps = []
+        for e in samples:
+            r = self._returns(e)
+            gaps.append(r - e.normalised_bases()[: len(r)] @ self.net.params.W_V)
+        rms = np.sqrt(np.mean(np.concatenate(gaps) ** 2)) + 1e-12
+        out = []
+        for g in gaps:
+            a = np.clip(g / rms, -c.advantage_clip, c.advantage_clip)
+            out.append(np.where(a < 0, c.negative_advantage_scale * a, a))
+        return out
+
+    def _fit_critics(self, samples: list[Episode]) -> None:
+        c, p = self.config, self.net.params
+        rs = [self._returns(e) for e in samples]
+        bs = [e.normalised_bases()[: len(r)] for e, r in zip(samples, rs, strict=True)]
+        b, r = np.concatenate(bs), np.concatenate(rs)
+        p.W_V[:] = critics.descend(p.W_V, b, r, c.value_lr, c.value_iterations)
+        dev = critics.deviation_targets([ri - bi @ p.W_V for ri, bi in zip(rs, bs, strict=True)])
+        p.W_Vd[:] = critics.descend(p.W_Vd, b, dev, c.bound_lr)
+        fbs = [e.FB[: len(ri)] for e, ri in zip(samples, rs, strict=True)]
+        p.W_O[:] = critics.descend(p.W_O, b, np.concatenate(fbs), c.observation_lr)
+        dev_o = critics.deviation_targets([f - bi @ p.W_O for f, bi in zip(fbs, bs, strict=True)])
+        p.W_Od[:] = critics.descend(p.W_Od, b, dev_o, c.bound_lr)
+
+    def _learn(self, newest: Episode) -> None:
+        """Critics, then primary and supplementary PGPE on the replay."""
+        c = self.config
+        samples = list(self.replay)
+        self._fit_critics(samples)
+        advantages = self._advantages(samples)
+        active_rows = (newest.B > c.mask_epsilon).any(axis=0)
+        gains = self.net.output.gains
+        primary = []
+        for e, a in zip(samples, advantages, strict=True):
+            t = len(a)
+            rows, cols = gradients.motor_gradient(e.raw[:t], e.M[:t], gains)
+            primary.append(Sample(rows * (e.B[:t] > c.mask_epsilon), cols, a, e.eps_M))
+        mask_m = np.broadcast_to(active_rows[:, None], self.theta_M.shape)
+        self.theta_M, self.sigma_M = self.primary.update(self.theta_M, self.sigma_M, primary, mask_m)
+        if c.supplementary and self.net.n_subnetworks > 1:
+            supp = []
+            for e, a in zip(samples, advantages, strict=True):
+                t = len(a)
+                rows, cols = gradients.premotor_gradient(e.raw[:t], e.M[:t], e.B[:t], e.W_M, gains)
+                supp.append(Sample(rows, cols, a, e.eps_PM))
+            mask_pm = self._cross() & active_rows[None, :]
+            self.theta_PM, self.sigma_PM = self.supplementary.update(
+                self.theta_PM, self.sigma_PM, supp, mask_pm
+            )
+        self.net.params.W_M[:] = self.theta_M
+        self.net.params.W_PM[:] = self.theta_PM
+
+    def _grow(self, source: int, newest: Episode) -> None:
+        """Add a subnetwork copied from ``source`` with the current template."""
+        c, net = self.config, self.net
+        new = net.grow(source)
+        rows = net.structure.neurons(new)
+        net.params.W_O[rows] = newest.FB.mean(axis=0)
+        net.params.W_Od[rows] = 1.0
+        net.params.W_Vd[rows] = 1.0
+        fit_selection(net.params, net.structure)
+        n = net.n_neurons
+        self.theta_M = net.params.W_M.copy()
+        self.theta_PM = net.params.W_PM.copy()
+        self.sigma_M = np.concatenate([self.sigma_M, np.full((4, self.sigma_M.shape[1]), c.primary_sigma)])
+        sigma_pm = np.full((n, n), c.supplementary_sigma)
+        sigma_pm[: n - 4, : n - 4] = self.sigma_PM
+        self.sigma_PM = sigma_pm
+        self.replay.grow(n)
+
+    # ------------------------------------------------------------ records
+    def _record(self, e: Episode, active: int, decision: Decision) -> dict[str, Any]:
+        """What the paper's logs hold for one episode (before its update)."""
+        p, eps = self.net.params, self.net.config.constants.epsilon
+        b = e.normalised_bases()
+        r = self._returns(e)
+        v = b @ p.W_V
+        v_delta = np.maximum(eps, b @ p.W_Vd)
+        o, o_delta = b @ p.W_O, np.maximum(eps, b @ p.W_Od)
+        rec: dict[str, Any] = {
+            "episode": self.episode,
+            "learn/reward": float(e.r.mean()),
+            "learn/return": float(r.mean()),
+            "learn/value": float(v[: len(r)].mean()),
+            "learn/value_min": float(v[: len(r)].min()),
+            "learn/value_bound": float(v_delta[: len(r)].mean()),
+            "growth/active": active,
+            "growth/event": decision.kind,
+            "growth/source": decision.subnetwork,
+            "growth/value_gap": decision.mismatch.value_gap,
+            "growth/observation_gap": decision.mismatch.observation_gap,
+            "contrib/primary": primary_contribution(e.B).mean(axis=0).round(4).tolist(),
+            "contrib/supplementary": supplementary_contribution(e.B, p.W_PM)
+            .mean(axis=0).round(4).tolist(),
+            "sigma/primary": float(self.sigma_M[self.net.structure.neurons(active)].mean()),
+            "sigma/supplementary": float(self.sigma_PM[self._cross()].mean())
+            if self.net.n_subnetworks > 1 else 0.0,
+        }
+        for i, name in enumerate(self.observation_names):
+            rec[f"obs/{name}/actual"] = float(e.FB[:, i].mean())
+            rec[f"obs/{name}/predicted"] = float(o[:, i].mean())
+            rec[f"obs/{name}/upper"] = float((o[:, i] + o_delta[:, i]).mean())
+            rec[f"obs/{name}/lower"] = float((o[:, i] - o_delta[:, i]).mean())
+        return rec

@@ -1,0 +1,98 @@
+"""Subnetwork neurogenesis (paper §Subnetwork Neurogenesis; DESIGN §4).
+
+A new condition is detected when BOTH
+  - the value falls below its lower bound: mean_t(R − V) < −max(mean_t V_δ, floor), and
+  - some sensor leaves its band: mean_t |FB_i − O_i| > max(mean_t O_δi, floor),
+on the newest episode. Then the network first reuses an existing skill: if
+I' (the classifier on the observation templates) prefers another existing
+subnetwork for the current feedback and that subnetwork's template holds the
+feedback inside its band, the I'/I/C transition will switch to it by itself
+and nothing grows. Only if the active skill still mismatches is a new
+subnetwork grown, copied from the previously active one (direct transfer) or
+from the first (naive initialisation, an ablation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+
+from gollum.learning.config import LearnerConfig
+from gollum.learning.replay import Episode
+from gollum.network.control import GollumNetwork
+from gollum.network.layers import sigmoid
+
+Kind = Literal["none", "reuse", "grow"]
+
+
+@dataclass(frozen=True)
+class Mismatch:
+    """The two halves of the detection test on one episode."""
+
+    value: bool
+    observation: bool
+    value_gap: float
+    observation_gap: float
+
+    @property
+    def both(self) -> bool:
+        """A new condition (value AND observation mismatch)."""
+        return self.value and self.observation
+
+
+@dataclass(frozen=True)
+class Decision:
+    """What neurogenesis did: nothing, reuse subnetwork k, or grow from k."""
+
+    kind: Kind
+    subnetwork: int
+    mismatch: Mismatch
+
+
+def mismatch(net: GollumNetwork, episode: Episode, r: np.ndarray, cfg: LearnerConfig) -> Mismatch:
+    """The double test on ``episode`` (returns ``r`` over its complete steps)."""
+    t = len(r)
+    b = episode.normalised_bases()[:t]
+    p, eps, floor = net.params, net.config.constants.epsilon, cfg.mismatch_floor
+    v = b @ p.W_V
+    v_delta = np.maximum(eps, b @ p.W_Vd)
+    value_gap = float(np.mean(r - v) + max(float(np.mean(v_delta)), floor))
+    o = b @ p.W_O
+    o_delta = np.maximum(eps, b @ p.W_Od)
+    band = np.maximum(o_delta.mean(axis=0), floor)
+    obs_gap = float(np.max(np.abs(episode.FB[:t] - o).mean(axis=0) - band))
+    return Mismatch(value_gap < 0, obs_gap > 0, value_gap, obs_gap)
+
+
+def templates(net: GollumNetwork) -> tuple[np.ndarray, np.ndarray]:
+    """Per subnetwork: mean observation template and band (K × F each)."""
+    k, f = net.n_subnetworks, net.n_feedback
+    o = net.params.W_O.reshape(k, -1, f).mean(axis=1)
+    band = np.maximum(net.params.W_Od.reshape(k, -1, f).mean(axis=1), net.config.constants.epsilon)
+    return o, band
+
+
+def preferred_subnetwork(net: GollumNetwork, fb: np.ndarray) -> int:
+    """The subnetwork I' scores highest for feedback ``fb``."""
+    scores = sigmoid(net.params.W_Ip @ fb + net.params.b_Ip)
+    return int(np.argmax(scores.reshape(net.n_subnetworks, -1).mean(axis=1)))
+
+
+def decide(
+    net: GollumNetwork, episode: Episode, r: np.ndarray, active: int, cfg: LearnerConfig
+) -> Decision:
+    """Nothing, reuse, or grow (see the module docstring)."""
+    test = mismatch(net, episode, r, cfg)
+    if not (cfg.neurogenesis and test.both):
+        return Decision("none", active, test)
+    fb = episode.FB.mean(axis=0)
+    best = preferred_subnetwork(net, fb)
+    o, band = templates(net)
+    if best != active and np.all(np.abs(fb - o[best]) <= np.maximum(band[best], cfg.mismatch_floor)):
+        return Decision("reuse", best, test)
+    if net.n_subnetworks >= cfg.max_subnetworks:
+        return Decision("none", active, test)
+    source = active if cfg.transfer == "previous" else 0
+    return Decision("grow", source, test)

@@ -1,0 +1,70 @@
+"""Gradient-weighted PGPE with consistent parameter-based exploration.
+
+Paper §Dual Layer Learning, Eqs. (rpg) and (rpg_sigma):
+
+    Δθ_i = η 𝓜_i Σ_samples Σ_t |∇_{θ'_i} a'[t]| ((θ'_i − θ_i) / σ_i²) A[t]
+    Δσ_i = η_σ 𝓜_i Σ_samples Σ_t |∇_{θ'_i} a'[t]| (((θ'_i − θ_i)² − σ_i²) / σ_i³) A[t]
+
+Legend: θ the parameters (W_M for the primary, the cross-subnetwork W_PM for
+the supplementary learning), θ' = θ + ε the explored parameters of a sample
+(one noise draw ε ~ N(0, σ²) per episode), |∇| the analytic gradient
+magnitude of the motor output, factorised per step as rows[t] ⊗ cols[t]
+(:mod:`gollum.network.gradients`), A[t] the standardised advantage, 𝓜 the
+mask. η = lr · step_scale and η_σ = lr · sigma_step_scale (authors' code);
+each Δθ is clipped to ±step_clip and σ kept within its bounds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Sample:
+    """One replayed episode, as the rule sees it.
+
+    Attributes:
+        rows: T' × P gradient factor over the parameter's first axis.
+        cols: T' × Q gradient factor over its second axis.
+        advantage: A[t], T'.
+        noise: ε = θ' − θ of that episode, P × Q.
+    """
+
+    rows: np.ndarray
+    cols: np.ndarray
+    advantage: np.ndarray
+    noise: np.ndarray
+
+
+@dataclass(frozen=True)
+class PGPE:
+    """The frozen description of one PGPE learner (primary or supplementary)."""
+
+    lr: float
+    step_scale: float
+    sigma_step_scale: float
+    step_clip: float
+    sigma_min: float
+    sigma_max: float
+
+    def explore(self, sigma: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+        """One consistent noise draw ε ~ N(0, σ²) for a whole episode."""
+        return rng.standard_normal(sigma.shape) * sigma
+
+    def update(
+        self, theta: np.ndarray, sigma: np.ndarray, samples: list[Sample], mask: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """New (θ, σ) after Eqs. (rpg) and (rpg_sigma); untouched where 𝓜 = 0."""
+        d_theta = np.zeros_like(theta)
+        d_sigma = np.zeros_like(sigma)
+        for s in samples:
+            weight = s.rows.T @ (s.advantage[:, None] * s.cols)  # Σ_t |∇|[t] A[t]
+            d_theta += weight * s.noise / sigma**2
+            d_sigma += weight * (s.noise**2 - sigma**2) / sigma**3
+        d_theta = np.clip(self.lr * self.step_scale * d_theta, -self.step_clip, self.step_clip)
+        d_sigma = self.lr * self.sigma_step_scale * d_sigma
+        theta = np.where(mask, theta + d_theta, theta)
+        sigma = np.where(mask, np.clip(sigma + d_sigma, self.sigma_min, self.sigma_max), sigma)
+        return theta, sigma
