@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Any
 
-from gollum.rewards import RewardName, ReturnMode
+from gollum.rewards import ReturnMode, RewardName
 
 
 @dataclass(frozen=True)
@@ -54,14 +54,14 @@ class LearnerConfig:
     horizon: int = 14
     cut: int = 5
     primary_lr: float = 0.5
-    primary_sigma: float = 0.03
+    primary_sigma: float = 0.05
     primary_sigma_min: float = 0.001
     primary_sigma_max: float = 0.05
     supplementary_lr: float = 0.05
     supplementary_sigma: float = 0.001
     supplementary_sigma_min: float = 0.0001
     supplementary_sigma_max: float = 0.005
-    step_scale: float = 2e-4
+    step_scale: float = 6e-5
     sigma_step_scale: float = 1e-6
     step_clip: float = 0.1
     negative_advantage_scale: float = 0.1

@@ -14,6 +14,7 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis; DESIGN §4):
 
 from __future__ import annotations
 
+import json
 from typing import Any
 
 import numpy as np
@@ -60,17 +61,24 @@ class GollumLearner:
         self.sigma_PM = np.full((n, n), c.supplementary_sigma)
         self.replay = Replay(c.replay)
         self.primary = PGPE(
-            c.primary_lr, c.step_scale, c.sigma_step_scale, c.step_clip,
-            c.primary_sigma_min, c.primary_sigma_max,
+            c.primary_lr,
+            c.step_scale,
+            c.sigma_step_scale,
+            c.step_clip,
+            c.primary_sigma_min,
+            c.primary_sigma_max,
         )
         self.supplementary = PGPE(
-            c.supplementary_lr, c.step_scale, c.sigma_step_scale, c.step_clip,
-            c.supplementary_sigma_min, c.supplementary_sigma_max,
+            c.supplementary_lr,
+            c.step_scale,
+            c.sigma_step_scale,
+            c.step_clip,
+            c.supplementary_sigma_min,
+            c.supplementary_sigma_max,
         )
         self.episode = 0
-        self._trace: dict[str, list[np.ndarray]] | None = None
+        self._trace: dict[str, list[Any]] | None = None
         self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
-        network.reset()
 
     # ------------------------------------------------------------ episode
     def _cross(self) -> np.ndarray:
@@ -114,9 +122,14 @@ class GollumLearner:
             raise RuntimeError("each act() needs one reward() before end_episode()")
         eps_m, eps_pm = self._noise
         episode = Episode(
-            B=np.array(tr["B"]), raw=np.array(tr["raw"]), M=np.array(tr["M"]),
-            FB=np.array(tr["FB"]), r=np.array(tr["r"]), eps_M=eps_m,
-            W_M=self.net.params.W_M.copy(), eps_PM=eps_pm,
+            B=np.array(tr["B"]),
+            raw=np.array(tr["raw"]),
+            M=np.array(tr["M"]),
+            FB=np.array(tr["FB"]),
+            r=np.array(tr["r"]),
+            eps_M=eps_m,
+            W_M=self.net.params.W_M.copy(),
+            eps_PM=eps_pm,
         )
         self._trace = None
         self.replay.add(episode)
@@ -173,7 +186,7 @@ class GollumLearner:
         samples = list(self.replay)
         self._fit_critics(samples)
         advantages = self._advantages(samples)
-        active_rows = (newest.B > c.mask_epsilon).any(axis=0)
+        active_rows: np.ndarray = np.asarray((newest.B > c.mask_epsilon).any(axis=0))
         gains = self.net.output.gains
         primary = []
         for e, a in zip(samples, advantages, strict=True):
@@ -181,7 +194,9 @@ class GollumLearner:
             rows, cols = gradients.motor_gradient(e.raw[:t], e.M[:t], gains)
             primary.append(Sample(rows * (e.B[:t] > c.mask_epsilon), cols, a, e.eps_M))
         mask_m = np.broadcast_to(active_rows[:, None], self.theta_M.shape)
-        self.theta_M, self.sigma_M = self.primary.update(self.theta_M, self.sigma_M, primary, mask_m)
+        self.theta_M, self.sigma_M = self.primary.update(
+            self.theta_M, self.sigma_M, primary, mask_m
+        )
         if c.supplementary and self.net.n_subnetworks > 1:
             supp = []
             for e, a in zip(samples, advantages, strict=True):
@@ -207,11 +222,41 @@ class GollumLearner:
         n = net.n_neurons
         self.theta_M = net.params.W_M.copy()
         self.theta_PM = net.params.W_PM.copy()
-        self.sigma_M = np.concatenate([self.sigma_M, np.full((4, self.sigma_M.shape[1]), c.primary_sigma)])
+        self.sigma_M = np.concatenate(
+            [self.sigma_M, np.full((4, self.sigma_M.shape[1]), c.primary_sigma)]
+        )
         sigma_pm = np.full((n, n), c.supplementary_sigma)
         sigma_pm[: n - 4, : n - 4] = self.sigma_PM
         self.sigma_PM = sigma_pm
         self.replay.grow(n)
+
+    # ------------------------------------------------------------ state
+    def state_arrays(self) -> dict[str, Any]:
+        """The learner's state (θ, σ, replay, RNG, counters) as named arrays."""
+        out: dict[str, Any] = {
+            "theta_M": self.theta_M,
+            "theta_PM": self.theta_PM,
+            "sigma_M": self.sigma_M,
+            "sigma_PM": self.sigma_PM,
+            "episode": np.array(self.episode),
+            "rng": np.array(json.dumps(self.rng.bit_generator.state)),
+            "replay_size": np.array(len(self.replay)),
+        }
+        for i, e in enumerate(self.replay):
+            out.update(e.arrays(f"replay/{i}/"))
+        return out
+
+    def load_state_arrays(self, a: dict[str, Any]) -> None:
+        """Inverse of :meth:`state_arrays` (the network is restored separately)."""
+        self.theta_M = np.array(a["theta_M"])
+        self.theta_PM = np.array(a["theta_PM"])
+        self.sigma_M = np.array(a["sigma_M"])
+        self.sigma_PM = np.array(a["sigma_PM"])
+        self.episode = int(a["episode"])
+        self.rng.bit_generator.state = json.loads(str(a["rng"]))
+        self.replay = Replay(self.config.replay)
+        for i in range(int(a["replay_size"])):
+            self.replay.add(Episode.from_arrays(a, f"replay/{i}/"))
 
     # ------------------------------------------------------------ records
     def _record(self, e: Episode, active: int, decision: Decision) -> dict[str, Any]:
@@ -236,10 +281,13 @@ class GollumLearner:
             "growth/observation_gap": decision.mismatch.observation_gap,
             "contrib/primary": primary_contribution(e.B).mean(axis=0).round(4).tolist(),
             "contrib/supplementary": supplementary_contribution(e.B, p.W_PM)
-            .mean(axis=0).round(4).tolist(),
+            .mean(axis=0)
+            .round(4)
+            .tolist(),
             "sigma/primary": float(self.sigma_M[self.net.structure.neurons(active)].mean()),
             "sigma/supplementary": float(self.sigma_PM[self._cross()].mean())
-            if self.net.n_subnetworks > 1 else 0.0,
+            if self.net.n_subnetworks > 1
+            else 0.0,
         }
         for i, name in enumerate(self.observation_names):
             rec[f"obs/{name}/actual"] = float(e.FB[:, i].mean())

@@ -90,7 +90,9 @@ def decide(
     fb = episode.FB.mean(axis=0)
     best = preferred_subnetwork(net, fb)
     o, band = templates(net)
-    if best != active and np.all(np.abs(fb - o[best]) <= np.maximum(band[best], cfg.mismatch_floor)):
+    if best != active and np.all(
+        np.abs(fb - o[best]) <= np.maximum(band[best], cfg.mismatch_floor)
+    ):
         return Decision("reuse", best, test)
     if net.n_subnetworks >= cfg.max_subnetworks:
         return Decision("none", active, test)

@@ -159,6 +159,40 @@ class MorfEnv(MujocoEnv):
             self.model, self.data, None, self.width, self.height, 1000, None, "track", {}
         )
 
+    # ----------------------------------------------------------- checkpoints
+    STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION | mujoco.mjtState.mjSTATE_WARMSTART
+
+    def get_state(self) -> dict[str, Any]:
+        """Everything needed to continue bit for bit: physics, condition,
+        frozen angles (arrays and JSON-able values only)."""
+        physics = np.empty(mujoco.mj_stateSize(self.model, self.STATE_SPEC))
+        mujoco.mj_getState(self.model, self.data, physics, self.STATE_SPEC)
+        return {
+            "physics": physics,
+            "pose": np.array(self._pose),
+            "condition": {
+                "terrain": self._condition.terrain,
+                "slope_deg": self._condition.slope_deg,
+                "frozen": list(self._condition.frozen),
+            },
+            "frozen_at": dict(self._frozen),
+        }
+
+    def set_state_from(self, state: dict[str, Any]) -> None:
+        """Inverse of :meth:`get_state`."""
+        c = state["condition"]
+        self._condition = Condition(c["terrain"], c["slope_deg"], tuple(c["frozen"]))
+        self._ground = apply_ground(self.model, get_terrain(c["terrain"]), c["slope_deg"])
+        self._new_renderer()
+        self._frozen = {j: float(q) for j, q in state["frozen_at"].items()}
+        for j, q in self._frozen.items():
+            self.model.eq_data[self._eq[j], 0] = q
+        mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.STATE_SPEC)
+        mujoco.mj_forward(self.model, self.data)
+        mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.STATE_SPEC)
+        s, y, h, psi = (float(v) for v in state["pose"])
+        self._pose = (s, y, h, psi)
+
     # ------------------------------------------------------------- placement
     def _ground_pose(self) -> tuple[float, float, float, float]:
         """(s, y, height, ψ) of the trunk in the ground frame, now."""

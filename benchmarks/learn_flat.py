@@ -1,0 +1,98 @@
+"""GOLLUM learning to walk on the flat floor (speed reward), several seeds.
+
+200 episodes × 30 steps per seed (the paper's primitive-learning setting).
+Reports the forward speed in cm/s (each episode's mean; at episode e the mean
+of episodes e−9 … e, then mean and min–max over seeds) at episodes 50, 100
+and 200, the wall time per episode and the share of wall time spent in the
+network and learner versus the simulator. Writes JSON with keys
+``speed_cm_s`` (episode → {mean, min, max}), ``seeds``, ``overhead_share``.
+Paper: ≈ 5 cm/s at episode 100 and ≈ 10 cm/s at 200.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import tempfile
+import time
+from multiprocessing import Pool
+from pathlib import Path
+
+import numpy as np
+
+from gollum.envs.conditions import PRESETS, Schedule
+from gollum.learning.loop import RunConfig, run_episode, start
+
+MARKS = (50, 100, 200)
+WINDOW = 10
+
+
+def one_seed(args: tuple[int, int]) -> dict:
+    """Learn one seed; return its per-episode speeds and timings."""
+    seed, episodes = args
+    schedule = Schedule(PRESETS["flat"].changes, episodes)
+    with tempfile.TemporaryDirectory() as tmp:
+        run = start(RunConfig(schedule, seed=seed), tmp)
+        sim = [0.0]
+        step = run.env.step
+
+        def timed_step(action):  # noqa: ANN001, ANN202
+            t0 = time.perf_counter()
+            out = step(action)
+            sim[0] += time.perf_counter() - t0
+            return out
+
+        run.env.step = timed_step
+        speeds, t0 = [], time.perf_counter()
+        for _ in range(episodes):
+            speeds.append(run_episode(run)["learn/speed_cm_s"])
+        wall = time.perf_counter() - t0
+    return {"seed": seed, "speeds": speeds, "wall": wall, "sim": sim[0]}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="write results here")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    args = parser.parse_args()
+    with Pool(args.workers) as pool:
+        runs = pool.map(one_seed, [(s, args.episodes) for s in range(args.seeds)])
+    speeds = np.array([r["speeds"] for r in runs])
+    table = {}
+    for mark in (m for m in MARKS if m <= args.episodes):
+        window = speeds[:, mark - WINDOW : mark].mean(axis=1)
+        table[str(mark)] = {
+            "mean": round(float(window.mean()), 2),
+            "min": round(float(window.min()), 2),
+            "max": round(float(window.max()), 2),
+        }
+    wall = sum(r["wall"] for r in runs)
+    overhead = 1.0 - sum(r["sim"] for r in runs) / wall
+    per_episode_ms = 1000 * wall / (args.seeds * args.episodes)
+    print(f"{'episode':>8} {'mean':>7} {'min':>7} {'max':>7}   (cm/s, {args.seeds} seeds)")
+    for mark, row in table.items():
+        print(f"{mark:>8} {row['mean']:7.2f} {row['min']:7.2f} {row['max']:7.2f}")
+    print(
+        f"wall per episode {per_episode_ms:.1f} ms; network + learner share {100 * overhead:.1f} %"
+    )
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        result = {
+            "speed_cm_s": table,
+            "seeds": args.seeds,
+            "episodes": args.episodes,
+            "window": WINDOW,
+            "overhead_share": round(overhead, 4),
+            "wall_ms_per_episode": round(per_episode_ms, 1),
+            "per_seed_final_cm_s": [round(float(s[-WINDOW:].mean()), 2) for s in speeds],
+            "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+        }
+        args.json.write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

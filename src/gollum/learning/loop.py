@@ -1,0 +1,287 @@
+"""The online loop: episodes back to back, records, checkpoints, exact resume.
+
+``learn`` runs a schedule of conditions on one environment without ever
+resetting the simulation (the paper's protocol): the env is reset once at the
+start, the network warms up once, and each episode of ``steps_per_episode``
+control steps ends with the learner's update. Every episode appends one row
+to ``records.csv`` and atomically rewrites ``checkpoint.npz`` (network,
+learner, replay, RNG, env state), so ``resume(run_dir)`` continues a killed
+run and produces the same records as an uninterrupted one.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import tempfile
+import time
+import zipfile
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import gollum.envs  # noqa: F401 - registers the envs
+from gollum.envs.conditions import Condition, Schedule
+from gollum.learning.config import LearnerConfig
+from gollum.learning.learner import GollumLearner
+from gollum.network import GollumNetwork, NetworkConfig
+from gollum.network.io import network_arrays, network_from_arrays, save
+from gollum.network.layers import NeuronConstants
+from gollum.rewards import reward
+
+RECORDS = "records.csv"
+CHECKPOINT = "checkpoint.npz"
+CONFIG = "config.json"
+
+
+class CheckpointError(RuntimeError):
+    """A run directory cannot be resumed (missing or unreadable checkpoint)."""
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Everything that defines a run (written to ``config.json``).
+
+    Attributes:
+        schedule: the conditions over episodes.
+        learner: the learner's constants.
+        network: the network's fixed hyper-parameters.
+        seed: seed of the env reset and of the exploration noise.
+        env_id: a registered Gymnasium env exposing ``set_condition``,
+            ``get_state`` and ``set_state_from`` (``gollum/MORF-v0``).
+    """
+
+    schedule: Schedule
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+    network: NetworkConfig = field(default_factory=NetworkConfig)
+    seed: int = 0
+    env_id: str = "gollum/MORF-v0"
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready form."""
+        return {
+            "schedule": {
+                "episodes": self.schedule.episodes,
+                "changes": [[e, asdict(c)] for e, c in self.schedule.changes],
+            },
+            "learner": asdict(self.learner),
+            "network": asdict(self.network),
+            "seed": self.seed,
+            "env_id": self.env_id,
+        }
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> RunConfig:
+        """Inverse of :meth:`to_json`."""
+        changes = tuple(
+            (int(e), Condition(c["terrain"], c["slope_deg"], tuple(c["frozen"])))
+            for e, c in d["schedule"]["changes"]
+        )
+        net = dict(d["network"])
+        net["constants"] = NeuronConstants(**net["constants"])
+        return cls(
+            schedule=Schedule(changes, int(d["schedule"]["episodes"])),
+            learner=LearnerConfig.from_dict(d["learner"]),
+            network=NetworkConfig(**net),
+            seed=int(d["seed"]),
+            env_id=d["env_id"],
+        )
+
+
+@dataclass
+class Run:
+    """A run in progress: env, network, learner, last observation."""
+
+    config: RunConfig
+    directory: Path
+    env: Any
+    learner: GollumLearner
+    obs: np.ndarray
+
+    @property
+    def episode(self) -> int:
+        """Episodes done."""
+        return self.learner.episode
+
+
+def _make_env(config: RunConfig) -> Any:
+    first = config.schedule.at(0)
+    return gym.make(
+        config.env_id,
+        terrain=first.terrain,
+        slope_deg=first.slope_deg,
+        frozen=first.frozen,
+    ).unwrapped
+
+
+def _output_spec(env: Any):  # noqa: ANN202
+    from gollum.envs.morf import constants as morf
+
+    return morf.output_spec()
+
+
+def start(config: RunConfig, directory: str | Path) -> Run:
+    """A new run in ``directory`` (created; must not hold a run already)."""
+    directory = Path(directory)
+    if (directory / CHECKPOINT).exists():
+        raise FileExistsError(f"{directory} already holds a run; use resume()")
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / CONFIG).write_text(json.dumps(config.to_json(), indent=2) + "\n")
+    env = _make_env(config)
+    obs, _ = env.reset(seed=config.seed)
+    net = GollumNetwork(len(obs), _output_spec(env), config.network)
+    names = tuple(getattr(env, "observation_structure", {}) or ())
+    learner = GollumLearner(net, config.learner, config.seed, names or None)
+    net.reset(obs)
+    (directory / RECORDS).unlink(missing_ok=True)
+    return Run(config, directory, env, learner, obs)
+
+
+def run_episode(run: Run) -> dict[str, Any]:
+    """One episode: condition, explore, act, learn; returns its record."""
+    e = run.episode
+    condition = run.config.schedule.at(e)
+    if condition != run.env.condition:
+        run.env.set_condition(condition)
+    t0 = time.perf_counter()
+    learner, cfg = run.learner, run.config.learner
+    learner.begin_episode(run.obs)
+    speeds, falls, carries = [], 0, 0
+    for _ in range(cfg.steps_per_episode):
+        q = learner.act(run.obs)
+        run.obs, _, _, _, info = run.env.step(q)
+        learner.reward(reward(cfg.reward, info))
+        speeds.append(info["velocity"])
+        falls += info["fell"]
+        carries += info["carried_back"]
+    record = {
+        "episode": e,
+        "condition": condition.label,
+        "terrain": condition.terrain,
+        "slope_deg": condition.slope_deg,
+        "frozen": "+".join(condition.frozen),
+        "learn/speed_cm_s": 100.0 * float(np.mean(speeds)),
+    }
+    record.update(learner.end_episode())
+    record["env/falls"] = falls
+    record["env/carried_back"] = carries
+    record["time/episode_s"] = time.perf_counter() - t0
+    return record
+
+
+def _write_record(directory: Path, record: dict[str, Any]) -> None:
+    path = directory / RECORDS
+    row = {k: json.dumps(v) if isinstance(v, list) else v for k, v in record.items()}
+    new = not path.exists()
+    with path.open("a", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(row))
+        if new:
+            writer.writeheader()
+        writer.writerow(row)
+
+
+def checkpoint(run: Run) -> Path:
+    """Atomically write the run's whole state to ``checkpoint.npz``."""
+    arrays: dict[str, Any] = {f"net/{k}": v for k, v in network_arrays(run.learner.net).items()}
+    arrays.update({f"learner/{k}": v for k, v in run.learner.state_arrays().items()})
+    state = run.env.get_state()
+    arrays["env/physics"] = state.pop("physics")
+    arrays["env/pose"] = state.pop("pose")
+    arrays["env/meta"] = np.array(json.dumps(state))
+    arrays["obs"] = run.obs
+    path = run.directory / CHECKPOINT
+    fd, tmp = tempfile.mkstemp(dir=run.directory, prefix=".checkpoint.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            np.savez(f, **arrays)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def _truncate_records(directory: Path, episodes: int) -> None:
+    """Keep the header and the first ``episodes`` rows (drop rows written
+    after the last checkpoint)."""
+    path = directory / RECORDS
+    if not path.exists():
+        return
+    lines = path.read_text().splitlines(keepends=True)
+    path.write_text("".join(lines[: episodes + 1]) if episodes else "")
+
+
+def reopen(directory: str | Path) -> Run:
+    """The run in ``directory`` as of its last checkpoint."""
+    directory = Path(directory)
+    try:
+        config = RunConfig.from_json(json.loads((directory / CONFIG).read_text()))
+        with np.load(directory / CHECKPOINT, allow_pickle=False) as data:
+            a = {k: data[k] for k in data.files}
+    except FileNotFoundError as e:
+        raise CheckpointError(f"{directory}: no run to resume ({e.filename} missing)") from e
+    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as e:
+        raise CheckpointError(f"{directory}: unreadable checkpoint ({e})") from e
+    env = _make_env(config)
+    env.reset(seed=config.seed)
+    meta = json.loads(str(a["env/meta"]))
+    env.set_state_from({"physics": a["env/physics"], "pose": a["env/pose"], **meta})
+    net = network_from_arrays({k[4:]: v for k, v in a.items() if k.startswith("net/")})
+    names = tuple(getattr(env, "observation_structure", {}) or ())
+    learner = GollumLearner(net, config.learner, config.seed, names or None)
+    learner.load_state_arrays({k[8:]: v for k, v in a.items() if k.startswith("learner/")})
+    _truncate_records(directory, learner.episode)
+    return Run(config, directory, env, learner, np.array(a["obs"]))
+
+
+def _progress(total: int, initial: int, enabled: bool) -> Any:
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, disable=not enabled, unit="ep", dynamic_ncols=True)
+
+
+def advance(
+    run: Run,
+    until: int | None = None,
+    progress: bool = True,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+) -> Run:
+    """Run episodes up to ``until`` (default: the schedule's end), writing a
+    record and a checkpoint after each."""
+    total = run.config.schedule.episodes if until is None else until
+    bar = _progress(run.config.schedule.episodes, run.episode, progress)
+    try:
+        while run.episode < total:
+            record = run_episode(run)
+            _write_record(run.directory, record)
+            checkpoint(run)
+            bar.update(1)
+            bar.set_postfix(
+                speed=f"{record['learn/speed_cm_s']:.1f}cm/s",
+                skill=record["growth/active"],
+                K=record["growth/n_subnetworks"],
+            )
+            if on_record:
+                on_record(record)
+    finally:
+        bar.close()
+    if run.episode >= run.config.schedule.episodes:
+        save(run.learner.net, run.directory / "network.npz")
+    return run
+
+
+def learn(config: RunConfig, directory: str | Path, progress: bool = True) -> Run:
+    """A whole run from scratch (see the module docstring)."""
+    return advance(start(config, directory), progress=progress)
+
+
+def resume(directory: str | Path, progress: bool = True) -> Run:
+    """Continue the run in ``directory`` from its last checkpoint to its end."""
+    return advance(reopen(directory), progress=progress)

@@ -1,0 +1,106 @@
+"""The online loop: records, checkpoints, exact resume, learning on MORF."""
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from gollum.envs.conditions import Condition, Schedule
+from gollum.learning.loop import (
+    CheckpointError,
+    RunConfig,
+    advance,
+    checkpoint,
+    learn,
+    reopen,
+    resume,
+    run_episode,
+    start,
+)
+
+SHORT = RunConfig(Schedule(((0, Condition()), (5, Condition(slope_deg=10))), 10), seed=3)
+
+
+def rows(path):
+    with open(path / "records.csv") as f:
+        return [
+            {k: v for k, v in r.items() if not k.startswith("time/")} for r in csv.DictReader(f)
+        ]
+
+
+def test_records_hold_what_the_paper_logs(tmp_path):
+    learn(SHORT, tmp_path, progress=False)
+    records = rows(tmp_path)
+    assert len(records) == 10
+    r = records[-1]
+    for key in (
+        "episode",
+        "condition",
+        "learn/reward",
+        "learn/value",
+        "learn/value_min",
+        "learn/value_bound",
+        "growth/active",
+        "growth/n_subnetworks",
+        "growth/event",
+        "contrib/primary",
+        "contrib/supplementary",
+        "sigma/primary",
+        "obs/pitch/actual",
+        "obs/pitch/predicted",
+        "obs/pitch/upper",
+        "obs/pitch/lower",
+    ):
+        assert key in r
+    assert records[7]["condition"] == "flat 10°"
+    assert abs(sum(json.loads(r["contrib/primary"])) - 1) < 1e-3
+    assert (tmp_path / "network.npz").exists() and (tmp_path / "config.json").exists()
+
+
+def test_resume_gives_identical_records(tmp_path):
+    learn(SHORT, tmp_path / "whole", progress=False)
+    run = start(SHORT, tmp_path / "split")
+    advance(run, until=4, progress=False)
+    # a crash after the record of episode 5 was written, before its checkpoint:
+    run_episode(run)
+    from gollum.learning.loop import _write_record
+
+    _write_record(run.directory, {"episode": 4, "junk": 1})
+    del run
+    resume(tmp_path / "split", progress=False)
+    assert rows(tmp_path / "whole") == rows(tmp_path / "split")
+
+
+def test_checkpoint_is_atomic_and_errors_are_clear(tmp_path):
+    run = start(SHORT, tmp_path)
+    advance(run, until=2, progress=False)
+    checkpoint(run)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [
+        "checkpoint.npz",
+        "config.json",
+        "records.csv",
+    ]
+    with pytest.raises(FileExistsError):
+        start(SHORT, tmp_path)
+    with pytest.raises(CheckpointError, match="no run to resume"):
+        reopen(tmp_path / "nothing")
+    (tmp_path / "checkpoint.npz").write_bytes(b"garbage")
+    with pytest.raises(CheckpointError, match="unreadable checkpoint"):
+        reopen(tmp_path)
+
+
+def test_same_seed_same_run(tmp_path):
+    learn(SHORT, tmp_path / "a", progress=False)
+    learn(SHORT, tmp_path / "b", progress=False)
+    assert rows(tmp_path / "a") == rows(tmp_path / "b")
+
+
+@pytest.mark.slow
+def test_learns_to_walk_on_flat_ground(tmp_path):
+    """Learning smoke test at CI size: 60 episodes (3 min of robot time)."""
+    config = RunConfig(Schedule.constant(Condition(), 60), seed=3)
+    learn(config, tmp_path, progress=False)
+    speed = np.array([float(r["learn/speed_cm_s"]) for r in rows(tmp_path)])
+    assert speed[-10:].mean() > 2.0, f"last 10 episodes {speed[-10:].mean():.2f} cm/s"
+    assert speed[-10:].mean() > speed[:10].mean() + 1.5

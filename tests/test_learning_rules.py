@@ -1,0 +1,165 @@
+"""Learning rules: PGPE, returns/advantages, critics, masks (paper §Dual Layer Learning)."""
+
+import numpy as np
+import pytest
+
+from gollum.learning.config import LearnerConfig
+from gollum.learning.critics import descend
+from gollum.learning.learner import GollumLearner
+from gollum.learning.pgpe import PGPE, Sample
+from gollum.network import GollumNetwork, OutputSpec
+from gollum.network.examples import LEVEL, two_skill_network
+from gollum.rewards import complete_steps, inverse_cot_reward, returns
+
+
+def rule(**kw) -> PGPE:
+    base = dict(
+        lr=1.0, step_scale=1.0, sigma_step_scale=1.0, step_clip=10.0, sigma_min=1e-3, sigma_max=1.0
+    )
+    base.update(kw)
+    return PGPE(**base)
+
+
+def test_pgpe_update_matches_hand_computation():
+    theta, sigma = np.zeros((2, 1)), np.full((2, 1), 0.5)
+    rows = np.array([[1.0, 0.0], [0.5, 0.5]])  # T=2, P=2
+    cols = np.array([[2.0], [2.0]])
+    adv = np.array([1.0, -1.0])
+    noise = np.array([[0.1], [-0.2]])
+    new_theta, new_sigma = rule().update(
+        theta, sigma, [Sample(rows, cols, adv, noise)], np.ones((2, 1), bool)
+    )
+    # Σ_t |∇|[t] A[t]: param 0: 1·2·1 + 0.5·2·(−1) = 1; param 1: 0 + 0.5·2·(−1) = −1
+    weight = np.array([[1.0], [-1.0]])
+    np.testing.assert_allclose(new_theta, weight * noise / 0.25)  # [0.4, 0.8]
+    expected_sigma = np.clip(0.5 + weight * (noise**2 - 0.25) / 0.125, 1e-3, 1.0)
+    np.testing.assert_allclose(new_sigma, expected_sigma)
+
+
+def test_pgpe_mask_clip_and_bounds():
+    theta, sigma = np.zeros((2, 1)), np.full((2, 1), 0.5)
+    s = Sample(np.ones((1, 2)), np.ones((1, 1)), np.array([100.0]), np.full((2, 1), 1.0))
+    new_theta, new_sigma = rule(step_clip=0.1, sigma_max=0.6).update(
+        theta, sigma, [s], np.array([[True], [False]])
+    )
+    assert new_theta[0, 0] == pytest.approx(0.1) and new_theta[1, 0] == 0.0
+    assert new_sigma[0, 0] == pytest.approx(0.6) and new_sigma[1, 0] == 0.5
+
+
+def test_update_moves_toward_better_explorations():
+    """Fig. learningplot: on a quadratic reward, Δθ points to the optimum."""
+    rng = np.random.default_rng(0)
+    theta, sigma, optimum = np.zeros((2, 1)), np.full((2, 1), 0.1), np.array([[0.3], [-0.2]])
+    samples = []
+    for _ in range(64):
+        eps = rng.normal(size=(2, 1)) * sigma
+        r = -np.sum((theta + eps - optimum) ** 2)
+        samples.append((eps, r))
+    rs = np.array([r for _, r in samples])
+    adv = (rs - rs.mean()) / rs.std()
+    batch = [
+        Sample(np.ones((1, 2)), np.ones((1, 1)), np.array([a]), e)
+        for (e, _), a in zip(samples, adv, strict=True)
+    ]
+    new_theta, _ = rule(step_scale=1e-3).update(theta, sigma, batch, np.ones((2, 1), bool))
+    step = (new_theta - theta).ravel()
+    cosine = step @ (optimum - theta).ravel() / np.linalg.norm(step) / np.linalg.norm(optimum)
+    assert cosine > 0.9
+
+
+def test_returns_match_hand_computation():
+    r = np.array([1.0, 2.0, 3.0, 4.0])
+    np.testing.assert_allclose(returns(r, "mean_to_end"), [2.5, 3.0, 3.5, 4.0])
+    np.testing.assert_allclose(returns(r, "horizon", horizon=1), [3.0, 5.0, 7.0, 4.0])
+    np.testing.assert_allclose(
+        returns(r, "horizon", horizon=1, with_min=True), [4.0, 7.0, 10.0, 8.0]
+    )
+    assert complete_steps(30, "mean_to_end", 14, 5) == 25
+    assert complete_steps(30, "horizon", 14, 5) == 16
+    info = {"velocity": 0.1, "power": np.full(18, 1.0)}
+    assert inverse_cot_reward(info) == pytest.approx(4.7 * 9.81 * 0.1 / 18)
+
+
+def test_advantages_match_hand_computation():
+    net = GollumNetwork(1, OutputSpec.uniform(1))
+    cfg = LearnerConfig(
+        steps_per_episode=4, cut=0, negative_advantage_scale=0.5, advantage_clip=1.5
+    )
+    learner = GollumLearner(net, cfg, seed=0)
+    learner.begin_episode()
+    for r in (1.0, 0.0, 0.0, 3.0):
+        learner.act(np.zeros(1))
+        learner.reward(r)
+    episode = learner._trace
+    from gollum.learning.replay import Episode
+
+    e = Episode(
+        np.array(episode["B"]),
+        np.array(episode["raw"]),
+        np.array(episode["M"]),
+        np.array(episode["FB"]),
+        np.array(episode["r"]),
+        np.zeros((4, 1)),
+        np.zeros((4, 1)),
+        np.zeros((4, 4)),
+    )
+    (a,) = learner._advantages([e])  # V = 0 initially, so R − V = R
+    r = returns(e.r, "mean_to_end")  # [1, 1, 1.5, 3]
+    expected = np.clip(r / np.sqrt(np.mean(r**2)), -1.5, 1.5)
+    np.testing.assert_allclose(a, expected)
+
+
+def test_critic_descent_converges_and_is_stable():
+    rng = np.random.default_rng(0)
+    b = np.eye(4)[rng.integers(0, 4, 50)]  # one basis at a time: worst curvature
+    target = b @ np.array([1.0, 2.0, 3.0, 4.0])
+    w = descend(np.zeros(4), b, target, lr=2.0, iterations=50)
+    np.testing.assert_allclose(w, [1, 2, 3, 4], atol=1e-6)
+
+
+def run_episodes(learner: GollumLearner, fb: np.ndarray, n: int, rng) -> None:
+    for _ in range(n):
+        learner.begin_episode(fb)
+        for _ in range(learner.config.steps_per_episode):
+            learner.act(fb)
+            learner.reward(float(rng.normal()))
+        learner.end_episode()
+
+
+def test_no_forgetting_of_inactive_subnetworks():
+    """Fig. noforget: with skill 0 active, skill 1's W_M rows and every
+    within-subnetwork W_PM entry stay exactly as they were."""
+    net = two_skill_network()
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=1)
+    net.reset(np.array([LEVEL]))
+    before_m, before_pm = learner.theta_M.copy(), learner.theta_PM.copy()
+    run_episodes(learner, np.array([LEVEL]), 12, np.random.default_rng(0))
+    assert not np.array_equal(learner.theta_M[0:4], before_m[0:4]), "active skill learns"
+    np.testing.assert_array_equal(learner.theta_M[4:8], before_m[4:8])
+    same = net.structure.same_subnetwork()
+    np.testing.assert_array_equal(learner.theta_PM[same], before_pm[same])
+    assert not np.array_equal(learner.theta_PM[~same], before_pm[~same]), "supplementary learns"
+    np.testing.assert_array_equal(learner.theta_PM[:, 4:8], before_pm[:, 4:8])
+
+
+def test_no_supplementary_ablation_keeps_w_pm():
+    net = two_skill_network()
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False, supplementary=False), seed=1)
+    before = learner.theta_PM.copy()
+    run_episodes(learner, np.array([LEVEL]), 5, np.random.default_rng(0))
+    np.testing.assert_array_equal(learner.theta_PM, before)
+
+
+def test_learns_a_synthetic_target():
+    """End to end through the network: reward −‖M − target‖² per step."""
+    net = GollumNetwork(2, OutputSpec.uniform(2, limit=1.5))
+    learner = GollumLearner(net, LearnerConfig(), seed=0)
+    net.reset()
+    target, fb, curve = np.array([0.5, -0.3]), np.zeros(2), []
+    for _ in range(200):
+        learner.begin_episode()
+        for _ in range(30):
+            learner.act(fb)
+            learner.reward(-np.sum((net.signals_M - target) ** 2))
+        curve.append(learner.end_episode()["learn/reward"])
+    assert np.mean(curve[-20:]) > 0.25 * np.mean(curve[:20])  # error at least 4× smaller
