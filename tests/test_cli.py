@@ -1,9 +1,111 @@
-"""The command line, at tiny budgets."""
+"""The command line, every subcommand at a tiny budget."""
+
+import json
+
+import pytest
 
 from gollum.cli import main
 
 
-def test_demo_writes_the_activity_figure(tmp_path):
-    assert main(["demo", "--out", str(tmp_path)]) == 0
-    png = tmp_path / "neural_activity.png"
-    assert png.stat().st_size > 10_000
+@pytest.fixture(scope="module")
+def demo_dir(tmp_path_factory):
+    out = tmp_path_factory.mktemp("cli") / "demo"
+    assert main(["demo", "--episodes", "6", "--out", str(out)]) == 0
+    return out
+
+
+def test_demo_learns_and_writes_report_and_figures(demo_dir):
+    assert (demo_dir / "report.html").stat().st_size > 50_000
+    for name in (
+        "learning_curve",
+        "value",
+        "observation",
+        "kappa",
+        "skills",
+        "supplementary",
+        "neural_activity",
+        "neural_activity_two_skills",
+    ):
+        assert (demo_dir / "figures" / f"{name}.png").exists()
+    summary = json.loads((demo_dir / "summary.json").read_text())
+    assert summary["episodes"] == 6
+
+
+def test_learn_report_video_resume(tmp_path, demo_dir):
+    run = tmp_path / "run"
+    assert (
+        main(
+            [
+                "learn",
+                "--terrain",
+                "gravel",
+                "--episodes",
+                "3",
+                "--out",
+                str(run),
+                "--set",
+                "replay=4",
+            ]
+        )
+        == 0
+    )
+    assert json.loads((run / "config.json").read_text())["learner"]["replay"] == 4
+    assert main(["report", str(run)]) == 0
+    assert main(["video", str(demo_dir), "--seconds", "0.5", "--out", str(tmp_path / "v.gif")]) == 0
+    assert (tmp_path / "v.gif").stat().st_size > 1000
+    assert main(["resume", str(run)]) == 0  # already finished: nothing more, no error
+
+
+def test_experiment_over_seeds_and_results(tmp_path):
+    runs = tmp_path / "runs"
+    assert (
+        main(
+            [
+                "experiment",
+                "slopes",
+                "--seeds",
+                "2",
+                "--episodes",
+                "4",
+                "--workers",
+                "2",
+                "--runs",
+                str(runs),
+            ]
+        )
+        == 0
+    )
+    (parent,) = runs.iterdir()
+    aggregate = json.loads((parent / "aggregate.json").read_text())
+    assert aggregate["seeds"] == [0, 1]
+    assert (parent / "learning_curve.png").exists()
+    out = tmp_path / "results.md"
+    assert main(["results", "--runs", str(runs), "--out", str(out)]) == 0
+    assert "| claim | paper | measured | p |" in out.read_text()
+
+
+def test_sim(tmp_path):
+    assert main(["sim", "--terrain", "thin_mat", "--seconds", "0.5"]) == 0
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["learn", "--terrain", "lava", "--episodes", "1"],
+        ["learn", "--set", "primary_lr=-1", "--episodes", "1"],
+        ["learn", "--set", "nonsense", "--episodes", "1"],
+        ["resume", "/nonexistent/run"],
+        ["report", "/nonexistent/run"],
+        ["sim", "--frozen", "XX9"],
+    ],
+)
+def test_bad_arguments_give_one_line_and_nonzero_exit(argv, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("gollum: error:")
+
+
+def test_bad_choice_is_rejected_by_argparse():
+    with pytest.raises(SystemExit) as e:
+        main(["experiment", "moon"])
+    assert e.value.code == 2

@@ -3,16 +3,39 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
+
+
+def _overrides(pairs: list[str]) -> dict[str, Any]:
+    """``key=value`` pairs → LearnerConfig fields (values parsed as JSON when possible)."""
+    out: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, value = pair.partition("=")
+        if not sep:
+            raise ValueError(f"--set expects key=value, got {pair!r}")
+        try:
+            out[key] = json.loads(value)
+        except json.JSONDecodeError:
+            out[key] = value
+    return out
+
+
+def _learner(pairs: list[str]):  # noqa: ANN202
+    from gollum.learning.config import LearnerConfig
+
+    return LearnerConfig.from_dict(_overrides(pairs)) if pairs else None
 
 
 def _demo(args: argparse.Namespace) -> int:
-    from gollum.demo import network_demo
+    from gollum.demo import learning_demo
 
-    path = network_demo(Path(args.out))
-    print(f"neural-activity figure: {path}")
+    result = learning_demo(Path(args.out), args.episodes, args.seed)
+    print(result)
     return 0
 
 
@@ -30,35 +53,177 @@ def _sim(args: argparse.Namespace) -> int:
     return 0
 
 
+def _learn(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from gollum.envs.conditions import Condition, Schedule
+    from gollum.experiments.runner import run_dir_name, run_one, stamp
+    from gollum.learning.config import LearnerConfig
+    from gollum.learning.loop import RunConfig
+
+    frozen = tuple(j for j in args.frozen.split(",") if j)
+    condition = Condition(args.terrain, args.slope, frozen)
+    learner = replace(_learner(args.set) or LearnerConfig(), reward=args.reward)
+    config = RunConfig(Schedule.constant(condition, args.episodes), learner, seed=args.seed)
+    directory = (
+        Path(args.out)
+        if args.out
+        else Path(args.runs)
+        / run_dir_name("learn", condition.label.replace(" ", "_"), args.seed, stamp())
+    )
+    run_one(config, directory)
+    print(f"run: {directory}\nreport: {directory / 'report.html'}")
+    return 0
+
+
+def _experiment(args: argparse.Namespace) -> int:
+    from gollum.experiments.runner import run_experiment
+
+    learner = _learner(args.set)
+    path = run_experiment(
+        args.name,
+        args.ablation,
+        args.seeds,
+        args.workers,
+        args.runs,
+        args.episodes,
+        **({"learner": learner} if learner else {}),
+    )
+    print(f"experiment: {path}")
+    return 0
+
+
+def _resume(args: argparse.Namespace) -> int:
+    from gollum.learning.loop import resume
+    from gollum.viz.report import write_report
+
+    run = resume(args.run_dir)
+    print(f"resumed to episode {run.episode}; report: {write_report(args.run_dir)}")
+    return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    from gollum.experiments.runner import aggregate, seed_dirs
+    from gollum.viz.report import write_report
+
+    path = Path(args.run_dir)
+    if not path.is_dir():
+        raise ValueError(f"{path} is not a directory")
+    runs = seed_dirs(path)
+    if not runs:
+        raise ValueError(f"{path} holds no run (no records.csv)")
+    for run in runs:
+        print(f"report: {write_report(run)}")
+    if runs != [path]:
+        aggregate(path)
+        print(f"aggregate: {path / 'aggregate.json'}")
+    return 0
+
+
+def _video(args: argparse.Namespace) -> int:
+    from gollum.sim import film_run
+
+    print(
+        f"video: {film_run(Path(args.run_dir), args.seconds, Path(args.out) if args.out else None)}"
+    )
+    return 0
+
+
+def _results(args: argparse.Namespace) -> int:
+    from gollum.experiments.results import write_results
+
+    print(f"results: {write_results(Path(args.runs), Path(args.out))}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
+    from gollum.experiments.presets import ABLATIONS, EXPERIMENTS
+
     parser = argparse.ArgumentParser(
         prog="gollum",
         description="GOLLUM: growable, interpretable neural control for online locomotion.",
     )
     sub = parser.add_subparsers(dest="command", required=True)
-    demo = sub.add_parser("demo", help="run the main demonstration")
-    demo.add_argument("--out", default="runs/demo", help="output directory (default: runs/demo)")
-    demo.set_defaults(func=_demo)
 
-    sim = sub.add_parser("sim", help="drive the MORF robot with a fixed policy, optionally filmed")
-    sim.add_argument(
-        "--terrain",
-        default="flat",
-        help="flat, thin_mat, thick_sponge, rough_paver, inclined_paver or gravel (default: flat)",
+    def cmd(name: str, func, text: str) -> argparse.ArgumentParser:  # noqa: ANN001
+        p = sub.add_parser(name, help=text, description=text)
+        p.set_defaults(func=func)
+        return p
+
+    def condition_args(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--terrain",
+            default="flat",
+            help="flat, thin_mat, thick_sponge, "
+            "rough_paver, inclined_paver or gravel (default: flat)",
+        )
+        p.add_argument("--slope", type=float, default=0.0, help="slope in degrees (default: 0)")
+        p.add_argument("--frozen", default="", help="comma-separated frozen joints, e.g. RF2")
+
+    def set_arg(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--set",
+            action="append",
+            default=[],
+            metavar="KEY=VALUE",
+            help="override a LearnerConfig field (repeatable)",
+        )
+
+    p = cmd("demo", _demo, "learn to walk on the flat floor and write the report (make demo)")
+    p.add_argument("--out", default="runs/demo", help="run directory (default: runs/demo)")
+    p.add_argument("--episodes", type=int, default=200, help="episodes (default: 200)")
+    p.add_argument("--seed", type=int, default=0)
+
+    p = cmd("learn", _learn, "one learning run on a chosen condition")
+    condition_args(p)
+    p.add_argument("--reward", choices=("speed", "cot"), default="speed")
+    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--runs", default="runs", help="parent of the run directory")
+    p.add_argument("--out", help="run directory (default: runs/learn__<condition>__<seed>__<time>)")
+    set_arg(p)
+
+    p = cmd("experiment", _experiment, "one of the paper's experiments, over seeds")
+    p.add_argument("name", choices=EXPERIMENTS)
+    p.add_argument("--ablation", choices=list(ABLATIONS), default="none")
+    p.add_argument("--seeds", type=int, default=1)
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=os.cpu_count() or 1,
+        help="parallel processes (default: cores)",
     )
-    sim.add_argument("--slope", type=float, default=0.0, help="slope in degrees (default: 0)")
-    sim.add_argument("--frozen", default="", help="comma-separated frozen joints, e.g. RF2")
-    sim.add_argument(
+    p.add_argument("--episodes", type=int, help="shorten the schedule (default: the paper's)")
+    p.add_argument("--runs", default="runs", help="where run directories go")
+    set_arg(p)
+
+    p = cmd("resume", _resume, "continue an interrupted run from its checkpoint")
+    p.add_argument("run_dir")
+
+    p = cmd("report", _report, "write summary, figures and report.html of a run or experiment")
+    p.add_argument("run_dir")
+
+    p = cmd("video", _video, "film a run's trained network on its last condition")
+    p.add_argument("run_dir")
+    p.add_argument("--seconds", type=float, default=5.0)
+    p.add_argument("--out", help="video file (.mp4 or .gif; default RUN_DIR/video.mp4)")
+
+    p = cmd("results", _results, "the results table (paper's claims vs this project)")
+    p.add_argument("--runs", default="runs", help="directory holding experiment directories")
+    p.add_argument("--out", default="docs/results.md")
+
+    p = cmd("sim", _sim, "drive the MORF robot with a fixed policy, optionally filmed")
+    condition_args(p)
+    p.add_argument(
         "--policy",
         default="tripod",
         help="tripod, stand, or a saved network .npz (default: tripod)",
     )
-    sim.add_argument("--seconds", type=float, default=5.0, help="duration (default: 5)")
-    sim.add_argument("--video", help="write a .gif or .mp4 from the tracking camera")
-    sim.add_argument("--width", type=int, default=480)
-    sim.add_argument("--height", type=int, default=360)
-    sim.set_defaults(func=_sim)
+    p.add_argument("--seconds", type=float, default=5.0, help="duration (default: 5)")
+    p.add_argument("--video", help="write a .gif or .mp4 from the tracking camera")
+    p.add_argument("--width", type=int, default=480)
+    p.add_argument("--height", type=int, default=360)
     return parser
 
 
@@ -67,7 +232,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return int(args.func(args))
-    except (ValueError, OSError) as e:
+    except KeyboardInterrupt:
+        print(
+            "\ninterrupted: the last checkpoint is kept; continue with `gollum resume RUN_DIR`",
+            file=sys.stderr,
+        )
+        return 130
+    except (ValueError, OSError, RuntimeError) as e:
         print(f"gollum: error: {e}", file=sys.stderr)
         return 2
 

@@ -72,3 +72,19 @@ def simulate(
             progress += reward * env.dt
     env.close()
     return SimResult(seconds, float(np.asarray(progress)), video)
+
+
+def film_run(run_dir: Path, seconds: float = 5.0, out: Path | None = None) -> Path:
+    """Film a run's trained network (no learning) on the run's last condition."""
+    import json
+
+    from gollum.learning.loop import RunConfig
+
+    network = run_dir / "network.npz"
+    if not network.exists():
+        raise FileNotFoundError(f"{run_dir}: no network.npz (is the run finished?)")
+    config = RunConfig.from_json(json.loads((run_dir / "config.json").read_text()))
+    condition = config.schedule.at(config.schedule.episodes - 1)
+    out = out or run_dir / "video.mp4"
+    simulate(condition, str(network), seconds, out)
+    return out

@@ -64,7 +64,7 @@ class LearnerConfig:
     step_scale: float = 6e-5
     sigma_step_scale: float = 1e-6
     step_clip: float = 0.1
-    negative_advantage_scale: float = 0.1
+    negative_advantage_scale: float = 1.0
     advantage_clip: float = 3.0
     mask_epsilon: float = 0.02
     value_lr: float = 2.0

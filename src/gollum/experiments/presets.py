@@ -1,0 +1,61 @@
+"""The paper's four experiments and its ablations, as run configurations.
+
+| experiment          | schedule (DESIGN §5)                          | reward |
+|---------------------|-----------------------------------------------|--------|
+| flat                | flat floor, 200 episodes                      | speed  |
+| slopes              | 0° → 10° → 15° → 25° → 0°, 650 episodes       | cot    |
+| slopes-dysfunction  | 0° → 10° → 0° → RF2 frozen → 10° + RF2 → …    | cot    |
+| terrains            | flat → mat → sponge → mat → paver → incline → gravel | cot |
+
+Ablations (paper): ``no-neurogenesis`` (one subnetwork forever),
+``no-supplementary`` (W_PM never learned), ``naive-init`` (new subnetworks
+copy the first one instead of the previously active one).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+from gollum.envs.conditions import PRESETS, Schedule
+from gollum.learning.config import LearnerConfig
+from gollum.learning.loop import RunConfig
+from gollum.network import NetworkConfig
+from gollum.rewards import RewardName
+
+EXPERIMENTS = ("flat", "slopes", "slopes-dysfunction", "terrains")
+ABLATIONS: dict[str, dict[str, Any]] = {
+    "none": {},
+    "no-neurogenesis": {"neurogenesis": False},
+    "no-supplementary": {"supplementary": False},
+    "naive-init": {"transfer": "first"},
+}
+
+
+def default_config(
+    experiment: str,
+    ablation: str = "none",
+    seed: int = 0,
+    episodes: int | None = None,
+    learner: LearnerConfig | None = None,
+    network: NetworkConfig | None = None,
+) -> RunConfig:
+    """The run configuration of ``experiment`` under ``ablation``.
+
+    ``episodes`` shortens (or lengthens) the schedule, keeping its changes
+    that fall inside; ``learner`` replaces the default learner constants
+    (the ablation and the experiment's reward are applied on top).
+    """
+    if experiment not in EXPERIMENTS:
+        raise ValueError(f"unknown experiment {experiment!r}; choose one of {list(EXPERIMENTS)}")
+    if ablation not in ABLATIONS:
+        raise ValueError(f"unknown ablation {ablation!r}; choose one of {list(ABLATIONS)}")
+    schedule = PRESETS[experiment]
+    if episodes is not None:
+        if episodes < 1:
+            raise ValueError(f"episodes must be >= 1, got {episodes}")
+        changes = tuple((e, c) for e, c in schedule.changes if e < episodes)
+        schedule = Schedule(changes, episodes)
+    reward: RewardName = "speed" if experiment == "flat" else "cot"
+    learner = replace(learner or LearnerConfig(), reward=reward, **ABLATIONS[ablation])
+    return RunConfig(schedule, learner, network or NetworkConfig(), seed)

@@ -1,0 +1,161 @@
+"""The results table: each claim of the paper next to what this project measures.
+
+Reads the experiment directories under ``runs/`` (the newest per experiment
+and ablation), computes each claim over seeds with a t-test (scipy; paired by
+seed when both sides have the same seeds) and writes ``docs/results.md``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from gollum.experiments.records import Records
+from gollum.experiments.runner import seed_dirs
+from gollum.experiments.summary import segments
+
+WINDOW = 10
+
+
+def find_runs(root: Path) -> dict[tuple[str, str], list[Path]]:
+    """(experiment, ablation) → the seed run directories of its newest run."""
+    found: dict[tuple[str, str], tuple[str, list[Path]]] = {}
+    for d in sorted(root.iterdir()) if root.exists() else []:
+        parts = d.name.split("__")
+        if not d.is_dir() or len(parts) not in (3, 4):
+            continue
+        key, when = (parts[0], parts[1]), parts[-1]
+        runs = seed_dirs(d)
+        if runs and (key not in found or when >= found[key][0]):
+            found[key] = (when, runs)
+    return {k: v for k, (_, v) in found.items()}
+
+
+def _seed(d: Path) -> int:
+    return int(json.loads((d / "config.json").read_text())["seed"])
+
+
+def _segment_reward(d: Path, index: int, where: str = "first") -> float:
+    seg = segments(Records.load(d))[index]
+    return float(seg[f"reward_{where}"])
+
+
+def _per_seed(runs: list[Path], f) -> dict[int, float]:  # noqa: ANN001
+    return {_seed(d): f(d) for d in runs}
+
+
+def _compare(a: dict[int, float], b: dict[int, float]) -> str:
+    common = sorted(set(a) & set(b))
+    if len(common) >= 2:
+        p = stats.ttest_rel([a[s] for s in common], [b[s] for s in common]).pvalue
+    elif len(a) >= 2 and len(b) >= 2:
+        p = stats.ttest_ind(list(a.values()), list(b.values())).pvalue
+    else:
+        return "n/a"
+    return f"{p:.3g}"
+
+
+def _fmt(values: dict[int, float], scale: float = 1.0, unit: str = "") -> str:
+    v = np.array(list(values.values())) * scale
+    return f"{v.mean():.2f}{unit} [{v.min():.2f}, {v.max():.2f}] (n={len(v)})"
+
+
+def _flat(runs: dict, out: list[str]) -> None:
+    r = runs.get(("flat", "none"))
+    if not r:
+        out.append("| flat speed at episode 100 / 200 | ≈ 5 / ≈ 10 cm/s | not run | |")
+        return
+    for mark, paper in ((100, "≈ 5 cm/s"), (200, "≈ 10 cm/s")):
+
+        def at(d: Path, mark: int = mark) -> float:
+            s = Records.load(d).column("learn/speed_cm_s")
+            return float(s[mark - WINDOW : mark].mean()) if len(s) >= mark else float("nan")
+
+        out.append(
+            f"| flat speed at episode {mark} | {paper} | {_fmt(_per_seed(r, at), unit=' cm/s')} | |"
+        )
+
+
+def _ratio_claims(runs: dict, out: list[str]) -> None:
+    """Recall on 0° after slopes, supplementary gains, transfer head start."""
+
+    def recall(d: Path) -> float:
+        s = segments(Records.load(d))
+        if len(s) < 2 or s[-1]["condition"] != s[0]["condition"]:
+            return float("nan")  # the run did not come back to 0°
+        return s[-1]["reward_first"] / max(abs(s[0]["reward_last"]), 1e-9)
+
+    for ablation, paper in (("none", "recalled and improved"), ("no-neurogenesis", "≈ 20 %")):
+        r = runs.get(("slopes", ablation))
+        if r:
+            base = _per_seed(runs[("slopes", "none")], recall) if ("slopes", "none") in runs else {}
+            mine = _per_seed(r, recall)
+            p = _compare(mine, base) if ablation != "none" else ""
+            out.append(
+                f"| recall on 0° after slopes, {ablation} (reward back on 0° / before) "
+                f"| {paper} | {_fmt(mine, 100, ' %')} | {p} |"
+            )
+        else:
+            out.append(f"| recall on 0° after slopes, {ablation} | {paper} | not run | |")
+    for exp, seg, paper in (("slopes", -1, "+40 %"), ("slopes-dysfunction", 4, "+60 %")):
+        a, b = runs.get((exp, "none")), runs.get((exp, "no-supplementary"))
+        label = f"supplementary learning gain, {exp} (segment {seg})"
+        if a and b:
+            ra = _per_seed(a, lambda d, s=seg: _segment_reward(d, s, "last"))
+            rb = _per_seed(b, lambda d, s=seg: _segment_reward(d, s, "last"))
+            mean_a = float(np.mean(list(ra.values())))
+            mean_b = float(np.mean(list(rb.values())))
+            gain = 100 * (mean_a / max(abs(mean_b), 1e-9) - 1)
+            measured = f"{gain:+.0f} % ({_fmt(ra)} vs {_fmt(rb)})"
+            out.append(f"| {label} | {paper} | {measured} | {_compare(ra, rb)} |")
+        else:
+            out.append(f"| {label} | {paper} | not run | |")
+    a, b = runs.get(("slopes", "none")), runs.get(("slopes", "naive-init"))
+    if a and b:
+        ra = _per_seed(a, lambda d: _segment_reward(d, 2, "first"))
+        rb = _per_seed(b, lambda d: _segment_reward(d, 2, "first"))
+        out.append(
+            f"| head start on 15° (first 10 episodes): direct transfer vs naive init "
+            f"| 0.36 vs ≈ 0.0 | {_fmt(ra)} vs {_fmt(rb)} | {_compare(ra, rb)} |"
+        )
+    else:
+        out.append("| head start: direct transfer vs naive init | 0.36 vs ≈ 0.0 | not run | |")
+
+
+def _growth(runs: dict, out: list[str]) -> None:
+    out.append("\n## Subnetworks grown and skills reused\n")
+    out.append("| experiment | subnetworks (per seed) | segments → skills used (seed 0 or first) |")
+    out.append("|---|---|---|")
+    for exp in ("flat", "slopes", "slopes-dysfunction", "terrains"):
+        r = runs.get((exp, "none"))
+        if not r:
+            out.append(f"| {exp} | not run | |")
+            continue
+        ks = [int(Records.load(d).column("growth/n_subnetworks")[-1]) for d in r]
+        segs = "; ".join(f"{s['condition']}: {s['skills']}" for s in segments(Records.load(r[0])))
+        out.append(f"| {exp} | {ks} | {segs} |")
+
+
+def write_results(root: Path, path: Path) -> Path:
+    """Write the results table (markdown) to ``path``."""
+    runs = find_runs(root)
+    out = [
+        "# Results: the paper's claims and this project's measurements",
+        "",
+        "Produced by `gollum results` from the experiment directories in "
+        f"`{root}` (`gollum experiment NAME --ablation A --seeds N`). Values are "
+        "mean [min, max] over seeds; rewards are the mean of 10 episodes; p is "
+        "a t-test against the full method (paired by seed).",
+        "",
+        "| claim | paper | measured | p |",
+        "|---|---|---|---|",
+    ]
+    _flat(runs, out)
+    _ratio_claims(runs, out)
+    _growth(runs, out)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(out) + "\n")
+    return path

@@ -1,0 +1,135 @@
+"""Running experiments: run directories, seeds in parallel, aggregates.
+
+A single run lives in ``runs/{experiment}__{variant}__{seed}__{time}/``
+(config.json, records.csv, checkpoint.npz, network.npz, summary.json,
+figures/, report.html). An experiment over several seeds gets a parent
+directory ``runs/{experiment}__{variant}__{time}/`` holding the seeds' run
+directories and the aggregate (``aggregate.json``, ``learning_curve.png``).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from multiprocessing import Pool
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gollum.experiments.presets import default_config
+from gollum.experiments.records import Records
+from gollum.experiments.summary import summarise
+from gollum.learning.loop import RunConfig, learn
+from gollum.viz.plots import learning_curves
+from gollum.viz.report import write_report
+
+
+def stamp() -> str:
+    """The time part of run directory names."""
+    return time.strftime("%Y%m%d-%H%M%S")
+
+
+def run_dir_name(experiment: str, variant: str, seed: int, when: str) -> str:
+    """``{experiment}__{variant}__{seed}__{time}``."""
+    return f"{experiment}__{variant}__{seed}__{when}"
+
+
+def run_one(config: RunConfig, directory: Path, progress: bool = True) -> Path:
+    """Learn one run and write its summary, figures and report."""
+    learn(config, directory, progress=progress)
+    write_report(directory)
+    return directory
+
+
+def _worker(args: tuple[RunConfig, str]) -> str:
+    config, directory = args
+    run_one(config, Path(directory), progress=False)
+    return directory
+
+
+def _watch(dirs: list[Path], total: int, pending: Any) -> None:  # noqa: ANN401
+    """Progress over all seeds, from the records files as they grow."""
+    from tqdm import tqdm
+
+    with tqdm(total=total, unit="ep", dynamic_ncols=True) as bar:
+        while not pending.ready():
+            done = sum(_episodes_done(d) for d in dirs)
+            bar.update(done - bar.n)
+            pending.wait(1.0)
+        bar.update(total - bar.n)
+
+
+def _episodes_done(directory: Path) -> int:
+    path = directory / "records.csv"
+    if not path.exists():
+        return 0
+    with path.open() as f:
+        return max(0, sum(1 for _ in f) - 1)
+
+
+def run_experiment(
+    experiment: str,
+    ablation: str = "none",
+    seeds: int = 1,
+    workers: int = 1,
+    root: str | Path = "runs",
+    episodes: int | None = None,
+    first_seed: int = 0,
+    **config: Any,  # noqa: ANN401
+) -> Path:
+    """Run ``seeds`` seeds of an experiment variant; return its directory
+    (the run directory for one seed, else the parent with the aggregate)."""
+    if seeds < 1 or workers < 1:
+        raise ValueError("seeds and workers must be >= 1")
+    when = stamp()
+    configs = [
+        default_config(experiment, ablation, s, episodes, **config)
+        for s in range(first_seed, first_seed + seeds)
+    ]
+    root = Path(root)
+    if seeds == 1:
+        return run_one(configs[0], root / run_dir_name(experiment, ablation, first_seed, when))
+    parent = root / f"{experiment}__{ablation}__{when}"
+    dirs = [parent / run_dir_name(experiment, ablation, c.seed, when) for c in configs]
+    with Pool(min(workers, seeds)) as pool:
+        pending = pool.map_async(_worker, [(c, str(d)) for c, d in zip(configs, dirs, strict=True)])
+        _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
+        pending.get()
+    aggregate(parent)
+    return parent
+
+
+def seed_dirs(parent: str | Path) -> list[Path]:
+    """The run directories below an experiment directory (or itself)."""
+    parent = Path(parent)
+    if (parent / "records.csv").exists():
+        return [parent]
+    return sorted(p for p in parent.iterdir() if (p / "records.csv").exists())
+
+
+def aggregate(parent: str | Path) -> dict[str, Any]:
+    """Mean and min–max over seeds; writes ``aggregate.json`` and a figure."""
+    parent = Path(parent)
+    runs = seed_dirs(parent)
+    summaries = [summarise(d) for d in runs]
+    records = [Records.load(d) for d in runs]
+    speed = np.array([r.column("learn/speed_cm_s") for r in records])
+    reward = np.array([r.column("learn/reward") for r in records])
+    result = {
+        "seeds": [json.loads((d / "config.json").read_text())["seed"] for d in runs],
+        "final_speed_cm_s": _stats([s["final_speed_cm_s"] for s in summaries]),
+        "final_reward": _stats([s["final_reward"] for s in summaries]),
+        "subnetworks": _stats([s["subnetworks"] for s in summaries]),
+        "runs": [d.name for d in runs],
+    }
+    (parent / "aggregate.json").write_text(json.dumps(result, indent=2) + "\n")
+    changes = records[0].changes()
+    learning_curves({"speed": speed}, changes, parent / "learning_curve.png")
+    learning_curves({"reward": reward}, changes, parent / "reward_curve.png", ylabel="reward")
+    return result
+
+
+def _stats(values: list[float]) -> dict[str, float]:
+    v = np.asarray(values, dtype=float)
+    return {"mean": float(v.mean()), "min": float(v.min()), "max": float(v.max())}

@@ -1,0 +1,62 @@
+"""``summary.json`` of a run: headline numbers per condition segment."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gollum.experiments.records import Records
+
+WINDOW = 10
+
+
+def segments(rec: Records) -> list[dict[str, Any]]:
+    """Per stretch of one condition: its episodes and mean reward/speed at
+    its start and end (first and last ``WINDOW`` episodes)."""
+    changes = rec.changes() + [(len(rec), "")]
+    reward, speed = rec.column("learn/reward"), rec.column("learn/speed_cm_s")
+    out = []
+    for (start, label), (stop, _) in zip(changes[:-1], changes[1:], strict=True):
+        w = min(WINDOW, stop - start)
+        out.append(
+            {
+                "condition": label,
+                "start": start,
+                "stop": stop,
+                "reward_first": float(reward[start : start + w].mean()),
+                "reward_last": float(reward[stop - w : stop].mean()),
+                "speed_first_cm_s": float(speed[start : start + w].mean()),
+                "speed_last_cm_s": float(speed[stop - w : stop].mean()),
+                "skills": sorted({int(a) for a in rec.column("growth/active")[start:stop]}),
+            }
+        )
+    return out
+
+
+def summarise(run_dir: str | Path) -> dict[str, Any]:
+    """Compute and write ``summary.json``; return it."""
+    rec = Records.load(run_dir)
+    speed = rec.column("learn/speed_cm_s")
+    summary = {
+        "episodes": len(rec),
+        "final_speed_cm_s": float(speed[-WINDOW:].mean()),
+        "final_reward": float(rec.column("learn/reward")[-WINDOW:].mean()),
+        "speed_cm_s_at": {
+            str(e): float(speed[e - WINDOW : e].mean()) for e in (50, 100, 200) if e <= len(rec)
+        },
+        "subnetworks": int(rec.column("growth/n_subnetworks")[-1]),
+        "growth": [{"episode": e, "event": k, "subnetwork": s} for e, k, s in rec.growth()],
+        "segments": segments(rec),
+        "falls": int(rec.column("env/falls").sum()),
+        "wall_s": float(rec.column("time/episode_s").sum()),
+    }
+    Path(run_dir, "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    return summary
+
+
+def mean_reward(run_dir: str | Path, start: int, stop: int) -> float:
+    """Mean episode reward over episodes [start, stop) of a run."""
+    return float(np.mean(Records.load(run_dir).column("learn/reward")[start:stop]))

@@ -1,0 +1,160 @@
+"""Figures of a run, from its records alone (paper Figs. expprimarylearning a–d,
+expsuplementarylearning, rewardcomparesim)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from gollum.experiments.records import Records  # noqa: E402
+from gollum.network.structure import NEURONS_PER_SUBNETWORK  # noqa: E402
+
+
+def _save(fig, path: Path) -> Path:  # noqa: ANN001
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def _mark_changes(ax, changes: list[tuple[int, str]]) -> None:  # noqa: ANN001
+    for episode, label in changes:
+        ax.axvline(episode, color="0.6", lw=0.8, ls="--")
+        ax.text(
+            episode,
+            1.0,
+            f" {label}",
+            transform=ax.get_xaxis_transform(),
+            rotation=90,
+            va="top",
+            ha="left",
+            fontsize=7,
+            color="0.35",
+        )
+
+
+def learning_curves(
+    curves: dict[str, np.ndarray],
+    changes: list[tuple[int, str]],
+    path: Path,
+    ylabel: str = "speed (cm/s)",
+    smooth: int = 10,
+) -> Path:
+    """Mean and min–max band over seeds (rows) per method, smoothed."""
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for name, runs in curves.items():
+        runs = np.atleast_2d(runs)
+        kernel = np.ones(smooth) / smooth
+        sm = np.array([np.convolve(r, kernel, mode="valid") for r in runs])
+        x = np.arange(sm.shape[1]) + smooth
+        ax.plot(x, sm.mean(axis=0), label=f"{name} (n={len(runs)})")
+        ax.fill_between(x, sm.min(axis=0), sm.max(axis=0), alpha=0.2)
+    _mark_changes(ax, changes)
+    ax.set_xlabel("episode")
+    ax.set_ylabel(ylabel)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper left", fontsize=8)
+    return _save(fig, path)
+
+
+def value_figure(rec: Records, path: Path) -> Path:
+    """Return with the value prediction and its boundary, growth events (Fig. a)."""
+    e = rec.column("episode")
+    v, vd = rec.column("learn/value"), rec.column("learn/value_bound")
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    ax.plot(e, rec.column("learn/return"), lw=0.8, label="return R")
+    ax.plot(e, v, lw=1.2, label="value V")
+    ax.fill_between(e, v - vd, v + vd, alpha=0.2, label="V ± Vδ")
+    for ep, kind, _ in rec.growth():
+        ax.axvline(ep, color="red" if kind == "grow" else "orange", lw=1.2)
+    _mark_changes(ax, rec.changes())
+    ax.set_xlabel("episode")
+    ax.set_ylabel("return")
+    ax.legend(fontsize=8, loc="lower left")
+    ax.grid(alpha=0.3)
+    ax.set_title("value prediction and boundary (red: growth, orange: reuse)", fontsize=9)
+    return _save(fig, path)
+
+
+def observation_figure(rec: Records, path: Path, sensors: tuple[str, ...] = ()) -> Path:
+    """Observation trajectories with their prediction boundaries (Fig. b)."""
+    names = sensors or tuple(
+        k.split("/")[1]
+        for k in rec.rows[0]
+        if k.endswith("/actual") and not k.split("/")[1].endswith("_dysfunction")
+    )
+    e = rec.column("episode")
+    fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.0 * len(names)), sharex=True)
+    for ax, name in zip(np.atleast_1d(axes), names, strict=True):
+        ax.plot(e, rec.column(f"obs/{name}/actual"), lw=0.8, label="actual")
+        ax.plot(e, rec.column(f"obs/{name}/predicted"), lw=1.2, label="predicted")
+        ax.fill_between(
+            e,
+            rec.column(f"obs/{name}/lower"),
+            rec.column(f"obs/{name}/upper"),
+            alpha=0.2,
+            label="boundary",
+        )
+        ax.set_ylabel(name, fontsize=8)
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].legend(fontsize=7, loc="upper right")
+    np.atleast_1d(axes)[-1].set_xlabel("episode")
+    return _save(fig, path)
+
+
+def kappa_figure(kappa: np.ndarray, path: Path) -> Path:
+    """The connection matrix κ with subnetwork blocks (Fig. c)."""
+    fig, ax = plt.subplots(figsize=(4.5, 4.5))
+    ax.imshow(kappa, cmap="Greys", vmin=0, vmax=1)
+    n = kappa.shape[0]
+    for b in range(0, n + 1, NEURONS_PER_SUBNETWORK):
+        ax.axhline(b - 0.5, color="tab:blue", lw=0.6)
+        ax.axvline(b - 0.5, color="tab:blue", lw=0.6)
+    ax.set_xlabel("to neuron C_c")
+    ax.set_ylabel("from neuron C_r")
+    ax.set_title(f"κ ({n // NEURONS_PER_SUBNETWORK} subnetworks)", fontsize=9)
+    return _save(fig, path)
+
+
+def skills_figure(rec: Records, path: Path) -> Path:
+    """Primary skill activation and supplementary contribution over episodes (Fig. d)."""
+    e = rec.column("episode")
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    for ax, key, title in (
+        (axes[0], "contrib/primary", "primary skill contribution"),
+        (axes[1], "contrib/supplementary", "supplementary contribution"),
+    ):
+        m = rec.matrix(key)
+        ax.stackplot(e, m.T, labels=[f"skill {k}" for k in range(m.shape[1])])
+        ax.set_ylim(0, 1)
+        ax.set_ylabel("share")
+        ax.set_title(title, fontsize=9)
+        _mark_changes(ax, rec.changes())
+    axes[0].legend(fontsize=7, loc="lower left", ncol=6)
+    axes[1].set_xlabel("episode")
+    return _save(fig, path)
+
+
+def supplementary_matrix_figure(w_pm: np.ndarray, path: Path) -> Path:
+    """Magnitude ratio of the supplementary connections: from the bases of
+    skill k (columns) to the premotor patterns of skill j (rows)
+    (Fig. expsuplementarylearning)."""
+    k = w_pm.shape[0] // NEURONS_PER_SUBNETWORK
+    blocks = np.abs(w_pm).reshape(k, NEURONS_PER_SUBNETWORK, k, NEURONS_PER_SUBNETWORK).sum((1, 3))
+    ratio = blocks / np.maximum(blocks.sum(axis=0, keepdims=True), 1e-12)
+    fig, ax = plt.subplots(figsize=(4.5, 4))
+    im = ax.imshow(ratio, cmap="viridis", vmin=0, vmax=1)
+    for (i, j), v in np.ndenumerate(ratio):
+        ax.text(
+            j, i, f"{v:.2f}", ha="center", va="center", fontsize=7, color="w" if v < 0.5 else "k"
+        )
+    ax.set_xlabel("active skill (bases B)")
+    ax.set_ylabel("patterns used (PM)")
+    fig.colorbar(im, ax=ax, shrink=0.8)
+    return _save(fig, path)

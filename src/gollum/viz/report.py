@@ -1,0 +1,76 @@
+"""``report.html``: one self-contained page per run (figures, summary, config)."""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+from pathlib import Path
+
+from gollum.experiments.records import Records
+from gollum.experiments.summary import summarise
+from gollum.network.io import load
+from gollum.viz import plots
+
+
+def figures(run_dir: Path) -> list[Path]:
+    """Draw every figure of a run into ``run_dir/figures``."""
+    rec = Records.load(run_dir)
+    out = run_dir / "figures"
+    paths = [
+        plots.learning_curves(
+            {"GOLLUM": rec.column("learn/speed_cm_s")}, rec.changes(), out / "learning_curve.png"
+        ),
+        plots.value_figure(rec, out / "value.png"),
+        plots.observation_figure(rec, out / "observation.png"),
+        plots.skills_figure(rec, out / "skills.png"),
+    ]
+    if (run_dir / "network.npz").exists():
+        net = load(run_dir / "network.npz")
+        paths.append(plots.kappa_figure(net.structure.kappa, out / "kappa.png"))
+        paths.append(plots.supplementary_matrix_figure(net.params.W_PM, out / "supplementary.png"))
+    return paths
+
+
+def _img(path: Path) -> str:
+    data = base64.b64encode(path.read_bytes()).decode()
+    return (
+        f'<figure><img src="data:image/png;base64,{data}">'
+        f"<figcaption>{path.stem}</figcaption></figure>"
+    )
+
+
+def _table(summary: dict) -> str:
+    rows = "".join(
+        f"<tr><td>{html.escape(s['condition'])}</td><td>{s['start']}–{s['stop']}</td>"
+        f"<td>{s['reward_first']:.3f}</td><td>{s['reward_last']:.3f}</td>"
+        f"<td>{s['speed_last_cm_s']:.1f}</td><td>{s['skills']}</td></tr>"
+        for s in summary["segments"]
+    )
+    return (
+        "<table><tr><th>condition</th><th>episodes</th><th>reward (first 10)</th>"
+        "<th>reward (last 10)</th><th>speed, last 10 (cm/s)</th><th>skills used</th></tr>"
+        f"{rows}</table>"
+    )
+
+
+def write_report(run_dir: str | Path) -> Path:
+    """Summary, figures and ``report.html`` for a run; return the HTML path."""
+    run_dir = Path(run_dir)
+    summary = summarise(run_dir)
+    images = "".join(_img(p) for p in figures(run_dir))
+    config = html.escape(json.dumps(json.loads((run_dir / "config.json").read_text()), indent=2))
+    page = f"""<!doctype html><html><head><meta charset="utf-8">
+<title>GOLLUM run {html.escape(run_dir.name)}</title>
+<style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}img{{max-width:100%}}
+table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px}}</style></head><body>
+<h1>GOLLUM run {html.escape(run_dir.name)}</h1>
+<p>{summary["episodes"]} episodes; final speed {summary["final_speed_cm_s"]:.1f} cm/s
+(mean of the last 10 episodes); {summary["subnetworks"]} subnetwork(s);
+{len(summary["growth"])} growth/reuse event(s); {summary["falls"]} fall(s).</p>
+{_table(summary)}
+{images}
+<h2>Configuration</h2><pre>{config}</pre></body></html>"""
+    path = run_dir / "report.html"
+    path.write_text(page)
+    return path
