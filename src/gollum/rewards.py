@@ -56,18 +56,18 @@ def returns(
     """Return R[t] for each step of one episode's rewards ``r`` (see module doc)."""
     r = np.asarray(r, dtype=float)
     t_max = len(r)
-    out = np.empty(t_max)
-    for t in range(t_max):
-        window = r[t : t + horizon + 1] if mode == "horizon" else r[t:]
-        if mode == "horizon":
-            out[t] = window.sum()
-        elif mode == "mean_to_end":
-            out[t] = window.mean()
-        else:
-            raise ValueError(f"return mode must be 'horizon' or 'mean_to_end', got {mode!r}")
-        if with_min:
-            out[t] += window.min()
-    return out
+    if mode == "mean_to_end":
+        out = np.cumsum(r[::-1])[::-1] / np.arange(t_max, 0, -1)
+        low = np.minimum.accumulate(r[::-1])[::-1]
+    elif mode == "horizon":
+        cs = np.concatenate([[0.0], np.cumsum(r)])
+        end = np.minimum(np.arange(t_max) + horizon + 1, t_max)
+        out = cs[end] - cs[:t_max]
+        padded = np.concatenate([r, np.full(horizon, np.inf)])
+        low = np.lib.stride_tricks.sliding_window_view(padded, horizon + 1).min(axis=1)
+    else:
+        raise ValueError(f"return mode must be 'horizon' or 'mean_to_end', got {mode!r}")
+    return out + low if with_min else out
 
 
 def complete_steps(t_max: int, mode: ReturnMode, horizon: int, cut: int) -> int:

@@ -139,8 +139,26 @@ def _growth(runs: dict, out: list[str]) -> None:
         out.append(f"| {exp} | {ks} | {segs} |")
 
 
+def ablation_figures(runs: dict, images: Path) -> list[Path]:
+    """Per experiment: reward curves of every variant that ran (min–max over seeds)."""
+    from gollum.viz.plots import learning_curves
+
+    out = []
+    for exp in sorted({e for e, _ in runs}):
+        variants = {a: r for (e, a), r in runs.items() if e == exp}
+        curves = {
+            a: np.array([Records.load(d).column("learn/reward") for d in r])
+            for a, r in sorted(variants.items())
+        }
+        changes = Records.load(next(iter(variants.values()))[0]).changes()
+        out.append(
+            learning_curves(curves, changes, images / f"{exp}_variants.png", ylabel="reward")
+        )
+    return out
+
+
 def write_results(root: Path, path: Path) -> Path:
-    """Write the results table (markdown) to ``path``."""
+    """Write the results table (markdown) and its figures next to ``path``."""
     runs = find_runs(root)
     out = [
         "# Results: the paper's claims and this project's measurements",
@@ -156,6 +174,10 @@ def write_results(root: Path, path: Path) -> Path:
     _flat(runs, out)
     _ratio_claims(runs, out)
     _growth(runs, out)
+    figures = ablation_figures(runs, path.parent / "images")
+    if figures:
+        out.append("\n## Learning curves of the variants (reward, min–max over seeds)\n")
+        out += [f"![{f.stem}](images/{f.name})" for f in figures]
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(out) + "\n")
     return path

@@ -20,12 +20,23 @@ from __future__ import annotations
 import numpy as np
 
 
+def curvature(b: np.ndarray) -> float:
+    """λ_max(mean_t b b ᵀ): gradient descent is stable for lr < 1/λ_max."""
+    return float(np.linalg.eigvalsh(b.T @ b / len(b))[-1])
+
+
 def descend(
-    w: np.ndarray, b: np.ndarray, target: np.ndarray, lr: float, iterations: int = 1
+    w: np.ndarray,
+    b: np.ndarray,
+    target: np.ndarray,
+    lr: float,
+    iterations: int = 1,
+    lam: float | None = None,
 ) -> np.ndarray:
-    """Gradient descent on mean_t ‖b[t] @ w − target[t]‖² (w is N or N × F)."""
-    curvature = float(np.linalg.eigvalsh(b.T @ b / len(b))[-1])
-    lr = min(lr, 1.0 / max(curvature, 1e-12))
+    """Gradient descent on mean_t ‖b[t] @ w − target[t]‖² (w is N or N × F);
+    ``lam`` is :func:`curvature` of ``b`` when already known."""
+    lam = curvature(b) if lam is None else lam
+    lr = min(lr, 1.0 / max(lam, 1e-12))
     for _ in range(iterations):
         error = b @ w - target
         w = w - lr * 2.0 * (b.T @ error) / len(b)

@@ -172,13 +172,14 @@ class GollumLearner:
         rs = [self._returns(e) for e in samples]
         bs = [e.normalised_bases()[: len(r)] for e, r in zip(samples, rs, strict=True)]
         b, r = np.concatenate(bs), np.concatenate(rs)
-        p.W_V[:] = critics.descend(p.W_V, b, r, c.value_lr, c.value_iterations)
+        lam = critics.curvature(b)
+        p.W_V[:] = critics.descend(p.W_V, b, r, c.value_lr, c.value_iterations, lam)
         dev = critics.deviation_targets([ri - bi @ p.W_V for ri, bi in zip(rs, bs, strict=True)])
-        p.W_Vd[:] = critics.descend(p.W_Vd, b, dev, c.bound_lr)
+        p.W_Vd[:] = critics.descend(p.W_Vd, b, dev, c.bound_lr, lam=lam)
         fbs = [e.FB[: len(ri)] for e, ri in zip(samples, rs, strict=True)]
-        p.W_O[:] = critics.descend(p.W_O, b, np.concatenate(fbs), c.observation_lr)
+        p.W_O[:] = critics.descend(p.W_O, b, np.concatenate(fbs), c.observation_lr, lam=lam)
         dev_o = critics.deviation_targets([f - bi @ p.W_O for f, bi in zip(fbs, bs, strict=True)])
-        p.W_Od[:] = critics.descend(p.W_Od, b, dev_o, c.bound_lr)
+        p.W_Od[:] = critics.descend(p.W_Od, b, dev_o, c.bound_lr, lam=lam)
 
     def _learn(self, newest: Episode) -> None:
         """Critics, then primary and supplementary PGPE on the replay."""

@@ -1,0 +1,186 @@
+"""CPG-RBF network + PI^BB (Thor & Manoonpong), adapted to the 20 Hz MORF env.
+
+Facts: ../shared/reference/morf-and-cpgrbf-facts.md §1–3. Written here: no
+library has it.
+
+- **CPG**: a two-neuron SO(2) oscillator, o ← tanh(W o), W = α [[cos φ,
+  sin φ], [−sin φ, cos φ]], α = 1.01, o₀ = (0.2012, 0). The original runs at
+  60 Hz with φ = 0.015π (a 134-step, 2.2 s cycle). Here φ = 2π/30 so that one
+  gait cycle is one 30-step episode at 20 Hz (1.5 s), every PI^BB rollout
+  sees exactly one cycle, and the cycle length matches GOLLUM's episode.
+- **RBF**: 20 Gaussian kernels k_i = exp(−‖o − c_i‖²/β), β = 0.04, centred on
+  20 points of the limit cycle equally spaced in time (the original's
+  `calculateCenters`); a delay line gives k_i^d, the kernels half a cycle ago.
+- **Indirect tripod encoding**, 60 parameters: θ_{g,l} = Σ_i W[g, i] k_i for
+  legs LF, LH, RM and Σ_i W[g, i] k_i^d for LM, RF, RH, g ∈ {TC, CF, FT}.
+  The outputs are added to the same standing posture GOLLUM uses (the
+  original's weights encode the posture in the weights; its CoppeliaSim
+  joint zero differs from this model's) and clipped to the joint limits.
+- **PI^BB**: 8 rollouts per iteration, each θ + ε_k with ε_k ~ N(0, σ²);
+  s_k = exp(h (J_k − min J)/(max J − min J)), h = 10; θ ← θ + Σ p_k ε_k,
+  p_k = s_k/Σ s. Noise schedule: iteration 0 none, iteration 1 2σ₁, then
+  σ₀·0.995ⁿ, σ₀ = 0.02 (walking). One rollout = one episode of the same
+  length as GOLLUM's, so budgets compare in episodes.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from gollum.envs.morf import constants as K
+
+N_KERNELS = 20
+ALPHA = 1.01
+BETA = 0.04
+START = (0.2012, 0.0)
+
+
+def so2_weights(phi: float, alpha: float = ALPHA) -> np.ndarray:
+    """W of the SO(2) oscillator."""
+    c, s = np.cos(phi), np.sin(phi)
+    return alpha * np.array([[c, s], [-s, c]])
+
+
+def limit_cycle(phi: float, warmup: int = 2000) -> np.ndarray:
+    """States of one period on the limit cycle (period ≈ 2π/φ steps)."""
+    w, o = so2_weights(phi), np.array(START)
+    for _ in range(warmup):
+        o = np.tanh(w @ o)
+    period = int(round(2 * np.pi / phi))
+    states = []
+    for _ in range(period):
+        o = np.tanh(w @ o)
+        states.append(o)
+    return np.array(states)
+
+
+@dataclass
+class CpgRbf:
+    """The CPG-RBF controller (see the module docstring).
+
+    Attributes:
+        period: steps per gait cycle (30 = one episode at 20 Hz).
+        weights: W, 3 × 20 (TC, CF, FT rows).
+    """
+
+    period: int = 30
+    weights: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        self.phi = 2 * np.pi / self.period
+        self._w = so2_weights(self.phi)
+        cycle = limit_cycle(self.phi)
+        idx = np.linspace(0, len(cycle), N_KERNELS, endpoint=False).astype(int)
+        self.centres = cycle[idx]
+        if self.weights is None:
+            self.weights = np.zeros((3, N_KERNELS))
+        self.offsets = K.standing_pose()
+        self.lower, self.upper = K.joint_limits()
+        self.delayed = {K.LEGS.index(leg) for leg in K.TRIPODS[1]}
+        self.reset()
+
+    def reset(self) -> None:
+        """CPG at its start state, pre-run for one cycle (fills the delay line)."""
+        self.o = np.array(START)
+        self.history: deque[np.ndarray] = deque(maxlen=self.period // 2 + 1)
+        for _ in range(2 * self.period):
+            self._advance()
+
+    def _advance(self) -> None:
+        self.o = np.tanh(self._w @ self.o)
+        self.history.append(self.o.copy())
+
+    def kernels(self, o: np.ndarray) -> np.ndarray:
+        """k_i(o), 20."""
+        return np.exp(-np.sum((o - self.centres) ** 2, axis=1) / BETA)
+
+    def step(self, observation: np.ndarray | None = None) -> np.ndarray:
+        """Advance the CPG; joint targets (action order). Open loop: ignores
+        ``observation``."""
+        self._advance()
+        k, kd = self.kernels(self.o), self.kernels(self.history[0])
+        assert self.weights is not None
+        now, late = self.weights @ k, self.weights @ kd  # per joint type
+        q = self.offsets.copy()
+        for leg in range(len(K.LEGS)):
+            q[3 * leg : 3 * leg + 3] += late if leg in self.delayed else now
+        self.activity = np.concatenate([k, kd])
+        return np.clip(q, self.lower, self.upper)
+
+
+@dataclass
+class PIBB:
+    """Policy improvement with black-box optimisation (the update of §3).
+
+    Attributes:
+        theta: parameters (any shape).
+        sigma0: initial exploration std (0.02 for walking).
+        rollouts: rollouts per iteration (8).
+        h: temperature (10).
+        decay: σ decay per iteration (0.995).
+        boost: σ multiplier in iteration 1 (2).
+    """
+
+    theta: np.ndarray
+    sigma0: float = 0.02
+    rollouts: int = 8
+    h: float = 10.0
+    decay: float = 0.995
+    boost: float = 2.0
+    iteration: int = 0
+
+    def sigma(self) -> float:
+        """σ of the current iteration (0 in iteration 0)."""
+        if self.iteration == 0:
+            return 0.0
+        s = self.sigma0 * self.decay**self.iteration
+        return self.boost * s if self.iteration == 1 else s
+
+    def ask(self, rng: np.random.Generator) -> list[np.ndarray]:
+        """The noise ε_k of each rollout of this iteration."""
+        return [rng.normal(0.0, 1.0, self.theta.shape) * self.sigma() for _ in range(self.rollouts)]
+
+    def tell(self, noises: list[np.ndarray], fitness: np.ndarray) -> np.ndarray:
+        """θ ← θ + Σ p_k ε_k; returns the probabilities p."""
+        j = np.asarray(fitness, dtype=float)
+        span = j.max() - j.min()
+        ratio = (j - j.min()) / span if span > 0 else np.zeros_like(j)
+        s = np.exp(self.h * ratio)
+        p = s / s.sum()
+        self.theta = self.theta + sum(pk * e for pk, e in zip(p, noises, strict=True))
+        self.iteration += 1
+        return p
+
+
+def initial_weights() -> np.ndarray:
+    """Zero offsets from the standing posture (the posture is in ``offsets``)."""
+    return np.zeros((3, N_KERNELS))
+
+
+def train(env, episodes: int, seed: int = 0, steps: int = 30, sigma0: float = 0.02) -> dict:  # noqa: ANN001
+    """Learn with PI^BB on ``env`` for ``episodes`` rollouts back to back
+    (no simulation reset, as GOLLUM); returns per-episode speeds (cm/s) and
+    the final controller."""
+    rng = np.random.default_rng(seed)
+    obs, _ = env.reset(seed=seed)
+    controller = CpgRbf(period=steps, weights=initial_weights())
+    pibb = PIBB(controller.weights.copy(), sigma0)
+    speeds: list[float] = []
+    while len(speeds) < episodes:
+        noises = pibb.ask(rng)[: episodes - len(speeds)]
+        fitness = []
+        for eps in noises:
+            controller.weights = pibb.theta + eps
+            total = 0.0
+            for _ in range(steps):
+                obs, _, _, _, info = env.step(controller.step(obs))
+                total += info["velocity"]
+            fitness.append(total / steps)
+            speeds.append(100.0 * total / steps)
+        if len(noises) == pibb.rollouts:
+            pibb.tell(noises, np.array(fitness))
+    controller.weights = pibb.theta
+    return {"speeds": speeds, "controller": controller, "pibb": pibb}
