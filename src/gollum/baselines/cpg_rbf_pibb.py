@@ -166,8 +166,9 @@ def train(env, episodes: int, seed: int = 0, steps: int = 30, sigma0: float = 0.
     the final controller."""
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
-    controller = CpgRbf(period=steps, weights=initial_weights())
-    pibb = PIBB(controller.weights.copy(), sigma0)
+    weights = initial_weights()
+    controller = CpgRbf(period=steps, weights=weights.copy())
+    pibb = PIBB(weights, sigma0)
     speeds: list[float] = []
     while len(speeds) < episodes:
         noises = pibb.ask(rng)[: episodes - len(speeds)]

@@ -1,0 +1,105 @@
+"""DNN + PPO and DNN + DroQ on MORF, sized to a 6 000-step budget.
+
+Settings and their sources (../shared/reference/rl-baselines-facts.md):
+
+PPO (stable-baselines3): ``n_steps`` 300 (10 episodes per update, so 6 000
+steps give 20 updates, and the rollout divides the budget — §3.3),
+``batch_size`` 100, ``n_epochs`` 10, lr 3e-4 constant (the zoo's 2e-5 is for
+1e6 steps), γ 0.95 (1.5 s episodes), λ 0.95, clip 0.2, VecNormalize on
+observations and rewards (SB3 tips), ``log_std_init`` −1 (std ≈ 0.37 in
+action units, for position control), MlpPolicy [64, 64] tanh.
+
+DroQ (:mod:`gollum.baselines.droq`): 2 critics [256, 256], Dropout 0.01 +
+LayerNorm, 20 critic updates per env step, one actor/temperature update per
+env step, mean-Q actor loss, Adam 3e-4, batch 256, γ 0.99, τ 0.005; warm-up
+300 random steps (10 episodes; the published 5 000 would eat the budget),
+target entropy −9 (−|A|/2, Walk in the Park), initial temperature 0.1
+(§1.6).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from gollum.baselines.wrappers import baseline_env
+
+
+class EpisodeSpeeds(gym.Wrapper):
+    """Keeps the mean forward speed (cm/s) of every 30-step episode."""
+
+    def __init__(self, env: gym.Env) -> None:
+        super().__init__(env)
+        self.speeds: list[float] = []
+        self._v: list[float] = []
+
+    def step(self, action: np.ndarray) -> Any:  # noqa: ANN401
+        out = self.env.step(action)
+        self._v.append(out[4]["velocity"])
+        if out[3]:
+            self.speeds.append(100.0 * float(np.mean(self._v)))
+            self._v = []
+        return out
+
+
+def ppo(episodes: int, seed: int = 0, steps: int = 30) -> list[float]:
+    """Train DNN + PPO for ``episodes`` × ``steps``; per-episode speeds."""
+    import torch
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    torch.set_num_threads(1)  # one core per seed; seeds run in parallel
+
+    env = EpisodeSpeeds(baseline_env(steps))
+    vec = VecNormalize(DummyVecEnv([lambda: env]), norm_obs=True, norm_reward=True, gamma=0.95)
+    rollout = 10 * steps
+    model = PPO(
+        "MlpPolicy",
+        vec,
+        n_steps=rollout,
+        batch_size=100,
+        n_epochs=10,
+        learning_rate=3e-4,
+        gamma=0.95,
+        gae_lambda=0.95,
+        clip_range=0.2,
+        seed=seed,
+        device="cpu",
+        verbose=0,
+        policy_kwargs={"log_std_init": -1.0},
+    )
+    budget = episodes * steps
+    model.learn(total_timesteps=budget - budget % rollout or rollout)
+    return env.speeds[:episodes]
+
+
+def droq(episodes: int, seed: int = 0, steps: int = 30, utd: int = 20) -> list[float]:
+    """Train DNN + DroQ for ``episodes`` × ``steps``; per-episode speeds."""
+    import torch
+
+    from gollum.baselines.droq import DroQ, DroQPolicy
+
+    torch.set_num_threads(1)
+
+    env = EpisodeSpeeds(baseline_env(steps))
+    model = DroQ(
+        DroQPolicy,
+        env,
+        learning_starts=min(300, episodes * steps // 2),
+        gradient_steps=utd,
+        policy_delay=utd,
+        batch_size=256,
+        learning_rate=3e-4,
+        tau=0.005,
+        gamma=0.99,
+        target_entropy=-9.0,
+        ent_coef="auto_0.1",
+        seed=seed,
+        device="cpu",
+        verbose=0,
+        policy_kwargs={"net_arch": [256, 256], "dropout_rate": 0.01},
+    )
+    model.learn(total_timesteps=episodes * steps)
+    return env.speeds[:episodes]

@@ -1,0 +1,96 @@
+"""DNN + PPO and DNN + DroQ: wrappers, DroQ's departures from SAC, tiny runs."""
+
+import numpy as np
+import pytest
+
+torch = pytest.importorskip("torch", reason="install the 'baselines' extra")  # noqa: F841
+
+from torch import nn  # noqa: E402
+
+from gollum.baselines.deep import droq, ppo  # noqa: E402
+from gollum.baselines.droq import DroQ, DroQPolicy  # noqa: E402
+from gollum.baselines.wrappers import baseline_env  # noqa: E402
+from gollum.envs.morf import constants as K  # noqa: E402
+
+
+def test_wrappers_keep_the_continual_protocol():
+    env = baseline_env(steps=5)
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (57,) and env.action_space.shape == (18,)
+    for t in range(5):
+        obs, _, _, truncated, info = env.step(np.zeros(18))
+        assert truncated == (t == 4)
+    pose = info["ground_pose"].copy()
+    again, _ = env.reset()
+    np.testing.assert_array_equal(again, obs)  # no simulation reset between episodes
+    np.testing.assert_array_equal(env.unwrapped._ground_pose()[:2], pose[:2])
+    q = env.unwrapped.data.ctrl
+    env.step(np.zeros(18))
+    np.testing.assert_allclose(q, K.standing_pose())
+
+
+def make(gradient_steps=4):
+    return DroQ(
+        DroQPolicy,
+        baseline_env(),
+        learning_starts=10,
+        gradient_steps=gradient_steps,
+        policy_delay=gradient_steps,
+        seed=0,
+        device="cpu",
+        policy_kwargs={"net_arch": [32, 32], "dropout_rate": 0.01},
+    )
+
+
+def test_droq_critic_layers_and_target_dropout():
+    model = make()
+    kinds = [type(m) for m in model.critic.qf0]
+    assert kinds == [
+        nn.Linear,
+        nn.Dropout,
+        nn.LayerNorm,
+        nn.ReLU,
+        nn.Linear,
+        nn.Dropout,
+        nn.LayerNorm,
+        nn.ReLU,
+        nn.Linear,
+    ]
+    assert model.critic.qf0[1].p == 0.01
+    model.learn(20)
+    assert model.critic_target.training, "dropout stays on in the target critic"
+
+
+def test_droq_updates_per_env_step():
+    model = make(gradient_steps=5)
+    model.learn(20)  # 10 random warm-up steps, then 10 trained steps
+    assert model.critic_updates == 10 * 5
+    assert model.actor_updates == 10, "one actor/temperature update per env step"
+
+
+def test_droq_actor_loss_uses_the_mean_of_the_critics():
+    model = make()
+    model.learn(12)
+    obs = torch.as_tensor(np.random.default_rng(0).normal(size=(8, 57)), dtype=torch.float32)
+    torch.manual_seed(0)
+    model.critic.eval()
+    actions, log_prob = model.actor.action_log_prob(obs)
+    q = torch.cat(model.critic(obs, actions), dim=1)
+    assert not torch.allclose(q.mean(dim=1), q.min(dim=1)[0])  # the two differ here
+    calls = []
+    original = model.critic.forward
+
+    def spy(o, a):
+        out = original(o, a)
+        calls.append(out)
+        return out
+
+    model.critic.forward = spy
+    model._update_actor(obs)
+    assert len(calls) == 1 and len(calls[0]) == 2
+
+
+@pytest.mark.slow
+def test_ppo_and_droq_run_at_a_tiny_budget():
+    assert len(ppo(episodes=10, seed=0)) == 10
+    assert len(droq(episodes=2, seed=0, utd=1)) == 2
