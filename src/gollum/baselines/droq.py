@@ -27,6 +27,11 @@ from torch import nn
 from torch.nn import functional as F
 
 
+def _dropout(rate: float) -> Any:  # noqa: ANN401
+    """A Dropout "class" for create_mlp, which passes the feature count to it."""
+    return lambda _features: nn.Dropout(rate)
+
+
 class DroQCritic(ContinuousCritic):
     """Q networks with Dropout + LayerNorm after every hidden linear layer."""
 
@@ -35,7 +40,7 @@ class DroQCritic(ContinuousCritic):
         observation_space: Any,  # noqa: ANN401
         action_space: Any,  # noqa: ANN401
         net_arch: list[int],
-        features_extractor: nn.Module,
+        features_extractor: Any,  # noqa: ANN401
         features_dim: int,
         activation_fn: type[nn.Module] = nn.ReLU,
         dropout_rate: float = 0.01,
@@ -58,7 +63,7 @@ class DroQCritic(ContinuousCritic):
                 1,
                 net_arch,
                 activation_fn,
-                post_linear_modules=[lambda _n: nn.Dropout(dropout_rate), nn.LayerNorm],
+                post_linear_modules=[_dropout(dropout_rate), nn.LayerNorm],
             )
             q_net = nn.Sequential(*layers)
             self.add_module(f"qf{idx}", q_net)
@@ -113,9 +118,10 @@ class DroQ(SAC):
                 )
                 target = data.rewards + (1 - data.dones) * discounts * next_q
             current = self.critic(data.observations, data.actions)
-            critic_loss = 0.5 * sum(F.mse_loss(q, target) for q in current)
+            losses = [F.mse_loss(q, target) for q in current]
+            critic_loss = 0.5 * th.stack(losses).sum()
             self.critic.optimizer.zero_grad()
-            critic_loss.backward()  # type: ignore[union-attr]
+            critic_loss.backward()
             self.critic.optimizer.step()
             polyak_update(self.critic.parameters(), self.critic_target.parameters(), self.tau)
             self.critic_updates += 1

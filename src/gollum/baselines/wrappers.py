@@ -40,11 +40,11 @@ class ProprioceptiveObservation(gym.ObservationWrapper):
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
-        n = env.observation_space.shape[0] + 2 * len(K.JOINTS)
+        n = int(np.prod(env.observation_space.shape or (0,))) + 2 * len(K.JOINTS)
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float64)
 
     def observation(self, observation: np.ndarray) -> np.ndarray:
-        base = self.env.unwrapped
+        base: Any = self.env.unwrapped
         q = base.data.qpos[base._qadr]
         dq = base.data.qvel[base._dadr]
         return np.concatenate([observation, q, 0.1 * dq])
