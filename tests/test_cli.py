@@ -109,3 +109,18 @@ def test_bad_choice_is_rejected_by_argparse():
     with pytest.raises(SystemExit) as e:
         main(["experiment", "moon"])
     assert e.value.code == 2
+
+
+def test_explain_merge_retime_interpret(tmp_path, demo_dir):
+    assert main(["explain", str(demo_dir), "--out", str(tmp_path / "bm")]) == 0
+    assert (tmp_path / "bm" / "behavior_model.dot").exists()
+    net = str(demo_dir / "network.npz")
+    assert main(["merge", net, net, "--out", str(tmp_path / "m.npz")]) == 0
+    assert main(["retime", str(tmp_path / "m.npz"), "--tau", "0.25",
+                 "--out", str(tmp_path / "r.npz")]) == 0
+    from gollum.network import load
+
+    merged, fast = load(tmp_path / "m.npz"), load(tmp_path / "r.npz")
+    assert merged.n_subnetworks == 2 and fast.tau == 0.25
+    assert main(["interpret", net]) == 0
+    assert main(["merge", net, net, "--skills", "5", "--out", str(tmp_path / "x.npz")]) == 2

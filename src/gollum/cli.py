@@ -136,6 +136,73 @@ def _results(args: argparse.Namespace) -> int:
     return 0
 
 
+def _network(path: str):  # noqa: ANN202
+    """A network from a file or a run directory (its network.npz)."""
+    from gollum.network import load
+
+    p = Path(path)
+    return load(p / "network.npz" if p.is_dir() else p)
+
+
+def _explain(args: argparse.Namespace) -> int:
+    from gollum.envs.morf.env import OBSERVATION_NAMES
+    from gollum.interpret.behavior_model import explain
+
+    net = _network(args.target)
+    out = (
+        Path(args.out)
+        if args.out
+        else (Path(args.target) if Path(args.target).is_dir() else Path(args.target).parent)
+        / "explain"
+    )
+    names = OBSERVATION_NAMES if net.n_feedback == len(OBSERVATION_NAMES) else None
+    model = explain(net, out, names)
+    print(f"{len(model['skills'])} skill(s), {len(model['transitions'])} transitions: {out}")
+    return 0
+
+
+def _merge(args: argparse.Namespace) -> int:
+    from gollum.interpret.modify import merge
+    from gollum.network import save
+
+    skills = [int(s) for s in args.skills.split(",")] if args.skills else None
+    merged = merge(_network(args.base), _network(args.other), skills, args.link_to)
+    print(f"merged network ({merged.n_subnetworks} skills): {save(merged, args.out)}")
+    return 0
+
+
+def _retime(args: argparse.Namespace) -> int:
+    from gollum.interpret.modify import retime
+    from gollum.network import save
+
+    path = save(retime(_network(args.target), args.tau), args.out)
+    print(f"retimed network (tau={args.tau}): {path}")
+    return 0
+
+
+def _interpret(args: argparse.Namespace) -> int:
+    if args.compare:
+        from gollum.interpret.compare import compare
+
+        result = compare(args.seeds, args.episodes, Path(args.out))
+        for method, values in result["metrics"].items():
+            means = {k: round(float(sum(v) / len(v)), 4) for k, v in values.items()}
+            print(method, means)
+        print(f"written: {Path(args.out) / 'xai_compare.json'}")
+        return 0
+    if not args.target:
+        raise ValueError("give a network or run directory, or --compare")
+    from gollum.interpret.metrics import as_dict, evaluate, gollum_rollout
+
+    p = Path(args.target)
+    print(
+        json.dumps(
+            as_dict(evaluate(gollum_rollout(str(p / "network.npz" if p.is_dir() else p)))), indent=2
+        )
+    )
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     from gollum.experiments.presets import ABLATIONS, EXPERIMENTS
@@ -212,6 +279,29 @@ def build_parser() -> argparse.ArgumentParser:
     p = cmd("results", _results, "the results table (paper's claims vs this project)")
     p.add_argument("--runs", default="runs", help="directory holding experiment directories")
     p.add_argument("--out", default="docs/results.md")
+
+    p = cmd("explain", _explain, "behaviour model (JSON, DOT, figure) of a network or run")
+    p.add_argument("target", help="network .npz or run directory")
+    p.add_argument("--out", help="output directory (default: <run>/explain)")
+
+    p = cmd("merge", _merge, "add skills of another trained network, without training")
+    p.add_argument("base")
+    p.add_argument("other")
+    p.add_argument("--skills", help="comma-separated skills of OTHER (default: all)")
+    p.add_argument("--link-to", type=int, default=0, help="skill of BASE to link them to")
+    p.add_argument("--out", required=True, help="merged network .npz")
+
+    p = cmd("retime", _retime, "change the walking frequency (tau) of a network")
+    p.add_argument("target")
+    p.add_argument("--tau", type=float, required=True)
+    p.add_argument("--out", required=True)
+
+    p = cmd("interpret", _interpret, "XAI metrics of a network, or --compare GOLLUM vs CPG-RBF")
+    p.add_argument("target", nargs="?")
+    p.add_argument("--compare", action="store_true")
+    p.add_argument("--seeds", type=int, default=5)
+    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--out", default="runs/interpret")
 
     p = cmd("sim", _sim, "drive the MORF robot with a fixed policy, optionally filmed")
     condition_args(p)

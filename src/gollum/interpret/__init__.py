@@ -1,0 +1,1 @@
+"""Interpretation and modification of trained networks (paper §Interpretation and Modification)."""

@@ -1,0 +1,122 @@
+"""XAI metrics: sparsity and a post-hoc decision-tree explanation.
+
+One protocol for every controller (paper §Interpretation, Fig. interpretation d–g):
+
+- **Rollouts.** Two rollouts of ``steps`` control steps on the flat floor,
+  no learning: the first fits the tree, the second tests it.
+- **Sparsity** = 1 / (mean share of hidden neurons with |activation| > 1e−3).
+  Hidden neurons: GOLLUM C, B and PM; CPG-RBF the 2 CPG and 40 (current and
+  delayed) kernel neurons; a DNN its hidden units.
+- **Decision tree** (scikit-learn ``DecisionTreeRegressor``) from the layer
+  that feeds the motor output (GOLLUM B, CPG-RBF kernels, DNN last hidden
+  layer) to the 18 joint targets. Its size is the smallest depth (1…16)
+  whose fidelity R² on the fit rollout reaches 0.95; reported: depth, node
+  count, and the fidelity error (MSE between the controller's and the tree's
+  joint targets) on the test rollout.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+ACTIVE = 1e-3
+TARGET_R2 = 0.95
+
+Trace = dict[str, np.ndarray]
+"""``hidden`` (T × H), ``explain`` (T × E: the tree's inputs), ``action`` (T × 18)."""
+
+
+@dataclass(frozen=True)
+class XaiMetrics:
+    """The metrics of one controller."""
+
+    sparsity: float
+    active_share: float
+    tree_depth: int
+    tree_nodes: int
+    fidelity_mse: float
+
+
+def sparsity(hidden: np.ndarray) -> tuple[float, float]:
+    """(1 / active share, active share) of a T × H activity trace."""
+    share = float((np.abs(hidden) > ACTIVE).mean())
+    return 1.0 / max(share, 1e-12), share
+
+
+def fit_tree(fit: Trace, test: Trace, seed: int = 0) -> tuple[int, int, float]:
+    """(depth, nodes, test MSE) of the smallest tree with fit R² ≥ 0.95."""
+    from sklearn.tree import DecisionTreeRegressor
+
+    tree = None
+    for depth in range(1, 17):
+        tree = DecisionTreeRegressor(max_depth=depth, random_state=seed)
+        tree.fit(fit["explain"], fit["action"])
+        if tree.score(fit["explain"], fit["action"]) >= TARGET_R2:
+            break
+    assert tree is not None
+    predicted = tree.predict(test["explain"]).reshape(test["action"].shape)
+    mse = float(np.mean((predicted - test["action"]) ** 2))
+    return int(tree.get_depth()), int(tree.tree_.node_count), mse
+
+
+def evaluate(rollout: Callable[[int], Trace]) -> XaiMetrics:
+    """The protocol on a controller given as ``rollout(index) -> Trace``."""
+    fit, test = rollout(0), rollout(1)
+    s, share = sparsity(np.concatenate([fit["hidden"], test["hidden"]]))
+    depth, nodes, mse = fit_tree(fit, test)
+    return XaiMetrics(s, share, depth, nodes, mse)
+
+
+def gollum_rollout(net_path: str, steps: int = 120) -> Callable[[int], Trace]:
+    """Rollouts of a saved GOLLUM network on the flat floor."""
+    from gollum.envs.morf.env import MorfEnv
+    from gollum.network import load
+
+    def run(index: int) -> Trace:
+        net, env = load(net_path), MorfEnv()
+        obs, _ = env.reset(seed=index)
+        for _ in range(index * 7):  # the test rollout starts at another phase
+            obs = env.step(net.step(obs))[0]
+        rows = []
+        for _ in range(steps):
+            q = net.step(obs)
+            s = net.signals
+            rows.append((np.concatenate([s["C"], s["B"], s["PM"]]), s["B"], q))
+            obs = env.step(q)[0]
+        return _trace(rows)
+
+    return run
+
+
+def cpg_rbf_rollout(weights: np.ndarray, steps: int = 120) -> Callable[[int], Trace]:
+    """Rollouts of a CPG-RBF controller with ``weights`` (3 × 20)."""
+    from gollum.baselines.cpg_rbf_pibb import CpgRbf
+    from gollum.envs.morf.env import MorfEnv
+
+    def run(index: int) -> Trace:
+        c, env = CpgRbf(weights=weights.copy()), MorfEnv()
+        obs, _ = env.reset(seed=index)
+        for _ in range(index * 7):
+            obs = env.step(c.step(obs))[0]
+        rows = []
+        for _ in range(steps):
+            q = c.step(obs)
+            rows.append((np.concatenate([c.o, c.activity]), c.activity, q))
+            obs = env.step(q)[0]
+        return _trace(rows)
+
+    return run
+
+
+def _trace(rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> Trace:
+    return {
+        k: np.array([r[i] for r in rows]) for i, k in enumerate(("hidden", "explain", "action"))
+    }
+
+
+def as_dict(m: XaiMetrics) -> dict[str, float]:
+    """JSON-ready metrics."""
+    return asdict(m)
