@@ -116,11 +116,23 @@ def test_explain_merge_retime_interpret(tmp_path, demo_dir):
     assert (tmp_path / "bm" / "behavior_model.dot").exists()
     net = str(demo_dir / "network.npz")
     assert main(["merge", net, net, "--out", str(tmp_path / "m.npz")]) == 0
-    assert main(["retime", str(tmp_path / "m.npz"), "--tau", "0.25",
-                 "--out", str(tmp_path / "r.npz")]) == 0
+    assert (
+        main(["retime", str(tmp_path / "m.npz"), "--tau", "0.25", "--out", str(tmp_path / "r.npz")])
+        == 0
+    )
     from gollum.network import load
 
     merged, fast = load(tmp_path / "m.npz"), load(tmp_path / "r.npz")
     assert merged.n_subnetworks == 2 and fast.tau == 0.25
     assert main(["interpret", net]) == 0
     assert main(["merge", net, net, "--skills", "5", "--out", str(tmp_path / "x.npz")]) == 2
+
+
+def test_compare_at_a_tiny_budget(tmp_path):
+    out = tmp_path / "cmp.json"
+    assert main(["compare", "--methods", "gollum,cpg-rbf", "--seeds", "2", "--episodes", "10",
+                 "--workers", "2", "--out", str(out)]) == 0
+    result = json.loads(out.read_text())
+    assert result["seeds"] == 2 and set(result["speed_cm_s"]) == {"gollum", "cpg-rbf"}
+    assert set(result["speed_cm_s"]["gollum"]["10"]) == {"mean", "min", "max"}
+    assert out.with_suffix(".png").exists()

@@ -203,6 +203,17 @@ def _interpret(args: argparse.Namespace) -> int:
     return 0
 
 
+def _compare(args: argparse.Namespace) -> int:
+    from gollum.experiments.compare import run_comparison
+
+    result = run_comparison(
+        tuple(args.methods.split(",")), args.seeds, args.episodes, args.workers, Path(args.out)
+    )
+    print(json.dumps(result["speed_cm_s"], indent=1))
+    print(f"written: {args.out} and {Path(args.out).with_suffix('.png')}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     from gollum.experiments.presets import ABLATIONS, EXPERIMENTS
@@ -264,6 +275,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, help="shorten the schedule (default: the paper's)")
     p.add_argument("--runs", default="runs", help="where run directories go")
     set_arg(p)
+
+    p = cmd("compare", _compare, "GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ (flat floor)")
+    p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
+    p.add_argument("--seeds", type=int, default=5)
+    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--out", default="runs/compare_flat.json")
 
     p = cmd("resume", _resume, "continue an interrupted run from its checkpoint")
     p.add_argument("run_dir")

@@ -1,0 +1,121 @@
+"""GOLLUM against its baselines on the flat floor (paper Fig. rewardcomparesim).
+
+Same seeds, same budget (episodes × 30 steps), flat floor, speed reward, the
+same continual protocol (no simulation reset). Each (method, seed) is one job
+in a process pool. Reported: speed per episode (cm/s, one episode ≈ one gait
+cycle of the baselines' CPG) with min–max bands over seeds, and a table at
+episodes 100 and 200 (mean of the 10 episodes before) with t-tests against
+GOLLUM.
+"""
+
+from __future__ import annotations
+
+import json
+import tempfile
+from multiprocessing import Pool
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy import stats
+
+METHODS = ("gollum", "cpg-rbf", "ppo", "droq")
+MARKS = (100, 200)
+WINDOW = 10
+
+
+def speeds(method: str, seed: int, episodes: int) -> list[float]:
+    """Per-episode forward speed (cm/s) of one training run."""
+    if method == "gollum":
+        from gollum.envs.conditions import Condition, Schedule
+        from gollum.learning.loop import RunConfig, run_episode, start
+
+        with tempfile.TemporaryDirectory() as tmp:
+            run = start(RunConfig(Schedule.constant(Condition(), episodes), seed=seed), tmp)
+            return [run_episode(run)["learn/speed_cm_s"] for _ in range(episodes)]
+    if method == "cpg-rbf":
+        from gollum.baselines.cpg_rbf_pibb import train
+        from gollum.envs.morf.env import MorfEnv
+
+        return list(train(MorfEnv(), episodes, seed)["speeds"])
+    if method == "ppo":
+        from gollum.baselines.deep import ppo
+
+        return ppo(episodes, seed)
+    if method == "droq":
+        from gollum.baselines.deep import droq
+
+        return droq(episodes, seed)
+    raise ValueError(f"unknown method {method!r}; choose from {list(METHODS)}")
+
+
+def _job(args: tuple[str, int, int]) -> tuple[str, int, list[float]]:
+    method, seed, episodes = args
+    return method, seed, speeds(method, seed, episodes)
+
+
+def run_comparison(
+    methods: tuple[str, ...], seeds: int, episodes: int, workers: int, out: Path
+) -> dict[str, Any]:
+    """Run every (method, seed); write ``out`` (JSON) and a figure beside it."""
+    for m in methods:
+        if m not in METHODS:
+            raise ValueError(f"unknown method {m!r}; choose from {list(METHODS)}")
+    jobs = [(m, s, episodes) for m in methods for s in range(seeds)]
+    curves: dict[str, dict[int, list[float]]] = {m: {} for m in methods}
+    with Pool(workers) as pool:
+        for m, s, v in pool.imap_unordered(_job, jobs):
+            curves[m][s] = v
+            print(
+                f"done: {m} seed {s}: last {WINDOW} episodes {np.mean(v[-WINDOW:]):.2f} cm/s",
+                flush=True,
+            )
+    arrays = {m: np.array([curves[m][s] for s in sorted(curves[m])]) for m in methods}
+    result = summarise(arrays, seeds, episodes)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    figure(arrays, out.with_suffix(".png"))
+    return result
+
+
+def marks(episodes: int) -> list[int]:
+    """Episodes reported: 100 and 200 where reached, and the last one."""
+    return sorted({m for m in MARKS if m <= episodes} | {episodes})
+
+
+def summarise(arrays: dict[str, np.ndarray], seeds: int, episodes: int) -> dict[str, Any]:
+    """speed_cm_s (method → episode → stats), t-tests vs GOLLUM."""
+    table: dict[str, Any] = {}
+    for m, a in arrays.items():
+        table[m] = {}
+        for mark in marks(episodes):
+            w = a[:, mark - WINDOW : mark].mean(axis=1)
+            table[m][str(mark)] = {
+                "mean": float(w.mean()),
+                "min": float(w.min()),
+                "max": float(w.max()),
+            }
+    p: dict[str, Any] = {}
+    if "gollum" in arrays:
+        g = arrays["gollum"]
+        for m, a in arrays.items():
+            if m == "gollum":
+                continue
+            p[m] = {}
+            for mark in marks(episodes):
+                wg, wm = (x[:, mark - WINDOW : mark].mean(axis=1) for x in (g, a))
+                p[m][str(mark)] = float(stats.ttest_ind(wg, wm).pvalue) if seeds > 1 else None
+    return {
+        "speed_cm_s": table,
+        "p_vs_gollum": p,
+        "seeds": seeds,
+        "episodes": episodes,
+        "window": WINDOW,
+    }
+
+
+def figure(arrays: dict[str, np.ndarray], path: Path) -> Path:
+    """Speed per episode vs episodes, min–max bands over seeds."""
+    from gollum.viz.plots import learning_curves
+
+    return learning_curves(dict(arrays), [], path, ylabel="speed per gait cycle (cm/s)")
