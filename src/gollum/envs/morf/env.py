@@ -25,6 +25,10 @@ OBSERVATION_NAMES = ("pitch", *(f"{j}_dysfunction" for j in K.JOINTS), "hue_mean
 AREA_LENGTH = 1.5
 """Length of the confined test area along the slope (m)."""
 AREA_HALF_WIDTH = 0.45
+MAX_HEADING = np.pi / 2
+"""A robot facing more than 90° away from the slope direction is carried back
+and set facing up the slope again: otherwise a heading-relative reward pays
+for turning round and walking downhill."""
 FALL_COS = 0.3
 """A robot whose up axis leans more than ≈ 72° from the ground normal fell over."""
 
@@ -72,8 +76,9 @@ class MorfEnv(MujocoEnv):
     can change at run time through :meth:`set_condition` without resetting
     the joints (a terrain or slope change carries the robot to the start of
     the new ground, as in the paper). The test area is 1.5 m long: when the
-    body passes its end (or leaves it sideways) the robot is carried back to
-    the start, joints untouched; a robot that falls over is set back upright
+    body passes its end, leaves it sideways or turns more than 90° away from
+    the walking (up-slope) direction, the robot is carried back to the start,
+    facing up, joints untouched; a robot that falls over is set back upright
     where it lies. Both are reported in ``info``.
 
     ## Episodes
@@ -261,7 +266,8 @@ class MorfEnv(MujocoEnv):
         fell = bool(up @ self._ground.rotation[:, 2] < FALL_COS)
         if fell:
             self._place(s, y, psi)
-        outside = s > AREA_LENGTH or s < -0.4 or abs(y) > AREA_HALF_WIDTH
+        turned = abs(psi) > MAX_HEADING
+        outside = s > AREA_LENGTH or s < -0.4 or abs(y) > AREA_HALF_WIDTH or turned
         if outside:
             self._place(0.0, 0.0, 0.0)
         return fell, outside
