@@ -21,14 +21,14 @@ WINDOW = 10
 
 
 def find_runs(root: Path) -> dict[tuple[str, str], list[Path]]:
-    """(experiment, ablation) → the seed run directories of its newest run."""
+    """(experiment, ablation) → the finished seed run directories of its newest run."""
     found: dict[tuple[str, str], tuple[str, list[Path]]] = {}
     for d in sorted(root.iterdir()) if root.exists() else []:
         parts = d.name.split("__")
         if not d.is_dir() or len(parts) not in (3, 4):
             continue
         key, when = (parts[0], parts[1]), parts[-1]
-        runs = seed_dirs(d)
+        runs = [r for r in seed_dirs(d) if (r / "network.npz").exists()]  # finished runs
         if runs and (key not in found or when >= found[key][0]):
             found[key] = (when, runs)
     return {k: v for k, (_, v) in found.items()}
