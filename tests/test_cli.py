@@ -53,6 +53,12 @@ def test_learn_report_video_resume(tmp_path, demo_dir):
     assert main(["report", str(run)]) == 0
     assert main(["video", str(demo_dir), "--seconds", "0.5", "--out", str(tmp_path / "v.gif")]) == 0
     assert (tmp_path / "v.gif").stat().st_size > 1000
+    assert main(["video", str(demo_dir), "--seconds", "0.3", "--activity",
+                 "--out", str(tmp_path / "a.gif")]) == 0
+    import imageio.v2 as imageio
+
+    frame = imageio.mimread(tmp_path / "a.gif")[0]
+    assert frame.shape[1] == 720, "robot (480) beside the activity strip (240)"
     assert main(["resume", str(run)]) == 0  # already finished: nothing more, no error
 
 

@@ -123,9 +123,8 @@ def _report(args: argparse.Namespace) -> int:
 def _video(args: argparse.Namespace) -> int:
     from gollum.sim import film_run
 
-    print(
-        f"video: {film_run(Path(args.run_dir), args.seconds, Path(args.out) if args.out else None)}"
-    )
+    out = Path(args.out) if args.out else None
+    print(f"video: {film_run(Path(args.run_dir), args.seconds, out, args.activity)}")
     return 0
 
 
@@ -293,6 +292,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("run_dir")
     p.add_argument("--seconds", type=float, default=5.0)
     p.add_argument("--out", help="video file (.mp4 or .gif; default RUN_DIR/video.mp4)")
+    p.add_argument(
+        "--activity",
+        action="store_true",
+        help="show the network's C and B activity beside the robot",
+    )
 
     p = cmd("results", _results, "the results table (paper's claims vs this project)")
     p.add_argument("--runs", default="runs", help="directory holding experiment directories")

@@ -74,8 +74,11 @@ def simulate(
     return SimResult(seconds, float(np.asarray(progress)), video)
 
 
-def film_run(run_dir: Path, seconds: float = 5.0, out: Path | None = None) -> Path:
-    """Film a run's trained network (no learning) on the run's last condition."""
+def film_run(
+    run_dir: Path, seconds: float = 5.0, out: Path | None = None, activity: bool = False
+) -> Path:
+    """Film a run's trained network (no learning) on the run's last condition;
+    with ``activity``, its C and B activity scrolls beside the robot."""
     import json
 
     from gollum.learning.loop import RunConfig
@@ -86,5 +89,16 @@ def film_run(run_dir: Path, seconds: float = 5.0, out: Path | None = None) -> Pa
     config = RunConfig.from_json(json.loads((run_dir / "config.json").read_text()))
     condition = config.schedule.at(config.schedule.episodes - 1)
     out = out or run_dir / "video.mp4"
-    simulate(condition, str(network), seconds, out)
+    if not activity:
+        simulate(condition, str(network), seconds, out)
+        return out
+    from gollum.network import load
+    from gollum.viz.video import record_with_activity
+
+    env = MorfEnv(condition.terrain, condition.slope_deg, condition.frozen, render_mode="rgb_array")
+    obs, _ = env.reset(seed=0)
+    net = load(network)
+    net.reset(obs)
+    write_video(record_with_activity(env, net, seconds), out)
+    env.close()
     return out

@@ -72,3 +72,31 @@ def terrain_gallery(
     fig.savefig(path, dpi=90)
     plt.close(fig)
     return path
+
+
+def activity_strip(history: np.ndarray, height: int, width: int) -> np.ndarray:
+    """RGB image of the last steps of activity (rows: neurons, columns: time)."""
+    from matplotlib import colormaps
+
+    rows = np.clip(history.T, 0.0, 1.0)  # neurons × time
+    rgb = (colormaps["magma"](rows)[..., :3] * 255).astype(np.uint8)
+    ys = np.linspace(0, rgb.shape[0] - 1e-9, height).astype(int)
+    xs = np.linspace(0, rgb.shape[1] - 1e-9, width).astype(int)
+    return rgb[ys][:, xs]
+
+
+def record_with_activity(env: MorfEnv, net: Any, seconds: float, window: int = 40) -> list[Any]:  # noqa: ANN401
+    """Frames of the robot beside the network's C and B activity (scrolling
+    over the last ``window`` steps; C above B, one row per neuron)."""
+    if env.render_mode != "rgb_array":
+        raise ValueError("record_with_activity needs render_mode='rgb_array'")
+    obs = env._observe()
+    history: list[np.ndarray] = [np.zeros(2 * net.n_neurons)] * window
+    frames = []
+    for _ in range(int(seconds * CONTROL_HZ)):
+        obs = env.step(net.step(obs))[0]
+        history = history[1:] + [np.concatenate([net.C, net.B])]
+        robot = env.render()
+        strip = activity_strip(np.array(history), robot.shape[0], robot.shape[1] // 2)
+        frames.append(np.concatenate([robot, strip], axis=1))
+    return frames
