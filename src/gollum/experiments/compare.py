@@ -63,6 +63,7 @@ def run_comparison(
             raise ValueError(f"unknown method {m!r}; choose from {list(METHODS)}")
     jobs = [(m, s, episodes) for m in methods for s in range(seeds)]
     curves: dict[str, dict[int, list[float]]] = {m: {} for m in methods}
+    result: dict[str, Any] = {}
     with Pool(workers) as pool:
         for m, s, v in pool.imap_unordered(_job, jobs):
             curves[m][s] = v
@@ -70,8 +71,15 @@ def run_comparison(
                 f"done: {m} seed {s}: last {WINDOW} episodes {np.mean(v[-WINDOW:]):.2f} cm/s",
                 flush=True,
             )
-    arrays = {m: np.array([curves[m][s] for s in sorted(curves[m])]) for m in methods}
-    result = summarise(arrays, seeds, episodes)
+            result = _write(curves, episodes, out)  # partial results survive a stop
+    return result
+
+
+def _write(curves: dict[str, dict[int, list[float]]], episodes: int, out: Path) -> dict[str, Any]:
+    """Summarise the finished (method, seed) runs and write JSON and figure."""
+    arrays = {m: np.array([c[s] for s in sorted(c)]) for m, c in curves.items() if c}
+    result = summarise(arrays, min(len(a) for a in arrays.values()), episodes)
+    result["seeds_per_method"] = {m: sorted(c) for m, c in curves.items()}
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=2) + "\n")
     figure(arrays, out.with_suffix(".png"))
@@ -104,7 +112,8 @@ def summarise(arrays: dict[str, np.ndarray], seeds: int, episodes: int) -> dict[
             p[m] = {}
             for mark in marks(episodes):
                 wg, wm = (x[:, mark - WINDOW : mark].mean(axis=1) for x in (g, a))
-                p[m][str(mark)] = float(stats.ttest_ind(wg, wm).pvalue) if seeds > 1 else None
+                enough = len(wg) > 1 and len(wm) > 1
+                p[m][str(mark)] = float(stats.ttest_ind(wg, wm).pvalue) if enough else None
     return {
         "speed_cm_s": table,
         "p_vs_gollum": p,
