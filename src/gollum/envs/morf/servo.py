@@ -33,6 +33,8 @@ def electrical_power(actuator_force: np.ndarray, velocity: np.ndarray) -> np.nda
     V = R·τ_a/K_t is the drive voltage behind the clamped command torque τ_a,
     I = (τ_a − b·ω)/K_t the motor current (the paper's k_i τ_u V_u form).
     """
-    voltage = RESISTANCE * actuator_force / K_T
-    current = (actuator_force - BACK_EMF_DAMPING * velocity) / K_T
-    return voltage * current
+    return _POWER_SCALE * actuator_force * (actuator_force - BACK_EMF_DAMPING * velocity)
+
+
+_POWER_SCALE = RESISTANCE / K_T**2
+"""V·I = (R τ_a / K_t)(τ_a − b ω)/K_t: one constant, fewer array operations."""
