@@ -193,3 +193,11 @@ def test_model_mass_and_joints():
     assert [m.actuator(i).name for i in range(m.nu)] == list(K.JOINTS)
     lo, hi = K.joint_limits()
     np.testing.assert_allclose(m.actuator_ctrlrange, np.stack([lo, hi], axis=1), atol=1e-5)
+
+
+def test_turning_round_is_carried_back_facing_up():
+    env = fresh(slope_deg=10)
+    env._place(0.3, 0.0, 2.0)  # facing downhill-ish
+    _, infos = walk(env, 0.2, gait=lambda t: K.standing_pose())
+    assert infos[0]["carried_back"]
+    assert abs(env._ground_pose()[3]) < 0.1
