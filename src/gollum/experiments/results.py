@@ -82,24 +82,25 @@ def _flat(runs: dict, out: list[str]) -> None:
 def _ratio_claims(runs: dict, out: list[str]) -> None:
     """Recall on 0° after slopes, supplementary gains, transfer head start."""
 
-    def recall(d: Path) -> float:
-        s = segments(Records.load(d))
-        if len(s) < 2 or s[-1]["condition"] != s[0]["condition"]:
-            return float("nan")  # the run did not come back to 0°
-        return s[-1]["reward_first"] / max(abs(s[0]["reward_last"]), 1e-9)
+    def before(d: Path) -> float:
+        return float(segments(Records.load(d))[0]["reward_last"])
 
+    def after(d: Path) -> float:
+        s = segments(Records.load(d))
+        back = len(s) > 1 and s[-1]["condition"] == s[0]["condition"]
+        return float(s[-1]["reward_first"]) if back else float("nan")
+
+    base_after = _per_seed(runs[("slopes", "none")], after) if ("slopes", "none") in runs else {}
     for ablation, paper in (("none", "recalled and improved"), ("no-neurogenesis", "≈ 20 %")):
         r = runs.get(("slopes", ablation))
-        if r:
-            base = _per_seed(runs[("slopes", "none")], recall) if ("slopes", "none") in runs else {}
-            mine = _per_seed(r, recall)
-            p = _compare(mine, base) if ablation != "none" else ""
-            out.append(
-                f"| recall on 0° after slopes, {ablation} (reward back on 0° / before) "
-                f"| {paper} | {_fmt(mine, 100, ' %')} | {p} |"
-            )
-        else:
-            out.append(f"| recall on 0° after slopes, {ablation} | {paper} | not run | |")
+        label = f"recall on 0° after slopes, {ablation}: reward back on 0° / before the slopes"
+        if not r:
+            out.append(f"| {label} | {paper} | not run | |")
+            continue
+        b_, a_ = _per_seed(r, before), _per_seed(r, after)
+        ratio = np.nanmean(list(a_.values())) / max(abs(np.mean(list(b_.values()))), 1e-9)
+        p = _compare(a_, base_after) if ablation != "none" else ""
+        out.append(f"| {label} | {paper} | {100 * ratio:.0f} % ({_fmt(a_)} / {_fmt(b_)}) | {p} |")
     for exp, seg, paper in (("slopes", -1, "+40 %"), ("slopes-dysfunction", 4, "+60 %")):
         a, b = runs.get((exp, "none")), runs.get((exp, "no-supplementary"))
         label = f"supplementary learning gain, {exp} (segment {seg})"
