@@ -98,7 +98,8 @@ def _ratio_claims(runs: dict, out: list[str]) -> None:
             out.append(f"| {label} | {paper} | not run | |")
             continue
         b_, a_ = _per_seed(r, before), _per_seed(r, after)
-        ratio = np.nanmean(list(a_.values())) / max(abs(np.mean(list(b_.values()))), 1e-9)
+        mean_before = float(np.mean(list(b_.values())))
+        ratio = float(np.nanmean(list(a_.values()))) / max(abs(mean_before), 1e-9)
         p = _compare(a_, base_after) if ablation != "none" else ""
         out.append(f"| {label} | {paper} | {100 * ratio:.0f} % ({_fmt(a_)} / {_fmt(b_)}) | {p} |")
     for exp, seg, paper in (("slopes", -1, "+40 %"), ("slopes-dysfunction", 4, "+60 %")):
