@@ -30,13 +30,18 @@ class LearnerConfig:
         supplementary_sigma_max: upper bound of that σ.
         step_scale: η = lr · step_scale on the sum of Eq. (rpg).
         sigma_step_scale: σ step = lr · sigma_step_scale on Eq. (rpg_sigma).
-        step_clip: each parameter step is clipped to ±step_clip.
+        step_clip: each primary parameter step is clipped to ±step_clip.
+        supplementary_step_clip: each supplementary step is clipped to this
+            (authors' code: 0.1, i.e. 100 σ: the cross weights then jumped by
+            0.1 per episode; capped at the σ bound, one exploration width).
         negative_advantage_scale: negative advantages are multiplied by this.
         advantage_clip: advantages are clipped to ±this.
         mask_epsilon: ε of the primary mask 𝓜 (bases above it are active).
         value_lr: gradient-descent lr of W_V (MSE to R).
         value_iterations: iterations of that fit per episode.
-        bound_lr: lr of W_Vd and W_Od (toward the largest deviation).
+        bound_lr: lr of W_Vd and W_Od (toward the largest deviation); the
+            paper says slow (authors' code 1: the bounds then shrink within
+            ≈ 5 episodes and the first noisy episodes trigger growth).
         observation_lr: lr of W_O (MSE to FB).
         mismatch_floor: floor of the mismatch thresholds (DESIGN: 0.01).
         neurogenesis: grow new subnetworks (ablation: False).
@@ -64,12 +69,13 @@ class LearnerConfig:
     step_scale: float = 6e-5
     sigma_step_scale: float = 1e-6
     step_clip: float = 0.1
+    supplementary_step_clip: float = 0.005
     negative_advantage_scale: float = 1.0
     advantage_clip: float = 3.0
     mask_epsilon: float = 0.02
     value_lr: float = 2.0
     value_iterations: int = 5
-    bound_lr: float = 1.0
+    bound_lr: float = 0.1
     observation_lr: float = 1.0
     mismatch_floor: float = 0.01
     neurogenesis: bool = True
@@ -81,7 +87,8 @@ class LearnerConfig:
     def __post_init__(self) -> None:
         positive = (
             "steps_per_episode replay horizon primary_lr primary_sigma supplementary_lr "
-            "supplementary_sigma step_scale sigma_step_scale step_clip advantage_clip "
+            "supplementary_sigma step_scale sigma_step_scale step_clip supplementary_step_clip "
+            "advantage_clip "
             "value_lr value_iterations bound_lr observation_lr max_subnetworks"
         ).split()
         for name in positive:

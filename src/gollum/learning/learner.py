@@ -72,7 +72,7 @@ class GollumLearner:
             c.supplementary_lr,
             c.step_scale,
             c.sigma_step_scale,
-            c.step_clip,
+            c.supplementary_step_clip,
             c.supplementary_sigma_min,
             c.supplementary_sigma_max,
         )
