@@ -116,15 +116,29 @@ def _ratio_claims(runs: dict, out: list[str]) -> None:
         else:
             out.append(f"| {label} | {paper} | not run | |")
     a, b = runs.get(("slopes", "none")), runs.get(("slopes", "naive-init"))
+    label = (
+        "head start after a later growth (reward, 10 episodes after each growth but the "
+        "first): direct transfer vs naive init"
+    )
     if a and b:
-        ra = _per_seed(a, lambda d: _segment_reward(d, 2, "first"))
-        rb = _per_seed(b, lambda d: _segment_reward(d, 2, "first"))
-        out.append(
-            f"| head start on 15° (first 10 episodes): direct transfer vs naive init "
-            f"| 0.36 vs ≈ 0.0 | {_fmt(ra)} vs {_fmt(rb)} | {_compare(ra, rb)} |"
-        )
+        ra, rb = _per_seed(a, head_start), _per_seed(b, head_start)
+        ra = {k: v for k, v in ra.items() if np.isfinite(v)}
+        rb = {k: v for k, v in rb.items() if np.isfinite(v)}
+        measured = f"{_fmt(ra)} vs {_fmt(rb)}" if ra and rb else "no later growth"
+        out.append(f"| {label} | 0.36 vs ≈ 0.0 | {measured} | {_compare(ra, rb)} |")
     else:
-        out.append("| head start: direct transfer vs naive init | 0.36 vs ≈ 0.0 | not run | |")
+        out.append(f"| {label} | 0.36 vs ≈ 0.0 | not run | |")
+
+
+def head_start(d: Path) -> float:
+    """Mean reward of the 10 episodes after every growth but the first (where
+    direct transfer and naive initialisation copy different subnetworks)."""
+    rec = Records.load(d)
+    reward = rec.column("learn/reward")
+    grows = [e for e, kind, _ in rec.growth() if kind == "grow"][1:]
+    if not grows:
+        return float("nan")
+    return float(np.mean([reward[e + 1 : e + 1 + WINDOW].mean() for e in grows]))
 
 
 def _growth(runs: dict, out: list[str]) -> None:
@@ -176,6 +190,7 @@ def write_results(root: Path, path: Path) -> Path:
     _flat(runs, out)
     _ratio_claims(runs, out)
     _growth(runs, out)
+    out.append("\nWhat falls short of the paper and why: [results_analysis.md](results_analysis.md).")
     figures = ablation_figures(runs, path.parent / "images")
     if figures:
         out.append("\n## Learning curves of the variants (reward, min–max over seeds)\n")
