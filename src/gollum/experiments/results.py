@@ -190,7 +190,10 @@ def write_results(root: Path, path: Path) -> Path:
     _flat(runs, out)
     _ratio_claims(runs, out)
     _growth(runs, out)
-    out.append("\nWhat falls short of the paper and why: [results_analysis.md](results_analysis.md).")
+    out.append(
+        "\nWhere this falls short of the paper, and why: "
+        "[results_analysis.md](results_analysis.md)."
+    )
     figures = ablation_figures(runs, path.parent / "images")
     if figures:
         out.append("\n## Learning curves of the variants (reward, min–max over seeds)\n")

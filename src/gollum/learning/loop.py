@@ -13,8 +13,6 @@ from __future__ import annotations
 
 import csv
 import json
-import os
-import tempfile
 import time
 import zipfile
 from collections.abc import Callable
@@ -26,6 +24,7 @@ import gymnasium as gym
 import numpy as np
 
 import gollum.envs  # noqa: F401 - registers the envs
+from gollum.atomic import write_npz
 from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.config import LearnerConfig
 from gollum.learning.learner import GollumLearner
@@ -194,18 +193,7 @@ def checkpoint(run: Run) -> Path:
     arrays["env/pose"] = state.pop("pose")
     arrays["env/meta"] = np.array(json.dumps(state))
     arrays["obs"] = run.obs
-    path = run.directory / CHECKPOINT
-    fd, tmp = tempfile.mkstemp(dir=run.directory, prefix=".checkpoint.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez(f, **arrays)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_npz(run.directory / CHECKPOINT, arrays)
 
 
 def _truncate_records(directory: Path, episodes: int) -> None:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 import zipfile
 from dataclasses import asdict
 from pathlib import Path
@@ -19,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from gollum.atomic import write_npz
 from gollum.network.control import GollumNetwork, NetworkConfig
 from gollum.network.layers import NeuronConstants
 from gollum.network.output import OutputSpec
@@ -78,19 +78,7 @@ def network_from_arrays(arrays: dict[str, Any], source: str = "arrays") -> Gollu
 
 def save(net: GollumNetwork, path: str | os.PathLike[str]) -> Path:
     """Write ``net`` to ``path`` atomically; return the path."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            np.savez_compressed(f, **network_arrays(net))  # type: ignore[arg-type]
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+    return write_npz(Path(path), network_arrays(net), compressed=True)
 
 
 def load(path: str | os.PathLike[str]) -> GollumNetwork:
