@@ -53,8 +53,20 @@ def test_learn_report_video_resume(tmp_path, demo_dir):
     assert main(["report", str(run)]) == 0
     assert main(["video", str(demo_dir), "--seconds", "0.5", "--out", str(tmp_path / "v.gif")]) == 0
     assert (tmp_path / "v.gif").stat().st_size > 1000
-    assert main(["video", str(demo_dir), "--seconds", "0.3", "--activity",
-                 "--out", str(tmp_path / "a.gif")]) == 0
+    assert (
+        main(
+            [
+                "video",
+                str(demo_dir),
+                "--seconds",
+                "0.3",
+                "--activity",
+                "--out",
+                str(tmp_path / "a.gif"),
+            ]
+        )
+        == 0
+    )
     import imageio.v2 as imageio
 
     frame = imageio.mimread(tmp_path / "a.gif")[0]
@@ -136,8 +148,24 @@ def test_explain_merge_retime_interpret(tmp_path, demo_dir):
 
 def test_compare_at_a_tiny_budget(tmp_path):
     out = tmp_path / "cmp.json"
-    assert main(["compare", "--methods", "gollum,cpg-rbf", "--seeds", "2", "--episodes", "10",
-                 "--workers", "2", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "compare",
+                "--methods",
+                "gollum,cpg-rbf",
+                "--seeds",
+                "2",
+                "--episodes",
+                "10",
+                "--workers",
+                "2",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     result = json.loads(out.read_text())
     assert result["seeds"] == 2 and set(result["speed_cm_s"]) == {"gollum", "cpg-rbf"}
     assert set(result["speed_cm_s"]["gollum"]["10"]) == {"mean", "min", "max"}
