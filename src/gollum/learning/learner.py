@@ -153,12 +153,14 @@ class GollumLearner:
         with_min = c.reward == "cot"
         return returns(e.r, c.return_mode, c.horizon, with_min)[:t]
 
-    def _advantages(self, samples: list[Episode]) -> list[np.ndarray]:
+    def _advantages(
+        self, samples: list[Episode], rs: list[np.ndarray] | None = None
+    ) -> list[np.ndarray]:
         """A = (R − V) / rms(R − V), clipped, negatives scaled (DESIGN §4)."""
         c = self.config
+        rs = rs or [self._returns(e) for e in samples]
         gaps = []
-        for e in samples:
-            r = self._returns(e)
+        for e, r in zip(samples, rs, strict=True):
             gaps.append(r - e.normalised_bases()[: len(r)] @ self.net.params.W_V)
         rms = np.sqrt(np.mean(np.concatenate(gaps) ** 2)) + 1e-12
         out = []
@@ -167,9 +169,8 @@ class GollumLearner:
             out.append(np.where(a < 0, c.negative_advantage_scale * a, a))
         return out
 
-    def _fit_critics(self, samples: list[Episode]) -> None:
+    def _fit_critics(self, samples: list[Episode], rs: list[np.ndarray]) -> None:
         c, p = self.config, self.net.params
-        rs = [self._returns(e) for e in samples]
         bs = [e.normalised_bases()[: len(r)] for e, r in zip(samples, rs, strict=True)]
         b, r = np.concatenate(bs), np.concatenate(rs)
         lam = critics.curvature(b)
@@ -185,8 +186,9 @@ class GollumLearner:
         """Critics, then primary and supplementary PGPE on the replay."""
         c = self.config
         samples = list(self.replay)
-        self._fit_critics(samples)
-        advantages = self._advantages(samples)
+        rs = [self._returns(e) for e in samples]
+        self._fit_critics(samples, rs)
+        advantages = self._advantages(samples, rs)
         active_rows: np.ndarray = np.asarray((newest.B > c.mask_epsilon).any(axis=0))
         gains = self.net.output.gains
         primary = []
@@ -290,9 +292,10 @@ class GollumLearner:
             if self.net.n_subnetworks > 1
             else 0.0,
         }
+        actual, predicted, band = e.FB.mean(axis=0), o.mean(axis=0), o_delta.mean(axis=0)
         for i, name in enumerate(self.observation_names):
-            rec[f"obs/{name}/actual"] = float(e.FB[:, i].mean())
-            rec[f"obs/{name}/predicted"] = float(o[:, i].mean())
-            rec[f"obs/{name}/upper"] = float((o[:, i] + o_delta[:, i]).mean())
-            rec[f"obs/{name}/lower"] = float((o[:, i] - o_delta[:, i]).mean())
+            rec[f"obs/{name}/actual"] = float(actual[i])
+            rec[f"obs/{name}/predicted"] = float(predicted[i])
+            rec[f"obs/{name}/upper"] = float(predicted[i] + band[i])
+            rec[f"obs/{name}/lower"] = float(predicted[i] - band[i])
         return rec
