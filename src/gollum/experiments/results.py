@@ -173,7 +173,37 @@ def ablation_figures(runs: dict, images: Path) -> list[Path]:
     return out
 
 
-def write_results(root: Path, path: Path) -> Path:
+PAPER_COMPARE = {"gollum": "≈ 10", "cpg-rbf": "≈ 5", "ppo": "≈ 2", "droq": "≈ 2"}
+
+
+def _comparison(path: Path, out: list[str]) -> None:
+    """The baseline comparison of ``benchmarks/compare_flat.py``, if it ran."""
+    if not path.exists():
+        return
+    d = json.loads(path.read_text())
+    out.append(f"\n## Flat floor: GOLLUM and the baselines (`{path}`)\n")
+    out.append(
+        "Speed at episodes 100 and 200 (cm/s, mean [min, max] over seeds), t-test "
+        "against GOLLUM; `python benchmarks/compare_flat.py --seeds 5`.\n"
+    )
+    out.append("| method | seeds | episode 100 | episode 200 | p (200) | paper (200) |")
+    out.append("|---|---|---|---|---|---|")
+    for m, row in d["speed_cm_s"].items():
+        cells = [
+            f"{row[k]['mean']:.2f} [{row[k]['min']:.1f}, {row[k]['max']:.1f}]" if k in row else "—"
+            for k in ("100", "200")
+        ]
+        p = d["p_vs_gollum"].get(m, {}).get("200")
+        n = len(d.get("seeds_per_method", {}).get(m, [])) or d["seeds"]
+        out.append(
+            f"| {m} | {n} | {cells[0]} | {cells[1]} | "
+            f"{'' if p is None else f'{p:.3g}'} | {PAPER_COMPARE.get(m, '')} |"
+        )
+
+
+def write_results(
+    root: Path, path: Path, comparison: Path = Path("benchmarks/results/compare_flat.json")
+) -> Path:
     """Write the results table (markdown) and its figures next to ``path``."""
     runs = find_runs(root)
     out = [
@@ -190,6 +220,7 @@ def write_results(root: Path, path: Path) -> Path:
     _flat(runs, out)
     _ratio_claims(runs, out)
     _growth(runs, out)
+    _comparison(comparison, out)
     out.append(
         "\nWhere this falls short of the paper, and why: "
         "[results_analysis.md](results_analysis.md)."
