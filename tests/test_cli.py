@@ -170,3 +170,12 @@ def test_compare_at_a_tiny_budget(tmp_path):
     assert result["seeds"] == 2 and set(result["speed_cm_s"]) == {"gollum", "cpg-rbf"}
     assert set(result["speed_cm_s"]["gollum"]["10"]) == {"mean", "min", "max"}
     assert out.with_suffix(".png").exists()
+
+
+def test_recorded_activity_of_a_stretch_of_episodes(tmp_path):
+    run = tmp_path / "run"
+    assert main(["learn", "--episodes", "3", "--out", str(run), "--record-activity"]) == 0
+    assert len(list((run / "activity").glob("episode_*.npz"))) == 3
+    assert main(["activity", str(run), "--episodes", "1:2"]) == 0
+    assert (run / "figures" / "activity_1-2.png").exists()
+    assert main(["activity", str(run), "--episodes", "2:7"]) == 2

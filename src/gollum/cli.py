@@ -64,7 +64,12 @@ def _learn(args: argparse.Namespace) -> int:
     frozen = tuple(j for j in args.frozen.split(",") if j)
     condition = Condition(args.terrain, args.slope, frozen)
     learner = replace(_learner(args.set) or LearnerConfig(), reward=args.reward)
-    config = RunConfig(Schedule.constant(condition, args.episodes), learner, seed=args.seed)
+    config = RunConfig(
+        Schedule.constant(condition, args.episodes),
+        learner,
+        seed=args.seed,
+        record_activity=args.record_activity,
+    )
     directory = (
         Path(args.out)
         if args.out
@@ -213,6 +218,16 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def _activity(args: argparse.Namespace) -> int:
+    from gollum.viz.activity import run_activity
+
+    first, _, last = args.episodes.partition(":")
+    if not first.isdigit() or not (last or first).isdigit():
+        raise ValueError(f"--episodes expects A:B, got {args.episodes!r}")
+    print(f"figure: {run_activity(args.run_dir, int(first), int(last or first))}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
     from gollum.experiments.presets import ABLATIONS, EXPERIMENTS
@@ -259,6 +274,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--runs", default="runs", help="parent of the run directory")
     p.add_argument("--out", help="run directory (default: runs/learn__<condition>__<seed>__<time>)")
+    p.add_argument(
+        "--record-activity",
+        action="store_true",
+        help="keep every step's layer signals (for `gollum activity`)",
+    )
     set_arg(p)
 
     p = cmd("experiment", _experiment, "one of the paper's experiments, over seeds")
@@ -281,6 +301,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=200)
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     p.add_argument("--out", default="runs/compare_flat.json")
+
+    p = cmd("activity", _activity, "neural-activity figure of a stretch of a recorded run")
+    p.add_argument("run_dir")
+    p.add_argument("--episodes", required=True, help="A:B, e.g. 150:152")
 
     p = cmd("resume", _resume, "continue an interrupted run from its checkpoint")
     p.add_argument("run_dir")

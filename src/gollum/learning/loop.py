@@ -53,6 +53,8 @@ class RunConfig:
         seed: seed of the env reset and of the exploration noise.
         env_id: a registered Gymnasium env exposing ``set_condition``,
             ``get_state`` and ``set_state_from`` (``gollum/MORF-v0``).
+        record_activity: keep every step's layer signals (FB, I', I, C, B,
+            PM, M) in ``activity/episode_NNNNN.npz`` for activity figures.
     """
 
     schedule: Schedule
@@ -60,6 +62,7 @@ class RunConfig:
     network: NetworkConfig = field(default_factory=NetworkConfig)
     seed: int = 0
     env_id: str = "gollum/MORF-v0"
+    record_activity: bool = False
 
     def to_json(self) -> dict[str, Any]:
         """JSON-ready form."""
@@ -72,6 +75,7 @@ class RunConfig:
             "network": asdict(self.network),
             "seed": self.seed,
             "env_id": self.env_id,
+            "record_activity": self.record_activity,
         }
 
     @classmethod
@@ -89,6 +93,7 @@ class RunConfig:
             network=NetworkConfig(**net),
             seed=int(d["seed"]),
             env_id=d["env_id"],
+            record_activity=bool(d.get("record_activity", False)),
         )
 
 
@@ -150,9 +155,11 @@ def run_episode(run: Run) -> dict[str, Any]:
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
     learner.begin_episode(run.obs)
-    speeds, falls, carries = [], 0, 0
+    speeds, falls, carries, activity = [], 0, 0, []
     for _ in range(cfg.steps_per_episode):
         q = learner.act(run.obs)
+        if run.config.record_activity:
+            activity.append(learner.net.signals)
         run.obs, _, _, _, info = run.env.step(q)
         learner.reward(reward(cfg.reward, info))
         speeds.append(info["velocity"])
@@ -166,6 +173,9 @@ def run_episode(run: Run) -> dict[str, Any]:
         "frozen": "+".join(condition.frozen),
         "learn/speed_cm_s": 100.0 * float(np.mean(speeds)),
     }
+    if activity:
+        arrays = {k: np.array([a[k] for a in activity]) for k in activity[0]}
+        write_npz(run.directory / "activity" / f"episode_{e:05d}.npz", arrays, compressed=True)
     record.update(learner.end_episode())
     record["env/falls"] = falls
     record["env/carried_back"] = carries

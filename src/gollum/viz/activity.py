@@ -71,3 +71,31 @@ def plot_activity(
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+def run_activity(run_dir: str | Path, first: int, last: int, rate_hz: float = 20.0) -> Path:
+    """The layer signals of episodes ``first`` … ``last`` of a run recorded
+    with ``record_activity`` (Figure "method" for that stretch)."""
+    run_dir = Path(run_dir)
+    files = [run_dir / "activity" / f"episode_{e:05d}.npz" for e in range(first, last + 1)]
+    missing = [f.name for f in files if not f.exists()]
+    if missing:
+        raise FileNotFoundError(
+            f"{run_dir}: no recorded activity for {missing[0]} (run with --record-activity)"
+        )
+    parts = [dict(np.load(f)) for f in files]
+    n = max(p["C"].shape[1] for p in parts)
+    signals = {}
+    for key in parts[0]:
+        rows = [p[key] for p in parts]
+        if rows[0].ndim == 2 and rows[0].shape[1] != parts[0]["FB"].shape[1] and key != "M":
+            rows = [np.pad(r, ((0, 0), (0, n - r.shape[1]))) for r in rows]  # grown later
+        signals[key] = np.concatenate(rows)
+    if signals["FB"].shape[1] == 21:
+        signals["FB"] = signals["FB"][:, [0, 19, 20]]  # pitch, hue mean, hue std
+    return plot_activity(
+        signals,
+        run_dir / "figures" / f"activity_{first}-{last}.png",
+        rate_hz,
+        title=f"episodes {first}–{last}",
+    )
