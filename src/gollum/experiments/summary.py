@@ -6,8 +6,6 @@ import json
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
 from gollum.experiments.records import Records
 
 WINDOW = 10
@@ -55,8 +53,3 @@ def summarise(run_dir: str | Path) -> dict[str, Any]:
     }
     Path(run_dir, "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary
-
-
-def mean_reward(run_dir: str | Path, start: int, stop: int) -> float:
-    """Mean episode reward over episodes [start, stop) of a run."""
-    return float(np.mean(Records.load(run_dir).column("learn/reward")[start:stop]))

@@ -32,15 +32,3 @@ def supplementary_contribution(b: np.ndarray, w_pm: np.ndarray) -> np.ndarray:
     per_row = np.abs(w_pm[None, :, :] * b[:, None, :]).sum(axis=2)  # T × N: Σ_k |W[i,k] B_k|
     per = _per_subnetwork(per_row)
     return per / np.maximum(per.sum(axis=1, keepdims=True), 1e-12)
-
-
-def supplementary_matrix(b: np.ndarray, w_pm: np.ndarray) -> np.ndarray:
-    """K × K: share of |W_PM[i,k] B_k| from bases of subnetwork col into
-    premotor neurons of subnetwork row, averaged over time (Fig.
-    expsuplementarylearning)."""
-    b = np.atleast_2d(b)
-    n = w_pm.shape[0]
-    k = n // NEURONS_PER_SUBNETWORK
-    flows = np.abs(w_pm[None, :, :] * b[:, None, :]).mean(axis=0)  # N × N
-    blocks = flows.reshape(k, NEURONS_PER_SUBNETWORK, k, NEURONS_PER_SUBNETWORK).sum(axis=(1, 3))
-    return blocks / max(blocks.sum(), 1e-12)
