@@ -65,12 +65,9 @@ def plot_activity(
             ax.legend(loc="upper right", ncol=8, fontsize=7, frameon=False)
     axes[-1].set_xlabel("time (s)")
     fig.suptitle(title or "GOLLUM neural activity")
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    from gollum.viz.plots import save_figure
+
+    return save_figure(fig, Path(path))
 
 
 def run_activity(run_dir: str | Path, first: int, last: int, rate_hz: float = 20.0) -> Path:

@@ -15,7 +15,8 @@ from gollum.experiments.records import Records  # noqa: E402
 from gollum.network.structure import NEURONS_PER_SUBNETWORK  # noqa: E402
 
 
-def _save(fig, path: Path) -> Path:  # noqa: ANN001
+def save_figure(fig, path: Path) -> Path:  # noqa: ANN001
+    """Lay out, save as PNG (creating folders) and close ``fig``."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
@@ -60,7 +61,7 @@ def learning_curves(
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
     ax.legend(loc="upper left", fontsize=8)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def value_figure(rec: Records, path: Path) -> Path:
@@ -79,7 +80,7 @@ def value_figure(rec: Records, path: Path) -> Path:
     ax.legend(fontsize=8, loc="lower left")
     ax.grid(alpha=0.3)
     ax.set_title("value prediction and boundary (red: growth, orange: reuse)", fontsize=9)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def observation_figure(rec: Records, path: Path, sensors: tuple[str, ...] = ()) -> Path:
@@ -105,7 +106,7 @@ def observation_figure(rec: Records, path: Path, sensors: tuple[str, ...] = ()) 
         ax.grid(alpha=0.3)
     np.atleast_1d(axes)[0].legend(fontsize=7, loc="upper right")
     np.atleast_1d(axes)[-1].set_xlabel("episode")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def kappa_figure(kappa: np.ndarray, path: Path) -> Path:
@@ -119,7 +120,7 @@ def kappa_figure(kappa: np.ndarray, path: Path) -> Path:
     ax.set_xlabel("to neuron C_c")
     ax.set_ylabel("from neuron C_r")
     ax.set_title(f"κ ({n // NEURONS_PER_SUBNETWORK} subnetworks)", fontsize=9)
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def skills_figure(rec: Records, path: Path) -> Path:
@@ -138,7 +139,7 @@ def skills_figure(rec: Records, path: Path) -> Path:
         _mark_changes(ax, rec.changes())
     axes[0].legend(fontsize=7, loc="lower left", ncol=6)
     axes[1].set_xlabel("episode")
-    return _save(fig, path)
+    return save_figure(fig, path)
 
 
 def supplementary_matrix_figure(w_pm: np.ndarray, path: Path) -> Path:
@@ -157,4 +158,4 @@ def supplementary_matrix_figure(w_pm: np.ndarray, path: Path) -> Path:
     ax.set_xlabel("active skill (bases B)")
     ax.set_ylabel("patterns used (PM)")
     fig.colorbar(im, ax=ax, shrink=0.8)
-    return _save(fig, path)
+    return save_figure(fig, path)

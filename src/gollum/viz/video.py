@@ -66,12 +66,9 @@ def terrain_gallery(
         ax.imshow(frames[-1])
         ax.set_title(name)
         ax.axis("off")
-    fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
-    return path
+    from gollum.viz.plots import save_figure
+
+    return save_figure(fig, Path(path))
 
 
 def activity_strip(history: np.ndarray, height: int, width: int) -> np.ndarray:
