@@ -102,9 +102,13 @@ def _ratio_claims(runs: dict, out: list[str]) -> None:
         ratio = float(np.nanmean(list(a_.values()))) / max(abs(mean_before), 1e-9)
         p = _compare(a_, base_after) if ablation != "none" else ""
         out.append(f"| {label} | {paper} | {100 * ratio:.0f} % ({_fmt(a_)} / {_fmt(b_)}) | {p} |")
-    for exp, seg, paper in (("slopes", -1, "+40 %"), ("slopes-dysfunction", 4, "+60 %")):
+    cases = (
+        ("slopes", -1, "+40 %", "back on 0° after the slopes"),
+        ("slopes-dysfunction", 4, "+60 %", "10° slope + RF2 frozen"),
+    )
+    for exp, seg, paper, where in cases:
         a, b = runs.get((exp, "none")), runs.get((exp, "no-supplementary"))
-        label = f"supplementary learning gain, {exp} (segment {seg})"
+        label = f"supplementary learning gain, {where} (last 10 episodes)"
         if a and b:
             ra = _per_seed(a, lambda d, s=seg: _segment_reward(d, s, "last"))
             rb = _per_seed(b, lambda d, s=seg: _segment_reward(d, s, "last"))
@@ -213,6 +217,11 @@ def write_results(
         f"`{root}` (`gollum experiment NAME --ablation A --seeds N`). Values are "
         "mean [min, max] over seeds; rewards are the mean of 10 episodes; p is "
         "a t-test against the full method (paired by seed).",
+        "",
+        "Commands: `gollum experiment flat --seeds 5`; `gollum experiment slopes --ablation A "
+        "--seeds 5` for A in none, no-neurogenesis, no-supplementary, naive-init; "
+        "`gollum experiment slopes-dysfunction --ablation A --seeds 5` for A in none, "
+        "no-supplementary; `gollum experiment terrains --seeds 5`; then `gollum results`.",
         "",
         "| claim | paper | measured | p |",
         "|---|---|---|---|",
