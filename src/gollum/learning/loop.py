@@ -26,6 +26,7 @@ import numpy as np
 import gollum.envs  # noqa: F401 - registers the envs
 from gollum.atomic import write_npz
 from gollum.envs.conditions import Condition, Schedule
+from gollum.envs.morf import constants as morf
 from gollum.learning.config import LearnerConfig
 from gollum.learning.learner import GollumLearner
 from gollum.network import GollumNetwork, NetworkConfig
@@ -123,14 +124,12 @@ def _make_env(config: RunConfig) -> Any:
     ).unwrapped
 
 
-def _output_spec(env: Any):  # noqa: ANN202
-    from gollum.envs.morf import constants as morf
-
-    return morf.output_spec()
-
-
 def start(config: RunConfig, directory: str | Path) -> Run:
-    """A new run in ``directory`` (created; must not hold a run already)."""
+    """A new run in ``directory`` (created; must not hold a run already).
+
+    The motor layer uses MORF's output spec (joints, gains, standing posture,
+    limits); another robot needs its own spec here.
+    """
     directory = Path(directory)
     if (directory / CHECKPOINT).exists():
         raise FileExistsError(f"{directory} already holds a run; use resume()")
@@ -138,7 +137,7 @@ def start(config: RunConfig, directory: str | Path) -> Run:
     (directory / CONFIG).write_text(json.dumps(config.to_json(), indent=2) + "\n")
     env = _make_env(config)
     obs, _ = env.reset(seed=config.seed)
-    net = GollumNetwork(len(obs), _output_spec(env), config.network)
+    net = GollumNetwork(len(obs), morf.output_spec(), config.network)
     names = tuple(getattr(env, "observation_structure", {}) or ())
     learner = GollumLearner(net, config.learner, config.seed, names or None)
     net.reset(obs)

@@ -122,6 +122,7 @@ class MorfEnv(MujocoEnv):
         self._eq = {j: m.equality(f"freeze_{j}").id for j in K.JOINTS}
         self._lower, self._upper = m.actuator_ctrlrange.T.copy()
         self._frozen: dict[str, float] = {}
+        self._hold = np.full(len(K.JOINTS), np.nan)  # frozen angle per joint, NaN if free
         self._ground: Ground = apply_ground(m, get_terrain(terrain), slope_deg)
         self._new_renderer()
         self.observation_structure = {name: i for i, name in enumerate(OBSERVATION_NAMES)}
@@ -156,6 +157,13 @@ class MorfEnv(MujocoEnv):
             self.model.eq_data[self._eq[j], 0] = q
             self.data.eq_active[self._eq[j]] = 1
             self._frozen[j] = q
+        self._sync_hold()
+
+    def _sync_hold(self) -> None:
+        """Per-joint frozen angles (NaN = free), derived from ``_frozen``."""
+        self._hold[:] = np.nan
+        for j, q in self._frozen.items():
+            self._hold[K.JOINTS.index(j)] = q
 
     def _new_renderer(self) -> None:
         """A renderer that has uploaded the current ground texture and relief."""
@@ -192,6 +200,7 @@ class MorfEnv(MujocoEnv):
         self._frozen = {j: float(q) for j, q in state["frozen_at"].items()}
         for j, q in self._frozen.items():
             self.model.eq_data[self._eq[j], 0] = q
+        self._sync_hold()
         mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.STATE_SPEC)
         mujoco.mj_forward(self.model, self.data)
         mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.STATE_SPEC)
@@ -241,8 +250,8 @@ class MorfEnv(MujocoEnv):
     ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """act → simulate → observe → reward terms → events → info."""
         ctrl = np.clip(np.asarray(action, dtype=float), self._lower, self._upper)
-        for j, q in self._frozen.items():
-            ctrl[K.JOINTS.index(j)] = q  # the protected motor holds its angle
+        frozen = ~np.isnan(self._hold)
+        ctrl[frozen] = self._hold[frozen]  # the protected motors hold their angles
         s0, y0, _, psi0 = self._pose
         power = np.zeros(len(K.JOINTS))
         self.data.ctrl[:] = ctrl
@@ -274,7 +283,7 @@ class MorfEnv(MujocoEnv):
 
     def _observe(self) -> np.ndarray:
         pitch = np.arcsin(np.clip(self.data.xmat[self._trunk, 6], -1.0, 1.0))
-        flags = np.array([1.0 if j in self._frozen else 0.0 for j in K.JOINTS])
+        flags = (~np.isnan(self._hold)).astype(float)
         s, y, _, _ = self._pose
         hue_mean, hue_std = self._ground.camera.features(s, y)
         return np.concatenate([[pitch], flags, [hue_mean, hue_std]])
