@@ -90,7 +90,42 @@ def test_droq_actor_loss_uses_the_mean_of_the_critics():
     assert len(calls) == 1 and len(calls[0]) == 2
 
 
+def _replay_actions(model, normalize, steps):
+    """Joint targets of SB3's own deterministic predict over a rollout."""
+    from gollum.baselines.wrappers import ProprioceptiveObservation, stance_targets
+    from gollum.envs.morf.env import MorfEnv
+
+    env = ProprioceptiveObservation(MorfEnv())
+    obs, _ = env.reset(seed=0)
+    out = []
+    for _ in range(steps):
+        a, _ = model.predict(normalize(obs).astype(np.float32), deterministic=True)
+        out.append(stance_targets(a))
+        obs = env.step(out[-1])[0]
+    return np.array(out)
+
+
 @pytest.mark.slow
-def test_ppo_and_droq_run_at_a_tiny_budget():
-    assert len(ppo(episodes=10, seed=0)) == 10
-    assert len(droq(episodes=2, seed=0, utd=1)) == 2
+def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(tmp_path):
+    """The XAI rollout of a saved policy (read layer by layer, for the hidden
+    activity) acts exactly as stable-baselines3's predict, within the limits."""
+    from gollum.interpret.controllers import _load_dnn, rollout
+
+    assert len(ppo(episodes=10, seed=0, save=tmp_path / "ppo")) == 10
+    assert len(droq(episodes=2, seed=0, save=tmp_path / "droq", utd=1)) == 2
+    lo, hi = K.joint_limits()
+    for method, width in (("ppo", 64), ("droq", 256)):
+        trace = rollout(method, tmp_path / method)(0)
+        assert trace["hidden"].shape == (120, 2 * width)
+        assert trace["explain"].shape == (120, width)
+        assert np.all(trace["action"] >= lo - 1e-9) and np.all(trace["action"] <= hi + 1e-9)
+        policy, normalize = _load_dnn(tmp_path / method, method)
+        model = type("M", (), {"predict": policy.predict})
+        np.testing.assert_allclose(
+            trace["action"][:20], _replay_actions(model, normalize, 20), atol=1e-5
+        )
+
+
+def test_unknown_baseline_settings_are_refused():
+    with pytest.raises(ValueError, match="unknown settings"):
+        ppo(episodes=1, learning_rat=1e-3)

@@ -146,30 +146,52 @@ def test_explain_merge_retime_interpret(tmp_path, demo_dir):
     assert main(["merge", net, net, "--skills", "5", "--out", str(tmp_path / "x.npz")]) == 2
 
 
-def test_compare_at_a_tiny_budget(tmp_path):
+def test_tune_compare_and_interpret_at_a_tiny_budget(tmp_path):
+    """tune → compare --settings → interpret --compare on the saved controllers."""
+    tuned = tmp_path / "tune.json"
+    tiny = ["--methods", "gollum,cpg-rbf", "--episodes", "10", "--workers", "2"]
+    assert main(["tune", *tiny, "--seeds", "100", "--out", str(tuned)]) == 0
+    grid = json.loads(tuned.read_text())["methods"]
+    for entry in grid.values():
+        assert len(entry["trials"]) == 4 and entry["complete"]
+        best = max(entry["trials"], key=lambda t: t["score"])
+        assert entry["chosen"] == best["settings"]
+
     out = tmp_path / "cmp.json"
     assert (
-        main(
-            [
-                "compare",
-                "--methods",
-                "gollum,cpg-rbf",
-                "--seeds",
-                "2",
-                "--episodes",
-                "10",
-                "--workers",
-                "2",
-                "--out",
-                str(out),
-            ]
-        )
-        == 0
+        main(["compare", *tiny, "--seeds", "2", "--out", str(out), "--settings", str(tuned)]) == 0
     )
     result = json.loads(out.read_text())
     assert result["seeds"] == 2 and set(result["speed_cm_s"]) == {"gollum", "cpg-rbf"}
     assert set(result["speed_cm_s"]["gollum"]["10"]) == {"mean", "min", "max"}
+    assert result["settings"]["gollum"] == grid["gollum"]["chosen"]
     assert out.with_suffix(".png").exists()
+
+    saved = tmp_path / "cmp_controllers"
+    xai = tmp_path / "xai"
+    argv = ["interpret", "--compare", "--controllers", str(saved), "--methods", "gollum,cpg-rbf"]
+    assert main([*argv, "--seeds", "2", "--out", str(xai)]) == 0
+    metrics = json.loads((xai / "xai_compare.json").read_text())["metrics"]
+    assert set(metrics) == {"GOLLUM", "CPG-RBF"} and len(metrics["GOLLUM"]["sparsity"]) == 2
+    assert sorted(p.name for p in saved.iterdir()) == [
+        "cpg-rbf_seed0",
+        "cpg-rbf_seed1",
+        "gollum_seed0",
+        "gollum_seed1",
+    ]  # nothing trained again
+    assert main(["interpret", str(saved / "cpg-rbf_seed1")]) == 0
+    assert main(["interpret", str(tmp_path)]) == 2
+
+
+def test_an_interrupted_tuning_resumes_to_the_same_result(tmp_path):
+    from gollum.experiments.tuning import tune
+
+    out = tmp_path / "tune.json"
+    full = tune(("cpg-rbf",), (3,), episodes=8, workers=1, out=out)
+    cut = json.loads(out.read_text())
+    cut["methods"]["cpg-rbf"]["trials"][2]["last_speeds"] = {}
+    out.write_text(json.dumps(cut))
+    assert tune(("cpg-rbf",), (3,), episodes=8, workers=1, out=out) == full
 
 
 def test_recorded_activity_of_a_stretch_of_episodes(tmp_path):

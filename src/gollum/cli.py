@@ -188,33 +188,66 @@ def _interpret(args: argparse.Namespace) -> int:
     if args.compare:
         from gollum.interpret.compare import compare
 
-        result = compare(args.seeds, args.episodes, Path(args.out))
+        result = compare(
+            args.seeds,
+            args.episodes,
+            Path(args.out),
+            Path(args.controllers) if args.controllers else None,
+            tuple(args.methods.split(",")),
+        )
         for method, values in result["metrics"].items():
             means = {k: round(float(sum(v) / len(v)), 4) for k, v in values.items()}
             print(method, means)
         print(f"written: {Path(args.out) / 'xai_compare.json'}")
         return 0
     if not args.target:
-        raise ValueError("give a network or run directory, or --compare")
-    from gollum.interpret.metrics import as_dict, evaluate, gollum_rollout
+        raise ValueError("give a network, a run directory or a controller folder, or --compare")
+    from gollum.interpret.controllers import FILES, rollout
+    from gollum.interpret.metrics import as_dict, evaluate
 
     p = Path(args.target)
-    print(
-        json.dumps(
-            as_dict(evaluate(gollum_rollout(str(p / "network.npz" if p.is_dir() else p)))), indent=2
-        )
-    )
+    if p.is_file():
+        method, folder = "gollum", p.parent
+        if p.name != FILES["gollum"]:
+            raise ValueError(f"{p}: expected a {FILES['gollum']} or a folder")
+    else:
+        found = [m for m, f in FILES.items() if (p / f).exists()]
+        if not found:
+            raise FileNotFoundError(f"{p} holds none of {sorted(FILES.values())}")
+        method, folder = found[0], p
+    print(json.dumps({"method": method, **as_dict(evaluate(rollout(method, folder)))}, indent=2))
     return 0
 
 
 def _compare(args: argparse.Namespace) -> int:
     from gollum.experiments.compare import run_comparison
+    from gollum.experiments.tuning import chosen_settings
 
+    settings = chosen_settings(Path(args.settings)) if args.settings else None
+    if settings is not None:
+        print(f"settings from {args.settings}: {settings}")
     result = run_comparison(
-        tuple(args.methods.split(",")), args.seeds, args.episodes, args.workers, Path(args.out)
+        tuple(args.methods.split(",")),
+        args.seeds,
+        args.episodes,
+        args.workers,
+        Path(args.out),
+        settings=settings,
     )
     print(json.dumps(result["speed_cm_s"], indent=1))
     print(f"written: {args.out} and {Path(args.out).with_suffix('.png')}")
+    return 0
+
+
+def _tune(args: argparse.Namespace) -> int:
+    from gollum.experiments.tuning import table, tune
+
+    seeds = tuple(int(x) for x in args.seeds.split(","))
+    result = tune(
+        tuple(args.methods.split(",")), seeds, args.episodes, args.workers, Path(args.out)
+    )
+    print(table(result))
+    print(f"written: {args.out}")
     return 0
 
 
@@ -301,6 +334,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=200)
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     p.add_argument("--out", default="runs/compare_flat.json")
+    p.add_argument(
+        "--settings", help="a gollum tune JSON: each tuned method runs its chosen settings"
+    )
+
+    p = cmd("tune", _tune, "the same small grid search for every method (flat floor)")
+    p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
+    p.add_argument("--seeds", default="100,101", help="tuning seeds (not the comparison's 0…n−1)")
+    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--out", default="runs/tune_flat.json")
 
     p = cmd("activity", _activity, "neural-activity figure of a stretch of a recorded run")
     p.add_argument("run_dir")
@@ -342,11 +385,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tau", type=float, required=True)
     p.add_argument("--out", required=True)
 
-    p = cmd("interpret", _interpret, "XAI metrics of a network, or --compare GOLLUM vs CPG-RBF")
-    p.add_argument("target", nargs="?")
+    p = cmd("interpret", _interpret, "XAI metrics of a controller, or --compare all methods")
+    p.add_argument("target", nargs="?", help="network.npz, run dir, or a gollum compare folder")
     p.add_argument("--compare", action="store_true")
+    p.add_argument("--controllers", help="gollum compare's controllers (default: OUT/controllers)")
+    p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
     p.add_argument("--seeds", type=int, default=5)
-    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--episodes", type=int, default=200, help="training budget of missing ones")
     p.add_argument("--out", default="runs/interpret")
 
     p = cmd("sim", _sim, "drive the MORF robot with a fixed policy, optionally filmed")

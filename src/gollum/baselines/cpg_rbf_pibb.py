@@ -160,7 +160,9 @@ def initial_weights() -> np.ndarray:
     return np.zeros((3, N_KERNELS))
 
 
-def train(env, episodes: int, seed: int = 0, steps: int = 30, sigma0: float = 0.02) -> dict:  # noqa: ANN001
+def train(  # noqa: ANN001
+    env, episodes: int, seed: int = 0, steps: int = 30, sigma0: float = 0.02, h: float = 10.0
+) -> dict:
     """Learn with PI^BB on ``env`` for ``episodes`` rollouts back to back
     (no simulation reset, as GOLLUM); returns per-episode speeds (cm/s) and
     the final controller."""
@@ -168,7 +170,7 @@ def train(env, episodes: int, seed: int = 0, steps: int = 30, sigma0: float = 0.
     obs, _ = env.reset(seed=seed)
     weights = initial_weights()
     controller = CpgRbf(period=steps, weights=weights.copy())
-    pibb = PIBB(weights, sigma0)
+    pibb = PIBB(weights, sigma0, h=h)
     speeds: list[float] = []
     while len(speeds) < episodes:
         noises = pibb.ask(rng)[: episodes - len(speeds)]

@@ -19,6 +19,7 @@ target entropy −9 (−|A|/2, Walk in the Park), initial temperature 0.1
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -44,62 +45,124 @@ class EpisodeSpeeds(gym.Wrapper):
         return out
 
 
-def ppo(episodes: int, seed: int = 0, steps: int = 30) -> list[float]:
-    """Train DNN + PPO for ``episodes`` × ``steps``; per-episode speeds."""
+PPO_SETTINGS: dict[str, Any] = {
+    "batch_size": 100,
+    "n_epochs": 10,
+    "learning_rate": 3e-4,
+    "gamma": 0.95,
+    "gae_lambda": 0.95,
+    "clip_range": 0.2,
+    "log_std_init": -1.0,
+}
+"""PPO's settings (module docstring); ``n_steps`` is 10 episodes."""
+
+DROQ_SETTINGS: dict[str, Any] = {
+    "utd": 20,
+    "batch_size": 256,
+    "learning_rate": 3e-4,
+    "tau": 0.005,
+    "gamma": 0.99,
+    "target_entropy": -9.0,
+    "ent_coef": "auto_0.1",
+    "dropout_rate": 0.01,
+}
+"""DroQ's settings (module docstring); warm-up is 10 episodes."""
+
+
+def _settings(defaults: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
+    unknown = set(overrides) - set(defaults)
+    if unknown:
+        raise ValueError(f"unknown settings {sorted(unknown)}; known: {sorted(defaults)}")
+    return {**defaults, **overrides}
+
+
+def ppo(
+    episodes: int,
+    seed: int = 0,
+    steps: int = 30,
+    save: Path | None = None,
+    **overrides: Any,  # noqa: ANN401
+) -> list[float]:
+    """Train DNN + PPO for ``episodes`` × ``steps``; per-episode speeds.
+
+    ``overrides`` replace entries of :data:`PPO_SETTINGS`; ``save`` is a
+    folder that receives ``ppo.zip`` and the normalisation ``vecnormalize.pkl``.
+    """
     import torch
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
     torch.set_num_threads(1)  # one core per seed; seeds run in parallel
 
+    s = _settings(PPO_SETTINGS, overrides)
     env = EpisodeSpeeds(baseline_env(steps))
-    vec = VecNormalize(DummyVecEnv([lambda: env]), norm_obs=True, norm_reward=True, gamma=0.95)
+    vec = VecNormalize(
+        DummyVecEnv([lambda: env]), norm_obs=True, norm_reward=True, gamma=s["gamma"]
+    )
     rollout = 10 * steps
     model = PPO(
         "MlpPolicy",
         vec,
         n_steps=rollout,
-        batch_size=100,
-        n_epochs=10,
-        learning_rate=3e-4,
-        gamma=0.95,
-        gae_lambda=0.95,
-        clip_range=0.2,
+        batch_size=s["batch_size"],
+        n_epochs=s["n_epochs"],
+        learning_rate=s["learning_rate"],
+        gamma=s["gamma"],
+        gae_lambda=s["gae_lambda"],
+        clip_range=s["clip_range"],
         seed=seed,
         device="cpu",
         verbose=0,
-        policy_kwargs={"log_std_init": -1.0},
+        policy_kwargs={"log_std_init": s["log_std_init"]},
     )
     budget = episodes * steps
     model.learn(total_timesteps=budget - budget % rollout or rollout)
+    if save is not None:
+        save.mkdir(parents=True, exist_ok=True)
+        model.save(save / "ppo.zip")
+        vec.save(str(save / "vecnormalize.pkl"))
     return env.speeds[:episodes]
 
 
-def droq(episodes: int, seed: int = 0, steps: int = 30, utd: int = 20) -> list[float]:
-    """Train DNN + DroQ for ``episodes`` × ``steps``; per-episode speeds."""
+def droq(
+    episodes: int,
+    seed: int = 0,
+    steps: int = 30,
+    save: Path | None = None,
+    **overrides: Any,  # noqa: ANN401
+) -> list[float]:
+    """Train DNN + DroQ for ``episodes`` × ``steps``; per-episode speeds.
+
+    ``overrides`` replace entries of :data:`DROQ_SETTINGS`; ``save`` is a
+    folder that receives ``droq.zip``.
+    """
     import torch
 
     from gollum.baselines.droq import DroQ, DroQPolicy
 
     torch.set_num_threads(1)
 
+    s = _settings(DROQ_SETTINGS, overrides)
     env = EpisodeSpeeds(baseline_env(steps))
     model = DroQ(
         DroQPolicy,
         env,
-        learning_starts=min(300, episodes * steps // 2),
-        gradient_steps=utd,
-        policy_delay=utd,
-        batch_size=256,
-        learning_rate=3e-4,
-        tau=0.005,
-        gamma=0.99,
-        target_entropy=-9.0,
-        ent_coef="auto_0.1",
+        learning_starts=min(10 * steps, episodes * steps // 2),
+        gradient_steps=s["utd"],
+        policy_delay=s["utd"],
+        batch_size=s["batch_size"],
+        learning_rate=s["learning_rate"],
+        tau=s["tau"],
+        gamma=s["gamma"],
+        target_entropy=s["target_entropy"],
+        ent_coef=s["ent_coef"],
         seed=seed,
         device="cpu",
         verbose=0,
-        policy_kwargs={"net_arch": [256, 256], "dropout_rate": 0.01},
+        policy_kwargs={"net_arch": [256, 256], "dropout_rate": s["dropout_rate"]},
     )
     model.learn(total_timesteps=episodes * steps)
+    if save is not None:
+        save.mkdir(parents=True, exist_ok=True)
+        model.save(save / "droq.zip")
     return env.speeds[:episodes]

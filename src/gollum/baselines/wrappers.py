@@ -22,17 +22,21 @@ import numpy as np
 from gollum.envs.morf import constants as K
 
 
+def stance_targets(action: np.ndarray) -> np.ndarray:
+    """Joint targets q = clip(q₀ + a, limits) of an action a ∈ [−1, 1]^18."""
+    lo, hi = K.joint_limits()
+    return np.clip(K.standing_pose() + np.asarray(action, dtype=float), lo, hi)
+
+
 class StanceActions(gym.ActionWrapper):
     """a ∈ [−1, 1]^18 → q = clip(q₀ + a, limits)."""
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (len(K.JOINTS),), np.float32)
-        self._q0 = K.standing_pose()
-        self._lo, self._hi = K.joint_limits()
 
     def action(self, action: np.ndarray) -> np.ndarray:
-        return np.clip(self._q0 + np.asarray(action, dtype=float), self._lo, self._hi)
+        return stance_targets(action)
 
 
 class ProprioceptiveObservation(gym.ObservationWrapper):

@@ -24,45 +24,101 @@ MARKS = (100, 200)
 WINDOW = 10
 
 
-def speeds(method: str, seed: int, episodes: int) -> list[float]:
-    """Per-episode forward speed (cm/s) of one training run."""
+def speeds(
+    method: str,
+    seed: int,
+    episodes: int,
+    save: Path | None = None,
+    settings: dict[str, Any] | None = None,
+) -> list[float]:
+    """Per-episode forward speed (cm/s) of one training run.
+
+    ``settings`` override the method's defaults (GOLLUM: LearnerConfig
+    fields; CPG-RBF: ``sigma0``, ``h``; PPO/DroQ: their settings dicts).
+    ``save`` is a folder that receives the trained controller
+    (:func:`gollum.interpret.controllers.load` reads it back).
+    """
+    settings = dict(settings or {})
     if method == "gollum":
         from gollum.envs.conditions import Condition, Schedule
+        from gollum.learning.config import LearnerConfig
         from gollum.learning.loop import RunConfig, run_episode, start
+        from gollum.network import save as save_network
 
+        config = RunConfig(
+            Schedule.constant(Condition(), episodes), LearnerConfig(**settings), seed=seed
+        )
         with tempfile.TemporaryDirectory() as tmp:
-            run = start(RunConfig(Schedule.constant(Condition(), episodes), seed=seed), tmp)
-            return [run_episode(run)["learn/speed_cm_s"] for _ in range(episodes)]
+            run = start(config, tmp)
+            v = [run_episode(run)["learn/speed_cm_s"] for _ in range(episodes)]
+            if save is not None:
+                save.mkdir(parents=True, exist_ok=True)
+                save_network(run.learner.net, save / "network.npz")
+            return v
     if method == "cpg-rbf":
         from gollum.baselines.cpg_rbf_pibb import train
         from gollum.envs.morf.env import MorfEnv
 
-        return list(train(MorfEnv(), episodes, seed)["speeds"])
+        out = train(MorfEnv(), episodes, seed, **settings)
+        if save is not None:
+            save.mkdir(parents=True, exist_ok=True)
+            np.savez(save / "cpg_rbf.npz", weights=out["controller"].weights)
+        return list(out["speeds"])
     if method == "ppo":
         from gollum.baselines.deep import ppo
 
-        return ppo(episodes, seed)
+        return ppo(episodes, seed, save=save, **settings)
     if method == "droq":
         from gollum.baselines.deep import droq
 
-        return droq(episodes, seed)
+        return droq(episodes, seed, save=save, **settings)
     raise ValueError(f"unknown method {method!r}; choose from {list(METHODS)}")
 
 
-def _job(args: tuple[str, int, int]) -> tuple[str, int, list[float]]:
-    method, seed, episodes = args
-    return method, seed, speeds(method, seed, episodes)
+Job = tuple[str, int, int, "Path | None", dict[str, Any]]
+
+
+def _job(args: Job) -> tuple[str, int, list[float]]:
+    method, seed, episodes, save, settings = args
+    return method, seed, speeds(method, seed, episodes, save, settings)
+
+
+def controller_dir(root: Path, method: str, seed: int) -> Path:
+    """Where the trained controller of (method, seed) is kept."""
+    return root / f"{method}_seed{seed}"
 
 
 def run_comparison(
-    methods: tuple[str, ...], seeds: int, episodes: int, workers: int, out: Path
+    methods: tuple[str, ...],
+    seeds: int | list[int],
+    episodes: int,
+    workers: int,
+    out: Path,
+    controllers: Path | None = None,
+    settings: dict[str, dict[str, Any]] | None = None,
 ) -> dict[str, Any]:
-    """Run every (method, seed); write ``out`` (JSON) and a figure beside it."""
+    """Run every (method, seed); write ``out`` (JSON) and a figure beside it.
+
+    ``seeds`` is a count (0…n−1) or a list; ``controllers`` (default: the
+    folder ``<out stem>_controllers`` beside ``out``) receives every trained
+    controller, for ``gollum interpret --compare --controllers``;
+    ``settings`` (method → overrides, e.g. the ``chosen`` ones of
+    :mod:`gollum.experiments.tuning`) are recorded in ``out``. With ``out``
+    already holding finished seeds of other methods, those are kept.
+    """
+    settings = settings or {}
     for m in methods:
         if m not in METHODS:
             raise ValueError(f"unknown method {m!r}; choose from {list(METHODS)}")
-    jobs = [(m, s, episodes) for m in methods for s in range(seeds)]
-    curves: dict[str, dict[int, list[float]]] = {m: {} for m in methods}
+    seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
+    root = controllers or out.with_name(out.stem + "_controllers")
+    slowest_first = sorted(methods, key=lambda m: -METHODS.index(m))
+    jobs: list[Job] = [
+        (m, s, episodes, controller_dir(root, m, s), settings.get(m, {}))
+        for m in slowest_first
+        for s in seed_list
+    ]
+    curves = _previous(out, episodes, methods)
     result: dict[str, Any] = {}
     with Pool(workers) as pool:
         for m, s, v in pool.imap_unordered(_job, jobs):
@@ -71,15 +127,36 @@ def run_comparison(
                 f"done: {m} seed {s}: last {WINDOW} episodes {np.mean(v[-WINDOW:]):.2f} cm/s",
                 flush=True,
             )
-            result = _write(curves, episodes, out)  # partial results survive a stop
+            result = _write(curves, episodes, out, settings)  # partial results survive a stop
     return result
 
 
-def _write(curves: dict[str, dict[int, list[float]]], episodes: int, out: Path) -> dict[str, Any]:
+def _previous(
+    out: Path, episodes: int, methods: tuple[str, ...]
+) -> dict[str, dict[int, list[float]]]:
+    """Curves of ``out``'s methods not rerun now (same budget), plus empty rows."""
+    curves: dict[str, dict[int, list[float]]] = {m: {} for m in methods}
+    if out.exists():
+        old = json.loads(out.read_text())
+        if old.get("episodes") == episodes and "curves" in old:
+            for m, per_seed in old["curves"].items():
+                if m not in methods:
+                    curves[m] = {int(s): v for s, v in per_seed.items()}
+    return curves
+
+
+def _write(
+    curves: dict[str, dict[int, list[float]]],
+    episodes: int,
+    out: Path,
+    settings: dict[str, dict[str, Any]],
+) -> dict[str, Any]:
     """Summarise the finished (method, seed) runs and write JSON and figure."""
     arrays = {m: np.array([c[s] for s in sorted(c)]) for m, c in curves.items() if c}
     result = summarise(arrays, min(len(a) for a in arrays.values()), episodes)
     result["seeds_per_method"] = {m: sorted(c) for m, c in curves.items()}
+    result["curves"] = {m: {str(s): c[s] for s in sorted(c)} for m, c in curves.items()}
+    result["settings"] = {m: settings.get(m, {}) for m in curves}
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=2) + "\n")
     figure(arrays, out.with_suffix(".png"))

@@ -1,51 +1,85 @@
-"""``gollum interpret --compare``: the XAI metrics of GOLLUM and CPG-RBF over seeds
-(paper Fig. interpretation d–g), with t-tests. DNN + PPO / DroQ controllers
-join the comparison once their trained policies are saved by the baselines
-runner (see docs/interpretability.md)."""
+"""``gollum interpret --compare``: the XAI metrics of GOLLUM, CPG-RBF + PI^BB,
+DNN + PPO and DNN + DroQ over seeds (paper Fig. interpretation d–g), with
+t-tests against GOLLUM.
+
+The controllers are the ones ``gollum compare`` saves (one folder per
+method and seed); any that is missing is trained here first (200 flat
+episodes by default), so ``--methods gollum,cpg-rbf`` works from nothing.
+"""
 
 from __future__ import annotations
 
 import json
-import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 from scipy import stats
 
-from gollum.baselines.cpg_rbf_pibb import train as train_cpg_rbf
-from gollum.envs.conditions import Condition, Schedule
-from gollum.envs.morf.env import MorfEnv
-from gollum.interpret.metrics import as_dict, cpg_rbf_rollout, evaluate, gollum_rollout
-from gollum.learning.loop import RunConfig, learn
+from gollum.experiments.compare import METHODS, controller_dir, speeds
+from gollum.interpret.controllers import FILES, rollout
+from gollum.interpret.metrics import as_dict, evaluate
 
 FIELDS = ("sparsity", "tree_depth", "tree_nodes", "fidelity_mse")
+NAMES = {"gollum": "GOLLUM", "cpg-rbf": "CPG-RBF", "ppo": "DNN+PPO", "droq": "DNN+DroQ"}
 
 
-def metrics_for_seed(seed: int, episodes: int) -> dict[str, dict[str, float]]:
-    """Train both controllers on the flat floor; their metrics."""
-    with tempfile.TemporaryDirectory() as tmp:
-        learn(RunConfig(Schedule.constant(Condition(), episodes), seed=seed), tmp, progress=False)
-        gollum = as_dict(evaluate(gollum_rollout(str(Path(tmp) / "network.npz"))))
-    weights = train_cpg_rbf(MorfEnv(), episodes, seed)["controller"].weights
-    return {"GOLLUM": gollum, "CPG-RBF": as_dict(evaluate(cpg_rbf_rollout(weights)))}
+def ensure_controller(method: str, seed: int, episodes: int, root: Path) -> Path:
+    """The folder of (method, seed) under ``root``, trained first if missing."""
+    folder = controller_dir(root, method, seed)
+    if not (folder / FILES[method]).exists():
+        print(f"training {method} seed {seed} ({episodes} episodes)", flush=True)
+        speeds(method, seed, episodes, save=folder)
+    return folder
 
 
-def compare(seeds: int, episodes: int, out: Path) -> dict:
-    """Metrics per method over seeds, t-tests GOLLUM vs each; JSON + figure."""
-    runs = [metrics_for_seed(s, episodes) for s in range(seeds)]
-    methods = list(runs[0])
-    table: dict = {m: {f: [r[m][f] for r in runs] for f in FIELDS} for m in methods}
+def compare(
+    seeds: int,
+    episodes: int,
+    out: Path,
+    controllers: Path | None = None,
+    methods: tuple[str, ...] = METHODS,
+) -> dict:
+    """Metrics per method over seeds 0…n−1, t-tests GOLLUM vs each; JSON + figure."""
+    if "gollum" not in methods:
+        raise ValueError("the comparison is against GOLLUM: include 'gollum' in methods")
+    for m in methods:
+        if m not in METHODS:
+            raise ValueError(f"unknown method {m!r}; choose from {list(METHODS)}")
+    root = controllers or out / "controllers"
+    table: dict = {}
+    for m in methods:
+        runs = []
+        for s in range(seeds):
+            runs.append(as_dict(evaluate(rollout(m, ensure_controller(m, s, episodes, root)))))
+            print(f"{NAMES[m]} seed {s}: {runs[-1]}", flush=True)
+        table[NAMES[m]] = {f: [r[f] for r in runs] for f in FIELDS}
     tests: dict[str, dict[str, float]] = {}
-    for m in methods[1:]:
-        tests[m] = {}
+    for name in list(table)[1:]:
+        tests[name] = {}
         for f in FIELDS:
-            a, b = table["GOLLUM"][f], table[m][f]
-            tests[m][f] = float(stats.ttest_ind(a, b).pvalue) if seeds > 1 else float("nan")
-    result = {"seeds": seeds, "episodes": episodes, "metrics": table, "p_vs_gollum": tests}
+            a, b = table["GOLLUM"][f], table[name][f]
+            tests[name][f] = _ttest(a, b)
+    result = {
+        "seeds": seeds,
+        "episodes": episodes,
+        "controllers": str(root),
+        "metrics": table,
+        "p_vs_gollum": tests,
+    }
     out.mkdir(parents=True, exist_ok=True)
     (out / "xai_compare.json").write_text(json.dumps(result, indent=2) + "\n")
     _figure(table, out / "xai_compare.png")
     return result
+
+
+def _ttest(a: list[float], b: list[float]) -> float:
+    """Two-sided t-test p; NaN where it is undefined (n < 2, no variance)."""
+    if min(len(a), len(b)) < 2 or np.ptp(a + b) == 0:
+        return float("nan")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # near-constant samples
+        return float(stats.ttest_ind(a, b).pvalue)
 
 
 def _figure(table: dict, path: Path) -> Path:

@@ -9,10 +9,12 @@ One protocol for every controller (paper §Interpretation, Fig. interpretation d
   delayed) kernel neurons; a DNN its hidden units.
 - **Decision tree** (scikit-learn ``DecisionTreeRegressor``) from the layer
   that feeds the motor output (GOLLUM B, CPG-RBF kernels, DNN last hidden
-  layer) to the 18 joint targets. Its size is the smallest depth (1…16)
-  whose fidelity R² on the fit rollout reaches 0.95; reported: depth, node
-  count, and the fidelity error (MSE between the controller's and the tree's
-  joint targets) on the test rollout.
+  layer) to the 18 joint targets. Its size is the fewest leaves (grown
+  best-first) whose fidelity R² on the fit rollout reaches 0.95; reported:
+  depth, node count, and the fidelity error (MSE between the controller's
+  and the tree's joint targets) on the test rollout.
+
+The rollouts of each kind of controller: :mod:`gollum.interpret.controllers`.
 """
 
 from __future__ import annotations
@@ -47,15 +49,16 @@ def sparsity(hidden: np.ndarray) -> tuple[float, float]:
 
 
 def fit_tree(fit: Trace, test: Trace, seed: int = 0) -> tuple[int, int, float]:
-    """(depth, nodes, test MSE) of the smallest tree with fit R² ≥ 0.95."""
+    """(depth, nodes, test MSE) of the tree with the fewest leaves whose fit
+    R² reaches 0.95 (grown best-first, one split at a time)."""
     from sklearn.tree import DecisionTreeRegressor
 
+    x, y = fit["explain"], fit["action"]
     tree = None
-    for depth in range(1, 17):
-        tree = DecisionTreeRegressor(max_depth=depth, random_state=seed)
-        tree.fit(fit["explain"], fit["action"])
-        if tree.score(fit["explain"], fit["action"]) >= TARGET_R2:
-            break
+    for leaves in range(2, len(x) + 1):
+        tree = DecisionTreeRegressor(max_leaf_nodes=leaves, random_state=seed).fit(x, y)
+        if tree.score(x, y) >= TARGET_R2 or tree.get_n_leaves() < leaves:
+            break  # reached the criterion, or no split is left
     assert tree is not None
     predicted = tree.predict(test["explain"]).reshape(test["action"].shape)
     mse = float(np.mean((predicted - test["action"]) ** 2))
@@ -70,48 +73,8 @@ def evaluate(rollout: Callable[[int], Trace]) -> XaiMetrics:
     return XaiMetrics(s, share, depth, nodes, mse)
 
 
-def gollum_rollout(net_path: str, steps: int = 120) -> Callable[[int], Trace]:
-    """Rollouts of a saved GOLLUM network on the flat floor."""
-    from gollum.envs.morf.env import MorfEnv
-    from gollum.network import load
-
-    def run(index: int) -> Trace:
-        net, env = load(net_path), MorfEnv()
-        obs, _ = env.reset(seed=index)
-        for _ in range(index * 7):  # the test rollout starts at another phase
-            obs = env.step(net.step(obs))[0]
-        rows = []
-        for _ in range(steps):
-            q = net.step(obs)
-            s = net.signals
-            rows.append((np.concatenate([s["C"], s["B"], s["PM"]]), s["B"], q))
-            obs = env.step(q)[0]
-        return _trace(rows)
-
-    return run
-
-
-def cpg_rbf_rollout(weights: np.ndarray, steps: int = 120) -> Callable[[int], Trace]:
-    """Rollouts of a CPG-RBF controller with ``weights`` (3 × 20)."""
-    from gollum.baselines.cpg_rbf_pibb import CpgRbf
-    from gollum.envs.morf.env import MorfEnv
-
-    def run(index: int) -> Trace:
-        c, env = CpgRbf(weights=weights.copy()), MorfEnv()
-        obs, _ = env.reset(seed=index)
-        for _ in range(index * 7):
-            obs = env.step(c.step(obs))[0]
-        rows = []
-        for _ in range(steps):
-            q = c.step(obs)
-            rows.append((np.concatenate([c.o, c.activity]), c.activity, q))
-            obs = env.step(q)[0]
-        return _trace(rows)
-
-    return run
-
-
-def _trace(rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> Trace:
+def trace(rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> Trace:
+    """A Trace from rows (hidden, tree inputs, joint targets), one per step."""
     return {
         k: np.array([r[i] for r in rows]) for i, k in enumerate(("hidden", "explain", "action"))
     }

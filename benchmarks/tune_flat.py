@@ -1,0 +1,33 @@
+"""Fair tuning on the flat floor: the same 4-trial grid for every method.
+
+Writes ``benchmarks/results/tune_flat.json`` (per method: the trials, their
+per-seed last-10-episode speeds and scores, and ``chosen``). Resumes: runs
+already in the JSON are skipped. DroQ trials cost ≈ 16 CPU minutes a seed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from gollum.experiments.compare import METHODS
+from gollum.experiments.tuning import TUNING_SEEDS, table, tune
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, default=Path("benchmarks/results/tune_flat.json"))
+    parser.add_argument("--methods", default=",".join(METHODS))
+    parser.add_argument("--seeds", default=",".join(map(str, TUNING_SEEDS)))
+    parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    args = parser.parse_args()
+    seeds = tuple(int(s) for s in args.seeds.split(","))
+    print(
+        table(tune(tuple(args.methods.split(",")), seeds, args.episodes, args.workers, args.json))
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,124 @@
+"""Fair tuning: the same small grid-search budget for every method.
+
+The paper tuned each method by grid search. Here every method gets the same
+number of trials (:data:`GRIDS`: two settings × two values around its
+published or default setting, the default included) on the same tuning
+seeds — distinct from the comparison's seeds 0…n−1 — at the comparison's
+budget. A trial's score is the mean forward speed of its last 10 episodes,
+averaged over the tuning seeds; the best trial's settings are ``chosen``
+and ``gollum compare --settings`` runs with them.
+
+Every finished (method, trial, seed) is written at once and skipped when the
+same command runs again, so a stopped search resumes where it was.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from multiprocessing import Pool
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gollum.experiments.compare import METHODS, WINDOW, Job, _job
+
+GRIDS: dict[str, dict[str, tuple[Any, ...]]] = {
+    # LearnerConfig: this project's default σ₀ / step scale, and the authors'
+    "gollum": {"primary_sigma": (0.05, 0.03), "step_scale": (6e-5, 2e-4)},
+    # PI^BB: the published σ₀ 0.02 and temperature h 10, and twice each
+    "cpg-rbf": {"sigma0": (0.02, 0.04), "h": (10.0, 20.0)},
+    # PPO: learning rate and initial log-std (module gollum.baselines.deep)
+    "ppo": {"learning_rate": (3e-4, 1e-3), "log_std_init": (-1.0, -0.5)},
+    # DroQ: learning rate and target entropy (−|A|/2 and −|A|)
+    "droq": {"learning_rate": (3e-4, 1e-3), "target_entropy": (-9.0, -18.0)},
+}
+TUNING_SEEDS = (100, 101)
+
+
+def trials(method: str) -> list[dict[str, Any]]:
+    """The grid of ``method`` as a list of settings (the default first)."""
+    if method not in GRIDS:
+        raise ValueError(f"unknown method {method!r}; choose from {list(METHODS)}")
+    names = list(GRIDS[method])
+    return [dict(zip(names, v, strict=True)) for v in itertools.product(*GRIDS[method].values())]
+
+
+def _load(out: Path, episodes: int) -> dict[str, Any]:
+    if out.exists():
+        old = json.loads(out.read_text())
+        if old.get("episodes") == episodes:
+            return old
+    return {"episodes": episodes, "window": WINDOW, "methods": {}}
+
+
+def tune(
+    methods: tuple[str, ...],
+    seeds: tuple[int, ...] = TUNING_SEEDS,
+    episodes: int = 200,
+    workers: int = 1,
+    out: Path = Path("runs/tune_flat.json"),
+) -> dict[str, Any]:
+    """Run the grid of every method on ``seeds``; write ``out`` after each run."""
+    result = _load(out, episodes)
+    jobs: list[Job] = []
+    for m in methods:
+        entry = result["methods"].setdefault(
+            m, {"trials": [{"settings": t, "last_speeds": {}} for t in trials(m)]}
+        )
+        for t in entry["trials"]:
+            jobs += [
+                (m, s, episodes, None, t["settings"])
+                for s in seeds
+                if str(s) not in t["last_speeds"]
+            ]
+    with Pool(workers) as pool:
+        for m, s, v, settings in pool.imap_unordered(_tuning_job, jobs):
+            trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
+            trial["last_speeds"][str(s)] = float(np.mean(v[-WINDOW:]))
+            print(
+                f"done: {m} {settings} seed {s}: {trial['last_speeds'][str(s)]:.2f} cm/s",
+                flush=True,
+            )
+            _score(result, seeds)
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(json.dumps(result, indent=2) + "\n")
+    _score(result, seeds)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps(result, indent=2) + "\n")
+    return result
+
+
+def _tuning_job(job: Job) -> tuple[str, int, list[float], dict[str, Any]]:
+    m, s, v = _job(job)
+    return m, s, v, job[4]
+
+
+def _score(result: dict[str, Any], seeds: tuple[int, ...]) -> None:
+    """Each trial's score (mean over the seeds run) and each method's best."""
+    for entry in result["methods"].values():
+        for t in entry["trials"]:
+            done = [t["last_speeds"][str(s)] for s in seeds if str(s) in t["last_speeds"]]
+            t["score"] = float(np.mean(done)) if done else None
+            t["complete"] = len(done) == len(seeds)
+        scored = [t for t in entry["trials"] if t["complete"]]
+        entry["complete"] = len(scored) == len(entry["trials"])
+        entry["chosen"] = max(scored, key=lambda t: t["score"])["settings"] if scored else None
+
+
+def chosen_settings(path: Path) -> dict[str, dict[str, Any]]:
+    """method → chosen settings of a tuning file (methods fully tuned only)."""
+    result = json.loads(Path(path).read_text())
+    return {m: e["chosen"] for m, e in result["methods"].items() if e.get("complete")}
+
+
+def table(result: dict[str, Any]) -> str:
+    """The trials of every method as text, the chosen one marked."""
+    lines = [f"{'method':8s} {'settings':48s} {'score (cm/s)':>12s}"]
+    for m, entry in result["methods"].items():
+        for t in entry["trials"]:
+            mark = " <- chosen" if t["settings"] == entry.get("chosen") else ""
+            score = "-" if t.get("score") is None else f"{t['score']:.2f}"
+            lines.append(f"{m:8s} {json.dumps(t['settings']):48s} {score:>12s}{mark}")
+    return "\n".join(lines)

@@ -1,0 +1,160 @@
+"""Trained controllers as XAI rollouts (the protocol of :mod:`gollum.interpret.metrics`).
+
+Every controller of ``gollum compare`` is saved in a folder
+``<method>_seed<s>/`` (:func:`gollum.experiments.compare.controller_dir`):
+
+- GOLLUM ``network.npz``; hidden = C, B, PM; tree inputs = B.
+- CPG-RBF ``cpg_rbf.npz`` (3 × 20 weights); hidden = the 2 CPG and 40
+  kernel neurons; tree inputs = the 40 kernels.
+- DNN + PPO ``ppo.zip`` + ``vecnormalize.pkl``; DNN + DroQ ``droq.zip``;
+  hidden = both hidden layers of the policy (actor) network; tree inputs =
+  the last hidden layer. The deterministic action (PPO: the Gaussian's
+  mean, clipped; DroQ: tanh of the mean) is mapped to joint targets as in
+  training (standing posture + action, clipped to the limits).
+
+A rollout ``rollout(index)`` walks 120 control steps on the flat floor
+without learning, after ``7 · index`` warm-up steps (so the test rollout,
+index 1, starts at another phase of the gait).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gollum.interpret.metrics import Trace, trace
+
+STEPS = 120
+OFFSET = 7
+FILES = {
+    "gollum": "network.npz",
+    "cpg-rbf": "cpg_rbf.npz",
+    "ppo": "ppo.zip",
+    "droq": "droq.zip",
+}
+
+Rollout = Callable[[int], Trace]
+Step = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
+"""observation → (hidden, tree inputs, joint targets)."""
+
+
+def _walk(make: Callable[[], tuple[Any, Step]], index: int, steps: int) -> Trace:
+    env, step = make()
+    obs, _ = env.reset(seed=index)
+    for _ in range(index * OFFSET):
+        obs = env.step(step(obs)[2])[0]
+    rows = []
+    for _ in range(steps):
+        row = step(obs)
+        rows.append(row)
+        obs = env.step(row[2])[0]
+    return trace(rows)
+
+
+def gollum_rollout(net_path: str | Path, steps: int = STEPS) -> Rollout:
+    """Rollouts of a saved GOLLUM network."""
+    from gollum.envs.morf.env import MorfEnv
+    from gollum.network import load
+
+    def make() -> tuple[Any, Step]:
+        net = load(net_path)
+
+        def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            q = net.step(obs)
+            s = net.signals
+            return np.concatenate([s["C"], s["B"], s["PM"]]), s["B"], q
+
+        return MorfEnv(), step
+
+    return lambda index: _walk(make, index, steps)
+
+
+def cpg_rbf_rollout(weights: np.ndarray, steps: int = STEPS) -> Rollout:
+    """Rollouts of a CPG-RBF controller with ``weights`` (3 × 20)."""
+    from gollum.baselines.cpg_rbf_pibb import CpgRbf
+    from gollum.envs.morf.env import MorfEnv
+
+    def make() -> tuple[Any, Step]:
+        c = CpgRbf(weights=np.array(weights, dtype=float))
+
+        def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            q = c.step(obs)
+            return np.concatenate([c.o, c.activity]), c.activity, q
+
+        return MorfEnv(), step
+
+    return lambda index: _walk(make, index, steps)
+
+
+def _layers(sequential: Any, x: Any) -> tuple[Any, list[np.ndarray]]:  # noqa: ANN401
+    """Run an MLP ``Sequential``; its output and every activation layer's output."""
+    from torch import nn
+
+    hidden = []
+    for module in sequential:
+        x = module(x)
+        if not isinstance(module, nn.Linear):
+            hidden.append(x.detach().numpy()[0].copy())
+    return x, hidden
+
+
+def dnn_rollout(folder: str | Path, method: str, steps: int = STEPS) -> Rollout:
+    """Rollouts of a saved DNN + PPO or DNN + DroQ policy."""
+    import torch
+
+    from gollum.baselines.wrappers import ProprioceptiveObservation, stance_targets
+    from gollum.envs.morf.env import MorfEnv
+
+    policy, normalize = _load_dnn(Path(folder), method)
+
+    def make() -> tuple[Any, Step]:
+        def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+            x = torch.as_tensor(normalize(obs), dtype=torch.float32)[None]
+            with torch.no_grad():
+                if method == "ppo":
+                    latent, hidden = _layers(policy.mlp_extractor.policy_net, x)
+                    a = np.clip(policy.action_net(latent).numpy()[0], -1.0, 1.0)
+                else:
+                    latent, hidden = _layers(policy.actor.latent_pi, x)
+                    a = torch.tanh(policy.actor.mu(latent)).numpy()[0]
+            return np.concatenate(hidden), hidden[-1], stance_targets(a)
+
+        # the policy sees the training observation; the env takes joint targets
+        return ProprioceptiveObservation(MorfEnv()), step
+
+    return lambda index: _walk(make, index, steps)
+
+
+def _load_dnn(folder: Path, method: str) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
+    """(SB3 policy, observation normalisation) of a saved PPO/DroQ model."""
+    if method == "ppo":
+        import pickle
+
+        from stable_baselines3 import PPO
+
+        with open(folder / "vecnormalize.pkl", "rb") as f:
+            vec = pickle.load(f)  # noqa: S301 -- our own file, written by gollum compare
+        vec.training = False
+        return PPO.load(folder / "ppo.zip", device="cpu").policy, vec.normalize_obs
+    from gollum.baselines.droq import DroQ
+
+    return DroQ.load(folder / "droq.zip", device="cpu").policy, lambda obs: obs
+
+
+def rollout(method: str, folder: str | Path) -> Rollout:
+    """The rollout of the controller saved in ``folder`` by ``gollum compare``."""
+    folder = Path(folder)
+    if method not in FILES:
+        raise ValueError(f"unknown method {method!r}; choose from {list(FILES)}")
+    path = folder / FILES[method]
+    if not path.exists():
+        raise FileNotFoundError(f"no {FILES[method]} in {folder} (write it with gollum compare)")
+    if method == "gollum":
+        return gollum_rollout(path)
+    if method == "cpg-rbf":
+        with np.load(path) as f:
+            return cpg_rbf_rollout(f["weights"])
+    return dnn_rollout(folder, method)
