@@ -89,6 +89,7 @@ def test_experiment_over_seeds_and_results(tmp_path):
                 "2",
                 "--runs",
                 str(runs),
+                "--record-activity",
             ]
         )
         == 0
@@ -96,6 +97,9 @@ def test_experiment_over_seeds_and_results(tmp_path):
     (parent,) = runs.iterdir()
     aggregate = json.loads((parent / "aggregate.json").read_text())
     assert aggregate["seeds"] == [0, 1]
+    seed_run = sorted(p for p in parent.iterdir() if p.is_dir())[0]
+    assert len(list((seed_run / "activity").glob("episode_*.npz"))) == 4
+    assert main(["activity", str(seed_run), "--episodes", "2:3"]) == 0
     assert (parent / "learning_curve.png").exists()
     out = tmp_path / "results.md"
     assert main(["results", "--runs", str(runs), "--out", str(out)]) == 0

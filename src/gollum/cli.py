@@ -92,6 +92,7 @@ def _experiment(args: argparse.Namespace) -> int:
         args.workers,
         args.runs,
         args.episodes,
+        record_activity=args.record_activity,
         **({"learner": learner} if learner else {}),
     )
     print(f"experiment: {path}")
@@ -326,6 +327,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--episodes", type=int, help="shorten the schedule (default: the paper's)")
     p.add_argument("--runs", default="runs", help="where run directories go")
+    p.add_argument("--record-activity", action="store_true", help="keep every step's layer signals")
     set_arg(p)
 
     p = cmd("compare", _compare, "GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ (flat floor)")

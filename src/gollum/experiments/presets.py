@@ -39,12 +39,14 @@ def default_config(
     episodes: int | None = None,
     learner: LearnerConfig | None = None,
     network: NetworkConfig | None = None,
+    record_activity: bool = False,
 ) -> RunConfig:
     """The run configuration of ``experiment`` under ``ablation``.
 
     ``episodes`` shortens (or lengthens) the schedule, keeping its changes
     that fall inside; ``learner`` replaces the default learner constants
-    (the ablation and the experiment's reward are applied on top).
+    (the ablation and the experiment's reward are applied on top);
+    ``record_activity`` keeps every step's layer signals (``gollum activity``).
     """
     if experiment not in EXPERIMENTS:
         raise ValueError(f"unknown experiment {experiment!r}; choose one of {list(EXPERIMENTS)}")
@@ -58,4 +60,6 @@ def default_config(
         schedule = Schedule(changes, episodes)
     reward: RewardName = "speed" if experiment == "flat" else "cot"
     learner = replace(learner or LearnerConfig(), reward=reward, **ABLATIONS[ablation])
-    return RunConfig(schedule, learner, network or NetworkConfig(), seed)
+    return RunConfig(
+        schedule, learner, network or NetworkConfig(), seed, record_activity=record_activity
+    )

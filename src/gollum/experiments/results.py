@@ -98,6 +98,9 @@ def _ratio_claims(runs: dict, out: list[str]) -> None:
             out.append(f"| {label} | {paper} | not run | |")
             continue
         b_, a_ = _per_seed(r, before), _per_seed(r, after)
+        if all(np.isnan(v) for v in a_.values()):
+            out.append(f"| {label} | {paper} | not reached (runs end before the return to 0°) | |")
+            continue
         mean_before = float(np.mean(list(b_.values())))
         ratio = float(np.nanmean(list(a_.values()))) / max(abs(mean_before), 1e-9)
         p = _compare(a_, base_after) if ablation != "none" else ""
