@@ -104,3 +104,26 @@ def test_no_input_holds_the_branch():
     net.params.W_Ip[:] = 0.0
     lead = run(net, 200, np.array([LEVEL]))["C"].argmax(axis=1)
     assert np.all(lead[-50:] == 0)
+
+
+def _skills(net, fb):
+    """The active skill (subnetwork of the strongest C) after each step."""
+    return [(net.step(f), int(net.C.argmax()) // 4)[1] for f in fb]
+
+
+def test_low_passed_selection_ignores_the_gait_pitch_swing():
+    """A pitch swinging across the boundary of the two templates (the gait's
+    ±0.1 rad on a slope) alternates the skills with the instantaneous FB of
+    Eq. ip1, and holds the nearer skill when I' sees FB low-passed over a
+    gait cycle; a lasting change still switches."""
+    t = np.arange(600)
+    swing = (0.13 + 0.1 * np.sin(2 * np.pi * t / 22))[:, None]  # mean nearer SLOPE (0.2)
+    runs = {}
+    for smoothing in (0.0, 22.0):
+        net = two_skill_network(NetworkConfig(selection_smoothing=smoothing))
+        net.reset(swing[0])
+        runs[smoothing] = (net, _skills(net, swing))
+    assert set(runs[0.0][1][200:]) == {0, 1}
+    net, smoothed = runs[22.0]
+    assert set(smoothed[200:]) == {1}
+    assert set(_skills(net, np.full((200, 1), LEVEL))[-60:]) == {0}

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from gollum.network import NetworkFileError, load, save
+from gollum.network import NetworkConfig, NetworkFileError, load, save
 from gollum.network.examples import pitch_schedule, two_skill_network
 
 
@@ -11,8 +11,9 @@ def trajectory(net, fb):
     return np.array([net.step(f) for f in fb])
 
 
-def test_save_load_gives_identical_trajectory(tmp_path):
-    net = two_skill_network()
+@pytest.mark.parametrize("smoothing", [0.0, 22.0])
+def test_save_load_gives_identical_trajectory(tmp_path, smoothing):
+    net = two_skill_network(NetworkConfig(selection_smoothing=smoothing))
     fb = pitch_schedule(200, 50, 120)
     net.reset(fb[0])
     trajectory(net, fb[:37])

@@ -57,12 +57,17 @@ class NetworkConfig:
         warmup_steps: steps run by :meth:`GollumNetwork.reset` before waiting
             for a subnetwork's first neuron to lead (authors' code: 20).
         constants: the C-layer constants and the bound floor ε.
+        selection_smoothing: T, steps of an exponential low-pass on the FB
+            that I' sees, FB̄ ← FB̄ + (FB − FB̄)/T (0: the paper's Eq. ip1 on
+            the instantaneous FB). About one gait cycle removes the pitch
+            swing of the gait from the skill selection (docs/network.md).
     """
 
     tau: float = 0.18
     basis_inhibition: BasisInhibition = "code"
     warmup_steps: int = 20
     constants: NeuronConstants = field(default_factory=NeuronConstants)
+    selection_smoothing: float = 0.0
 
     def __post_init__(self) -> None:
         if not 0.0 < self.tau < 1.0:
@@ -74,6 +79,11 @@ class NetworkConfig:
             )
         if self.warmup_steps < 0:
             raise ValueError(f"NetworkConfig.warmup_steps must be >= 0, got {self.warmup_steps}")
+        if not (self.selection_smoothing == 0 or self.selection_smoothing >= 1):
+            raise ValueError(
+                "NetworkConfig.selection_smoothing must be 0 (off) or >= 1 steps, "
+                f"got {self.selection_smoothing}"
+            )
 
 
 class GollumNetwork:
@@ -105,6 +115,8 @@ class GollumNetwork:
         self.params = params or Parameters.initial(n, n_feedback, output.n_joints)
         self.params.check_shapes(n, n_feedback, output.n_joints)
         self._x = self._blank_state(n)
+        self.fb_bar = np.zeros(n_feedback)
+        """FB̄, the low-passed feedback I' sees (NetworkConfig.selection_smoothing)."""
         self._derive()
         self._clear_outputs()
 
@@ -129,6 +141,7 @@ class GollumNetwork:
         c = self.config
         self._a = transition_matrix(self.structure, c.tau, c.constants, c.basis_inhibition)
         self._tau, self._restart = c.tau, c.constants.restart
+        self._smoothing = 1.0 / c.selection_smoothing if c.selection_smoothing else 0.0
         o = self.output
         # tanh keeps M in (−1, 1): clip only joints whose limits are tighter
         self._clip = bool(np.any(o.offsets - 1 < o.lower) or np.any(o.offsets + 1 > o.upper))
@@ -193,6 +206,7 @@ class GollumNetwork:
         fb = np.zeros(self.n_feedback) if fb is None else fb
         self._x = self._blank_state(self.n_neurons)
         self._clear_outputs()
+        self.fb_bar = np.array(fb, dtype=float)
         firsts = set(self.structure.first_neurons().tolist())
         for _ in range(self.config.warmup_steps):
             self.step(fb)
@@ -217,7 +231,11 @@ class GollumNetwork:
         """Advance one control step with feedback ``fb``; return joint targets q."""
         fb = self._check_feedback(fb)
         p, n, x = self.params, self.n_neurons, self._x
-        ip = sigmoid(p.W_Ip @ fb + p.b_Ip)
+        if self._smoothing:  # FB̄ ← FB̄ + (FB − FB̄)/T, the input of I'
+            self.fb_bar += (fb - self.fb_bar) * self._smoothing
+            ip = sigmoid(p.W_Ip @ self.fb_bar + p.b_Ip)
+        else:
+            ip = sigmoid(p.W_Ip @ fb + p.b_Ip)
         pre = self._a @ x
         sigmoid(pre[:n], out=x[:n])
         np.minimum(np.maximum(pre[n : 2 * n], 0.0), 1.0, out=x[n : 2 * n])

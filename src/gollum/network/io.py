@@ -43,7 +43,12 @@ def network_arrays(net: GollumNetwork) -> dict[str, np.ndarray]:
         "output": net.output.to_dict(),
     }
     arrays = {f"param/{k}": v for k, v in net.params.arrays().items()}
-    arrays.update(kappa=net.structure.kappa, state=net.state, meta=np.array(json.dumps(meta)))
+    arrays.update(
+        kappa=net.structure.kappa,
+        state=net.state,
+        fb_bar=net.fb_bar,
+        meta=np.array(json.dumps(meta)),
+    )
     return arrays
 
 
@@ -69,6 +74,8 @@ def network_from_arrays(arrays: dict[str, Any], source: str = "arrays") -> Gollu
             params=params,
         )
         net.state = np.array(arrays["state"])
+        if "fb_bar" in arrays:  # absent in files written before selection_smoothing
+            net.fb_bar = np.array(arrays["fb_bar"], dtype=float)
     except NetworkFileError:
         raise
     except (KeyError, TypeError, ValueError, json.JSONDecodeError) as e:
