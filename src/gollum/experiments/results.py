@@ -208,9 +208,65 @@ def _comparison(path: Path, out: list[str]) -> None:
         )
 
 
-def write_results(
-    root: Path, path: Path, comparison: Path = Path("benchmarks/results/compare_flat.json")
-) -> Path:
+def _tuning(path: Path, out: list[str]) -> None:
+    """The fair-tuning grid of ``benchmarks/tune_flat.py``, if it ran."""
+    if not path.exists():
+        return
+    d = json.loads(path.read_text())
+    out.append(f"\n## Fair tuning: the same grid for every method (`{path}`)\n")
+    out.append(
+        "Four trials per method (two settings × two values around the published "
+        "one), each scored by its last-10-episode speed at episode "
+        f"{d['episodes']} averaged over the tuning seeds (not the comparison's); "
+        "`python benchmarks/tune_flat.py`.\n"
+    )
+    out.append("| method | settings | score (cm/s) | chosen |")
+    out.append("|---|---|---|---|")
+    for m, entry in d["methods"].items():
+        for t in entry["trials"]:
+            score = "not run" if t.get("score") is None else f"{t['score']:.2f}"
+            if t.get("score") is not None and not t.get("complete"):
+                score += " (partial)"
+            cells = ", ".join(f"{k} {v:g}" for k, v in t["settings"].items())
+            mark = "✓" if t["settings"] == entry.get("chosen") else ""
+            out.append(f"| {m} | {cells} | {score} | {mark} |")
+
+
+PAPER_XAI = {
+    "sparsity": "GOLLUM 67–84 % sparser",
+    "tree_depth": "GOLLUM 30 % shallower",
+    "tree_nodes": "GOLLUM 70 % fewer",
+    "fidelity_mse": "GOLLUM lowest",
+}
+
+
+def _xai(path: Path, out: list[str]) -> None:
+    """The XAI comparison of ``gollum interpret --compare``, if it ran."""
+    if not path.exists():
+        return
+    d = json.loads(path.read_text())
+    methods = list(d["metrics"])
+    out.append(f"\n## Interpretability metrics (`{path}`)\n")
+    out.append(
+        "Mean [min, max] over seeds of the controllers trained for the comparison "
+        "above; p: t-test against GOLLUM; protocol in docs/interpretability.md; "
+        "`gollum interpret --compare --controllers DIR`.\n"
+    )
+    out.append("| metric | " + " | ".join(methods) + " | paper |")
+    out.append("|---|" + "---|" * (len(methods) + 1))
+    for f, paper in PAPER_XAI.items():
+        cells = []
+        for m in methods:
+            v = np.asarray(d["metrics"][m][f], dtype=float)
+            cell = f"{v.mean():.3g} [{v.min():.3g}, {v.max():.3g}]"
+            p = d["p_vs_gollum"].get(m, {}).get(f)
+            if p is not None and np.isfinite(p):
+                cell += f" (p {p:.2g})"
+            cells.append(cell)
+        out.append(f"| {f} | " + " | ".join(cells) + f" | {paper} |")
+
+
+def write_results(root: Path, path: Path, benchmarks: Path = Path("benchmarks/results")) -> Path:
     """Write the results table (markdown) and its figures next to ``path``."""
     runs = find_runs(root)
     out = [
@@ -232,7 +288,9 @@ def write_results(
     _flat(runs, out)
     _ratio_claims(runs, out)
     _growth(runs, out)
-    _comparison(comparison, out)
+    _comparison(benchmarks / "compare_flat.json", out)
+    _tuning(benchmarks / "tune_flat.json", out)
+    _xai(benchmarks / "xai_compare.json", out)
     out.append(
         "\nWhere this falls short of the paper, and why: "
         "[results_analysis.md](results_analysis.md)."
