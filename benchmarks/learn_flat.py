@@ -7,6 +7,10 @@ and 200, the wall time per episode and the share of wall time spent in the
 network and learner versus the simulator. Writes JSON with keys
 ``speed_cm_s`` (episode → {mean, min, max}), ``seeds``, ``overhead_share``.
 Paper: ≈ 5 cm/s at episode 100 and ≈ 10 cm/s at 200.
+
+``--tau`` changes the walking frequency (τ; default the paper's 0.18, a
+22-step gait cycle): 0.1 gives ≈ 28 steps (about the CPG-RBF's 30-step
+cycle), 0.38 ≈ 15 steps (two cycles per episode).
 """
 
 from __future__ import annotations
@@ -24,17 +28,18 @@ import numpy as np
 
 from gollum.envs.conditions import PRESETS, Schedule
 from gollum.learning.loop import RunConfig, run_episode, start
+from gollum.network.control import NetworkConfig
 
 MARKS = (50, 100, 200)
 WINDOW = 10
 
 
-def one_seed(args: tuple[int, int]) -> dict:
+def one_seed(args: tuple[int, int, float]) -> dict:
     """Learn one seed; return its per-episode speeds and timings."""
-    seed, episodes = args
+    seed, episodes, tau = args
     schedule = Schedule(PRESETS["flat"].changes, episodes)
     with tempfile.TemporaryDirectory() as tmp:
-        run = start(RunConfig(schedule, seed=seed), tmp)
+        run = start(RunConfig(schedule, network=NetworkConfig(tau=tau), seed=seed), tmp)
         sim = [0.0]
         step = run.env.step
 
@@ -58,9 +63,10 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--tau", type=float, default=NetworkConfig().tau, help="walking frequency")
     args = parser.parse_args()
     with Pool(args.workers) as pool:
-        runs = pool.map(one_seed, [(s, args.episodes) for s in range(args.seeds)])
+        runs = pool.map(one_seed, [(s, args.episodes, args.tau) for s in range(args.seeds)])
     speeds = np.array([r["speeds"] for r in runs])
     table = {}
     for mark in (m for m in MARKS if m <= args.episodes):
@@ -85,6 +91,7 @@ def main() -> None:
             "speed_cm_s": table,
             "seeds": args.seeds,
             "episodes": args.episodes,
+            "tau": args.tau,
             "window": WINDOW,
             "overhead_share": round(overhead, 4),
             "wall_ms_per_episode": round(per_episode_ms, 1),
