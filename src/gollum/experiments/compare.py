@@ -36,7 +36,7 @@ def speeds(
     ``settings`` override the method's defaults (GOLLUM: LearnerConfig
     fields; CPG-RBF: ``sigma0``, ``h``; PPO/DroQ: their settings dicts).
     ``save`` is a folder that receives the trained controller
-    (:func:`gollum.interpret.controllers.load` reads it back).
+    (:func:`gollum.interpret.controllers.rollout` reads it back).
     """
     settings = dict(settings or {})
     if method == "gollum":
@@ -78,7 +78,7 @@ def speeds(
 Job = tuple[str, int, int, "Path | None", dict[str, Any]]
 
 
-def _job(args: Job) -> tuple[str, int, list[float]]:
+def run_job(args: Job) -> tuple[str, int, list[float]]:
     method, seed, episodes, save, settings = args
     return method, seed, speeds(method, seed, episodes, save, settings)
 
@@ -118,10 +118,11 @@ def run_comparison(
         for m in slowest_first
         for s in seed_list
     ]
-    curves = _previous(out, episodes, methods)
+    curves, kept = _previous(out, episodes, methods)
+    settings = {**kept, **settings}
     result: dict[str, Any] = {}
     with Pool(workers) as pool:
-        for m, s, v in pool.imap_unordered(_job, jobs):
+        for m, s, v in pool.imap_unordered(run_job, jobs):
             curves[m][s] = v
             print(
                 f"done: {m} seed {s}: last {WINDOW} episodes {np.mean(v[-WINDOW:]):.2f} cm/s",
@@ -133,16 +134,19 @@ def run_comparison(
 
 def _previous(
     out: Path, episodes: int, methods: tuple[str, ...]
-) -> dict[str, dict[int, list[float]]]:
-    """Curves of ``out``'s methods not rerun now (same budget), plus empty rows."""
+) -> tuple[dict[str, dict[int, list[float]]], dict[str, dict[str, Any]]]:
+    """Curves and settings of ``out``'s methods not rerun now (same budget),
+    plus empty rows for those that are."""
     curves: dict[str, dict[int, list[float]]] = {m: {} for m in methods}
+    kept: dict[str, dict[str, Any]] = {}
     if out.exists():
         old = json.loads(out.read_text())
         if old.get("episodes") == episodes and "curves" in old:
             for m, per_seed in old["curves"].items():
                 if m not in methods:
                     curves[m] = {int(s): v for s, v in per_seed.items()}
-    return curves
+                    kept[m] = old.get("settings", {}).get(m, {})
+    return curves, kept
 
 
 def _write(

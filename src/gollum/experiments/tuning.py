@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.experiments.compare import METHODS, WINDOW, Job, _job
+from gollum.experiments.compare import METHODS, WINDOW, Job, run_job
 
 GRIDS: dict[str, dict[str, tuple[Any, ...]]] = {
     # LearnerConfig: this project's default σ₀ / step scale, and the authors'
@@ -91,7 +91,7 @@ def tune(
 
 
 def _tuning_job(job: Job) -> tuple[str, int, list[float], dict[str, Any]]:
-    m, s, v = _job(job)
+    m, s, v = run_job(job)
     return m, s, v, job[4]
 
 
