@@ -2,7 +2,10 @@
 
 Writes ``benchmarks/results/compare_flat.json`` (keys ``speed_cm_s``: method
 → episode → {mean, min, max}; ``seeds``; ``p_vs_gollum``) and a PNG beside it.
-DroQ at 20 updates per step costs ≈ 15–18 CPU minutes per seed.
+DroQ at 20 updates per step costs ≈ 15–18 CPU minutes per seed. Every
+trained controller is kept in ``<json stem>_controllers/`` (for ``gollum
+interpret --compare --controllers``); ``--settings`` runs each method with
+the settings ``benchmarks/tune_flat.py`` chose.
 """
 
 from __future__ import annotations
@@ -12,6 +15,7 @@ import os
 from pathlib import Path
 
 from gollum.experiments.compare import METHODS, run_comparison
+from gollum.experiments.tuning import chosen_settings
 
 
 def main() -> None:
@@ -21,9 +25,16 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--settings", type=Path, help="tune_flat.py JSON: use the chosen settings")
     args = parser.parse_args()
+    settings = chosen_settings(args.settings) if args.settings else None
     result = run_comparison(
-        tuple(args.methods.split(",")), args.seeds, args.episodes, args.workers, args.json
+        tuple(args.methods.split(",")),
+        args.seeds,
+        args.episodes,
+        args.workers,
+        args.json,
+        settings=settings,
     )
     print(f"{'method':10s} " + " ".join(f"{'ep ' + k:>22s}" for k in ("100", "200")))
     for m, row in result["speed_cm_s"].items():

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy import stats
@@ -183,18 +184,29 @@ def ablation_figures(runs: dict, images: Path) -> list[Path]:
 PAPER_COMPARE = {"gollum": "≈ 10", "cpg-rbf": "≈ 5", "ppo": "≈ 2", "droq": "≈ 2"}
 
 
-def _comparison(path: Path, out: list[str]) -> None:
-    """The baseline comparison of ``benchmarks/compare_flat.py``, if it ran."""
+def _section(path: Path, out: list[str], title: str, intro: str, columns: list[str]) -> Any:  # noqa: ANN401
+    """Start a section on the JSON at ``path``; its content, or None if absent."""
     if not path.exists():
-        return
-    d = json.loads(path.read_text())
-    out.append(f"\n## Flat floor: GOLLUM and the baselines (`{path}`)\n")
-    out.append(
+        return None
+    out.append(f"\n## {title} (`{path}`)\n")
+    out.append(intro + "\n")
+    out.append("| " + " | ".join(columns) + " |")
+    out.append("|" + "---|" * len(columns))
+    return json.loads(path.read_text())
+
+
+def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
+    """A baseline comparison of ``benchmarks/compare_flat.py``, if it ran."""
+    d = _section(
+        path,
+        out,
+        title,
         "Speed at episodes 100 and 200 (cm/s, mean [min, max] over seeds), t-test "
-        "against GOLLUM; `python benchmarks/compare_flat.py --seeds 5`.\n"
+        f"against GOLLUM; `{command}`.",
+        ["method", "settings", "seeds", "episode 100", "episode 200", "p (200)", "paper (200)"],
     )
-    out.append("| method | seeds | episode 100 | episode 200 | p (200) | paper (200) |")
-    out.append("|---|---|---|---|---|---|")
+    if d is None:
+        return
     for m, row in d["speed_cm_s"].items():
         cells = [
             f"{row[k]['mean']:.2f} [{row[k]['min']:.1f}, {row[k]['max']:.1f}]" if k in row else "—"
@@ -202,26 +214,27 @@ def _comparison(path: Path, out: list[str]) -> None:
         ]
         p = d["p_vs_gollum"].get(m, {}).get("200")
         n = len(d.get("seeds_per_method", {}).get(m, [])) or d["seeds"]
+        chosen = ", ".join(f"{k} {v:g}" for k, v in d.get("settings", {}).get(m, {}).items())
         out.append(
-            f"| {m} | {n} | {cells[0]} | {cells[1]} | "
+            f"| {m} | {chosen or 'default'} | {n} | {cells[0]} | {cells[1]} | "
             f"{'' if p is None else f'{p:.3g}'} | {PAPER_COMPARE.get(m, '')} |"
         )
 
 
 def _tuning(path: Path, out: list[str]) -> None:
     """The fair-tuning grid of ``benchmarks/tune_flat.py``, if it ran."""
-    if not path.exists():
-        return
-    d = json.loads(path.read_text())
-    out.append(f"\n## Fair tuning: the same grid for every method (`{path}`)\n")
-    out.append(
+    d = _section(
+        path,
+        out,
+        "Fair tuning: the same grid for every method",
         "Four trials per method (two settings × two values around the published "
-        "one), each scored by its last-10-episode speed at episode "
-        f"{d['episodes']} averaged over the tuning seeds (not the comparison's); "
-        "`python benchmarks/tune_flat.py`.\n"
+        "one, the default first), each scored by its last-10-episode speed at the "
+        "end of the budget averaged over the tuning seeds 100 and 101 (not the "
+        "comparison's); `python benchmarks/tune_flat.py`.",
+        ["method", "settings", "score (cm/s)", "chosen"],
     )
-    out.append("| method | settings | score (cm/s) | chosen |")
-    out.append("|---|---|---|---|")
+    if d is None:
+        return
     for m, entry in d["methods"].items():
         for t in entry["trials"]:
             score = "not run" if t.get("score") is None else f"{t['score']:.2f}"
@@ -242,18 +255,18 @@ PAPER_XAI = {
 
 def _xai(path: Path, out: list[str]) -> None:
     """The XAI comparison of ``gollum interpret --compare``, if it ran."""
-    if not path.exists():
-        return
-    d = json.loads(path.read_text())
-    methods = list(d["metrics"])
-    out.append(f"\n## Interpretability metrics (`{path}`)\n")
-    out.append(
-        "Mean [min, max] over seeds of the controllers trained for the comparison "
-        "above; p: t-test against GOLLUM; protocol in docs/interpretability.md; "
-        "`gollum interpret --compare --controllers DIR`.\n"
+    methods = list(json.loads(path.read_text())["metrics"]) if path.exists() else []
+    d = _section(
+        path,
+        out,
+        "Interpretability metrics",
+        "Mean [min, max] over seeds of the controllers trained by the comparison "
+        "with default settings; p: t-test against GOLLUM; protocol in "
+        "docs/interpretability.md; `gollum interpret --compare --controllers DIR`.",
+        ["metric", *methods, "paper"],
     )
-    out.append("| metric | " + " | ".join(methods) + " | paper |")
-    out.append("|---|" + "---|" * (len(methods) + 1))
+    if d is None:
+        return
     for f, paper in PAPER_XAI.items():
         cells = []
         for m in methods:
@@ -288,7 +301,18 @@ def write_results(root: Path, path: Path, benchmarks: Path = Path("benchmarks/re
     _flat(runs, out)
     _ratio_claims(runs, out)
     _growth(runs, out)
-    _comparison(benchmarks / "compare_flat.json", out)
+    _comparison(
+        benchmarks / "compare_flat.json",
+        out,
+        "Flat floor: GOLLUM and the baselines, published settings",
+        "python benchmarks/compare_flat.py --seeds 5",
+    )
+    _comparison(
+        benchmarks / "compare_flat_tuned.json",
+        out,
+        "Flat floor: each method with its tuned settings",
+        "python benchmarks/compare_flat.py --seeds 5 --settings benchmarks/results/tune_flat.json",
+    )
     _tuning(benchmarks / "tune_flat.json", out)
     _xai(benchmarks / "xai_compare.json", out)
     out.append(
