@@ -161,15 +161,22 @@ def initial_weights() -> np.ndarray:
 
 
 def train(  # noqa: ANN001
-    env, episodes: int, seed: int = 0, steps: int = 30, sigma0: float = 0.02, h: float = 10.0
+    env,
+    episodes: int,
+    seed: int = 0,
+    steps: int = 30,
+    sigma0: float = 0.02,
+    h: float = 10.0,
+    period: int | None = None,
 ) -> dict:
     """Learn with PI^BB on ``env`` for ``episodes`` rollouts back to back
     (no simulation reset, as GOLLUM); returns per-episode speeds (cm/s) and
-    the final controller."""
+    the final controller. ``period`` is the CPG cycle in steps (default:
+    ``steps``, one cycle per rollout)."""
     rng = np.random.default_rng(seed)
     obs, _ = env.reset(seed=seed)
     weights = initial_weights()
-    controller = CpgRbf(period=steps, weights=weights.copy())
+    controller = CpgRbf(period=period or steps, weights=weights.copy())
     pibb = PIBB(weights, sigma0, h=h)
     speeds: list[float] = []
     while len(speeds) < episodes:

@@ -62,7 +62,8 @@ def speeds(
         out = train(MorfEnv(), episodes, seed, **settings)
         if save is not None:
             save.mkdir(parents=True, exist_ok=True)
-            np.savez(save / "cpg_rbf.npz", weights=out["controller"].weights)
+            c = out["controller"]
+            np.savez(save / "cpg_rbf.npz", weights=c.weights, period=c.period)
         return list(out["speeds"])
     if method == "ppo":
         from gollum.baselines.deep import ppo

@@ -4,7 +4,7 @@ Every controller of ``gollum compare`` is saved in a folder
 ``<method>_seed<s>/`` (:func:`gollum.experiments.compare.controller_dir`):
 
 - GOLLUM ``network.npz``; hidden = C, B, PM; tree inputs = B.
-- CPG-RBF ``cpg_rbf.npz`` (3 × 20 weights); hidden = the 2 CPG and 40
+- CPG-RBF ``cpg_rbf.npz`` (3 × 20 weights, CPG period); hidden = the 2 CPG and 40
   kernel neurons; tree inputs = the 40 kernels.
 - DNN + PPO ``ppo.zip`` + ``vecnormalize.pkl``; DNN + DroQ ``droq.zip``;
   hidden = both hidden layers of the policy (actor) network; tree inputs =
@@ -72,13 +72,13 @@ def gollum_rollout(net_path: str | Path, steps: int = STEPS) -> Rollout:
     return lambda index: _walk(make, index, steps)
 
 
-def cpg_rbf_rollout(weights: np.ndarray, steps: int = STEPS) -> Rollout:
+def cpg_rbf_rollout(weights: np.ndarray, period: int = 30, steps: int = STEPS) -> Rollout:
     """Rollouts of a CPG-RBF controller with ``weights`` (3 × 20)."""
     from gollum.baselines.cpg_rbf_pibb import CpgRbf
     from gollum.envs.morf.env import MorfEnv
 
     def make() -> tuple[Any, Step]:
-        c = CpgRbf(weights=np.array(weights, dtype=float))
+        c = CpgRbf(period=period, weights=np.array(weights, dtype=float))
 
         def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             q = c.step(obs)
@@ -156,5 +156,5 @@ def rollout(method: str, folder: str | Path) -> Rollout:
         return gollum_rollout(path)
     if method == "cpg-rbf":
         with np.load(path) as f:
-            return cpg_rbf_rollout(f["weights"])
+            return cpg_rbf_rollout(f["weights"], int(f["period"]) if "period" in f else 30)
     return dnn_rollout(folder, method)

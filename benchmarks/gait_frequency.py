@@ -1,0 +1,90 @@
+"""GOLLUM and CPG-RBF + PI^BB at matched gait frequencies (flat floor, speed reward).
+
+Speed is stride × frequency, so a comparison of learners is only fair at the
+same gait cycle. GOLLUM's cycle is set by τ (0.18, the paper's, gives 22
+steps), the CPG-RBF's by φ = 2π / period (the comparison uses 30 steps, one
+cycle per 30-step episode). This runs both at about 28, 22 and 15 steps per
+cycle (GOLLUM τ 0.10, 0.18, 0.38), 5 seeds, 200 episodes, and reports the
+speed at episodes 100 and 200 (mean of 10 episodes; mean [min, max] over
+seeds). Writes JSON with ``speed_cm_s`` (run → episode → {mean, min, max}).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import tempfile
+from multiprocessing import Pool
+from pathlib import Path
+
+import numpy as np
+
+CYCLES = {28: 0.10, 22: 0.18, 15: 0.38}
+"""Steps per gait cycle → GOLLUM's τ giving it (measured ring periods)."""
+MARKS = (100, 200)
+WINDOW = 10
+
+
+def one(args: tuple[str, int, int, int]) -> tuple[str, int, int, list[float]]:
+    """Per-episode speeds of one (method, cycle, seed)."""
+    method, cycle, seed, episodes = args
+    from gollum.envs.morf.env import MorfEnv
+
+    if method == "cpg-rbf":
+        from gollum.baselines.cpg_rbf_pibb import train
+
+        return method, cycle, seed, list(train(MorfEnv(), episodes, seed, period=cycle)["speeds"])
+    from gollum.envs.conditions import Condition, Schedule
+    from gollum.learning.loop import RunConfig, run_episode, start
+    from gollum.network.control import NetworkConfig
+
+    config = RunConfig(
+        Schedule.constant(Condition(), episodes),
+        network=NetworkConfig(tau=CYCLES[cycle]),
+        seed=seed,
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        run = start(config, tmp)
+        return method, cycle, seed, [run_episode(run)["learn/speed_cm_s"] for _ in range(episodes)]
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, default=Path("benchmarks/results/gait_frequency.json"))
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    args = parser.parse_args()
+    jobs = [
+        (m, c, s, args.episodes)
+        for m in ("gollum", "cpg-rbf")
+        for c in CYCLES
+        for s in range(args.seeds)
+    ]
+    with Pool(args.workers) as pool:
+        done = pool.map(one, jobs)
+    table: dict[str, dict[str, dict[str, float]]] = {}
+    for m in ("gollum", "cpg-rbf"):
+        for c in CYCLES:
+            a = np.array([v for mm, cc, _, v in done if (mm, cc) == (m, c)])
+            key = f"{m} {c} steps" + (f" (tau {CYCLES[c]})" if m == "gollum" else "")
+            table[key] = {}
+            for mark in (k for k in MARKS if k <= args.episodes):
+                w = a[:, mark - WINDOW : mark].mean(axis=1)
+                table[key][str(mark)] = {
+                    "mean": round(float(w.mean()), 2),
+                    "min": round(float(w.min()), 2),
+                    "max": round(float(w.max()), 2),
+                }
+    print(f"{'run':28s} " + " ".join(f"{'ep ' + str(k):>20s}" for k in MARKS))
+    for key, row in table.items():
+        cells = [f"{v['mean']:6.2f} [{v['min']:.1f}, {v['max']:.1f}]" for v in row.values()]
+        print(f"{key:28s} " + " ".join(f"{c:>20s}" for c in cells))
+    args.json.parent.mkdir(parents=True, exist_ok=True)
+    result = {"speed_cm_s": table, "seeds": args.seeds, "episodes": args.episodes}
+    args.json.write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
