@@ -32,8 +32,8 @@ def test_sparsity_and_tree_on_known_signals():
     t = np.arange(200)
     x = np.stack([(t % 4 == k).astype(float) for k in range(4)], axis=1)
     y = x @ np.array([[0.1], [0.3], [-0.2], [0.0]])
-    depth, nodes, mse = fit_tree({"explain": x, "action": y}, {"explain": x, "action": y})
-    assert depth <= 3 and nodes <= 7 and mse <= 0.05 * y.var()  # R² ≥ 0.95
+    depth, nodes, mse, r2 = fit_tree({"explain": x, "action": y}, {"explain": x, "action": y})
+    assert depth <= 3 and nodes <= 7 and mse <= 0.05 * y.var() and r2 >= 0.95
 
 
 def skill_network(template: float, pattern: np.ndarray) -> GollumNetwork:

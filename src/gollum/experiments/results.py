@@ -250,6 +250,7 @@ PAPER_XAI = {
     "tree_depth": "GOLLUM 30 % shallower",
     "tree_nodes": "GOLLUM 70 % fewer",
     "fidelity_mse": "GOLLUM lowest",
+    "fidelity_r2": "",
 }
 
 
@@ -270,6 +271,9 @@ def _xai(path: Path, out: list[str]) -> None:
     for f, paper in PAPER_XAI.items():
         cells = []
         for m in methods:
+            if f not in d["metrics"][m]:
+                cells.append("—")
+                continue
             v = np.asarray(d["metrics"][m][f], dtype=float)
             cell = f"{v.mean():.3g} [{v.min():.3g}, {v.max():.3g}]"
             p = d["p_vs_gollum"].get(m, {}).get(f)

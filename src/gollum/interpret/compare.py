@@ -20,7 +20,7 @@ from gollum.experiments.compare import METHODS, controller_dir, speeds
 from gollum.interpret.controllers import FILES, rollout
 from gollum.interpret.metrics import as_dict, evaluate
 
-FIELDS = ("sparsity", "tree_depth", "tree_nodes", "fidelity_mse")
+FIELDS = ("sparsity", "tree_depth", "tree_nodes", "fidelity_mse", "fidelity_r2")
 NAMES = {"gollum": "GOLLUM", "cpg-rbf": "CPG-RBF", "ppo": "DNN+PPO", "droq": "DNN+DroQ"}
 
 
@@ -88,7 +88,7 @@ def _figure(table: dict, path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, len(FIELDS), figsize=(12, 3))
+    fig, axes = plt.subplots(1, len(FIELDS), figsize=(15, 3))
     for ax, f in zip(axes, FIELDS, strict=True):
         names = list(table)
         values = [np.asarray(table[m][f]) for m in names]

@@ -12,7 +12,8 @@ One protocol for every controller (paper §Interpretation, Fig. interpretation d
   layer) to the 18 joint targets. Its size is the fewest leaves (grown
   best-first) whose fidelity R² on the fit rollout reaches 0.95; reported:
   depth, node count, and the fidelity error (MSE between the controller's
-  and the tree's joint targets) on the test rollout.
+  and the tree's joint targets) on the test rollout, with its scale-free
+  form, the test R² (MSE is small for a controller that hardly moves).
 
 The rollouts of each kind of controller: :mod:`gollum.interpret.controllers`.
 """
@@ -40,6 +41,7 @@ class XaiMetrics:
     tree_depth: int
     tree_nodes: int
     fidelity_mse: float
+    fidelity_r2: float
 
 
 def sparsity(hidden: np.ndarray) -> tuple[float, float]:
@@ -48,9 +50,9 @@ def sparsity(hidden: np.ndarray) -> tuple[float, float]:
     return 1.0 / max(share, 1e-12), share
 
 
-def fit_tree(fit: Trace, test: Trace, seed: int = 0) -> tuple[int, int, float]:
-    """(depth, nodes, test MSE) of the tree with the fewest leaves whose fit
-    R² reaches 0.95 (grown best-first, one split at a time)."""
+def fit_tree(fit: Trace, test: Trace, seed: int = 0) -> tuple[int, int, float, float]:
+    """(depth, nodes, test MSE, test R²) of the tree with the fewest leaves
+    whose fit R² reaches 0.95 (grown best-first, one split at a time)."""
     from sklearn.tree import DecisionTreeRegressor
 
     x, y = fit["explain"], fit["action"]
@@ -62,15 +64,15 @@ def fit_tree(fit: Trace, test: Trace, seed: int = 0) -> tuple[int, int, float]:
     assert tree is not None
     predicted = tree.predict(test["explain"]).reshape(test["action"].shape)
     mse = float(np.mean((predicted - test["action"]) ** 2))
-    return int(tree.get_depth()), int(tree.tree_.node_count), mse
+    r2 = float(tree.score(test["explain"], test["action"]))
+    return int(tree.get_depth()), int(tree.tree_.node_count), mse, r2
 
 
 def evaluate(rollout: Callable[[int], Trace]) -> XaiMetrics:
     """The protocol on a controller given as ``rollout(index) -> Trace``."""
     fit, test = rollout(0), rollout(1)
     s, share = sparsity(np.concatenate([fit["hidden"], test["hidden"]]))
-    depth, nodes, mse = fit_tree(fit, test)
-    return XaiMetrics(s, share, depth, nodes, mse)
+    return XaiMetrics(s, share, *fit_tree(fit, test))
 
 
 def trace(rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]]) -> Trace:
