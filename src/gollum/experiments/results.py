@@ -254,15 +254,15 @@ PAPER_XAI = {
 }
 
 
-def _xai(path: Path, out: list[str]) -> None:
-    """The XAI comparison of ``gollum interpret --compare``, if it ran."""
+def _xai(path: Path, out: list[str], which: str) -> None:
+    """An XAI comparison of ``gollum interpret --compare``, if it ran."""
     methods = list(json.loads(path.read_text())["metrics"]) if path.exists() else []
     d = _section(
         path,
         out,
-        "Interpretability metrics",
-        "Mean [min, max] over seeds of the controllers trained by the comparison "
-        "with default settings; p: t-test against GOLLUM; protocol in "
+        f"Interpretability metrics, controllers of the {which} comparison",
+        f"Mean [min, max] over seeds of the controllers trained by the {which} "
+        "comparison above; p: t-test against GOLLUM; protocol in "
         "docs/interpretability.md; `gollum interpret --compare --controllers DIR`.",
         ["metric", *methods, "paper"],
     )
@@ -318,7 +318,8 @@ def write_results(root: Path, path: Path, benchmarks: Path = Path("benchmarks/re
         "python benchmarks/compare_flat.py --seeds 5 --settings benchmarks/results/tune_flat.json",
     )
     _tuning(benchmarks / "tune_flat.json", out)
-    _xai(benchmarks / "xai_compare.json", out)
+    _xai(benchmarks / "xai_compare.json", out, "published-settings")
+    _xai(benchmarks / "xai_compare_tuned.json", out, "tuned")
     out.append(
         "\nWhere this falls short of the paper, and why: "
         "[results_analysis.md](results_analysis.md)."
