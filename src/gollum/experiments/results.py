@@ -241,7 +241,8 @@ def _tuning(path: Path, out: list[str]) -> None:
             if t.get("score") is not None and not t.get("complete"):
                 score += " (partial)"
             cells = ", ".join(f"{k} {v:g}" for k, v in t["settings"].items())
-            mark = "✓" if t["settings"] == entry.get("chosen") else ""
+            best = t["settings"] == entry.get("chosen")
+            mark = ("✓" if entry.get("complete") else "best so far") if best else ""
             out.append(f"| {m} | {cells} | {score} | {mark} |")
 
 

@@ -100,6 +100,7 @@ def _figure(table: dict, path: Path) -> Path:
             capsize=4,
         )
         ax.set_title(f, fontsize=9)
+        ax.tick_params(axis="x", labelrotation=30, labelsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)
