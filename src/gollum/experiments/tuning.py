@@ -81,13 +81,15 @@ def tune(
                 f"done: {m} {settings} seed {s}: {trial['last_speeds'][str(s)]:.2f} cm/s",
                 flush=True,
             )
-            _score(result, seeds)
-            out.parent.mkdir(parents=True, exist_ok=True)
-            out.write_text(json.dumps(result, indent=2) + "\n")
+            _save(result, seeds, out)
+    _save(result, seeds, out)
+    return result
+
+
+def _save(result: dict[str, Any], seeds: tuple[int, ...], out: Path) -> None:
     _score(result, seeds)
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text(json.dumps(result, indent=2) + "\n")
-    return result
 
 
 def _tuning_job(job: Job) -> tuple[str, int, list[float], dict[str, Any]]:
