@@ -21,11 +21,13 @@ import numpy as np
 
 from gollum.envs.morf import constants as K
 
+_Q0 = K.standing_pose()
+_LO, _HI = K.joint_limits()
+
 
 def stance_targets(action: np.ndarray) -> np.ndarray:
     """Joint targets q = clip(q₀ + a, limits) of an action a ∈ [−1, 1]^18."""
-    lo, hi = K.joint_limits()
-    return np.clip(K.standing_pose() + np.asarray(action, dtype=float), lo, hi)
+    return np.clip(_Q0 + np.asarray(action, dtype=float), _LO, _HI)
 
 
 class StanceActions(gym.ActionWrapper):
