@@ -14,11 +14,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import tempfile
 from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
+
+from gollum.experiments.compare import speeds
+from gollum.network import NetworkConfig
 
 CYCLES = {28: 0.10, 22: 0.18, 15: 0.38}
 """Steps per gait cycle → GOLLUM's τ giving it (measured ring periods)."""
@@ -29,24 +31,10 @@ WINDOW = 10
 def one(args: tuple[str, int, int, int]) -> tuple[str, int, int, list[float]]:
     """Per-episode speeds of one (method, cycle, seed)."""
     method, cycle, seed, episodes = args
-    from gollum.envs.morf.env import MorfEnv
-
     if method == "cpg-rbf":
-        from gollum.baselines.cpg_rbf_pibb import train
-
-        return method, cycle, seed, list(train(MorfEnv(), episodes, seed, period=cycle)["speeds"])
-    from gollum.envs.conditions import Condition, Schedule
-    from gollum.learning.loop import RunConfig, run_episode, start
-    from gollum.network.control import NetworkConfig
-
-    config = RunConfig(
-        Schedule.constant(Condition(), episodes),
-        network=NetworkConfig(tau=CYCLES[cycle]),
-        seed=seed,
-    )
-    with tempfile.TemporaryDirectory() as tmp:
-        run = start(config, tmp)
-        return method, cycle, seed, [run_episode(run)["learn/speed_cm_s"] for _ in range(episodes)]
+        return method, cycle, seed, speeds(method, seed, episodes, settings={"period": cycle})
+    network = NetworkConfig(tau=CYCLES[cycle])
+    return method, cycle, seed, speeds(method, seed, episodes, network=network)
 
 
 def main() -> None:

@@ -30,6 +30,7 @@ def speeds(
     episodes: int,
     save: Path | None = None,
     settings: dict[str, Any] | None = None,
+    network: Any = None,  # noqa: ANN401 - a NetworkConfig, imported lazily
 ) -> list[float]:
     """Per-episode forward speed (cm/s) of one training run.
 
@@ -37,16 +38,21 @@ def speeds(
     fields; CPG-RBF: ``sigma0``, ``h``; PPO/DroQ: their settings dicts).
     ``save`` is a folder that receives the trained controller
     (:func:`gollum.interpret.controllers.rollout` reads it back).
+    ``network`` is GOLLUM's NetworkConfig (default: the paper's, τ 0.18).
     """
     settings = dict(settings or {})
     if method == "gollum":
         from gollum.envs.conditions import Condition, Schedule
         from gollum.learning.config import LearnerConfig
         from gollum.learning.loop import RunConfig, run_episode, start
+        from gollum.network import NetworkConfig
         from gollum.network import save as save_network
 
         config = RunConfig(
-            Schedule.constant(Condition(), episodes), LearnerConfig(**settings), seed=seed
+            Schedule.constant(Condition(), episodes),
+            LearnerConfig(**settings),
+            network or NetworkConfig(),
+            seed=seed,
         )
         with tempfile.TemporaryDirectory() as tmp:
             run = start(config, tmp)
