@@ -1,9 +1,9 @@
 """Fair tuning: the same small grid-search budget for every method.
 
 The paper tuned each method by grid search. Here every method gets the same
-number of trials (:data:`GRIDS`: two settings × two values around its
-published or default setting, the default included) on the same tuning
-seeds — distinct from the comparison's seeds 0…n−1 — at the comparison's
+number of trials (:data:`GRIDS`: two settings × two values, its published or
+default value and a larger one, the default trial included) on the same
+tuning seeds — distinct from the comparison's seeds 0…n−1 — at the comparison's
 budget. A trial's score is the mean forward speed of its last 10 episodes,
 averaged over the tuning seeds; the best trial's settings are ``chosen``
 and ``gollum compare --settings`` runs with them.
@@ -24,9 +24,14 @@ import numpy as np
 
 from gollum.experiments.compare import METHODS, WINDOW, Job, run_job
 
-GRIDS: dict[str, dict[str, tuple[Any, ...]]] = {
-    # LearnerConfig: this project's default σ₀ / step scale, and the authors'
-    "gollum": {"primary_sigma": (0.05, 0.03), "step_scale": (6e-5, 2e-4)},
+GRIDS: dict[str, dict[str | tuple[str, ...], tuple[Any, ...]]] = {
+    # LearnerConfig: σ₀ (its upper bound moves with it: σ starts at the bound)
+    # and step scale, this project's defaults and larger; the authors' smaller
+    # σ₀ 0.03 was measured worse on seeds 0–4 (docs/learning.md)
+    "gollum": {
+        ("primary_sigma", "primary_sigma_max"): ((0.05, 0.05), (0.08, 0.08)),
+        "step_scale": (6e-5, 1.2e-4),
+    },
     # PI^BB: the published σ₀ 0.02 and temperature h 10, and twice each
     "cpg-rbf": {"sigma0": (0.02, 0.04), "h": (10.0, 20.0)},
     # PPO: learning rate and initial log-std (module gollum.baselines.deep)
@@ -38,11 +43,18 @@ TUNING_SEEDS = (100, 101)
 
 
 def trials(method: str) -> list[dict[str, Any]]:
-    """The grid of ``method`` as a list of settings (the default first)."""
+    """The grid of ``method`` as a list of settings (the default first).
+
+    A grid axis named by a tuple sets those settings together (one value
+    tuple per point).
+    """
     if method not in GRIDS:
         raise ValueError(f"unknown method {method!r}; choose from {list(METHODS)}")
-    names = list(GRIDS[method])
-    return [dict(zip(names, v, strict=True)) for v in itertools.product(*GRIDS[method].values())]
+    axes = [
+        [dict(zip(k, v, strict=True)) if isinstance(k, tuple) else {k: v} for v in values]
+        for k, values in GRIDS[method].items()
+    ]
+    return [{k: v for part in point for k, v in part.items()} for point in itertools.product(*axes)]
 
 
 def _load(out: Path, episodes: int) -> dict[str, Any]:
@@ -64,9 +76,12 @@ def tune(
     result = _load(out, episodes)
     jobs: list[Job] = []
     for m in methods:
-        entry = result["methods"].setdefault(
-            m, {"trials": [{"settings": t, "last_speeds": {}} for t in trials(m)]}
-        )
+        entry = result["methods"].setdefault(m, {"trials": []})
+        done = {json.dumps(t["settings"], sort_keys=True): t for t in entry["trials"]}
+        entry["trials"] = [  # a changed grid drops the trials no longer in it
+            done.get(json.dumps(t, sort_keys=True), {"settings": t, "last_speeds": {}})
+            for t in trials(m)
+        ]
         for t in entry["trials"]:
             jobs += [
                 (m, s, episodes, None, t["settings"])
@@ -117,10 +132,11 @@ def chosen_settings(path: Path) -> dict[str, dict[str, Any]]:
 
 def table(result: dict[str, Any]) -> str:
     """The trials of every method as text, the chosen one marked."""
-    lines = [f"{'method':8s} {'settings':48s} {'score (cm/s)':>12s}"]
-    for m, entry in result["methods"].items():
-        for t in entry["trials"]:
-            mark = " <- chosen" if t["settings"] == entry.get("chosen") else ""
-            score = "-" if t.get("score") is None else f"{t['score']:.2f}"
-            lines.append(f"{m:8s} {json.dumps(t['settings']):48s} {score:>12s}{mark}")
+    rows = [(m, e, t) for m, e in result["methods"].items() for t in e["trials"]]
+    width = max([len(json.dumps(t["settings"])) for _, _, t in rows] + [8])
+    lines = [f"{'method':8s} {'settings':{width}s} {'score (cm/s)':>12s}"]
+    for m, entry, t in rows:
+        mark = " <- chosen" if t["settings"] == entry.get("chosen") else ""
+        score = "-" if t.get("score") is None else f"{t['score']:.2f}"
+        lines.append(f"{m:8s} {json.dumps(t['settings']):{width}s} {score:>12s}{mark}")
     return "\n".join(lines)
