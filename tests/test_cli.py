@@ -183,6 +183,16 @@ def test_tune_compare_and_interpret_at_a_tiny_budget(tmp_path):
         "gollum_seed0",
         "gollum_seed1",
     ]  # nothing trained again
+
+    stored = json.loads((xai / "xai_compare.json").read_text())
+    stored["metrics"]["GOLLUM"]["tree_depth"] = [99, 99]  # marks metrics kept, not remeasured
+    (xai / "xai_compare.json").write_text(json.dumps(stored))
+    argv[-1] = "cpg-rbf"
+    assert main([*argv, "--seeds", "2", "--out", str(xai)]) == 0
+    again = json.loads((xai / "xai_compare.json").read_text())
+    assert again["metrics"]["GOLLUM"]["tree_depth"] == [99, 99]
+    assert again["metrics"]["CPG-RBF"] == metrics["CPG-RBF"]
+    assert again["controllers"] == {"GOLLUM": str(saved), "CPG-RBF": str(saved)}
     assert main(["interpret", str(saved / "cpg-rbf_seed1")]) == 0
     assert main(["interpret", str(tmp_path)]) == 2
 

@@ -5,6 +5,9 @@ t-tests against GOLLUM.
 The controllers are the ones ``gollum compare`` saves (one folder per
 method and seed); any that is missing is trained here first (200 flat
 episodes by default), so ``--methods gollum,cpg-rbf`` works from nothing.
+Rerunning some methods into an existing ``xai_compare.json`` (same seeds)
+keeps the metrics of the others, so one retrained controller kind does not
+cost the rest again.
 """
 
 from __future__ import annotations
@@ -40,20 +43,28 @@ def compare(
     controllers: Path | None = None,
     methods: tuple[str, ...] = METHODS,
 ) -> dict:
-    """Metrics per method over seeds 0…n−1, t-tests GOLLUM vs each; JSON + figure."""
-    if "gollum" not in methods:
-        raise ValueError("the comparison is against GOLLUM: include 'gollum' in methods")
+    """Metrics per method over seeds 0…n−1, t-tests GOLLUM vs each; JSON + figure.
+
+    Methods of an earlier ``out/xai_compare.json`` with the same seeds and
+    episodes that are not in ``methods`` are kept with their controllers.
+    """
     for m in methods:
         if m not in METHODS:
             raise ValueError(f"unknown method {m!r}; choose from {list(METHODS)}")
     root = controllers or out / "controllers"
-    table: dict = {}
+    kept, sources = _previous(out / "xai_compare.json", seeds, episodes, methods)
+    if "gollum" not in methods and NAMES["gollum"] not in kept:
+        raise ValueError("the comparison is against GOLLUM: include 'gollum' in methods")
+    measured: dict = {}
     for m in methods:
         runs = []
         for s in range(seeds):
             runs.append(as_dict(evaluate(rollout(m, ensure_controller(m, s, episodes, root)))))
             print(f"{NAMES[m]} seed {s}: {runs[-1]}", flush=True)
-        table[NAMES[m]] = {f: [r[f] for r in runs] for f in FIELDS}
+        measured[NAMES[m]] = {f: [r[f] for r in runs] for f in FIELDS}
+        sources[NAMES[m]] = str(root)
+    order = [NAMES[m] for m in METHODS]
+    table = {n: {**kept, **measured}[n] for n in order if n in {**kept, **measured}}
     tests: dict[str, dict[str, float]] = {}
     for name in list(table)[1:]:
         tests[name] = {}
@@ -63,7 +74,7 @@ def compare(
     result = {
         "seeds": seeds,
         "episodes": episodes,
-        "controllers": str(root),
+        "controllers": {n: sources[n] for n in table},
         "metrics": table,
         "p_vs_gollum": tests,
     }
@@ -71,6 +82,21 @@ def compare(
     (out / "xai_compare.json").write_text(json.dumps(result, indent=2) + "\n")
     _figure(table, out / "xai_compare.png")
     return result
+
+
+def _previous(
+    path: Path, seeds: int, episodes: int, methods: tuple[str, ...]
+) -> tuple[dict, dict[str, str]]:
+    """Metrics and controller folders of ``path``'s methods not rerun now."""
+    if not path.exists():
+        return {}, {}
+    old = json.loads(path.read_text())
+    if old.get("seeds") != seeds or old.get("episodes") != episodes:
+        return {}, {}
+    rerun = {NAMES[m] for m in methods}
+    folders = old.get("controllers", {})
+    kept = {n: v for n, v in old["metrics"].items() if n not in rerun}
+    return kept, {n: folders[n] if isinstance(folders, dict) else folders for n in kept}
 
 
 def _ttest(a: list[float], b: list[float]) -> float:

@@ -21,7 +21,9 @@ class LearnerConfig:
         horizon: H of the paper's return.
         cut: last steps of an episode left out (returns cut short).
         primary_lr: lr of W_M; effective step η = lr · step_scale.
-        primary_sigma: initial σ of W_M exploration.
+        primary_sigma: initial σ of W_M exploration (DESIGN: 0.03 in
+            [0.001, 0.05]; 0.08 measured faster on flat and slopes,
+            docs/learning.md).
         primary_sigma_min: lower bound of that σ.
         primary_sigma_max: upper bound of that σ.
         supplementary_lr: lr of the cross-subnetwork W_PM entries.
@@ -59,9 +61,9 @@ class LearnerConfig:
     horizon: int = 14
     cut: int = 5
     primary_lr: float = 0.5
-    primary_sigma: float = 0.05
+    primary_sigma: float = 0.08
     primary_sigma_min: float = 0.001
-    primary_sigma_max: float = 0.05
+    primary_sigma_max: float = 0.08
     supplementary_lr: float = 0.05
     supplementary_sigma: float = 0.001
     supplementary_sigma_min: float = 0.0001
