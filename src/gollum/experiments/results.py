@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from gollum.experiments.compare import METHODS
 from gollum.experiments.records import Records
 from gollum.experiments.runner import seed_dirs
 from gollum.experiments.summary import segments
@@ -207,7 +208,7 @@ def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
     )
     if d is None:
         return
-    for m, row in d["speed_cm_s"].items():
+    for m, row in sorted(d["speed_cm_s"].items(), key=lambda kv: METHODS.index(kv[0])):
         cells = [
             f"{row[k]['mean']:.2f} [{row[k]['min']:.1f}, {row[k]['max']:.1f}]" if k in row else "—"
             for k in ("100", "200")
@@ -227,9 +228,10 @@ def _tuning(path: Path, out: list[str]) -> None:
         path,
         out,
         "Fair tuning: the same grid for every method",
-        "Four trials per method (two settings × two values around the published "
-        "one, the default first), each scored by its last-10-episode speed at the "
-        "end of the budget averaged over the tuning seeds 100 and 101 (not the "
+        "Four trials per method (two settings × two values: the published or "
+        "default one and a larger one, the default trial first), each scored by "
+        "its last-10-episode speed at the end of the budget averaged over the "
+        "tuning seeds 100 and 101 (not the "
         "comparison's); `python benchmarks/tune_flat.py`.",
         ["method", "settings", "score (cm/s)", "chosen"],
     )
