@@ -26,8 +26,8 @@ from gollum.experiments.compare import METHODS, WINDOW, Job, run_job
 
 GRIDS: dict[str, dict[str | tuple[str, ...], tuple[Any, ...]]] = {
     # LearnerConfig: σ₀ (its upper bound moves with it: σ starts at the bound)
-    # and step scale, this project's defaults and larger; the authors' smaller
-    # σ₀ 0.03 and 0.05 were measured worse on seeds 0–4 (docs/learning.md)
+    # and step scale, this project's defaults and larger; the smaller σ₀ 0.03
+    # (authors') and 0.05 (former default) were measured worse (docs/learning.md)
     "gollum": {
         ("primary_sigma", "primary_sigma_max"): ((0.08, 0.08), (0.12, 0.12)),
         "step_scale": (6e-5, 1.2e-4),

@@ -64,7 +64,8 @@ def compare(
         measured[NAMES[m]] = {f: [r[f] for r in runs] for f in FIELDS}
         sources[NAMES[m]] = str(root)
     order = [NAMES[m] for m in METHODS]
-    table = {n: {**kept, **measured}[n] for n in order if n in {**kept, **measured}}
+    both = {**kept, **measured}
+    table = {n: both[n] for n in order if n in both}
     tests: dict[str, dict[str, float]] = {}
     for name in list(table)[1:]:
         tests[name] = {}
