@@ -163,6 +163,7 @@ def _write(
     settings: dict[str, dict[str, Any]],
 ) -> dict[str, Any]:
     """Summarise the finished (method, seed) runs and write JSON and figure."""
+    curves = dict(sorted(curves.items(), key=lambda kv: METHODS.index(kv[0])))  # fixed colours
     arrays = {m: np.array([c[s] for s in sorted(c)]) for m, c in curves.items() if c}
     result = summarise(arrays, min(len(a) for a in arrays.values()), episodes)
     result["seeds_per_method"] = {m: sorted(c) for m, c in curves.items()}
