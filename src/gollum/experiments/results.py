@@ -14,7 +14,6 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from gollum.experiments.compare import METHODS
 from gollum.experiments.records import Records
 from gollum.experiments.runner import seed_dirs
 from gollum.experiments.summary import segments
@@ -208,7 +207,7 @@ def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
     )
     if d is None:
         return
-    for m, row in sorted(d["speed_cm_s"].items(), key=lambda kv: METHODS.index(kv[0])):
+    for m, row in d["speed_cm_s"].items():  # compare writes them in METHODS order
         cells = [
             f"{row[k]['mean']:.2f} [{row[k]['min']:.1f}, {row[k]['max']:.1f}]" if k in row else "—"
             for k in ("100", "200")
