@@ -14,13 +14,13 @@ from gollum.network.examples import LEVEL, SLOPE, two_skill_network
 def test_behavior_model_names_the_triggering_feedback(tmp_path):
     model = explain(two_skill_network(), tmp_path, ("pitch",))
     switches = [t for t in model["transitions"] if t["from_skill"] != t["to_skill"]]
-    assert {(t["from"], t["to"]) for t in switches} == {(0, 4), (6, 2)}
+    assert {(t["from"], t["to"]) for t in switches} == {(0, 5), (4, 1)}
     up = next(t for t in switches if t["to_skill"] == 1)
     assert up["trigger"][0]["feedback"] == "pitch" and up["trigger"][0]["weight"] > 0
     down = next(t for t in switches if t["to_skill"] == 0)
     assert down["trigger"][0]["weight"] < 0
     assert model["skills"][1]["template"]["pitch"] == SLOPE
-    assert "C0 -> C4" in to_dot(model)
+    assert "C0 -> C5" in to_dot(model)
     for suffix in ("json", "dot", "png"):
         assert (tmp_path / f"behavior_model.{suffix}").exists()
     assert json.loads((tmp_path / "behavior_model.json").read_text()) == model

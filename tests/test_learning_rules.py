@@ -102,6 +102,7 @@ def test_advantages_match_hand_computation():
         np.zeros((4, 1)),
         np.zeros((4, 1)),
         np.zeros((4, 4)),
+        np.zeros(4, dtype=int),
     )
     (a,) = learner._advantages([e])  # V = 0 initially, so R − V = R
     r = returns(e.r, "mean_to_end")  # [1, 1, 1.5, 3]

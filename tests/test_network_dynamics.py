@@ -86,24 +86,26 @@ def test_second_skill_takes_over_at_the_branch_and_cycles_there():
     tail = lead[80:]
     assert set(tail) == {4, 5, 6, 7}, "activity cycles inside the second ring"
     first_new = np.flatnonzero(lead >= 4)[0]
-    assert lead[first_new] == 4 and lead[first_new - 1] == 0, "entered at the branch a → n"
+    assert lead[first_new] == 5 and lead[first_new - 1] == 0, "entered at the branch 0 → 5"
 
 
 def test_first_skill_comes_back():
     lead = switching_run([(30, LEVEL), (90, SLOPE), (120, LEVEL)])
     assert set(lead[-60:]) == {0, 1, 2, 3}
     back = np.flatnonzero((lead[1:] < 4) & (lead[:-1] >= 4))[-1]
-    assert (lead[back], lead[back + 1]) == (6, 2), "returned through n+2 → a+2"
+    assert (lead[back], lead[back + 1]) == (4, 1), "returned through the branch 4 → 1"
 
 
-def test_no_input_holds_the_branch():
-    """With no subnetwork classified, activity waits at the branch."""
+def test_a_weak_classification_still_selects_one_skill():
+    """With every I' score low (no template near the feedback), the I layer
+    still selects the best-scoring skill, so the ring keeps cycling."""
     net = two_skill_network()
     net.reset(np.array([LEVEL]))
     net.params.b_Ip[:] = -20.0
+    net.params.b_Ip[4:] = -21.0
     net.params.W_Ip[:] = 0.0
     lead = run(net, 200, np.array([LEVEL]))["C"].argmax(axis=1)
-    assert np.all(lead[-50:] == 0)
+    assert set(lead[-50:]) == {0, 1, 2, 3}
 
 
 def _skills(net, fb):

@@ -80,12 +80,14 @@ def test_growth_keeps_existing_outputs_and_copies_source():
     assert set(lead[20:]) == {0, 1, 2, 3}
 
 
-def test_growth_links_kappa_as_specified():
-    s = Structure.single().grow(0).grow(1)
+def test_growth_links_every_first_neuron_to_every_second():
+    s = Structure.single().grow().grow()
     assert s.n_subnetworks == 3
-    assert s.kappa[0, 4] and s.kappa[6, 2]
-    assert s.kappa[4, 8] and s.kappa[10, 6]
-    assert s.branches().tolist() == [i in (0, 4, 6, 10) for i in range(12)]
+    firsts = [0, 4, 8]
+    for a in firsts:
+        assert [b for b in range(12) if s.kappa[a, b]] == [f + 1 for f in firsts]
+    assert s.branches().tolist() == [i in firsts for i in range(12)]
+    assert not (s.kappa & s.kappa.T).any(), "no pair linked both ways"
 
 
 def test_grow_rejects_unknown_source():

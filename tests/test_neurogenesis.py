@@ -27,12 +27,13 @@ def trained_single(fb_value: float, value: float) -> GollumNetwork:
 
 def episode_on(net: GollumNetwork, fb_value: float, steps: int = 30) -> Episode:
     net.reset(np.array([fb_value]))
-    b, raw, m = [], [], []
+    b, raw, m, sel = [], [], [], []
     for _ in range(steps):
         net.step(np.array([fb_value]))
         b.append(net.B.copy())
         raw.append(net.premotor_raw)
         m.append(net.signals_M)
+        sel.append(net.selected)
     n, na = net.n_neurons, net.output.n_joints
     return Episode(
         np.array(b),
@@ -43,6 +44,7 @@ def episode_on(net: GollumNetwork, fb_value: float, steps: int = 30) -> Episode:
         np.zeros((n, na)),
         np.zeros((n, na)),
         np.zeros((n, n)),
+        np.array(sel),
     )
 
 
@@ -106,4 +108,4 @@ def test_growth_in_the_learner_transfers_and_sets_the_template():
     np.testing.assert_allclose(net.params.W_O[4:8], 0.3)
     scores = 1 / (1 + np.exp(-(net.params.W_Ip @ fb + net.params.b_Ip)))
     assert scores[4:8].mean() > 0.8 > scores[0:4].mean(), "I' retrained to pick the new skill"
-    assert len(learner.replay) == 1 and learner.replay.newest.n_neurons == 8
+    assert len(learner.replay) == 0, "the replay is cleared by a growth (authors' code)"

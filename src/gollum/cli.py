@@ -171,7 +171,7 @@ def _merge(args: argparse.Namespace) -> int:
     from gollum.network import save
 
     skills = [int(s) for s in args.skills.split(",")] if args.skills else None
-    merged = merge(_network(args.base), _network(args.other), skills, args.link_to)
+    merged = merge(_network(args.base), _network(args.other), skills)
     print(f"merged network ({merged.n_subnetworks} skills): {save(merged, args.out)}")
     return 0
 
@@ -379,7 +379,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("base")
     p.add_argument("other")
     p.add_argument("--skills", help="comma-separated skills of OTHER (default: all)")
-    p.add_argument("--link-to", type=int, default=0, help="skill of BASE to link them to")
     p.add_argument("--out", required=True, help="merged network .npz")
 
     p = cmd("retime", _retime, "change the walking frequency (tau) of a network")

@@ -2,9 +2,9 @@
 
 - :func:`merge`: add subnetworks of another trained network to this one —
   their κ rings, motor weights, templates, bounds, critics and the
-  supplementary links among them — linked to this network's first
-  subnetwork like a growth (a → n, n+2 → a+2); I' is refitted on all
-  templates so each skill is selected by its own conditions.
+  supplementary links among them — each ring linked with every other like a
+  growth (:meth:`gollum.network.structure.Structure.grow`); I' is refitted
+  on all templates so each skill is selected by its own conditions.
 - :func:`retime`: change τ, hence the walking frequency.
 """
 
@@ -22,7 +22,7 @@ from gollum.network.structure import Structure
 
 
 def merge(
-    base: GollumNetwork, other: GollumNetwork, skills: list[int] | None = None, link_to: int = 0
+    base: GollumNetwork, other: GollumNetwork, skills: list[int] | None = None
 ) -> GollumNetwork:
     """A new network: ``base`` plus the ``skills`` of ``other`` (default: all)."""
     if (base.n_feedback, base.output) != (other.n_feedback, other.output):
@@ -34,7 +34,7 @@ def merge(
     structure, params = base.structure, base.params.copy()
     rows_other = np.concatenate([np.arange(s * P, (s + 1) * P) for s in skills])
     for _ in skills:
-        structure = structure.grow(link_to)
+        structure = structure.grow()
     n0, n = base.n_neurons, structure.n_neurons
     grown = {}
     for name, value in params.arrays().items():

@@ -26,16 +26,19 @@ class LearnerConfig:
             docs/learning.md).
         primary_sigma_min: lower bound of that σ.
         primary_sigma_max: upper bound of that σ.
-        supplementary_lr: lr of the cross-subnetwork W_PM entries.
-        supplementary_sigma: initial σ of W_PM exploration.
+        supplementary_lr: lr of the cross-subnetwork W_PM entries (authors'
+            code 0.05 with σ 0.001: every step then sat at its clip, a random
+            walk; 0.002 with σ 0.02 beats no supplementary learning on a
+            task that needs W_PM, docs/learning.md).
+        supplementary_sigma: initial σ of W_PM exploration (authors' code
+            0.001 in [0.0001, 0.005]).
         supplementary_sigma_min: lower bound of that σ.
         supplementary_sigma_max: upper bound of that σ.
         step_scale: η = lr · step_scale on the sum of Eq. (rpg).
         sigma_step_scale: σ step = lr · sigma_step_scale on Eq. (rpg_sigma).
         step_clip: each primary parameter step is clipped to ±step_clip.
         supplementary_step_clip: each supplementary step is clipped to this
-            (authors' code: 0.1, i.e. 100 σ: the cross weights then jumped by
-            0.1 per episode; capped at the σ bound, one exploration width).
+            (authors' code: 0.1; here one initial σ).
         negative_advantage_scale: negative advantages are multiplied by this.
         advantage_clip: advantages are clipped to ±this.
         mask_epsilon: ε of the primary mask 𝓜 (bases above it are active).
@@ -64,14 +67,14 @@ class LearnerConfig:
     primary_sigma: float = 0.08
     primary_sigma_min: float = 0.001
     primary_sigma_max: float = 0.08
-    supplementary_lr: float = 0.05
-    supplementary_sigma: float = 0.001
-    supplementary_sigma_min: float = 0.0001
-    supplementary_sigma_max: float = 0.005
+    supplementary_lr: float = 0.002
+    supplementary_sigma: float = 0.02
+    supplementary_sigma_min: float = 0.005
+    supplementary_sigma_max: float = 0.05
     step_scale: float = 6e-5
     sigma_step_scale: float = 1e-6
     step_clip: float = 0.1
-    supplementary_step_clip: float = 0.005
+    supplementary_step_clip: float = 0.02
     negative_advantage_scale: float = 1.0
     advantage_clip: float = 3.0
     mask_epsilon: float = 0.02

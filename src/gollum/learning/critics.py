@@ -7,12 +7,19 @@ Paper §Output Layer (Eqs. vn, vcn, on, ocn) with the authors' rates:
 - O = W_Oᵀ b̂ toward the feedback FB (lr 1, 1 iteration);
 - O_δ = W_Odᵀ b̂ toward max_t |FB − O| per sensor of each episode (lr 1).
 
-b̂ = B / ΣB. Each step is W ← W − lr ∂/∂W mean_t (W·b̂[t] − y[t])², so only
-the weights of bases that were active move (no forgetting of other skills).
-Gradient descent on this loss diverges when lr > 1/λ_max(mean_t b̂ b̂ᵀ) (λ_max
-approaches 1 when one basis dominates, as it does right after a switch), so
-the step is capped at that bound: as fast as stable. Measured: with the raw
-lr 2 the value weights grew to 1e14 within 50 episodes of a MORF run.
+b̂ = B / ΣB, restricted to the bases of the subnetwork selected at each step
+(:meth:`gollum.learning.replay.Episode.own`). Each step is
+W ← W − lr ∂/∂W mean_t (W·b̂[t] − y[t])², so only the weights of bases that
+were active move (no forgetting of other skills).
+
+The loss has Hessian 2·mean_t b̂ b̂ᵀ, so along its top eigenvector (λ_max of
+mean_t b̂ b̂ᵀ, near 1 when one basis dominates, as right after a switch) each
+iteration multiplies the error by 1 − 2·lr·λ_max. The step is capped at
+lr ≤ 1/(2 λ_max): that factor is then ≥ 0 and every mode of the error
+shrinks monotonically (the top one is solved in one iteration). The raw lr 2
+made the value weights grow to 1e14 within 50 episodes of a MORF run; a cap
+at 1/λ_max (factor −1) made a one-basis fit return 2, 0, 2, 0 on a target
+of 1.
 """
 
 from __future__ import annotations
@@ -21,7 +28,8 @@ import numpy as np
 
 
 def curvature(b: np.ndarray) -> float:
-    """λ_max(mean_t b b ᵀ): gradient descent is stable for lr < 1/λ_max."""
+    """λ_max(mean_t b bᵀ): gradient descent shrinks every error mode
+    monotonically for lr ≤ 1/(2 λ_max)."""
     return float(np.linalg.eigvalsh(b.T @ b / len(b))[-1])
 
 
@@ -36,7 +44,7 @@ def descend(
     """Gradient descent on mean_t ‖b[t] @ w − target[t]‖² (w is N or N × F);
     ``lam`` is :func:`curvature` of ``b`` when already known."""
     lam = curvature(b) if lam is None else lam
-    lr = min(lr, 1.0 / max(lam, 1e-12))
+    lr = min(lr, 0.5 / max(lam, 1e-12))
     for _ in range(iterations):
         error = b @ w - target
         w = w - lr * 2.0 * (b.T @ error) / len(b)

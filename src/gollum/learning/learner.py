@@ -7,9 +7,16 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis; DESIGN §4):
 2. :meth:`act` steps the network and keeps the trace (B, raw PM, M, FB);
    :meth:`reward` keeps r;
 3. :meth:`end_episode` puts the episode into the replay (last N), restores θ
-   and then either grows the network (no weight update that episode) or
-   fits the critics and applies both PGPE rules on the replay, and returns
-   the episode's record.
+   and then either grows the network (no weight update that episode; the
+   replay is cleared, as in the authors' code) or fits the critics and
+   applies both PGPE rules on the replay, and returns the episode's record.
+
+Every update is restricted, step by step, to the subnetwork the I layer
+selected at that step (:meth:`gollum.learning.replay.Episode.own`): a skill
+learns only from its own steps, so inactive skills' W_M, σ_M, W_PM columns,
+critics and templates never change.
+
+Ring health (:mod:`gollum.learning.health`) is recorded per episode.
 """
 
 from __future__ import annotations
@@ -22,6 +29,7 @@ import numpy as np
 from gollum.learning import critics
 from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution, supplementary_contribution
+from gollum.learning.health import RingHealth
 from gollum.learning.neurogenesis import Decision, decide
 from gollum.learning.pgpe import PGPE, Sample
 from gollum.learning.replay import Episode, Replay
@@ -77,6 +85,7 @@ class GollumLearner:
             c.supplementary_sigma_max,
         )
         self.episode = 0
+        self.health = RingHealth(network)
         self._trace: dict[str, list[Any]] | None = None
         self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
 
@@ -95,7 +104,7 @@ class GollumLearner:
         self.net.params.W_M[:] = self.theta_M + eps_m
         self.net.params.W_PM[:] = self.theta_PM + eps_pm
         self._noise = (eps_m, eps_pm)
-        self._trace = {"B": [], "raw": [], "M": [], "FB": [], "r": []}
+        self._trace = {"B": [], "raw": [], "M": [], "FB": [], "r": [], "S": [], "lead": []}
 
     def act(self, fb: np.ndarray) -> np.ndarray:
         """One control step: joint targets for feedback ``fb``."""
@@ -107,6 +116,8 @@ class GollumLearner:
         tr["raw"].append(self.net.premotor_raw)
         tr["M"].append(self.net.signals_M)
         tr["FB"].append(np.asarray(fb, dtype=float))
+        tr["S"].append(self.net.selected)
+        tr["lead"].append(int(np.argmax(self.net.C)))
         return q
 
     def reward(self, r: float) -> None:
@@ -130,7 +141,9 @@ class GollumLearner:
             eps_M=eps_m,
             W_M=self.net.params.W_M.copy(),
             eps_PM=eps_pm,
+            selected=np.array(tr["S"], dtype=int),
         )
+        health = self.health.update(tr["lead"])
         self._trace = None
         self.replay.add(episode)
         self.net.params.W_M[:] = self.theta_M
@@ -138,6 +151,7 @@ class GollumLearner:
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
         decision = decide(self.net, episode, self._returns(episode), active, self.config)
         record = self._record(episode, active, decision)
+        record.update(health)
         if decision.kind == "grow":
             self._grow(decision.subnetwork, episode)
         else:
@@ -170,8 +184,9 @@ class GollumLearner:
         return out
 
     def _fit_critics(self, samples: list[Episode], rs: list[np.ndarray]) -> None:
+        """V, V_δ, O, O_δ fitted on each step's own bases (Eqs. vn, vcn, on, ocn)."""
         c, p = self.config, self.net.params
-        bs = [e.normalised_bases()[: len(r)] for e, r in zip(samples, rs, strict=True)]
+        bs = [(e.normalised_bases() * e.own())[: len(r)] for e, r in zip(samples, rs, strict=True)]
         b, r = np.concatenate(bs), np.concatenate(rs)
         lam = critics.curvature(b)
         p.W_V[:] = critics.descend(p.W_V, b, r, c.value_lr, c.value_iterations, lam)
@@ -189,23 +204,24 @@ class GollumLearner:
         rs = [self._returns(e) for e in samples]
         self._fit_critics(samples, rs)
         advantages = self._advantages(samples, rs)
-        active_rows: np.ndarray = np.asarray((newest.B > c.mask_epsilon).any(axis=0))
+        masks = [(e.B > c.mask_epsilon) & e.own() for e in samples]  # 𝓜 per step
+        active_rows: np.ndarray = np.asarray(masks[-1].any(axis=0))
         gains = self.net.output.gains
         primary = []
-        for e, a in zip(samples, advantages, strict=True):
+        for e, a, m in zip(samples, advantages, masks, strict=True):
             t = len(a)
             rows, cols = gradients.motor_gradient(e.raw[:t], e.M[:t], gains)
-            primary.append(Sample(rows * (e.B[:t] > c.mask_epsilon), cols, a, e.eps_M))
+            primary.append(Sample(rows * m[:t], cols, a, e.eps_M))
         mask_m = np.broadcast_to(active_rows[:, None], self.theta_M.shape)
         self.theta_M, self.sigma_M = self.primary.update(
             self.theta_M, self.sigma_M, primary, mask_m
         )
         if c.supplementary and self.net.n_subnetworks > 1:
             supp = []
-            for e, a in zip(samples, advantages, strict=True):
+            for e, a, m in zip(samples, advantages, masks, strict=True):
                 t = len(a)
                 rows, cols = gradients.premotor_gradient(e.raw[:t], e.M[:t], e.B[:t], e.W_M, gains)
-                supp.append(Sample(rows, cols, a, e.eps_PM))
+                supp.append(Sample(rows, cols * m[:t], a, e.eps_PM))
             mask_pm = self._cross() & active_rows[None, :]
             self.theta_PM, self.sigma_PM = self.supplementary.update(
                 self.theta_PM, self.sigma_PM, supp, mask_pm
@@ -231,7 +247,8 @@ class GollumLearner:
         sigma_pm = np.full((n, n), c.supplementary_sigma)
         sigma_pm[: n - 4, : n - 4] = self.sigma_PM
         self.sigma_PM = sigma_pm
-        self.replay.grow(n)
+        self.replay.clear()
+        self.health.grow()
 
     # ------------------------------------------------------------ state
     def state_arrays(self) -> dict[str, Any]:
@@ -245,6 +262,7 @@ class GollumLearner:
             "rng": np.array(json.dumps(self.rng.bit_generator.state)),
             "replay_size": np.array(len(self.replay)),
         }
+        out.update({f"health/{k}": v for k, v in self.health.state_arrays().items()})
         for i, e in enumerate(self.replay):
             out.update(e.arrays(f"replay/{i}/"))
         return out
@@ -257,6 +275,9 @@ class GollumLearner:
         self.sigma_PM = np.array(a["sigma_PM"])
         self.episode = int(a["episode"])
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
+        self.health.load_state_arrays(
+            {k[7:]: v for k, v in a.items() if k.startswith("health/")}
+        )
         self.replay = Replay(self.config.replay)
         for i in range(int(a["replay_size"])):
             self.replay.add(Episode.from_arrays(a, f"replay/{i}/"))

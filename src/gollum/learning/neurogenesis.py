@@ -6,10 +6,12 @@ A new condition is detected when BOTH
 on the newest episode. Then the network first reuses an existing skill: if
 I' (the classifier on the observation templates) prefers another existing
 subnetwork for the current feedback and that subnetwork's template holds the
-feedback inside its band, the I'/I/C transition will switch to it by itself
-and nothing grows. Only if the active skill still mismatches is a new
-subnetwork grown, copied from the previously active one (direct transfer) or
-from the first (naive initialisation, an ablation).
+feedback inside its band, the I'/I/C transition switches to it by itself
+(every ring is linked with every other, and the I layer selects the winner
+of I': :mod:`gollum.network.structure`) and nothing grows. Only if the
+active skill still mismatches is a new subnetwork grown, copied from the
+previously active one (direct transfer) or from the first (naive
+initialisation, an ablation: the structure is the same either way).
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import numpy as np
 
 from gollum.learning.config import LearnerConfig
 from gollum.learning.replay import Episode
-from gollum.network.control import GollumNetwork
+from gollum.network.control import GollumNetwork, winner
 from gollum.network.layers import sigmoid
 
 Kind = Literal["none", "reuse", "grow"]
@@ -75,9 +77,8 @@ def templates(net: GollumNetwork) -> tuple[np.ndarray, np.ndarray]:
 
 
 def preferred_subnetwork(net: GollumNetwork, fb: np.ndarray) -> int:
-    """The subnetwork I' scores highest for feedback ``fb``."""
-    scores = sigmoid(net.params.W_Ip @ fb + net.params.b_Ip)
-    return int(np.argmax(scores.reshape(net.n_subnetworks, -1).mean(axis=1)))
+    """The subnetwork the I layer selects for feedback ``fb``."""
+    return winner(sigmoid(net.params.W_Ip @ fb + net.params.b_Ip), net.n_subnetworks)
 
 
 def decide(

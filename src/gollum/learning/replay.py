@@ -7,8 +7,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-_NEURON_AXES = {"B": (1,), "raw": (1,), "eps_M": (0,), "W_M": (0,), "eps_PM": (0, 1)}
-"""Which axes of each array run over neurons (padded when the network grows)."""
+from gollum.network.structure import NEURONS_PER_SUBNETWORK
 
 
 @dataclass
@@ -24,6 +23,7 @@ class Episode:
         eps_M: exploration noise of W_M (θ' − θ), N × N_a.
         W_M: the explored W_M (θ'), N × N_a.
         eps_PM: exploration noise of W_PM, N × N (0 within subnetworks).
+        selected: the subnetwork S selected by the I layer at each step, T.
     """
 
     B: np.ndarray
@@ -34,28 +34,26 @@ class Episode:
     eps_M: np.ndarray
     W_M: np.ndarray
     eps_PM: np.ndarray
+    selected: np.ndarray
 
     @property
     def n_neurons(self) -> int:
         """N of the network the episode ran on."""
         return self.B.shape[1]
 
-    def padded(self, n: int) -> Episode:
-        """This episode as if the network had ``n`` neurons (new ones silent)."""
-        if n == self.n_neurons:
-            return self
-        out = {}
-        for f in fields(self):
-            value = getattr(self, f.name)
-            widths = [(0, 0)] * value.ndim
-            for axis in _NEURON_AXES.get(f.name, ()):
-                widths[axis] = (0, n - value.shape[axis])
-            out[f.name] = np.pad(value, widths)
-        return Episode(**out)
-
     def normalised_bases(self) -> np.ndarray:
         """B[t] / ΣB[t] (what V and O are read from)."""
         return self.B / np.maximum(self.B.sum(axis=1, keepdims=True), 1e-9)
+
+    def own(self) -> np.ndarray:
+        """T × N mask: neuron i belongs to the subnetwork selected at step t.
+
+        A subnetwork learns (motor weights, critics, templates) only from the
+        steps on which the I layer selected it, so the steps a ring needs to
+        reach a newly selected skill never train the skill it is leaving.
+        """
+        sub = np.arange(self.n_neurons) // NEURONS_PER_SUBNETWORK
+        return sub[None, :] == self.selected[:, None]
 
     def arrays(self, prefix: str) -> dict[str, np.ndarray]:
         """Named arrays for a checkpoint."""
@@ -77,10 +75,10 @@ class Replay:
         """Keep ``episode``; the oldest falls out when full."""
         self.episodes.append(episode)
 
-    def grow(self, n: int) -> None:
-        """Pad every stored episode to ``n`` neurons."""
-        for i, e in enumerate(self.episodes):
-            self.episodes[i] = e.padded(n)
+    def clear(self) -> None:
+        """Forget every episode (after a growth, as the authors' code does:
+        the episodes before it belong to the condition the old skill met)."""
+        self.episodes.clear()
 
     @property
     def newest(self) -> Episode:

@@ -3,7 +3,8 @@
 One call of :meth:`GollumNetwork.step` advances the seven layers in order:
 
     FB  →  I' = σ(W_Ip FB + b_Ip)                                   (Eq. ip1)
-           I[t+1] = ReLU(w_IC C + τ I' + (1 − τ) I − 1)              (Eq. ip2)
+           S = the winning subnetwork's neurons (winner-take-all on I')
+           I[t+1] = ReLU(w_IC C + τ S + (1 − τ) I − 1)               (Eq. ip2)
            C[t+1] = σ(w_CC C + w_CB B + w_CI I + b)                  (Eq. zpg)
            B[t+1] = min(1, ReLU(w_BC C + (1 − τ) B))                 (Eq. tb)
            PM = W_PM B / ΣB                                           (Eq. pmn)
@@ -13,6 +14,13 @@ and, read on demand from B, the critics V = W_V·B/ΣB, V_δ = max(ε, W_Vd·B/�
 O = W_Oᵀ B/ΣB, O_δ = max(ε, W_Odᵀ B/ΣB) (Eqs. vn, vcn, on, ocn). The ΣB and
 ΣPM normalisations and the tanh are the authors' code (DESIGN §4, facts).
 Every signal is readable by name through :attr:`GollumNetwork.signals`.
+
+S is this project's reading of "only the classification signals that
+correspond to the active behaviors ... activate, resulting in one hidden
+state ... at a time" (paper): the subnetwork whose neurons score highest in
+I' on average is selected, S_i = 1 for its neurons and 0 elsewhere, so at
+every branch exactly one successor is triggered (a soft I' can select none
+and stall the ring, or two and run two rings at once; docs/network.md).
 """
 
 from __future__ import annotations
@@ -33,7 +41,7 @@ from gollum.network.layers import (
 )
 from gollum.network.output import OutputSpec
 from gollum.network.parameters import Parameters
-from gollum.network.structure import Structure
+from gollum.network.structure import NEURONS_PER_SUBNETWORK, Structure
 
 SIGNALS = ("FB", "I_prime", "I", "C", "B", "PM", "M", "V", "V_delta", "O", "O_delta")
 """Names of the probeable signals, in layer order."""
@@ -42,6 +50,13 @@ _TINY = 1e-9
 ACTIVE = 1e-5
 """Bases below this are treated as silent when N > DENSE_LIMIT (the sigmoid
 tails of silent C neurons leave B ≈ σ(−13) ≈ 1e-6, never exactly 0)."""
+
+
+def winner(ip: np.ndarray, n_subnetworks: int) -> int:
+    """The selected subnetwork: the highest mean I' score over its neurons."""
+    if n_subnetworks == 1:
+        return 0
+    return int(np.argmax(ip.reshape(n_subnetworks, -1).mean(axis=1)))
 
 
 @dataclass(frozen=True)
@@ -142,6 +157,9 @@ class GollumNetwork:
         self._a = transition_matrix(self.structure, c.tau, c.constants, c.basis_inhibition)
         self._tau, self._restart = c.tau, c.constants.restart
         self._smoothing = 1.0 / c.selection_smoothing if c.selection_smoothing else 0.0
+        k = self.n_subnetworks
+        self._onehot = np.repeat(np.eye(k), NEURONS_PER_SUBNETWORK, axis=1)
+        self._selected = min(getattr(self, "_selected", 0), k - 1)
         o = self.output
         # tanh keeps M in (−1, 1): clip only joints whose limits are tighter
         self._clip = bool(np.any(o.offsets - 1 < o.lower) or np.any(o.offsets + 1 > o.upper))
@@ -158,7 +176,8 @@ class GollumNetwork:
 
         The ring state of the existing neurons is kept; the new ones start at 0.
         """
-        self.structure = self.structure.grow(source)
+        self.structure.neurons(source)  # a clear error for an unknown source
+        self.structure = self.structure.grow()
         self.params = self.params.grow(source)
         c, b, i = np.split(self._x[:-1], 3)
         pad = np.zeros(self.n_neurons - c.size)
@@ -236,10 +255,11 @@ class GollumNetwork:
             ip = sigmoid(p.W_Ip @ self.fb_bar + p.b_Ip)
         else:
             ip = sigmoid(p.W_Ip @ fb + p.b_Ip)
+        self._selected = k = winner(ip, self.n_subnetworks)
         pre = self._a @ x
         sigmoid(pre[:n], out=x[:n])
         np.minimum(np.maximum(pre[n : 2 * n], 0.0), 1.0, out=x[n : 2 * n])
-        np.maximum(pre[2 * n :] + self._tau * ip, 0.0, out=x[2 * n : 3 * n])
+        np.maximum(pre[2 * n :] + self._tau * self._onehot[k], 0.0, out=x[2 * n : 3 * n])
         if x[:n].max() < self._restart:
             x[0] = 1.0
         self._fb, self._ip = fb, ip
@@ -310,6 +330,11 @@ class GollumNetwork:
         }
         out.update(self.critics())
         return {k: np.array(v, dtype=float) for k, v in out.items()}
+
+    @property
+    def selected(self) -> int:
+        """The subnetwork S selected at the last step."""
+        return self._selected
 
     @property
     def joint_targets(self) -> np.ndarray:

@@ -99,22 +99,33 @@ class Structure:
         sub = self.subnetwork_of()
         return sub[:, None] == sub[None, :]
 
-    def grow(self, source: int) -> Structure:
-        """κ with one more ring, linked to ``source`` (DESIGN §4, facts).
+    def grow(self) -> Structure:
+        """κ with one more ring, linked with every existing ring.
 
-        With a = first neuron of the source and n = first neuron of the new
-        subnetwork, κ gains the ring of n and the links a → n and n+2 → a+2.
-        So a and n+2 become branches: leaving the source ring at a, and
-        leaving the new ring at n+2, both depend on the selection signal.
+        Every ring's first neuron a gets a transition into the new ring's
+        second neuron n+1, and the new ring's first neuron n one into every
+        a+1. So the first neuron of every ring (its stance onset) is a
+        branch whose successors are the second neurons of all rings, its own
+        included; with the winner-take-all selection of the I layer
+        (:mod:`gollum.network.control`) exactly one of them is triggered, so
+        the ring never stalls and every skill is one transition away from
+        every other. (No pair of neurons is linked both ways: the backward
+        inhibition −26 would then cancel the forward excitation.)
+
+        The paper links only the previously active ring (a → n, n+2 → a+2);
+        that tree strands the ring when the selected skill is not a neighbour
+        of the active one (a stall at n+2, or a "reuse" the ring cannot
+        reach): docs/network.md. Which skill the new one is copied from is a
+        weight choice (:meth:`gollum.network.parameters.Parameters.grow`),
+        not a structural one.
         """
-        self._check_subnetwork(source)
         n_old = self.n_neurons
         kappa = np.zeros((n_old + NEURONS_PER_SUBNETWORK,) * 2, dtype=bool)
         kappa[:n_old, :n_old] = self.kappa
         kappa[n_old:, n_old:] = ring(1)
-        a = NEURONS_PER_SUBNETWORK * source
-        kappa[a, n_old] = True
-        kappa[n_old + 2, a + 2] = True
+        firsts = self.first_neurons()
+        kappa[firsts, n_old + 1] = True
+        kappa[n_old, firsts + 1] = True
         return Structure(kappa)
 
     def _check_subnetwork(self, subnetwork: int) -> None:

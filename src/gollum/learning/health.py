@@ -1,0 +1,83 @@
+"""Ring health: does the C ring keep cycling, and is every grown skill used?
+
+Two numbers per episode, recorded as ``health/stalled_steps`` and
+``health/never_active``:
+
+- a *stalled step* is a control step on which the leading C neuron (argmax C)
+  has led for more than one whole ring period, i.e. the ring did not advance
+  for a full gait cycle (a healthy ring changes its leading neuron every
+  quarter period);
+- *never active* counts the grown subnetworks whose neurons have never led
+  the ring since they were grown.
+
+Both were non-zero before the ring linking of
+:meth:`gollum.network.structure.Structure.grow`: growth from a later skill
+stalled the ring at that skill's third neuron, and grown skills were never
+entered.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from gollum.network.control import GollumNetwork, NetworkConfig
+from gollum.network.output import OutputSpec
+from gollum.network.structure import NEURONS_PER_SUBNETWORK
+
+
+@lru_cache(maxsize=16)
+def ring_period(config: NetworkConfig) -> float:
+    """Control steps of one cycle of a single ring under ``config``."""
+    net = GollumNetwork(1, OutputSpec.uniform(1), config)
+    net.reset()
+    leads = []
+    for _ in range(400):
+        net.step(np.zeros(1))
+        leads.append(int(np.argmax(net.C)))
+    starts = np.flatnonzero(np.diff(np.array(leads) == 0).astype(int) == 1)
+    return float(np.diff(starts).mean())
+
+
+class RingHealth:
+    """Dwell of the leading neuron, and which skills ever led, across episodes."""
+
+    def __init__(self, network: GollumNetwork) -> None:
+        self.net = network
+        self.lead = -1
+        self.dwell = 0
+        self.ever_active = np.zeros(network.n_subnetworks, dtype=bool)
+
+    def update(self, leads: list[int]) -> dict[str, Any]:
+        """Account one episode's leading neurons; return its record fields."""
+        period = ring_period(self.net.config)
+        stalled = 0
+        for lead in leads:
+            self.dwell = self.dwell + 1 if lead == self.lead else 1
+            self.lead = lead
+            stalled += self.dwell > period
+        self.ever_active[np.unique(np.array(leads) // NEURONS_PER_SUBNETWORK)] = True
+        return {
+            "health/stalled_steps": int(stalled),
+            "health/never_active": int((~self.ever_active).sum()),
+        }
+
+    def grow(self) -> None:
+        """A new subnetwork, not yet active."""
+        self.ever_active = np.append(self.ever_active, False)
+
+    def state_arrays(self) -> dict[str, np.ndarray]:
+        """For the checkpoint."""
+        return {
+            "lead": np.array(self.lead),
+            "dwell": np.array(self.dwell),
+            "ever_active": self.ever_active.copy(),
+        }
+
+    def load_state_arrays(self, a: dict[str, Any]) -> None:
+        """Inverse of :meth:`state_arrays` (checkpoints without it start fresh)."""
+        if "ever_active" in a:
+            self.lead, self.dwell = int(a["lead"]), int(a["dwell"])
+            self.ever_active = np.array(a["ever_active"], dtype=bool)
