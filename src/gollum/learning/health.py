@@ -37,7 +37,8 @@ def ring_period(config: NetworkConfig) -> float:
     for _ in range(400):
         net.step(np.zeros(1))
         leads.append(int(np.argmax(net.C)))
-    starts = np.flatnonzero(np.diff(np.array(leads) == 0).astype(int) == 1)
+    first = np.array(leads) == 0
+    starts = np.flatnonzero(first[1:] & ~first[:-1])
     return float(np.diff(starts).mean())
 
 

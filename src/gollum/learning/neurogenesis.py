@@ -3,7 +3,10 @@
 A new condition is detected when BOTH
   - the value falls below its lower bound: mean_t(R − V) < −max(mean_t V_δ, floor), and
   - some sensor leaves its band: mean_t |FB_i − O_i| > max(mean_t O_δi, floor),
-on the newest episode. Then the network first reuses an existing skill: if
+on the newest episode's settled steps (those on which the ring runs in the
+skill the I layer selects: the steps a ring needs to reach a newly selected
+skill are predicted by the skill it is leaving, and would count as a
+mismatch of a skill that fits). Then the network first reuses an existing skill: if
 I' (the classifier on the observation templates) prefers another existing
 subnetwork for the current feedback and that subnetwork's template holds the
 feedback inside its band, the I'/I/C transition switches to it by itself
@@ -22,6 +25,7 @@ from typing import Literal
 import numpy as np
 
 from gollum.learning.config import LearnerConfig
+from gollum.learning.contributions import primary_contribution
 from gollum.learning.replay import Episode
 from gollum.network.control import GollumNetwork, winner
 from gollum.network.layers import sigmoid
@@ -53,10 +57,19 @@ class Decision:
     mismatch: Mismatch
 
 
+def settled(episode: Episode) -> np.ndarray:
+    """Steps on which the ring runs in the subnetwork the I layer selects
+    (not on its way from one skill to another), shape (T,)."""
+    return primary_contribution(episode.B).argmax(axis=1) == episode.selected
+
+
 def mismatch(net: GollumNetwork, episode: Episode, r: np.ndarray, cfg: LearnerConfig) -> Mismatch:
-    """The double test on ``episode`` (returns ``r`` over its complete steps)."""
+    """The double test on ``episode`` (returns ``r`` over its complete steps),
+    on its settled steps (all steps if none is settled)."""
     t = len(r)
-    b = episode.normalised_bases()[:t]
+    keep = settled(episode)[:t]
+    keep = keep if keep.any() else np.ones(t, dtype=bool)
+    b, r, fb = episode.normalised_bases()[:t][keep], r[keep], episode.FB[:t][keep]
     p, eps, floor = net.params, net.config.constants.epsilon, cfg.mismatch_floor
     v = b @ p.W_V
     v_delta = np.maximum(eps, b @ p.W_Vd)
@@ -64,7 +77,7 @@ def mismatch(net: GollumNetwork, episode: Episode, r: np.ndarray, cfg: LearnerCo
     o = b @ p.W_O
     o_delta = np.maximum(eps, b @ p.W_Od)
     band = np.maximum(o_delta.mean(axis=0), floor)
-    obs_gap = float(np.max(np.abs(episode.FB[:t] - o).mean(axis=0) - band))
+    obs_gap = float(np.max(np.abs(fb - o).mean(axis=0) - band))
     return Mismatch(value_gap < 0, obs_gap > 0, value_gap, obs_gap)
 
 

@@ -1,0 +1,196 @@
+"""Neurogenesis and dual learning are sound: critics converge, the ring never
+stalls, reuse reaches its skill, ablations change what they name, and
+supplementary learning helps where only W_PM can help."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from gollum.learning import critics
+from gollum.learning.config import LearnerConfig
+from gollum.learning.health import ring_period
+from gollum.learning.learner import GollumLearner
+from gollum.learning.synthetic import FROZEN_PRIMARY, supplementary_task_reward
+from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, fit_selection
+
+F = 6
+TEMPLATES = 0.3 * np.eye(F)
+PERIOD = ring_period(NetworkConfig())
+
+
+def chain(sources: list[int], joints: int = 3, seed: int = 0) -> GollumNetwork:
+    """A network grown from the given sources, skill k's template e_k."""
+    net = GollumNetwork(F, OutputSpec.uniform(joints, limit=1.5))
+    net.params.W_O[:4] = TEMPLATES[0]
+    for k, source in enumerate(sources, start=1):
+        net.grow(source)
+        net.params.W_O[4 * k : 4 * k + 4] = TEMPLATES[k]
+    net.params.W_M[:] = np.random.default_rng(seed).normal(0, 0.5, net.params.W_M.shape)
+    net.params.W_V[:] = 1.0
+    net.params.W_Vd[:] = 0.05
+    net.params.W_Od[:] = 0.02
+    fit_selection(net.params, net.structure)
+    return net
+
+
+def leads(net: GollumNetwork, fb: np.ndarray, steps: int) -> np.ndarray:
+    out = []
+    for _ in range(steps):
+        net.step(fb)
+        out.append(int(np.argmax(net.C)))
+    return np.array(out)
+
+
+def longest_dwell(lead: np.ndarray) -> int:
+    change = np.flatnonzero(np.diff(lead) != 0)
+    edges = np.concatenate([[-1], change, [len(lead) - 1]])
+    return int(np.diff(edges).max())
+
+
+# ------------------------------------------------------------------ critics
+def test_one_basis_critic_fit_reaches_its_target_and_stays():
+    w, b, y = np.zeros(1), np.ones((25, 1)), np.ones(25)
+    for _ in range(4):
+        w = critics.descend(w, b, y, lr=2.0, iterations=5)
+        assert abs(w[0] - 1.0) < 1e-9
+
+
+@given(st.integers(0, 10_000))
+@settings(max_examples=25, deadline=None)
+def test_critic_error_shrinks_monotonically_on_a_fixed_batch(seed):
+    rng = np.random.default_rng(seed)
+    b = rng.random((60, 8)) ** 4
+    b /= b.sum(axis=1, keepdims=True)
+    y = rng.normal(size=60)
+    best = np.linalg.lstsq(b, y, rcond=None)[0]
+    floor = np.mean((b @ best - y) ** 2)
+    w, losses = np.zeros(8), []
+    for _ in range(30):
+        w = critics.descend(w, b, y, lr=2.0)
+        losses.append(np.mean((b @ w - y) ** 2) - floor)
+    assert np.all(np.diff(losses) <= 1e-12)
+
+
+# ------------------------------------------------------------------ growth
+def test_growth_from_a_later_skill_enters_and_cycles_the_new_ring():
+    new = TEMPLATES[1] + TEMPLATES[2]  # nearer skill 1 than skill 0, outside its band
+    for transfer, source in (("previous", 1), ("first", 0)):
+        net = chain([0], seed=1)
+        net.reset(TEMPLATES[0])
+        leads(net, TEMPLATES[1], 100)
+        learner = GollumLearner(net, LearnerConfig(transfer=transfer), seed=0)
+        learner.begin_episode(new)
+        for _ in range(30):
+            learner.act(new)
+            learner.reward(0.0)
+        record = learner.end_episode()
+        assert (record["growth/event"], record["growth/source"]) == ("grow", source)
+        assert record["growth/active"] == 1, "grown while skill 1, not the first, was active"
+        lead = leads(net, new, int(4 * PERIOD))
+        assert set(lead[int(2 * PERIOD) :]) == {8, 9, 10, 11}, "enters and cycles the new ring"
+
+
+def test_naive_init_changes_the_weights_only():
+    nets = {}
+    for transfer in ("previous", "first"):
+        net = chain([0], seed=2)
+        source = 1 if transfer == "previous" else 0
+        net.grow(source)
+        nets[transfer] = net
+    a, b = nets["previous"], nets["first"]
+    np.testing.assert_array_equal(a.structure.kappa, b.structure.kappa)
+    np.testing.assert_array_equal(a.params.W_M[8:], a.params.W_M[4:8])
+    np.testing.assert_array_equal(b.params.W_M[8:], b.params.W_M[0:4])
+
+
+def test_reuse_reaches_the_reused_skill_and_leaves_the_others_alone():
+    net = chain([0, 1, 2], seed=0)  # 0 → 1 → 2 → 3, as on the slope sequence
+    net.reset(TEMPLATES[0])
+    for k in range(4):
+        leads(net, TEMPLATES[k], 100)
+    assert int(np.argmax(net.C)) // 4 == 3
+    learner = GollumLearner(net, LearnerConfig(), seed=0)
+    before = net.params.copy()
+    theta = learner.theta_M.copy()
+    events = []
+    for _ in range(6):  # the condition of skill 0 is back
+        learner.begin_episode(TEMPLATES[0])
+        for _ in range(30):
+            learner.act(TEMPLATES[0])
+            learner.reward(0.0)
+        events.append(learner.end_episode()["growth/event"])
+    assert int(np.argmax(net.C)) // 4 == 0, "the ring is in the reused skill"
+    assert "grow" not in events and net.n_subnetworks == 4
+    others = slice(4, 16)
+    np.testing.assert_array_equal(learner.theta_M[others], theta[others])
+    for name in ("W_O", "W_Od", "W_V", "W_Vd"):
+        np.testing.assert_array_equal(getattr(net.params, name)[others], getattr(before, name)[others])
+    assert np.abs(learner.theta_M[0:4] - theta[0:4]).sum() > 0, "skill 0 is the one learning"
+
+
+@given(
+    sources=st.lists(st.integers(0, 4), min_size=1, max_size=5),
+    selections=st.lists(
+        st.tuples(st.integers(0, 5), st.integers(1, 40), st.booleans()), min_size=1, max_size=12
+    ),
+    seed=st.integers(0, 1000),
+)
+@settings(max_examples=40, deadline=None)
+def test_every_skill_reachable_and_the_ring_never_stalls(sources, selections, seed):
+    sources = [min(s, k) for k, s in enumerate(sources)]  # grow from any existing skill
+    net = chain(sources, seed=seed)
+    k = net.n_subnetworks
+    rng = np.random.default_rng(seed)
+    net.reset(TEMPLATES[0])
+    lead = []
+    for skill, steps, random_fb in selections:
+        fb = rng.uniform(-1, 1, F) if random_fb else TEMPLATES[skill % k]
+        part = leads(net, fb, steps + int(3 * PERIOD))
+        lead.append(part)
+        if not random_fb:
+            assert set(part[-int(PERIOD) :] // 4) == {skill % k}, "reached within two periods"
+    assert longest_dwell(np.concatenate(lead)) <= 2 * PERIOD, "no stall beyond two periods"
+
+
+@given(
+    sources=st.lists(st.integers(0, 3), min_size=1, max_size=4),
+    skill=st.integers(0, 4),
+    seed=st.integers(0, 1000),
+)
+@settings(max_examples=25, deadline=None)
+def test_a_learning_episode_leaves_unselected_skills_unchanged(sources, skill, seed):
+    sources = [min(s, k) for k, s in enumerate(sources)]
+    net = chain(sources, seed=seed)
+    skill %= net.n_subnetworks
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=seed)
+    rng = np.random.default_rng(seed)
+    before = net.params.copy()
+    theta_m, sigma_m = learner.theta_M.copy(), learner.sigma_M.copy()
+    theta_pm = learner.theta_PM.copy()
+    selected = set()
+    for _ in range(3):
+        learner.begin_episode(TEMPLATES[skill])
+        for _ in range(30):
+            learner.act(TEMPLATES[skill])
+            selected.add(net.selected)
+            learner.reward(float(rng.normal()))
+        learner.end_episode()
+    for s in set(range(net.n_subnetworks)) - selected:
+        rows = net.structure.neurons(s)
+        np.testing.assert_array_equal(learner.theta_M[rows], theta_m[rows])
+        np.testing.assert_array_equal(learner.sigma_M[rows], sigma_m[rows])
+        np.testing.assert_array_equal(learner.theta_PM[:, rows], theta_pm[:, rows])
+        for name in ("W_O", "W_Od"):
+            np.testing.assert_array_equal(getattr(net.params, name)[rows], getattr(before, name)[rows])
+
+
+# ------------------------------------------------------------ supplementary
+def test_supplementary_learning_beats_off_where_only_w_pm_helps():
+    """The task of :mod:`gollum.learning.synthetic`, shortened, primary frozen."""
+    on = [supplementary_task_reward(FROZEN_PRIMARY, s, episodes=150) for s in range(3)]
+    off = [
+        supplementary_task_reward({**FROZEN_PRIMARY, "supplementary": False}, s, episodes=150)
+        for s in range(3)
+    ]
+    assert all(a > b for a, b in zip(on, off, strict=True))
