@@ -130,9 +130,7 @@ def main() -> None:
     }
     s = result["supplementary_synthetic"]
     print(f"supplementary synthetic (6 seeds): on {s['on']:.4f} off {s['off']:.4f} p {p:.2g}")
-    print(
-        f"  primary frozen: on {s['frozen']['on']:.4f} off {s['frozen']['off']:.4f} p {pf:.2g}"
-    )
+    print(f"  primary frozen: on {s['frozen']['on']:.4f} off {s['frozen']['off']:.4f} p {pf:.2g}")
     one, ring = critic_residuals()
     result["critic_residual"], result["critic_residual_ring"] = one, ring
     print(f"critic residual: one basis {one:.2g}, single ring (excess) {ring:.2g}")

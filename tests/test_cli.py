@@ -25,10 +25,13 @@ def test_demo_learns_and_writes_report_and_figures(demo_dir):
         "supplementary",
         "neural_activity",
         "neural_activity_two_skills",
+        "health",
     ):
         assert (demo_dir / "figures" / f"{name}.png").exists()
     summary = json.loads((demo_dir / "summary.json").read_text())
     assert summary["episodes"] == 6
+    assert summary["health"] == {"stalled_steps": 0, "never_active": 0}
+    assert "Ring health: 0 step(s)" in (demo_dir / "report.html").read_text()
 
 
 def test_learn_report_video_resume(tmp_path, demo_dir):

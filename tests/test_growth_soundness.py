@@ -124,7 +124,9 @@ def test_reuse_reaches_the_reused_skill_and_leaves_the_others_alone():
     others = slice(4, 16)
     np.testing.assert_array_equal(learner.theta_M[others], theta[others])
     for name in ("W_O", "W_Od", "W_V", "W_Vd"):
-        np.testing.assert_array_equal(getattr(net.params, name)[others], getattr(before, name)[others])
+        np.testing.assert_array_equal(
+            getattr(net.params, name)[others], getattr(before, name)[others]
+        )
     assert np.abs(learner.theta_M[0:4] - theta[0:4]).sum() > 0, "skill 0 is the one learning"
 
 
@@ -182,7 +184,9 @@ def test_a_learning_episode_leaves_unselected_skills_unchanged(sources, skill, s
         np.testing.assert_array_equal(learner.sigma_M[rows], sigma_m[rows])
         np.testing.assert_array_equal(learner.theta_PM[:, rows], theta_pm[:, rows])
         for name in ("W_O", "W_Od"):
-            np.testing.assert_array_equal(getattr(net.params, name)[rows], getattr(before, name)[rows])
+            np.testing.assert_array_equal(
+                getattr(net.params, name)[rows], getattr(before, name)[rows]
+            )
 
 
 # ------------------------------------------------------------ supplementary

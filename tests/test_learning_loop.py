@@ -51,6 +51,8 @@ def test_records_hold_what_the_paper_logs(tmp_path):
         "obs/pitch/predicted",
         "obs/pitch/upper",
         "obs/pitch/lower",
+        "health/stalled_steps",
+        "health/never_active",
     ):
         assert key in r
     assert records[7]["condition"] == "flat 10°"

@@ -51,5 +51,10 @@ def summarise(run_dir: str | Path) -> dict[str, Any]:
         "falls": int(rec.column("env/falls").sum()),
         "wall_s": float(rec.column("time/episode_s").sum()),
     }
+    if "health/stalled_steps" in rec.rows[0]:
+        summary["health"] = {
+            "stalled_steps": int(rec.column("health/stalled_steps").sum()),
+            "never_active": int(rec.column("health/never_active")[-1]),
+        }
     Path(run_dir, "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
     return summary

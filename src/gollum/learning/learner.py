@@ -275,9 +275,7 @@ class GollumLearner:
         self.sigma_PM = np.array(a["sigma_PM"])
         self.episode = int(a["episode"])
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
-        self.health.load_state_arrays(
-            {k[7:]: v for k, v in a.items() if k.startswith("health/")}
-        )
+        self.health.load_state_arrays({k[7:]: v for k, v in a.items() if k.startswith("health/")})
         self.replay = Replay(self.config.replay)
         for i in range(int(a["replay_size"])):
             self.replay.add(Episode.from_arrays(a, f"replay/{i}/"))

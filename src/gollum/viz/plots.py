@@ -142,6 +142,22 @@ def skills_figure(rec: Records, path: Path) -> Path:
     return save_figure(fig, path)
 
 
+def health_figure(rec: Records, path: Path) -> Path:
+    """Ring health over episodes: stalled steps and grown skills never active."""
+    e = rec.column("episode")
+    fig, axes = plt.subplots(2, 1, figsize=(9, 3.6), sharex=True)
+    for ax, key, title in (
+        (axes[0], "health/stalled_steps", "steps the C ring did not advance for a period"),
+        (axes[1], "health/never_active", "grown subnetworks never active"),
+    ):
+        ax.step(e, rec.column(key), where="post", color="tab:red")
+        ax.set_ylim(bottom=0)
+        ax.set_title(title, fontsize=9)
+        _mark_changes(ax, rec.changes())
+    axes[1].set_xlabel("episode")
+    return save_figure(fig, path)
+
+
 def supplementary_matrix_figure(w_pm: np.ndarray, path: Path) -> Path:
     """Magnitude ratio of the supplementary connections: from the bases of
     skill k (columns) to the premotor patterns of skill j (rows)

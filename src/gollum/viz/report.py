@@ -25,6 +25,8 @@ def figures(run_dir: Path) -> list[Path]:
         plots.observation_figure(rec, out / "observation.png"),
         plots.skills_figure(rec, out / "skills.png"),
     ]
+    if "health/stalled_steps" in rec.rows[0]:
+        paths.append(plots.health_figure(rec, out / "health.png"))
     if (run_dir / "network.npz").exists():
         net = load(run_dir / "network.npz")
         paths.append(plots.kappa_figure(net.structure.kappa, out / "kappa.png"))
@@ -54,6 +56,16 @@ def _table(summary: dict) -> str:
     )
 
 
+def _health(summary: dict) -> str:
+    h = summary.get("health")
+    if h is None:
+        return "not recorded (a run from before the health records)"
+    return (
+        f"{h['stalled_steps']} step(s) on which the C ring did not advance for a whole period; "
+        f"{h['never_active']} grown subnetwork(s) never active"
+    )
+
+
 def write_report(run_dir: str | Path) -> Path:
     """Summary, figures and ``report.html`` for a run; return the HTML path."""
     run_dir = Path(run_dir)
@@ -67,7 +79,8 @@ table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px}}<
 <h1>GOLLUM run {html.escape(run_dir.name)}</h1>
 <p>{summary["episodes"]} episodes; final speed {summary["final_speed_cm_s"]:.1f} cm/s
 (mean of the last 10 episodes); {summary["subnetworks"]} subnetwork(s);
-{len(summary["growth"])} growth/reuse event(s); {summary["falls"]} fall(s).</p>
+{len(summary["growth"])} growth/reuse event(s); {summary["falls"]} fall(s).
+Ring health: {_health(summary)}.</p>
 {_table(summary)}
 {images}
 <h2>Configuration</h2><pre>{config}</pre></body></html>"""
