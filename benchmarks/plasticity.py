@@ -21,7 +21,8 @@ exploration off, 5 s on a separate env) on every condition of the sequence
 - ``growths``: mean growths per run.
 
 JSON: variant → those keys as {mean, min, max}, plus ``per_seed`` and
-``seeds``. Partial results are written after every finished run.
+``seeds``. Partial results are written after every finished run, and a
+rerun with the same ``--json`` keeps the runs already there (resume).
 """
 
 from __future__ import annotations
@@ -49,6 +50,7 @@ PLASTICITY: dict[str, dict[str, Any]] = {
         "step_scale": 2e-4,
         "negative_advantage_scale": 0.1,
     },
+    "project-x3": {"step_scale": 1.8e-4},
 }
 ABLATIONS = ("none", "no-neurogenesis")
 KEYS = ("recall", "recall_end", "learning_speed_cm_s", "frozen_0deg_first", "growths")
@@ -99,8 +101,17 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     args = parser.parse_args()
-    jobs = [(p, a, s) for p in PLASTICITY for a in ABLATIONS for s in range(args.seeds)]
     runs: list[dict[str, Any]] = []
+    if args.json and args.json.exists():
+        runs = json.loads(args.json.read_text()).get("per_seed", [])
+    done = {(r["variant"], r["seed"]) for r in runs}
+    jobs = [
+        (p, a, s)
+        for p in PLASTICITY
+        for a in ABLATIONS
+        for s in range(args.seeds)
+        if (f"{p}/{a}", s) not in done
+    ]
     with Pool(args.workers) as pool:
         for run in pool.imap_unordered(one_run, jobs):
             runs.append(run)

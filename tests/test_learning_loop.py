@@ -8,7 +8,6 @@ import pytest
 
 from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.loop import (
-    CheckpointError,
     RunConfig,
     advance,
     checkpoint,
@@ -18,6 +17,7 @@ from gollum.learning.loop import (
     run_episode,
     start,
 )
+from gollum.runs import RunError, append_record
 
 SHORT = RunConfig(Schedule(((0, Condition()), (5, Condition(slope_deg=10))), 10), seed=3)
 
@@ -65,11 +65,8 @@ def test_resume_gives_identical_records(tmp_path):
     run = start(SHORT, tmp_path / "split")
     advance(run, until=4, progress=False)
     # a crash after the record of episode 5 was written, before its checkpoint:
-    run_episode(run)
-    from gollum.learning.loop import _write_record
-
-    _write_record(run.directory, {"episode": 4, "junk": 1})
-    del run
+    append_record(run.directory, run_episode(run))
+    run.close()
     resume(tmp_path / "split", progress=False)
     assert rows(tmp_path / "whole") == rows(tmp_path / "split")
 
@@ -79,16 +76,20 @@ def test_checkpoint_is_atomic_and_errors_are_clear(tmp_path):
     advance(run, until=2, progress=False)
     checkpoint(run)
     assert sorted(p.name for p in tmp_path.iterdir()) == [
+        ".lock",
         "checkpoint.npz",
         "config.json",
         "records.csv",
     ]
+    with pytest.raises(RunError, match="in use by process"):
+        start(SHORT, tmp_path)
+    run.close()
     with pytest.raises(FileExistsError):
         start(SHORT, tmp_path)
-    with pytest.raises(CheckpointError, match="no run to resume"):
+    with pytest.raises(RunError, match="no such run directory"):
         reopen(tmp_path / "nothing")
     (tmp_path / "checkpoint.npz").write_bytes(b"garbage")
-    with pytest.raises(CheckpointError, match="unreadable checkpoint"):
+    with pytest.raises(RunError, match="unreadable checkpoint"):
         reopen(tmp_path)
 
 

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from gollum.experiments.records import Records
+from gollum.runs import Records
 from gollum.experiments.runner import seed_dirs
 from gollum.experiments.summary import segments
 

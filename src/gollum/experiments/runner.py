@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from gollum.experiments.presets import default_config
-from gollum.experiments.records import Records
+from gollum.runs import Records
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig, learn
 from gollum.viz.plots import learning_curves

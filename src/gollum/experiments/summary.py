@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from gollum.experiments.records import Records
+from gollum.runs import Records
 
 WINDOW = 10
 

@@ -103,5 +103,8 @@ def learn_evaluated(
             )
 
     run = start(config, directory)
-    advance(run, progress=False, on_record=on_record)
+    try:
+        advance(run, progress=False, on_record=on_record)
+    finally:
+        run.close()
     return records, matrix

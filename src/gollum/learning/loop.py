@@ -6,15 +6,15 @@ start, the network warms up once, and each episode of ``steps_per_episode``
 control steps ends with the learner's update. Every episode appends one row
 to ``records.csv`` and atomically rewrites ``checkpoint.npz`` (network,
 learner, replay, RNG, env state), so ``resume(run_dir)`` continues a killed
-run and produces the same records as an uninterrupted one.
+run and produces the same records as an uninterrupted one. The run directory
+itself (its files, their validation and the lock a run holds while it
+writes) is :mod:`gollum.runs`.
 """
 
 from __future__ import annotations
 
-import csv
 import json
 import time
-import zipfile
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -33,14 +33,23 @@ from gollum.network import GollumNetwork, NetworkConfig
 from gollum.network.io import network_arrays, network_from_arrays, save
 from gollum.network.layers import NeuronConstants
 from gollum.rewards import reward
+from gollum.runs import (
+    CHECKPOINT,
+    NETWORK,
+    RECORDS,
+    RunError,
+    RunLock,
+    append_record,
+    keep_records,
+    read_checkpoint,
+    read_config,
+    remove_stale_temporaries,
+    write_checkpoint,
+    write_config,
+)
 
-RECORDS = "records.csv"
-CHECKPOINT = "checkpoint.npz"
-CONFIG = "config.json"
-
-
-class CheckpointError(RuntimeError):
-    """A run directory cannot be resumed (missing or unreadable checkpoint)."""
+CHECKPOINT_KEYS = ("env/physics", "env/pose", "env/meta", "obs", "learner/episode", "learner/rng")
+"""Arrays a checkpoint must hold to be resumed (the network's are checked on load)."""
 
 
 @dataclass(frozen=True)
@@ -81,7 +90,15 @@ class RunConfig:
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> RunConfig:
-        """Inverse of :meth:`to_json`."""
+        """Inverse of :meth:`to_json` (a ``ValueError`` naming what is wrong)."""
+        try:
+            return cls._from_json(d)
+        except (KeyError, TypeError, AttributeError, IndexError) as e:
+            what = f"missing {e}" if isinstance(e, KeyError) else str(e)
+            raise ValueError(f"not a valid run configuration ({what})") from None
+
+    @classmethod
+    def _from_json(cls, d: dict[str, Any]) -> RunConfig:
         changes = tuple(
             (int(e), Condition(c["terrain"], c["slope_deg"], tuple(c["frozen"])))
             for e, c in d["schedule"]["changes"]
@@ -100,18 +117,24 @@ class RunConfig:
 
 @dataclass
 class Run:
-    """A run in progress: env, network, learner, last observation."""
+    """A run in progress: env, network, learner, last observation, and the
+    lock on its directory (held until :meth:`close` or the process ends)."""
 
     config: RunConfig
     directory: Path
     env: Any
     learner: GollumLearner
     obs: np.ndarray
+    lock: RunLock
 
     @property
     def episode(self) -> int:
         """Episodes done."""
         return self.learner.episode
+
+    def close(self) -> None:
+        """Release the run directory (another process may then resume it)."""
+        self.lock.release()
 
 
 def _make_env(config: RunConfig) -> Any:
@@ -131,10 +154,21 @@ def start(config: RunConfig, directory: str | Path) -> Run:
     limits); another robot needs its own spec here.
     """
     directory = Path(directory)
-    if (directory / CHECKPOINT).exists():
-        raise FileExistsError(f"{directory} already holds a run; use resume()")
-    directory.mkdir(parents=True, exist_ok=True)
-    (directory / CONFIG).write_text(json.dumps(config.to_json(), indent=2) + "\n")
+    lock = RunLock(directory).acquire()
+    try:
+        if (directory / CHECKPOINT).exists():
+            raise FileExistsError(
+                f"{directory} already holds a run; continue it with `gollum resume {directory}`"
+            )
+        remove_stale_temporaries(directory)
+        write_config(directory, config.to_json())
+        return _fresh(config, directory, lock)
+    except BaseException:
+        lock.release()
+        raise
+
+
+def _fresh(config: RunConfig, directory: Path, lock: RunLock) -> Run:
     env = _make_env(config)
     obs, _ = env.reset(seed=config.seed)
     net = GollumNetwork(len(obs), morf.output_spec(), config.network)
@@ -142,7 +176,7 @@ def start(config: RunConfig, directory: str | Path) -> Run:
     learner = GollumLearner(net, config.learner, config.seed, names or None)
     net.reset(obs)
     (directory / RECORDS).unlink(missing_ok=True)
-    return Run(config, directory, env, learner, obs)
+    return Run(config, directory, env, learner, obs, lock)
 
 
 def run_episode(run: Run) -> dict[str, Any]:
@@ -182,17 +216,6 @@ def run_episode(run: Run) -> dict[str, Any]:
     return record
 
 
-def _write_record(directory: Path, record: dict[str, Any]) -> None:
-    path = directory / RECORDS
-    row = {k: json.dumps(v) if isinstance(v, list) else v for k, v in record.items()}
-    new = not path.exists()
-    with path.open("a", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=list(row))
-        if new:
-            writer.writeheader()
-        writer.writerow(row)
-
-
 def checkpoint(run: Run) -> Path:
     """Atomically write the run's whole state to ``checkpoint.npz``."""
     arrays: dict[str, Any] = {f"net/{k}": v for k, v in network_arrays(run.learner.net).items()}
@@ -202,40 +225,52 @@ def checkpoint(run: Run) -> Path:
     arrays["env/pose"] = state.pop("pose")
     arrays["env/meta"] = np.array(json.dumps(state))
     arrays["obs"] = run.obs
-    return write_npz(run.directory / CHECKPOINT, arrays)
-
-
-def _truncate_records(directory: Path, episodes: int) -> None:
-    """Keep the header and the first ``episodes`` rows (drop rows written
-    after the last checkpoint)."""
-    path = directory / RECORDS
-    if not path.exists():
-        return
-    lines = path.read_text().splitlines(keepends=True)
-    path.write_text("".join(lines[: episodes + 1]) if episodes else "")
+    return write_checkpoint(run.directory, arrays)
 
 
 def reopen(directory: str | Path) -> Run:
-    """The run in ``directory`` as of its last checkpoint."""
+    """The run in ``directory`` as of its last checkpoint (locked; a
+    :class:`gollum.runs.RunError` saying what is wrong if it cannot be)."""
     directory = Path(directory)
+    if not directory.is_dir():
+        raise RunError(f"{directory}: no such run directory")
+    lock = RunLock(directory).acquire()
     try:
-        config = RunConfig.from_json(json.loads((directory / CONFIG).read_text()))
-        with np.load(directory / CHECKPOINT, allow_pickle=False) as data:
-            a = {k: data[k] for k in data.files}
-    except FileNotFoundError as e:
-        raise CheckpointError(f"{directory}: no run to resume ({e.filename} missing)") from e
-    except (OSError, ValueError, KeyError, zipfile.BadZipFile) as e:
-        raise CheckpointError(f"{directory}: unreadable checkpoint ({e})") from e
-    env = _make_env(config)
-    env.reset(seed=config.seed)
-    meta = json.loads(str(a["env/meta"]))
-    env.set_state_from({"physics": a["env/physics"], "pose": a["env/pose"], **meta})
-    net = network_from_arrays({k[4:]: v for k, v in a.items() if k.startswith("net/")})
-    names = tuple(getattr(env, "observation_structure", {}) or ())
-    learner = GollumLearner(net, config.learner, config.seed, names or None)
-    learner.load_state_arrays({k[8:]: v for k, v in a.items() if k.startswith("learner/")})
-    _truncate_records(directory, learner.episode)
-    return Run(config, directory, env, learner, np.array(a["obs"]))
+        remove_stale_temporaries(directory)
+        return _restore(directory, lock)
+    except BaseException:
+        lock.release()
+        raise
+
+
+def _restore(directory: Path, lock: RunLock) -> Run:
+    try:
+        config = RunConfig.from_json(read_config(directory))
+    except RunError:
+        raise
+    except ValueError as e:
+        raise RunError(f"{directory / 'config.json'}: {e}; fix it or start a new run") from None
+    a = read_checkpoint(directory, CHECKPOINT_KEYS)
+    path = directory / CHECKPOINT
+    try:
+        env = _make_env(config)
+        env.reset(seed=config.seed)
+        meta = json.loads(str(a["env/meta"]))
+        env.set_state_from({"physics": a["env/physics"], "pose": a["env/pose"], **meta})
+        net = network_from_arrays({k[4:]: v for k, v in a.items() if k.startswith("net/")})
+        names = tuple(getattr(env, "observation_structure", {}) or ())
+        learner = GollumLearner(net, config.learner, config.seed, names or None)
+        learner.load_state_arrays({k[8:]: v for k, v in a.items() if k.startswith("learner/")})
+        obs = np.array(a["obs"], dtype=float)
+    except (ValueError, TypeError, KeyError, IndexError, AttributeError) as e:
+        raise RunError(
+            f"{path}: does not match its run ({type(e).__name__}: {e}); "
+            "the run cannot be resumed, start it again"
+        ) from None
+    if obs.shape != (net.n_feedback,) or not np.isfinite(obs).all():
+        raise RunError(f"{path}: its observation is not {net.n_feedback} finite numbers")
+    keep_records(directory, learner.episode)
+    return Run(config, directory, env, learner, obs, lock)
 
 
 def _progress(total: int, initial: int, enabled: bool) -> Any:
@@ -257,7 +292,7 @@ def advance(
     try:
         while run.episode < total:
             record = run_episode(run)
-            _write_record(run.directory, record)
+            append_record(run.directory, record)
             checkpoint(run)
             bar.update(1)
             bar.set_postfix(
@@ -270,15 +305,24 @@ def advance(
     finally:
         bar.close()
     if run.episode >= run.config.schedule.episodes:
-        save(run.learner.net, run.directory / "network.npz")
+        save(run.learner.net, run.directory / NETWORK)
     return run
 
 
 def learn(config: RunConfig, directory: str | Path, progress: bool = True) -> Run:
-    """A whole run from scratch (see the module docstring)."""
-    return advance(start(config, directory), progress=progress)
+    """A whole run from scratch (see the module docstring); the directory is
+    released at the end."""
+    run = start(config, directory)
+    try:
+        return advance(run, progress=progress)
+    finally:
+        run.close()
 
 
 def resume(directory: str | Path, progress: bool = True) -> Run:
     """Continue the run in ``directory`` from its last checkpoint to its end."""
-    return advance(reopen(directory), progress=progress)
+    run = reopen(directory)
+    try:
+        return advance(run, progress=progress)
+    finally:
+        run.close()

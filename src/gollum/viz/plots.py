@@ -11,7 +11,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from gollum.experiments.records import Records  # noqa: E402
+from gollum.runs import Records  # noqa: E402
 from gollum.network.structure import NEURONS_PER_SUBNETWORK  # noqa: E402
 
 

@@ -7,7 +7,7 @@ import html
 import json
 from pathlib import Path
 
-from gollum.experiments.records import Records
+from gollum.runs import Records
 from gollum.experiments.summary import summarise
 from gollum.network.io import load
 from gollum.viz import plots

@@ -1,0 +1,307 @@
+"""The run directory: what is in it, written so a crash never corrupts it, read
+back with one clear error when something is wrong.
+
+A run directory holds
+
+| file | written | read |
+|---|---|---|
+| ``config.json`` | once, at the start (temp file + rename) | :func:`read_config` |
+| ``records.csv`` | one row appended per episode | :class:`Records`, :func:`keep_records` |
+| ``checkpoint.npz`` | after every episode (temp file + fsync + rename) | :func:`read_checkpoint` |
+| ``network.npz`` | at the end of the run | :func:`gollum.network.io.load` |
+| ``.lock`` | held (an OS lock) while a process writes the run | :class:`RunLock` |
+
+Every failure to read one of them is a :class:`RunError` whose message names
+the file, what is wrong and what to do; the command line prints it as one
+line and exits with status 2.
+"""
+
+from __future__ import annotations
+
+import csv
+import fcntl
+import io
+import json
+import math
+import os
+import tempfile
+import zipfile
+import zlib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+from gollum.atomic import write_npz
+
+CONFIG = "config.json"
+RECORDS = "records.csv"
+CHECKPOINT = "checkpoint.npz"
+NETWORK = "network.npz"
+LOCK = ".lock"
+
+
+class RunError(ValueError):
+    """A run directory that cannot be used as asked (the message says why and
+    what to do)."""
+
+
+# ------------------------------------------------------------------ lock
+class RunLock:
+    """An exclusive OS file lock on a run directory, held while writing it.
+
+    A second writer (another process, or another :class:`RunLock` in this
+    one) gets a :class:`RunError` naming the holder's PID. The OS releases the
+    lock when the holder exits, however it exits.
+    """
+
+    def __init__(self, directory: str | Path) -> None:
+        self.directory = Path(directory)
+        self._file: IO[str] | None = None
+
+    def acquire(self) -> RunLock:
+        """Take the lock or raise :class:`RunError`."""
+        self.directory.mkdir(parents=True, exist_ok=True)
+        f = (self.directory / LOCK).open("a+")
+        try:
+            fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            f.seek(0)
+            holder = f.read().strip() or "unknown"
+            f.close()
+            raise RunError(
+                f"{self.directory}: in use by process {holder} (another gollum is writing "
+                "this run); wait for it to finish or stop it, then try again"
+            ) from None
+        f.seek(0)
+        f.truncate()
+        f.write(f"{os.getpid()}\n")
+        f.flush()
+        self._file = f
+        return self
+
+    def release(self) -> None:
+        """Give the lock up (idempotent)."""
+        if self._file is not None:
+            fcntl.flock(self._file, fcntl.LOCK_UN)
+            self._file.close()
+            self._file = None
+
+    def __enter__(self) -> RunLock:
+        return self.acquire()
+
+    def __exit__(self, *exc: object) -> None:
+        self.release()
+
+
+def remove_stale_temporaries(directory: str | Path) -> list[Path]:
+    """Delete the ``.NAME.*.tmp`` files an interrupted atomic write left."""
+    stale = sorted(Path(directory).glob(".*.tmp"))
+    for p in stale:
+        p.unlink(missing_ok=True)
+    return stale
+
+
+# ---------------------------------------------------------------- config
+def write_config(directory: Path, config: dict[str, Any]) -> Path:
+    """``config.json``, atomically."""
+    path = directory / CONFIG
+    _write_text(path, json.dumps(config, indent=2) + "\n")
+    return path
+
+
+def read_config(directory: str | Path) -> dict[str, Any]:
+    """``config.json`` as a dict (a :class:`RunError` if missing or not JSON)."""
+    path = Path(directory) / CONFIG
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise RunError(f"{path}: missing; {directory} is not a run directory") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise RunError(f"{path}: not readable JSON ({e}); restore it or start a new run") from None
+    if not isinstance(data, dict):
+        raise RunError(f"{path}: expected a JSON object; restore it or start a new run")
+    return data
+
+
+def _write_text(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+# --------------------------------------------------------------- records
+def append_record(directory: Path, record: dict[str, Any]) -> None:
+    """Append one episode's row (lists as JSON) to ``records.csv``."""
+    path = directory / RECORDS
+    row = {k: json.dumps(v) if isinstance(v, list) else v for k, v in record.items()}
+    new = not path.exists() or path.stat().st_size == 0
+    with path.open("a", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=list(row))
+        if new:
+            writer.writeheader()
+        writer.writerow(row)
+        f.flush()
+
+
+def keep_records(directory: Path, episodes: int) -> None:
+    """Keep the header and the rows of episodes 0 … ``episodes`` − 1, dropping
+    what was written after the last checkpoint (temp file + rename).
+
+    Raises :class:`RunError` when fewer rows are there than the checkpoint
+    has episodes, or when a kept row is not the episode it should be: the
+    records and the checkpoint disagree, and resuming would leave a gap.
+    """
+    path = directory / RECORDS
+    fix = (
+        f"restore {RECORDS} from a backup, or start the run again in a new directory "
+        "(the checkpoint is left as it is)"
+    )
+    if not path.exists():
+        if episodes == 0:
+            return
+        raise RunError(f"{path}: missing, but the checkpoint is at episode {episodes}; {fix}")
+    lines = path.read_text(errors="replace").splitlines(keepends=True)
+    rows = Records.parse(path, "".join(lines[: episodes + 1])).rows if episodes else []
+    if len(rows) < episodes:
+        raise RunError(
+            f"{path}: {len(rows)} episode(s) recorded but the checkpoint is at episode "
+            f"{episodes}; {fix}"
+        )
+    _write_text(path, "".join(lines[: episodes + 1]) if episodes else "")
+
+
+@dataclass
+class Records:
+    """The per-episode records of one run, as columns (validated on load:
+    a header with ``episode``, every row complete, episodes 0, 1, 2, …)."""
+
+    rows: list[dict[str, Any]]
+
+    @classmethod
+    def load(cls, run_dir: str | Path) -> Records:
+        """Parse ``run_dir/records.csv`` (numbers and JSON lists decoded)."""
+        path = Path(run_dir) / RECORDS
+        try:
+            text = path.read_text()
+        except FileNotFoundError:
+            raise RunError(f"{path}: missing; {run_dir} is not a run directory") from None
+        except (OSError, UnicodeDecodeError) as e:
+            raise RunError(f"{path}: unreadable ({e})") from None
+        records = cls.parse(path, text)
+        if not records.rows:
+            raise RunError(f"{path}: no episodes recorded yet")
+        return records
+
+    @classmethod
+    def parse(cls, path: Path, text: str) -> Records:
+        """Rows of a records text; a :class:`RunError` naming the bad row."""
+        reader = csv.DictReader(io.StringIO(text))
+        header = reader.fieldnames or []
+        if text.strip() and ("episode" not in header or len(set(header)) != len(header)):
+            raise RunError(f"{path}: bad header (no 'episode' column or a repeated name)")
+        rows = []
+        for i, raw in enumerate(reader):
+            line = i + 2
+            if None in raw or any(v is None for v in raw.values()):
+                raise RunError(f"{path}: line {line} has the wrong number of fields")
+            row = {k: _decode(v) for k, v in raw.items()}
+            if row["episode"] != i:
+                raise RunError(f"{path}: line {line} should be episode {i}, not {row['episode']!r}")
+            rows.append(row)
+        return cls(rows)
+
+    def __len__(self) -> int:
+        return len(self.rows)
+
+    def column(self, key: str) -> np.ndarray:
+        """One numeric column over episodes."""
+        try:
+            return np.array([float(r[key]) for r in self.rows])
+        except KeyError:
+            raise RunError(f"records have no column {key!r}") from None
+        except (TypeError, ValueError):
+            raise RunError(f"records column {key!r} is not numeric") from None
+
+    def matrix(self, key: str) -> np.ndarray:
+        """A list-valued column (per-subnetwork shares), zero-padded: E × K."""
+        lists = [r[key] for r in self.rows]
+        if not all(isinstance(x, list) for x in lists):
+            raise RunError(f"records column {key!r} is not a list column")
+        k = max(len(x) for x in lists)
+        return np.array([list(x) + [0.0] * (k - len(x)) for x in lists])
+
+    def changes(self) -> list[tuple[int, str]]:
+        """(episode, condition label) where the condition changes."""
+        out, last = [], None
+        for r in self.rows:
+            if r["condition"] != last:
+                out.append((int(r["episode"]), str(r["condition"])))
+                last = r["condition"]
+        return out
+
+    def growth(self) -> list[tuple[int, str, int]]:
+        """(episode, event, source/target subnetwork) of each grow or reuse."""
+        return [
+            (int(r["episode"]), str(r["growth/event"]), int(r["growth/source"]))
+            for r in self.rows
+            if r["growth/event"] != "none"
+        ]
+
+
+def _decode(v: str) -> Any:  # noqa: ANN401 - a CSV cell: number, list or text
+    if v.startswith("["):
+        try:
+            return json.loads(v)
+        except json.JSONDecodeError:
+            return v
+    try:
+        return float(v) if any(c in v for c in ".eE") or v.lstrip("-").isdigit() else v
+    except ValueError:
+        return v
+
+
+# ------------------------------------------------------------ checkpoint
+def write_checkpoint(directory: Path, arrays: dict[str, Any]) -> Path:
+    """``checkpoint.npz``, atomically; refused if any number is not finite."""
+    for name, value in arrays.items():
+        a = np.asarray(value)
+        if a.dtype.kind == "f" and not math.isfinite(float(np.add.reduce(a, axis=None))):
+            if not np.isfinite(a).all():
+                raise FloatingPointError(
+                    f"refusing to write {directory / CHECKPOINT}: {name} is not finite "
+                    "(the last good checkpoint is kept)"
+                )
+    return write_npz(directory / CHECKPOINT, arrays)
+
+
+def read_checkpoint(directory: str | Path, required: tuple[str, ...] = ()) -> dict[str, Any]:
+    """Every array of ``checkpoint.npz`` (a :class:`RunError` if it is missing,
+    unreadable, or lacks one of ``required``)."""
+    path = Path(directory) / CHECKPOINT
+    if not path.exists():
+        raise RunError(f"{path}: missing; nothing to resume (start the run with `gollum learn`)")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            arrays = {k: data[k] for k in data.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as e:
+        raise RunError(
+            f"{path}: unreadable checkpoint ({type(e).__name__}: {e}); "
+            "the run cannot be resumed, start it again"
+        ) from None
+    missing = [k for k in required if k not in arrays]
+    if missing:
+        raise RunError(
+            f"{path}: checkpoint lacks {', '.join(missing)}; the run cannot be resumed, "
+            "start it again"
+        )
+    return arrays
