@@ -37,11 +37,11 @@ import numpy as np
 from scipy import stats
 
 from gollum.experiments.presets import default_config
-from gollum.runs import Records
 from gollum.learning import critics
 from gollum.learning.loop import learn
 from gollum.learning.synthetic import FROZEN_PRIMARY, supplementary_task_reward
 from gollum.network import GollumNetwork, OutputSpec
+from gollum.runs import Records
 
 SEQUENCES = ("slopes", "slopes-dysfunction", "terrains")
 

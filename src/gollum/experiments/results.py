@@ -14,9 +14,9 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from gollum.runs import Records
 from gollum.experiments.runner import seed_dirs
 from gollum.experiments.summary import segments
+from gollum.runs import Records
 
 WINDOW = 10
 

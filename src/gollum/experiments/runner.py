@@ -18,9 +18,9 @@ from typing import Any
 import numpy as np
 
 from gollum.experiments.presets import default_config
-from gollum.runs import Records
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig, learn
+from gollum.runs import Records
 from gollum.viz.plots import learning_curves
 from gollum.viz.report import write_report
 

@@ -11,8 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from gollum.runs import Records  # noqa: E402
 from gollum.network.structure import NEURONS_PER_SUBNETWORK  # noqa: E402
+from gollum.runs import Records  # noqa: E402
 
 
 def save_figure(fig, path: Path) -> Path:  # noqa: ANN001

@@ -7,9 +7,9 @@ import html
 import json
 from pathlib import Path
 
-from gollum.runs import Records
 from gollum.experiments.summary import summarise
 from gollum.network.io import load
+from gollum.runs import Records
 from gollum.viz import plots
 
 
