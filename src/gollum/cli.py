@@ -270,6 +270,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="gollum",
         description="GOLLUM: growable, interpretable neural control for online locomotion.",
     )
+    parser.add_argument(
+        "--debug", action="store_true", help="show the Python traceback of an error"
+    )
     sub = parser.add_subparsers(dest="command", required=True)
 
     def cmd(name: str, func, text: str) -> argparse.ArgumentParser:  # noqa: ANN001
@@ -420,8 +423,14 @@ def main(argv: Sequence[str] | None = None) -> int:
             file=sys.stderr,
         )
         return 130
-    except (ValueError, OSError, RuntimeError) as e:
-        print(f"gollum: error: {e}", file=sys.stderr)
+    except Exception as e:  # one line, never a traceback (unless --debug)
+        if args.debug:
+            raise
+        known = isinstance(e, ValueError | OSError | RuntimeError | ArithmeticError)
+        what = str(e) if known else f"{type(e).__name__}: {e} (run with --debug for details)"
+        print(
+            f"gollum: error: {what.splitlines()[0] if what else type(e).__name__}", file=sys.stderr
+        )
         return 2
 
 

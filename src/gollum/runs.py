@@ -19,14 +19,15 @@ line and exits with status 2.
 from __future__ import annotations
 
 import csv
+import ctypes
 import fcntl
 import io
 import json
 import math
 import os
+import signal
+import sys
 import tempfile
-import zipfile
-import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
@@ -93,6 +94,22 @@ class RunLock:
 
     def __exit__(self, *exc: object) -> None:
         self.release()
+
+
+def die_with_parent() -> None:
+    """Have the OS end this process when its parent dies (Linux; a no-op
+    elsewhere). The initializer of every worker pool that writes runs, so a
+    killed ``gollum experiment`` leaves no worker writing behind it."""
+    if not sys.platform.startswith("linux"):
+        return
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() == 1:  # the parent died before the call took effect
+        os._exit(1)
+
+
+PR_SET_PDEATHSIG = 1
+"""prctl(2) option: the signal this process gets when its parent dies."""
 
 
 def remove_stale_temporaries(directory: str | Path) -> list[Path]:
@@ -186,6 +203,7 @@ class Records:
     a header with ``episode``, every row complete, episodes 0, 1, 2, …)."""
 
     rows: list[dict[str, Any]]
+    path: Path | None = None
 
     @classmethod
     def load(cls, run_dir: str | Path) -> Records:
@@ -218,7 +236,7 @@ class Records:
             if row["episode"] != i:
                 raise RunError(f"{path}: line {line} should be episode {i}, not {row['episode']!r}")
             rows.append(row)
-        return cls(rows)
+        return cls(rows, path)
 
     def __len__(self) -> int:
         return len(self.rows)
@@ -228,33 +246,40 @@ class Records:
         try:
             return np.array([float(r[key]) for r in self.rows])
         except KeyError:
-            raise RunError(f"records have no column {key!r}") from None
+            raise RunError(f"{self.path or RECORDS}: no column {key!r}") from None
         except (TypeError, ValueError):
-            raise RunError(f"records column {key!r} is not numeric") from None
+            raise RunError(f"{self.path or RECORDS}: column {key!r} is not numeric") from None
 
     def matrix(self, key: str) -> np.ndarray:
         """A list-valued column (per-subnetwork shares), zero-padded: E × K."""
-        lists = [r[key] for r in self.rows]
-        if not all(isinstance(x, list) for x in lists):
-            raise RunError(f"records column {key!r} is not a list column")
-        k = max(len(x) for x in lists)
-        return np.array([list(x) + [0.0] * (k - len(x)) for x in lists])
+        lists = [r.get(key) for r in self.rows]
+        if not all(isinstance(x, list) and x for x in lists):
+            raise RunError(f"{self.path or RECORDS}: column {key!r} is not a list column")
+        k = max(len(x) for x in lists if isinstance(x, list))
+        return np.array([x + [0.0] * (k - len(x)) for x in lists if isinstance(x, list)])
+
+    def text(self, key: str) -> list[str]:
+        """One column as text."""
+        if key not in self.rows[0]:
+            raise RunError(f"{self.path or RECORDS}: no column {key!r}")
+        return [str(r[key]) for r in self.rows]
 
     def changes(self) -> list[tuple[int, str]]:
         """(episode, condition label) where the condition changes."""
         out, last = [], None
-        for r in self.rows:
-            if r["condition"] != last:
-                out.append((int(r["episode"]), str(r["condition"])))
-                last = r["condition"]
+        for e, label in enumerate(self.text("condition")):
+            if label != last:
+                out.append((e, label))
+                last = label
         return out
 
     def growth(self) -> list[tuple[int, str, int]]:
         """(episode, event, source/target subnetwork) of each grow or reuse."""
+        source = self.column("growth/source")
         return [
-            (int(r["episode"]), str(r["growth/event"]), int(r["growth/source"]))
-            for r in self.rows
-            if r["growth/event"] != "none"
+            (e, kind, int(source[e]))
+            for e, kind in enumerate(self.text("growth/event"))
+            if kind != "none"
         ]
 
 
@@ -293,7 +318,7 @@ def read_checkpoint(directory: str | Path, required: tuple[str, ...] = ()) -> di
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files}
-    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile, zlib.error) as e:
+    except Exception as e:  # noqa: BLE001 - a damaged file fails anywhere in numpy's reader
         raise RunError(
             f"{path}: unreadable checkpoint ({type(e).__name__}: {e}); "
             "the run cannot be resumed, start it again"

@@ -42,6 +42,18 @@ def make_policy(name: str) -> Policy:
     return lambda obs, t: net.step(obs)
 
 
+MAX_FRAME = 4096
+"""Largest video frame side (pixels) the offscreen renderer is asked for."""
+
+
+def check_frame_size(size: tuple[int, int]) -> None:
+    """A ``ValueError`` unless both sides are within 16 … ``MAX_FRAME`` pixels."""
+    if not all(16 <= s <= MAX_FRAME for s in size):
+        raise ValueError(
+            f"video size must be 16 … {MAX_FRAME} pixels per side, got {size[0]} × {size[1]}"
+        )
+
+
 def simulate(
     condition: Condition,
     policy: str = "tripod",
@@ -52,6 +64,7 @@ def simulate(
     """Run ``policy`` on ``condition`` for ``seconds``; film it if ``video``."""
     if seconds <= 0:
         raise ValueError(f"seconds must be positive, got {seconds}")
+    check_frame_size(size)
     act = make_policy(policy)
     env = MorfEnv(
         condition.terrain,
@@ -79,14 +92,13 @@ def film_run(
 ) -> Path:
     """Film a run's trained network (no learning) on the run's last condition;
     with ``activity``, its C and B activity scrolls beside the robot."""
-    import json
-
     from gollum.learning.loop import RunConfig
+    from gollum.runs import read_config
 
     network = run_dir / "network.npz"
     if not network.exists():
         raise FileNotFoundError(f"{run_dir}: no network.npz (is the run finished?)")
-    config = RunConfig.from_json(json.loads((run_dir / "config.json").read_text()))
+    config = RunConfig.from_json(read_config(run_dir))
     condition = config.schedule.at(config.schedule.episodes - 1)
     out = out or run_dir / "video.mp4"
     if not activity:

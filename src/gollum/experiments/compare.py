@@ -19,6 +19,8 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from gollum.runs import die_with_parent
+
 METHODS = ("gollum", "cpg-rbf", "ppo", "droq")
 MARKS = (100, 200)
 WINDOW = 10
@@ -128,7 +130,7 @@ def run_comparison(
     curves, kept = _previous(out, episodes, methods)
     settings = {**kept, **settings}
     result: dict[str, Any] = {}
-    with Pool(workers) as pool:
+    with Pool(workers, initializer=die_with_parent) as pool:
         for m, s, v in pool.imap_unordered(run_job, jobs):
             curves[m][s] = v
             print(

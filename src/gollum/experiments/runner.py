@@ -20,7 +20,7 @@ import numpy as np
 from gollum.experiments.presets import default_config
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig, learn
-from gollum.runs import Records
+from gollum.runs import Records, die_with_parent
 from gollum.viz.plots import learning_curves
 from gollum.viz.report import write_report
 
@@ -92,7 +92,7 @@ def run_experiment(
         return run_one(configs[0], root / run_dir_name(experiment, ablation, first_seed, when))
     parent = root / f"{experiment}__{ablation}__{when}"
     dirs = [parent / run_dir_name(experiment, ablation, c.seed, when) for c in configs]
-    with Pool(min(workers, seeds)) as pool:
+    with Pool(min(workers, seeds), initializer=die_with_parent) as pool:
         pending = pool.map_async(_worker, [(c, str(d)) for c, d in zip(configs, dirs, strict=True)])
         _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
         pending.get()

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from gollum.experiments.compare import METHODS, WINDOW, Job, run_job
+from gollum.runs import die_with_parent
 
 GRIDS: dict[str, dict[str | tuple[str, ...], tuple[Any, ...]]] = {
     # LearnerConfig: σ₀ (its upper bound moves with it: σ starts at the bound)
@@ -88,7 +89,7 @@ def tune(
                 for s in seeds
                 if str(s) not in t["last_speeds"]
             ]
-    with Pool(workers) as pool:
+    with Pool(workers, initializer=die_with_parent) as pool:
         for m, s, v, settings in pool.imap_unordered(_tuning_job, jobs):
             trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
             trial["last_speeds"][str(s)] = float(np.mean(v[-WINDOW:]))

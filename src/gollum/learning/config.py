@@ -124,8 +124,15 @@ class LearnerConfig:
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LearnerConfig:
         """Build from a mapping; unknown keys are a clear error."""
-        known = {f.name for f in fields(cls)}
-        unknown = sorted(set(values) - known)
+        defaults = {f.name: f.default for f in fields(cls)}
+        unknown = sorted(set(values) - set(defaults))
         if unknown:
             raise ValueError(f"unknown LearnerConfig field(s): {', '.join(unknown)}")
+        for name, value in values.items():
+            kind = type(defaults[name])
+            ok = isinstance(value, kind) and not (kind is not bool and isinstance(value, bool))
+            if kind is float and isinstance(value, int) and not isinstance(value, bool):
+                ok = True
+            if not ok:
+                raise ValueError(f"LearnerConfig.{name} must be {kind.__name__}, got {value!r}")
         return cls(**values)

@@ -22,6 +22,7 @@ Ring health (:mod:`gollum.learning.health`) is recorded per episode.
 from __future__ import annotations
 
 import json
+import math
 from typing import Any
 
 import numpy as np
@@ -124,7 +125,10 @@ class GollumLearner:
         """The reward of the last step."""
         if self._trace is None:
             raise RuntimeError("call begin_episode() before reward()")
-        self._trace["r"].append(float(r))
+        r = float(r)
+        if not math.isfinite(r):
+            raise ValueError(f"reward {r} at step {len(self._trace['r'])} is not finite")
+        self._trace["r"].append(r)
 
     def end_episode(self) -> dict[str, Any]:
         """Learn from the replay (or grow); return the episode's record."""
@@ -155,7 +159,7 @@ class GollumLearner:
         if decision.kind == "grow":
             self._grow(decision.subnetwork, episode)
         else:
-            self._learn(episode)
+            self._finite_update(episode)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
         self.episode += 1
         return record
@@ -182,6 +186,26 @@ class GollumLearner:
             a = np.clip(g / rms, -c.advantage_clip, c.advantage_clip)
             out.append(np.where(a < 0, c.negative_advantage_scale * a, a))
         return out
+
+    def _finite_update(self, newest: Episode) -> None:
+        """:meth:`_learn`, undone with a clear error if any weight it changes
+        came out NaN or infinite (nothing non-finite is ever kept)."""
+        p = self.net.params
+        keep = [self.theta_M, self.sigma_M, self.theta_PM, self.sigma_PM]
+        critics_before = {k: getattr(p, k).copy() for k in ("W_V", "W_Vd", "W_O", "W_Od")}
+        self._learn(newest)
+        changed = [self.theta_M, self.sigma_M, self.theta_PM, self.sigma_PM]
+        changed += [getattr(p, k) for k in critics_before]
+        if all(np.isfinite(a).all() for a in changed):
+            return
+        self.theta_M, self.sigma_M, self.theta_PM, self.sigma_PM = keep
+        for k, v in critics_before.items():
+            getattr(p, k)[:] = v
+        p.W_M[:], p.W_PM[:] = self.theta_M, self.theta_PM
+        raise FloatingPointError(
+            f"episode {self.episode}: the learning update produced non-finite weights; "
+            "it was undone (check the rewards and learning rates)"
+        )
 
     def _fit_critics(self, samples: list[Episode], rs: list[np.ndarray]) -> None:
         """V, V_δ, O, O_δ fitted on each step's own bases (Eqs. vn, vcn, on, ocn)."""

@@ -35,6 +35,7 @@ from gollum.network.layers import NeuronConstants
 from gollum.rewards import reward
 from gollum.runs import (
     CHECKPOINT,
+    CONFIG,
     NETWORK,
     RECORDS,
     RunError,
@@ -244,17 +245,21 @@ def reopen(directory: str | Path) -> Run:
 
 
 def _restore(directory: Path, lock: RunLock) -> Run:
+    fix = "fix it or start a new run"
     try:
         config = RunConfig.from_json(read_config(directory))
     except RunError:
         raise
     except ValueError as e:
-        raise RunError(f"{directory / 'config.json'}: {e}; fix it or start a new run") from None
-    a = read_checkpoint(directory, CHECKPOINT_KEYS)
-    path = directory / CHECKPOINT
+        raise RunError(f"{directory / CONFIG}: {e}; {fix}") from None
     try:
         env = _make_env(config)
         env.reset(seed=config.seed)
+    except Exception as e:  # noqa: BLE001 - an env id or condition it cannot make
+        raise RunError(f"{directory / CONFIG}: cannot make its env ({e}); {fix}") from None
+    a = read_checkpoint(directory, CHECKPOINT_KEYS)
+    path = directory / CHECKPOINT
+    try:
         meta = json.loads(str(a["env/meta"]))
         env.set_state_from({"physics": a["env/physics"], "pose": a["env/pose"], **meta})
         net = network_from_arrays({k[4:]: v for k, v in a.items() if k.startswith("net/")})
@@ -262,7 +267,7 @@ def _restore(directory: Path, lock: RunLock) -> Run:
         learner = GollumLearner(net, config.learner, config.seed, names or None)
         learner.load_state_arrays({k[8:]: v for k, v in a.items() if k.startswith("learner/")})
         obs = np.array(a["obs"], dtype=float)
-    except (ValueError, TypeError, KeyError, IndexError, AttributeError) as e:
+    except Exception as e:  # noqa: BLE001 - whatever a damaged state breaks, say so once
         raise RunError(
             f"{path}: does not match its run ({type(e).__name__}: {e}); "
             "the run cannot be resumed, start it again"

@@ -222,7 +222,7 @@ class GollumNetwork:
         subnetwork's first neuron, so every episode starts at a stance onset.
         Returns the joint targets of the last warm-up step.
         """
-        fb = np.zeros(self.n_feedback) if fb is None else fb
+        fb = np.zeros(self.n_feedback) if fb is None else self._check_feedback(fb)
         self._x = self._blank_state(self.n_neurons)
         self._clear_outputs()
         self.fb_bar = np.array(fb, dtype=float)
@@ -283,6 +283,12 @@ class GollumNetwork:
         o = self.output
         self._m = np.tanh((raw @ self.params.W_M) * (o.gains / (s if abs(s) > _TINY else _TINY)))
         q = o.offsets + self._m
+        if not math.isfinite(np.add.reduce(q)):
+            bad = [k for k, v in self.params.arrays().items() if not np.isfinite(v).all()]
+            raise ValueError(
+                "joint targets are not finite: "
+                + (f"parameter(s) {', '.join(bad)} hold NaN or Inf" if bad else "overflow")
+            )
         self._q = np.minimum(np.maximum(q, o.lower), o.upper) if self._clip else q
 
     # ------------------------------------------------------------------ signals

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import json
 import os
-import zipfile
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
@@ -78,8 +77,9 @@ def network_from_arrays(arrays: dict[str, Any], source: str = "arrays") -> Gollu
             net.fb_bar = np.array(arrays["fb_bar"], dtype=float)
     except NetworkFileError:
         raise
-    except (KeyError, TypeError, ValueError, json.JSONDecodeError) as e:
-        raise NetworkFileError(f"{source}: invalid network data ({e})") from e
+    except Exception as e:  # noqa: BLE001 - any inconsistency of the arrays, said once
+        what = f"{type(e).__name__}: {e}"
+        raise NetworkFileError(f"{source}: invalid network data ({what})") from None
     return net
 
 
@@ -96,6 +96,8 @@ def load(path: str | os.PathLike[str]) -> GollumNetwork:
     try:
         with np.load(path, allow_pickle=False) as data:
             arrays = {k: data[k] for k in data.files}
-    except (OSError, ValueError, zipfile.BadZipFile, EOFError) as e:
-        raise NetworkFileError(f"{path}: unreadable network file ({e})") from e
+    except Exception as e:  # noqa: BLE001 - a damaged file fails anywhere in numpy's reader
+        raise NetworkFileError(
+            f"{path}: unreadable network file ({type(e).__name__}: {e})"
+        ) from None
     return network_from_arrays(arrays, source=str(path))

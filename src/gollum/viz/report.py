@@ -9,7 +9,7 @@ from pathlib import Path
 
 from gollum.experiments.summary import summarise
 from gollum.network.io import load
-from gollum.runs import Records
+from gollum.runs import Records, read_config
 from gollum.viz import plots
 
 
@@ -71,7 +71,7 @@ def write_report(run_dir: str | Path) -> Path:
     run_dir = Path(run_dir)
     summary = summarise(run_dir)
     images = "".join(_img(p) for p in figures(run_dir))
-    config = html.escape(json.dumps(json.loads((run_dir / "config.json").read_text()), indent=2))
+    config = html.escape(json.dumps(read_config(run_dir), indent=2))
     page = f"""<!doctype html><html><head><meta charset="utf-8">
 <title>GOLLUM run {html.escape(run_dir.name)}</title>
 <style>body{{font-family:sans-serif;max-width:1000px;margin:auto}}img{{max-width:100%}}

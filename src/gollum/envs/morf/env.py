@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Any
 
@@ -248,8 +249,21 @@ class MorfEnv(MujocoEnv):
     def step(  # type: ignore[override]
         self, action: np.ndarray
     ) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """act → simulate → observe → reward terms → events → info."""
-        ctrl = np.clip(np.asarray(action, dtype=float), self._lower, self._upper)
+        """act → simulate → observe → reward terms → events → info.
+
+        Raises ``ValueError`` (and leaves the simulation untouched) for an
+        action that is not 18 finite joint targets.
+        """
+        ctrl = np.asarray(action, dtype=float)
+        if ctrl.shape != self._lower.shape:
+            raise ValueError(
+                f"action must have shape {self._lower.shape} (one target per joint), "
+                f"got {ctrl.shape}"
+            )
+        if not math.isfinite(np.add.reduce(ctrl)):
+            bad = np.flatnonzero(~np.isfinite(ctrl)).tolist()
+            raise ValueError(f"action is not finite at joints {bad}")
+        ctrl = np.clip(ctrl, self._lower, self._upper)
         frozen = ~np.isnan(self._hold)
         ctrl[frozen] = self._hold[frozen]  # the protected motors hold their angles
         s0, y0, _, psi0 = self._pose

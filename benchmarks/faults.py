@@ -1,0 +1,154 @@
+"""Fault injection on run directories: kills, damaged files, NaN, two writers.
+
+- ``kills``: ``--runs`` runs of 600 flat episodes, each SIGKILLed ``--kills``
+  times at random moments (0.5–2.5 s after each start, seeded) and resumed;
+  a kill *survived* when its run ends with records equal to an uninterrupted
+  run's. ``corrupted_checkpoints``: checkpoints left unreadable by a kill.
+- ``fuzz_cases`` / ``tracebacks`` / ``changed_files``: random damage (bit
+  flips, truncation, inserted bytes, zeroed spans, emptied files) to the
+  checkpoint, network, records and config of a finished run, each read back
+  by resuming the run (or loading its network): a traceback is any error
+  other than one clear ``ValueError`` line naming the file.
+- ``silent_nan``: the non-finite inputs of :data:`gollum.faults.NAN_PROBES`
+  that were not refused.
+- ``concurrent_writers_refused``: a second ``gollum learn`` into a directory
+  being written exits 2 naming the first one's PID.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from gollum.envs.conditions import Condition, Schedule
+from gollum.faults import MUTATIONS, NAN_PROBES, READERS, kill_and_resume, mutate, probe
+from gollum.learning.loop import RunConfig, learn
+
+
+def kills(runs: int, per_run: int, tmp: Path) -> dict:
+    """Kill-and-resume over several runs sharing one reference run."""
+    config = RunConfig(Schedule.constant(Condition(), 600), seed=5)
+    reference = tmp / "reference"
+    learn(config, reference, progress=False)
+    tried = survived = mid = corrupted = 0
+    for i in range(runs):
+        r = kill_and_resume(config, tmp / f"killed{i}", per_run, seed=i, reference=reference)
+        tried += r.tried
+        mid += r.killed_mid_run
+        corrupted += r.corrupted_checkpoints
+        survived += r.tried if r.identical else 0
+        print(f"  run {i}: {r}", flush=True)
+    return {"tried": tried, "survived": survived, "mid_run": mid, "corrupted": corrupted}
+
+
+def fuzz(cases_per_file: int, tmp: Path, seed: int = 0) -> dict:
+    """Random damage to every kind of run file."""
+    run = tmp / "finished"
+    learn(RunConfig(Schedule.constant(Condition(), 8), seed=5), run, progress=False)
+    rng = np.random.default_rng(seed)
+    out = {"fuzz_cases": 0, "tracebacks": 0, "changed_files": 0, "loaded": 0, "examples": []}
+    for target in READERS:
+        for _ in range(cases_per_file):
+            how = (
+                str(rng.choice(MUTATIONS)),
+                float(rng.random()),
+                int(rng.integers(1, 64)),
+                rng.bytes(int(rng.integers(1, 32))),
+            )
+            p = probe(run, tmp / "work", target, lambda data, how=how: mutate(data, *how))
+            out["fuzz_cases"] += 1
+            out["loaded"] += p.outcome == "loaded"
+            out["changed_files"] += p.changed
+            if p.outcome == "traceback":
+                out["tracebacks"] += 1
+                out["examples"].append(f"{target} {how[:3]}: {p.message[:200]}")
+    return out
+
+
+def silent_nan() -> list[str]:
+    """Names of the NaN probes that were not refused."""
+    silent = []
+    for name, f in NAN_PROBES.items():
+        try:
+            f()
+            silent.append(name)
+        except (ValueError, FloatingPointError):
+            pass
+    return silent
+
+
+def second_writer_refused(tmp: Path) -> bool:
+    """Start a long ``gollum learn``; a second one into its directory must exit 2."""
+    run = tmp / "shared"
+    cli = [sys.executable, "-m", "gollum.cli"]
+    first = subprocess.Popen(
+        [*cli, "learn", "--episodes", "400", "--out", str(run)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        for _ in range(300):
+            if (run / "checkpoint.npz").exists():
+                break
+            time.sleep(0.1)
+        second = subprocess.run(
+            [*cli, "learn", "--episodes", "5", "--out", str(run)], capture_output=True, text=True
+        )
+        return second.returncode == 2 and f"process {first.pid}" in second.stderr
+    finally:
+        first.kill()
+        first.wait()
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="write results here")
+    parser.add_argument("--runs", type=int, default=10, help="killed runs")
+    parser.add_argument("--kills", type=int, default=10, help="kills per run")
+    parser.add_argument("--fuzz", type=int, default=300, help="cases per kind of file")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as d:
+        tmp = Path(d)
+        k = kills(args.runs, args.kills, tmp)
+        f = fuzz(args.fuzz, tmp)
+        nan = silent_nan()
+        refused = second_writer_refused(tmp)
+    result = {
+        "kills": {"tried": k["tried"], "survived": k["survived"], "mid_run": k["mid_run"]},
+        "corrupted_checkpoints": k["corrupted"],
+        "fuzz_cases": f["fuzz_cases"],
+        "tracebacks": f["tracebacks"],
+        "changed_files": f["changed_files"],
+        "fuzz_loaded": f["loaded"],
+        "traceback_examples": f["examples"],
+        "silent_nan": len(nan),
+        "silent_nan_probes": nan,
+        "nan_probes": len(NAN_PROBES),
+        "concurrent_writers_refused": refused,
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+    }
+    print(
+        f"kills survived {k['survived']}/{k['tried']} ({k['mid_run']} mid-run), "
+        f"corrupted checkpoints {k['corrupted']}"
+    )
+    print(
+        f"fuzz: {f['fuzz_cases']} cases, {f['tracebacks']} tracebacks, "
+        f"{f['changed_files']} files changed, {f['loaded']} loaded"
+    )
+    print(f"silent NaN: {len(nan)} of {len(NAN_PROBES)}; second writer refused: {refused}")
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,272 @@
+"""Runs that cannot be corrupted: locks, kills, damaged files, non-finite numbers,
+and one clear line (exit 2) for every bad input of the command line."""
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from gollum.cli import main
+from gollum.envs.conditions import Condition, Schedule
+from gollum.envs.morf.env import MorfEnv
+from gollum.faults import MUTATIONS, NAN_PROBES, kill_and_resume, mutate, probe
+from gollum.learning.config import LearnerConfig
+from gollum.learning.learner import GollumLearner
+from gollum.learning.loop import RunConfig, learn, reopen
+from gollum.network import GollumNetwork, OutputSpec
+from gollum.runs import RunError, RunLock
+
+SHORT = RunConfig(Schedule.constant(Condition(), 8), seed=5)
+FUZZ = settings(
+    max_examples=200, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+damage = st.tuples(
+    st.sampled_from(MUTATIONS),
+    st.floats(0, 0.999),
+    st.integers(1, 64),
+    st.binary(min_size=1, max_size=32),
+)
+
+
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("faults") / "run"
+    learn(SHORT, d, progress=False)
+    return d
+
+
+# ------------------------------------------------------------------ writers
+def test_a_second_writer_is_refused_naming_the_holder(tmp_path):
+    with RunLock(tmp_path):
+        with pytest.raises(RunError, match=f"in use by process {os.getpid()}"):
+            RunLock(tmp_path).acquire()
+    RunLock(tmp_path).acquire().release()  # free again
+
+
+def test_a_second_command_line_writer_exits_2(tmp_path):
+    run = tmp_path / "run"
+    first = subprocess.Popen(
+        [sys.executable, "-m", "gollum.cli", "learn", "--episodes", "400", "--out", str(run)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        for _ in range(200):
+            if (run / "checkpoint.npz").exists():
+                break
+            time.sleep(0.1)
+        for argv in (["learn", "--episodes", "5", "--out", str(run)], ["resume", str(run)]):
+            second = subprocess.run(
+                [sys.executable, "-m", "gollum.cli", *argv], capture_output=True, text=True
+            )
+            assert second.returncode == 2
+            assert f"in use by process {first.pid}" in second.stderr
+            assert "Traceback" not in second.stderr
+    finally:
+        first.kill()
+        first.wait()
+
+
+def test_pool_workers_end_when_their_parent_is_killed(tmp_path):
+    pids = tmp_path / "pids"
+    code = f"""
+import os, time
+from multiprocessing import Pool
+from gollum.runs import die_with_parent
+def work(_):
+    open({str(pids)!r}, "a").write(f"{{os.getpid()}}\\n")
+    time.sleep(60)
+with Pool(2, initializer=die_with_parent) as pool:
+    pool.map(work, range(2))
+"""
+    parent = subprocess.Popen([sys.executable, "-c", code])
+    for _ in range(100):
+        if pids.exists() and len(pids.read_text().split()) == 2:
+            break
+        time.sleep(0.1)
+    workers = [int(p) for p in pids.read_text().split()]
+    os.kill(parent.pid, signal.SIGKILL)
+    parent.wait()
+    for _ in range(50):
+        if not any(_running(pid) for pid in workers):
+            break
+        time.sleep(0.1)
+    assert not any(_running(pid) for pid in workers)
+
+
+def _running(pid):
+    """Alive and not a zombie waiting to be reaped."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            state = next(line for line in f if line.startswith("State:"))
+    except FileNotFoundError:
+        return False
+    return "Z" not in state.split()[1]
+
+
+# -------------------------------------------------------------------- kills
+def test_ten_random_kills_resume_to_the_uninterrupted_records(tmp_path, finished_run):
+    config = RunConfig(Schedule.constant(Condition(), 600), seed=5)
+    report = kill_and_resume(config, tmp_path / "killed", kills=10, seed=1)
+    assert report.tried == 10 and report.killed_mid_run == 10
+    assert report.corrupted_checkpoints == 0 and report.identical
+
+
+# ----------------------------------------------------------------- fuzzing
+@pytest.mark.parametrize("target", ["checkpoint", "network", "records", "config"])
+def test_a_damaged_file_loads_or_gives_one_clear_error(target, finished_run, tmp_path):
+    @FUZZ
+    @given(how=damage)
+    def check(how):
+        p = probe(finished_run, tmp_path / "work", target, lambda data: mutate(data, *how))
+        assert p.outcome != "traceback", p.message
+        assert not p.changed
+
+    check()
+
+
+# -------------------------------------------------------------- non-finite
+def test_a_non_finite_reward_is_refused_before_anything_changes():
+    net = GollumNetwork(1, OutputSpec.uniform(2))
+    learner = GollumLearner(net, LearnerConfig(), seed=0)
+    learner.begin_episode(np.zeros(1))
+    learner.act(np.zeros(1))
+    with pytest.raises(ValueError, match="reward nan at step 0 is not finite"):
+        learner.reward(float("nan"))
+    learner.reward(0.0)  # the episode goes on
+
+
+@pytest.mark.parametrize("name", sorted(NAN_PROBES))
+def test_nothing_non_finite_passes_silently(name):
+    with pytest.raises((ValueError, FloatingPointError), match="finite|NaN|shape"):
+        NAN_PROBES[name]()
+
+
+@pytest.mark.parametrize(
+    ("action", "message"),
+    [(np.full(18, np.nan), "not finite at joints"), (0.1, "shape"), (np.zeros(17), "shape")],
+)
+def test_env_step_refuses_bad_actions_and_leaves_the_simulation(action, message):
+    env = MorfEnv()
+    env.reset(seed=0)
+    qpos = env.data.qpos.copy()
+    with pytest.raises(ValueError, match=message):
+        env.step(action)
+    np.testing.assert_array_equal(env.data.qpos, qpos)
+
+
+# ------------------------------------------------------- the command line
+def _damaged(run, tmp_path, name, edit):
+    d = tmp_path / name.replace("/", "_")
+    shutil.copytree(run, d)
+    edit(d)
+    return d
+
+
+def _npz_without(d, key):
+    a = dict(np.load(d / "checkpoint.npz"))
+    a.pop(key)
+    np.savez(d / "checkpoint.npz", **a)
+
+
+def _short_physics(d):
+    a = dict(np.load(d / "checkpoint.npz"))
+    a["env/physics"] = a["env/physics"][:5]
+    np.savez(d / "checkpoint.npz", **a)
+
+
+def _config_field(d, path, value):
+    import json
+
+    c = json.loads((d / "config.json").read_text())
+    node = c
+    for k in path[:-1]:
+        node = node[k]
+    node[path[-1]] = value
+    (d / "config.json").write_text(json.dumps(c))
+
+
+PROBES = {
+    "empty checkpoint": ("resume", lambda d: (d / "checkpoint.npz").write_bytes(b"")),
+    "checkpoint without env/meta": ("resume", lambda d: _npz_without(d, "env/meta")),
+    "checkpoint without learner/rng": ("resume", lambda d: _npz_without(d, "learner/rng")),
+    "short physics state": ("resume", _short_physics),
+    "records garbage": ("report", lambda d: (d / "records.csv").write_text("a,b\n\x00,\n")),
+    "records renamed header": (
+        "report",
+        lambda d: (d / "records.csv").write_text(
+            (d / "records.csv").read_text().replace("episode", "epi", 1)
+        ),
+    ),
+    "records empty": ("report", lambda d: (d / "records.csv").write_text("")),
+    "records deleted before resume": ("resume", lambda d: (d / "records.csv").unlink()),
+    "records shortened before resume": (
+        "resume",
+        lambda d: (d / "records.csv").write_text(
+            "".join((d / "records.csv").read_text().splitlines(keepends=True)[:4])
+        ),
+    ),
+    "records garbage line before resume": (
+        "resume",
+        lambda d: (d / "records.csv").write_text(
+            "".join(
+                line if i != 3 else "garbage\n"
+                for i, line in enumerate((d / "records.csv").read_text().splitlines(True))
+            )
+        ),
+    ),
+    "config seed a list": ("resume", lambda d: _config_field(d, ["seed"], [1])),
+    "config steps text": (
+        "resume",
+        lambda d: _config_field(d, ["learner", "steps_per_episode"], "abc"),
+    ),
+    "config episodes text": ("resume", lambda d: _config_field(d, ["schedule", "episodes"], "x")),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PROBES))
+def test_every_bad_run_file_is_one_line_and_exit_2(name, finished_run, tmp_path, capsys):
+    command, edit = PROBES[name]
+    d = _damaged(finished_run, tmp_path, name, edit)
+    (d / "network.npz").unlink()  # so resume has something to do
+    assert main([command, str(d)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("gollum: error: ") and "\n" not in err, err
+    assert str(d) in err, "the message names the file"
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["learn", "--set", "steps_per_episode=abc", "--episodes", "2"],
+        ["sim", "--width", "10000", "--video", "x.mp4", "--seconds", "0.1"],
+        ["sim", "--width", "0", "--video", "x.mp4", "--seconds", "0.1"],
+    ],
+)
+def test_bad_command_line_values_are_one_line_and_exit_2(argv, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("gollum: error: ") and "\n" not in err, err
+    assert not (tmp_path / "x.mp4").exists()
+
+
+def test_debug_shows_the_traceback(tmp_path):
+    with pytest.raises(RunError):
+        main(["--debug", "resume", str(tmp_path / "nothing")])
+
+
+def test_a_killed_write_leaves_no_temporary_behind(finished_run, tmp_path):
+    d = tmp_path / "run"
+    shutil.copytree(finished_run, d)
+    (d / ".checkpoint.npz.abc123.tmp").write_bytes(b"half")
+    (d / "network.npz").unlink()
+    reopen(d).close()
+    assert not list(d.glob(".*.tmp"))
