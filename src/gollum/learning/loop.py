@@ -13,6 +13,7 @@ writes) is :mod:`gollum.runs`.
 
 from __future__ import annotations
 
+import copy
 import json
 import time
 from collections.abc import Callable
@@ -148,11 +149,13 @@ def _make_env(config: RunConfig) -> Any:
     ).unwrapped
 
 
-def start(config: RunConfig, directory: str | Path) -> Run:
+def start(config: RunConfig, directory: str | Path, network: GollumNetwork | None = None) -> Run:
     """A new run in ``directory`` (created; must not hold a run already).
 
-    The motor layer uses MORF's output spec (joints, gains, standing posture,
-    limits); another robot needs its own spec here.
+    ``network`` (copied) continues a trained controller, e.g. the flat-floor
+    gait on a new condition; by default a fresh one-ring network. The motor
+    layer uses MORF's output spec (joints, gains, standing posture, limits);
+    another robot needs its own spec here.
     """
     directory = Path(directory)
     lock = RunLock(directory).acquire()
@@ -163,16 +166,23 @@ def start(config: RunConfig, directory: str | Path) -> Run:
             )
         remove_stale_temporaries(directory)
         write_config(directory, config.to_json())
-        return _fresh(config, directory, lock)
+        return _fresh(config, directory, lock, network)
     except BaseException:
         lock.release()
         raise
 
 
-def _fresh(config: RunConfig, directory: Path, lock: RunLock) -> Run:
+def _fresh(config: RunConfig, directory: Path, lock: RunLock, network: GollumNetwork | None) -> Run:
     env = _make_env(config)
     obs, _ = env.reset(seed=config.seed)
-    net = GollumNetwork(len(obs), morf.output_spec(), config.network)
+    if network is None:
+        net = GollumNetwork(len(obs), morf.output_spec(), config.network)
+    elif network.n_feedback != len(obs):
+        raise ValueError(
+            f"the network takes {network.n_feedback} feedback signals, the env {len(obs)}"
+        )
+    else:
+        net = copy.deepcopy(network)
     names = tuple(getattr(env, "observation_structure", {}) or ())
     learner = GollumLearner(net, config.learner, config.seed, names or None)
     net.reset(obs)

@@ -50,6 +50,11 @@ _TINY = 1e-9
 ACTIVE = 1e-5
 """Bases below this are treated as silent when N > DENSE_LIMIT (the sigmoid
 tails of silent C neurons leave B ≈ σ(−13) ≈ 1e-6, never exactly 0)."""
+SPARSE_SHARE = 8
+"""Gather W_PM's active columns only while fewer than 1/8 of the bases are
+active: at a first neuron every ring's second neuron is primed (B ≈ 0.002,
+the forward excitation of the branch), and a gather of that many strided
+columns costs more than the dense product."""
 
 
 def winner(ip: np.ndarray, n_subnetworks: int) -> int:
@@ -274,9 +279,9 @@ class GollumNetwork:
         """
         n = self.n_neurons
         b = self._x[n : 2 * n]
-        if n > DENSE_LIMIT:  # B is sparse: only the active columns of W_PM count
-            active = np.flatnonzero(b > ACTIVE)
-            self._raw = raw = self.params.W_PM[:, active] @ b[active]
+        active = np.flatnonzero(b > ACTIVE) if n > DENSE_LIMIT else None
+        if active is not None and active.size * SPARSE_SHARE < n:
+            self._raw = raw = self.params.W_PM[:, active] @ b[active]  # few active columns
         else:
             self._raw = raw = self.params.W_PM @ b
         s = np.add.reduce(raw)

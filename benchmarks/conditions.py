@@ -1,0 +1,164 @@
+"""How hard each condition is for the gait learned on the flat floor.
+
+Per seed: learn the flat floor for 200 episodes (inverse-CoT reward, as the
+paper's continual experiments start), then walk the frozen gait (learning and
+exploration off, 10 s on a separate env) on the flat floor and on every
+condition below. ``transfer_ratio`` = frozen reward on the condition ÷ frozen
+reward on flat; ``speed_ratio`` the same for forward speed; ``progress_m_25``
+the mean forward progress (m) on 25° in those 10 s. With ``--after`` the
+network then learns each condition for 150 episodes (from the flat gait) and
+``after_learning`` is its frozen reward there ÷ the flat reward.
+
+The target bands are the paper's observations on the physical robot
+(Srisuchinnawong & Manoonpong, IJRR 2025, Results): e.g. on the thin mat the
+reward fell from ≈ 2.0 to nearly 0, the feet stuck in the thick sponge, the
+same gait worked on the rough paver (≈ 2.0), and 25° was beyond the robot
+(it slid backwards). ``--networks DIR`` keeps the flat networks, so a change
+of the simulated physics is re-measured without relearning.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import tempfile
+from multiprocessing import Pool
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gollum.envs.conditions import Condition, Schedule
+from gollum.learning.config import LearnerConfig
+from gollum.learning.evaluate import frozen
+from gollum.learning.loop import RunConfig, advance, learn, start
+from gollum.network.io import load, save
+
+RF2 = ("RF_CF",)
+CONDITIONS: dict[str, Condition] = {
+    "slope_10": Condition(slope_deg=10),
+    "slope_15": Condition(slope_deg=15),
+    "slope_25": Condition(slope_deg=25),
+    "rf2_frozen": Condition(frozen=RF2),
+    "slope_10_rf2": Condition(slope_deg=10, frozen=RF2),
+    "thin_mat": Condition("thin_mat"),
+    "thick_sponge": Condition("thick_sponge"),
+    "rough_paver": Condition("rough_paver"),
+    "inclined_paver": Condition("inclined_paver"),
+    "gravel": Condition("gravel"),
+}
+BANDS: dict[str, tuple[float, float]] = {
+    "slope_10": (0.4, 0.7),
+    "slope_15": (0.35, 0.7),
+    "slope_25": (-np.inf, 0.1),
+    "rf2_frozen": (0.3, 0.6),
+    "slope_10_rf2": (-np.inf, 0.15),
+    "thin_mat": (-np.inf, 0.25),
+    "thick_sponge": (-np.inf, 0.15),
+    "rough_paver": (0.8, 1.2),
+    "inclined_paver": (0.15, 0.45),
+    "gravel": (-np.inf, 0.2),
+}
+PAPER_AFTER = {
+    "thin_mat": 0.5,
+    "thick_sponge": 0.3,
+    "inclined_paver": 0.3,
+    "gravel": 0.6,
+    "slope_10_rf2": 0.2,
+}
+"""The paper's recoveries after learning on the condition (÷ flat reward)."""
+STEPS = 200
+"""10 s of frozen walking at 20 Hz."""
+
+
+def flat_network(seed: int, networks: Path) -> Path:
+    """The seed's network after 200 flat episodes (learned once, then kept)."""
+    path = networks / f"flat_seed{seed}.npz"
+    if not path.exists():
+        config = RunConfig(
+            Schedule.constant(Condition(), 200), LearnerConfig(reward="cot"), seed=seed
+        )
+        with tempfile.TemporaryDirectory() as tmp:
+            run = learn(config, tmp, progress=False)
+            networks.mkdir(parents=True, exist_ok=True)
+            save(run.learner.net, path)
+    return path
+
+
+def one_seed(args: tuple[int, Path, bool]) -> dict[str, Any]:
+    """Frozen transfer (and optionally learning) on every condition."""
+    seed, networks, after = args
+    net = load(flat_network(seed, networks))
+    base = frozen(net, Condition(), "cot", steps=STEPS, seed=seed)
+    out: dict[str, Any] = {"seed": seed, "flat_reward": base.reward, "flat_speed": base.speed_cm_s}
+    for key, c in CONDITIONS.items():
+        e = frozen(net, c, "cot", steps=STEPS, seed=seed)
+        out[key] = {
+            "reward": e.reward,
+            "speed_cm_s": e.speed_cm_s,
+            "transfer_ratio": e.reward / base.reward,
+            "speed_ratio": e.speed_cm_s / base.speed_cm_s,
+        }
+        if after:
+            out[key]["after_learning"] = learned_on(net, c, seed) / base.reward
+    return out
+
+
+def learned_on(net: Any, condition: Condition, seed: int) -> float:  # noqa: ANN401
+    """Frozen reward after 150 episodes of learning on ``condition`` from ``net``."""
+    config = RunConfig(Schedule.constant(condition, 150), LearnerConfig(reward="cot"), seed=seed)
+    with tempfile.TemporaryDirectory() as tmp:
+        run = start(config, tmp, network=net)
+        try:
+            advance(run, progress=False)
+        finally:
+            run.close()
+        return frozen(run.learner.net, condition, "cot", steps=STEPS, seed=seed).reward
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="write results here")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--networks", type=Path, default=Path("runs/conditions_networks"))
+    parser.add_argument("--after", action="store_true", help="also learn 150 episodes on each")
+    args = parser.parse_args()
+    with Pool(args.workers) as pool:
+        seeds = pool.map(one_seed, [(s, args.networks, args.after) for s in range(args.seeds)])
+    result: dict[str, Any] = {"transfer_ratio": {}, "speed_ratio": {}, "bands": {}, "inside": {}}
+    print(f"{'condition':<16} {'reward ratio':>13} {'band':>14} {'speed ratio':>12}")
+    for key in CONDITIONS:
+        ratio = float(np.mean([s[key]["transfer_ratio"] for s in seeds]))
+        speed = float(np.mean([s[key]["speed_ratio"] for s in seeds]))
+        lo, hi = BANDS[key]
+        result["transfer_ratio"][key], result["speed_ratio"][key] = ratio, speed
+        result["bands"][key] = [None if np.isinf(lo) else lo, hi]
+        result["inside"][key] = bool(lo <= ratio <= hi)
+        band = f"{'' if np.isinf(lo) else lo}–{hi}"
+        mark = "" if result["inside"][key] else "  OUT"
+        print(f"{key:<16} {ratio:13.2f} {band:>14} {speed:12.2f}{mark}")
+    steps_s = STEPS / 20
+    result["progress_m_25"] = float(
+        np.mean([s["slope_25"]["speed_cm_s"] for s in seeds]) / 100 * steps_s
+    )
+    print(f"progress on 25° in {steps_s:g} s: {result['progress_m_25']:.2f} m")
+    if args.after:
+        result["after_learning"] = {
+            k: float(np.mean([s[k]["after_learning"] for s in seeds])) for k in CONDITIONS
+        }
+        result["paper_after"] = PAPER_AFTER
+        for k, v in result["after_learning"].items():
+            print(f"after 150 episodes on {k}: {v:.2f} (paper {PAPER_AFTER.get(k, '—')})")
+    result["seeds"] = args.seeds
+    result["per_seed"] = seeds
+    result["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
