@@ -118,6 +118,38 @@ def learned_on(net: Any, condition: Condition, seed: int) -> float:  # noqa: ANN
         return frozen(run.learner.net, condition, "cot", steps=STEPS, seed=seed).reward
 
 
+def figure(result: dict[str, Any], path: Path) -> Path:
+    """Bar chart: each condition's reward ratio (and after learning) against its band."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    keys = list(CONDITIONS)
+    x = np.arange(len(keys))
+    fig, ax = plt.subplots(figsize=(9, 3.8))
+    for i, k in enumerate(keys):
+        lo, hi = BANDS[k]
+        ax.add_patch(
+            plt.Rectangle((i - 0.4, max(lo, -0.5)), 0.8, hi - max(lo, -0.5), color="0.88", zorder=0)
+        )
+    ratios = [result["transfer_ratio"][k] for k in keys]
+    ax.bar(x - 0.17, ratios, 0.34, label="flat gait, frozen", color="tab:blue")
+    if "after_learning" in result:
+        after = [result["after_learning"][k] for k in keys]
+        ax.bar(x + 0.17, after, 0.34, label="after 150 episodes there", color="tab:orange")
+    ax.axhline(0, color="k", lw=0.6)
+    ax.set_xticks(x, [k.replace("_", " ") for k in keys], rotation=30, ha="right", fontsize=8)
+    ax.set_ylabel("reward ÷ flat-floor reward")
+    ax.set_ylim(-0.6, 1.3)
+    ax.set_title("Conditions vs the paper's observations (grey: target band)", fontsize=9)
+    ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path, help="write results here")
@@ -158,6 +190,7 @@ def main() -> None:
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)
         args.json.write_text(json.dumps(result, indent=2) + "\n")
+        figure(result, args.json.with_suffix(".png"))
 
 
 if __name__ == "__main__":

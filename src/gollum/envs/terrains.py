@@ -12,12 +12,27 @@ it is what renders) and read back by the ground camera of
 | thick_sponge    | soft half-space 40 mm above a rigid plane (≈38 mm sink, | yellow            |
 |                 | feet sink and stick: friction 2; tripod gait −13 %)     |                   |
 | rough_paver     | height field: 20×10 cm stones ±3 mm, 8 mm joints 3 mm   | red-brown stones  |
-| inclined_paver  | the rough paver tilted 10° up the walking direction     | grey-orange       |
-| gravel          | height field of random 1–3 cm stones, friction 0.5     | mottled green-grey|
+| inclined_paver  | the paver tilted 15° up the walking direction, friction | grey-orange       |
+|                 | 0.6 (calibrated, see below)                             |                   |
+| gravel          | height field of random 1–3 cm stones, loose: friction   | mottled green-grey|
+|                 | 0.2 and a soft contact (≈ 1–2 cm sink; calibrated)      |                   |
 
-Soft ground follows ../shared/reference/mujoco-facts.md §2(b) (a soft plane
-with priority over a rigid one: sink depth is set by solref/solimp);
-height fields follow §2(c)/(d).
+Soft ground is a soft plane with priority over a rigid one: MuJoCo gives a
+contact the parameters of the geom with the higher ``priority``, and the
+sink depth is set by the contact's solref (time constant, damping ratio)
+and solimp (impedance, width) — MuJoCo documentation, "Contact parameters".
+Height fields are MuJoCo ``hfield`` assets, elevation data scaled to the
+field's size.
+
+Calibration (``benchmarks/conditions.py``, docs/environment.md): the frozen
+flat-floor gait's inverse-CoT reward on each condition ÷ on the flat floor
+should match what the paper's physical robot met. The paper does not give
+the inclined paver's angle; its reward fell from 2.5 to 0.6 there, more than
+on the 10° board (1.8 → 1.0), so it is modelled steeper and dustier (15°,
+friction 0.6: ratio 0.34 vs 0.65 at 10° and 0.9). The paper's robot found
+"nearly 0" reward on the gravel field: with the rigid field and friction 0.5
+the gait kept 0.80 of its reward; loose stones (friction 0.2, a soft contact
+that lets the feet sink 1–2 cm) give 0.11.
 """
 
 from __future__ import annotations
@@ -112,9 +127,9 @@ TERRAINS: dict[str, Terrain] = {
         Terrain(
             "inclined_paver",
             "hfield",
-            0.9,
+            0.6,
             relief="paver",
-            incline_deg=10.0,
+            incline_deg=15.0,
             hue=0.11,
             hue_spread=0.03,
             saturation=0.35,
@@ -123,7 +138,10 @@ TERRAINS: dict[str, Terrain] = {
         Terrain(
             "gravel",
             "hfield",
-            0.5,
+            0.2,
+            0.0,
+            (0.05, 1.0),
+            (0.3, 0.9, 0.02, 0.5, 2.0),
             relief="gravel",
             hue=0.3,
             hue_spread=0.06,
