@@ -141,7 +141,8 @@ def figure(result: dict[str, Any], path: Path) -> Path:
     ax.axhline(0, color="k", lw=0.6)
     ax.set_xticks(x, [k.replace("_", " ") for k in keys], rotation=30, ha="right", fontsize=8)
     ax.set_ylabel("reward ÷ flat-floor reward")
-    ax.set_ylim(-0.6, 1.3)
+    top = max([1.3, *ratios, *(result.get("after_learning", {}).values())]) + 0.1
+    ax.set_ylim(-0.6, top)
     ax.set_title("Conditions vs the paper's observations (grey: target band)", fontsize=9)
     ax.legend(fontsize=8, loc="upper left")
     fig.tight_layout()

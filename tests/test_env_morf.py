@@ -6,7 +6,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import gollum.envs  # noqa: F401 - registers the env
-from gollum.envs.conditions import Condition
+from gollum.envs.conditions import Condition, Schedule
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import OBSERVATION_NAMES, MorfEnv
 from gollum.envs.morf.gaits import Tripod
@@ -201,3 +201,25 @@ def test_turning_round_is_carried_back_facing_up():
     _, infos = walk(env, 0.2, gait=lambda t: K.standing_pose())
     assert infos[0]["carried_back"]
     assert abs(env._ground_pose()[3]) < 0.1
+
+
+def test_calibrated_conditions_stop_the_flat_gait_where_the_robot_stopped(tmp_path):
+    """The gait learned on the flat floor (200 episodes, inverse-CoT reward,
+    seed 0), frozen: it slides back down 25° (the paper: "beyond the robot
+    capability"), still climbs 15°, and loses most of its reward on loose
+    gravel (the paper: "nearly 0") but not on the rough paver ("the same
+    gait works")."""
+    from gollum.learning.config import LearnerConfig
+    from gollum.learning.evaluate import frozen
+    from gollum.learning.loop import RunConfig, learn
+
+    config = RunConfig(Schedule.constant(Condition(), 200), LearnerConfig(reward="cot"), seed=0)
+    net = learn(config, tmp_path, progress=False).learner.net
+    flat = frozen(net, Condition(), "cot", steps=200)
+
+    def ratio(c):
+        return frozen(net, c, "cot", steps=200).reward / flat.reward
+
+    assert frozen(net, Condition(slope_deg=25), "cot", steps=200).speed_cm_s < 0
+    assert ratio(Condition(slope_deg=15)) > 0.2
+    assert ratio(Condition("gravel")) < 0.3 < 0.7 < ratio(Condition("rough_paver"))
