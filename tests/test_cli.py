@@ -241,3 +241,11 @@ def test_a_changed_grid_keeps_the_runs_it_still_holds_and_drops_the_rest(tmp_pat
     ]
     assert second["trials"][0]["last_speeds"] == {"3": 123.0}
     assert second["trials"][1]["last_speeds"].keys() == {"3"}
+
+
+def test_version(capsys):
+    from gollum import __version__
+
+    with pytest.raises(SystemExit) as e:
+        main(["--version"])
+    assert e.value.code == 0 and capsys.readouterr().out.strip() == f"gollum {__version__}"

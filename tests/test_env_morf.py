@@ -223,3 +223,16 @@ def test_calibrated_conditions_stop_the_flat_gait_where_the_robot_stopped(tmp_pa
     assert frozen(net, Condition(slope_deg=25), "cot", steps=200).speed_cm_s < 0
     assert ratio(Condition(slope_deg=15)) > 0.2
     assert ratio(Condition("gravel")) < 0.3 < 0.7 < ratio(Condition("rough_paver"))
+
+
+def test_import_gollum_registers_the_env_gymnasium_style():
+    """A fresh interpreter: ``import gollum`` alone is enough for gym.make."""
+    import subprocess
+    import sys
+
+    code = (
+        "import gymnasium as gym, gollum; gym.register_envs(gollum); "
+        "env = gym.make('gollum/MORF-v0'); print(env.spec.id)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "gollum/MORF-v0"

@@ -273,6 +273,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--debug", action="store_true", help="show the Python traceback of an error"
     )
+    from gollum import __version__
+
+    parser.add_argument("--version", action="version", version=f"gollum {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
     def cmd(name: str, func, text: str) -> argparse.ArgumentParser:  # noqa: ANN001

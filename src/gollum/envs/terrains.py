@@ -31,8 +31,12 @@ the inclined paver's angle; its reward fell from 2.5 to 0.6 there, more than
 on the 10° board (1.8 → 1.0), so it is modelled steeper and dustier (15°,
 friction 0.6: ratio 0.34 vs 0.65 at 10° and 0.9). The paper's robot found
 "nearly 0" reward on the gravel field: with the rigid field and friction 0.5
-the gait kept 0.80 of its reward; loose stones (friction 0.2, a soft contact
-that lets the feet sink 1–2 cm) give 0.11.
+the gait kept 0.80 of its reward (a lower friction alone changes nothing:
+the stones' relief grips the feet); loose stones — friction 0.2 and a soft
+contact that lets the feet sink between them — give 0.36 with impedance
+(0.2, 0.9, 0.008) at 11.6× real time, and 0.11 with (0.3, 0.9, 0.02), but
+the deeper sink makes MuJoCo generate ≈ 116 contacts instead of 7 and runs
+at 5.8× real time, below the 10× floor of this project's simulator.
 """
 
 from __future__ import annotations
@@ -141,7 +145,7 @@ TERRAINS: dict[str, Terrain] = {
             0.2,
             0.0,
             (0.05, 1.0),
-            (0.3, 0.9, 0.02, 0.5, 2.0),
+            (0.2, 0.9, 0.008, 0.5, 2.0),
             relief="gravel",
             hue=0.3,
             hue_spread=0.06,
