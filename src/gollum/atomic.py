@@ -1,31 +1,54 @@
-"""Atomic ``.npz`` writes: a temporary file in the same folder, fsync, rename.
+"""Safe files: atomic writes (temporary file in the same folder, fsync,
+rename) and ``.npz`` reads that fail with one clear error.
 
 A crash at any moment leaves either the old file or the new one, never half
-of one (network files and run checkpoints both rely on it).
+of one (network files, run checkpoints, records and configs rely on it).
 """
 
 from __future__ import annotations
 
 import os
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
 
-def write_npz(path: Path, arrays: dict[str, Any], compressed: bool = False) -> Path:
-    """Write ``arrays`` to ``path`` atomically; return the path."""
+def _replace(path: Path, mode: str, write: Callable[[IO[Any]], object]) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    save = np.savez_compressed if compressed else np.savez
     try:
-        with os.fdopen(fd, "wb") as f:
-            save(f, **arrays)
+        with os.fdopen(fd, mode) as f:
+            write(f)
             f.flush()
             os.fsync(f.fileno())
+        os.chmod(tmp, 0o644)  # mkstemp makes 0600; these are ordinary data files
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def write_npz(path: Path, arrays: dict[str, Any], compressed: bool = False) -> Path:
+    """Write ``arrays`` to ``path`` atomically; return the path."""
+    save = np.savez_compressed if compressed else np.savez
+    return _replace(path, "wb", lambda f: save(f, **arrays))
+
+
+def write_text(path: Path, text: str) -> Path:
+    """Write ``text`` to ``path`` atomically; return the path."""
+    return _replace(path, "w", lambda f: f.write(text))
+
+
+def read_npz(path: Path, error: type[ValueError], what: str, advice: str = "") -> dict[str, Any]:
+    """Every array of ``path``; any failure (a damaged file fails anywhere in
+    numpy's reader) becomes one ``error`` naming the file and ``what`` it is."""
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            return {k: data[k] for k in data.files}
+    except Exception as e:  # noqa: BLE001 - see the docstring
+        tail = f"; {advice}" if advice else ""
+        raise error(f"{path}: unreadable {what} ({type(e).__name__}: {e}){tail}") from None

@@ -27,14 +27,13 @@ import math
 import os
 import signal
 import sys
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 
-from gollum.atomic import write_npz
+from gollum.atomic import read_npz, write_npz, write_text
 
 CONFIG = "config.json"
 RECORDS = "records.csv"
@@ -124,7 +123,7 @@ def remove_stale_temporaries(directory: str | Path) -> list[Path]:
 def write_config(directory: Path, config: dict[str, Any]) -> Path:
     """``config.json``, atomically."""
     path = directory / CONFIG
-    _write_text(path, json.dumps(config, indent=2) + "\n")
+    write_text(path, json.dumps(config, indent=2) + "\n")
     return path
 
 
@@ -140,20 +139,6 @@ def read_config(directory: str | Path) -> dict[str, Any]:
     if not isinstance(data, dict):
         raise RunError(f"{path}: expected a JSON object; restore it or start a new run")
     return data
-
-
-def _write_text(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 # --------------------------------------------------------------- records
@@ -194,7 +179,7 @@ def keep_records(directory: Path, episodes: int) -> None:
             f"{path}: {len(rows)} episode(s) recorded but the checkpoint is at episode "
             f"{episodes}; {fix}"
         )
-    _write_text(path, "".join(lines[: episodes + 1]) if episodes else "")
+    write_text(path, "".join(lines[: episodes + 1]) if episodes else "")
 
 
 @dataclass
@@ -315,14 +300,7 @@ def read_checkpoint(directory: str | Path, required: tuple[str, ...] = ()) -> di
     path = Path(directory) / CHECKPOINT
     if not path.exists():
         raise RunError(f"{path}: missing; nothing to resume (start the run with `gollum learn`)")
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {k: data[k] for k in data.files}
-    except Exception as e:  # noqa: BLE001 - a damaged file fails anywhere in numpy's reader
-        raise RunError(
-            f"{path}: unreadable checkpoint ({type(e).__name__}: {e}); "
-            "the run cannot be resumed, start it again"
-        ) from None
+    arrays = read_npz(path, RunError, "checkpoint", "the run cannot be resumed, start it again")
     missing = [k for k in required if k not in arrays]
     if missing:
         raise RunError(

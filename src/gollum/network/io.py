@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.atomic import write_npz
+from gollum.atomic import read_npz, write_npz
 from gollum.network.control import GollumNetwork, NetworkConfig
 from gollum.network.layers import NeuronConstants
 from gollum.network.output import OutputSpec
@@ -93,11 +93,5 @@ def load(path: str | os.PathLike[str]) -> GollumNetwork:
     path = Path(path)
     if not path.is_file():
         raise NetworkFileError(f"{path}: no such network file")
-    try:
-        with np.load(path, allow_pickle=False) as data:
-            arrays = {k: data[k] for k in data.files}
-    except Exception as e:  # noqa: BLE001 - a damaged file fails anywhere in numpy's reader
-        raise NetworkFileError(
-            f"{path}: unreadable network file ({type(e).__name__}: {e})"
-        ) from None
+    arrays = read_npz(path, NetworkFileError, "network file")
     return network_from_arrays(arrays, source=str(path))
