@@ -1,0 +1,22 @@
+"""Dual learning, critics, neurogenesis and the online loop (paper §Dual Layer
+Learning, §Subnetwork Neurogenesis)."""
+
+from gollum.learning.config import LearnerConfig
+from gollum.learning.evaluate import Evaluation, frozen, learn_evaluated
+from gollum.learning.learner import GollumLearner
+from gollum.learning.loop import Run, RunConfig, advance, learn, reopen, resume, start
+
+__all__ = [
+    "Evaluation",
+    "GollumLearner",
+    "LearnerConfig",
+    "Run",
+    "RunConfig",
+    "advance",
+    "frozen",
+    "learn",
+    "learn_evaluated",
+    "reopen",
+    "resume",
+    "start",
+]
