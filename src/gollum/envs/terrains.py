@@ -33,10 +33,11 @@ friction 0.6: ratio 0.34 vs 0.65 at 10° and 0.9). The paper's robot found
 "nearly 0" reward on the gravel field: with the rigid field and friction 0.5
 the gait kept 0.80 of its reward (a lower friction alone changes nothing:
 the stones' relief grips the feet); loose stones — friction 0.2 and a soft
-contact that lets the feet sink between them — give 0.36 with impedance
-(0.2, 0.9, 0.008) at 11.6× real time, and 0.11 with (0.3, 0.9, 0.02), but
+contact that lets the feet sink between them — give 0.43 with impedance
+(0.25, 0.9, 0.006) at ≈ 14× real time, and 0.11 with (0.3, 0.9, 0.02), but
 the deeper sink makes MuJoCo generate ≈ 116 contacts instead of 7 and runs
-at 5.8× real time, below the 10× floor of this project's simulator.
+at 5.8× real time, below the 10× floor of this project's simulator
+((0.2, 0.9, 0.008): 0.36 at 9.9×).
 """
 
 from __future__ import annotations
@@ -145,7 +146,7 @@ TERRAINS: dict[str, Terrain] = {
             0.2,
             0.0,
             (0.05, 1.0),
-            (0.2, 0.9, 0.008, 0.5, 2.0),
+            (0.25, 0.9, 0.006, 0.5, 2.0),
             relief="gravel",
             hue=0.3,
             hue_spread=0.06,
