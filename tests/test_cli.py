@@ -1,6 +1,7 @@
 """The command line, every subcommand at a tiny budget."""
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -104,9 +105,11 @@ def test_experiment_over_seeds_and_results(tmp_path):
     assert len(list((seed_run / "activity").glob("episode_*.npz"))) == 4
     assert main(["activity", str(seed_run), "--episodes", "2:3"]) == 0
     assert (parent / "learning_curve.png").exists()
-    out = tmp_path / "results.md"
-    assert main(["results", "--runs", str(runs), "--out", str(out)]) == 0
-    assert "| claim | paper | measured | p |" in out.read_text()
+    bench = str(Path(__file__).parents[1] / "benchmarks" / "results")
+    assert main(["results", "--runs", str(runs)]) == 2, "no benchmarks folder beside the runs"
+    assert main(["results", "--runs", str(runs), "--benchmarks", bench]) == 0
+    text = (runs / "results.md").read_text()  # the default: inside the runs directory
+    assert "| claim | paper | measured | p |" in text and "| droq |" in text
 
 
 def test_sim(tmp_path):

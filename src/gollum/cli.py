@@ -137,7 +137,10 @@ def _video(args: argparse.Namespace) -> int:
 def _results(args: argparse.Namespace) -> int:
     from gollum.experiments.results import write_results
 
-    print(f"results: {write_results(Path(args.runs), Path(args.out))}")
+    runs = Path(args.runs)
+    out = Path(args.out) if args.out else runs / "results.md"
+    bench = Path(args.benchmarks) if args.benchmarks else None
+    print(f"results: {write_results(runs, out, bench)}")
     return 0
 
 
@@ -375,7 +378,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("results", _results, "the results table (paper's claims vs this project)")
     p.add_argument("--runs", default="runs", help="directory holding experiment directories")
-    p.add_argument("--out", default="docs/results.md")
+    p.add_argument("--out", help="markdown file to write (default: RUNS/results.md)")
+    p.add_argument(
+        "--benchmarks", help="benchmark JSON folder (default: benchmarks/results beside RUNS)"
+    )
 
     p = cmd("explain", _explain, "behaviour model (JSON, DOT, figure) of a network or run")
     p.add_argument("target", help="network .npz or run directory")

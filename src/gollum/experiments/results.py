@@ -285,8 +285,18 @@ def _xai(path: Path, out: list[str], which: str) -> None:
         out.append(f"| {f} | " + " | ".join(cells) + f" | {paper} |")
 
 
-def write_results(root: Path, path: Path, benchmarks: Path = Path("benchmarks/results")) -> Path:
-    """Write the results table (markdown) and its figures next to ``path``."""
+def write_results(root: Path, path: Path, benchmarks: Path | None = None) -> Path:
+    """Write the results table (markdown) and its figures next to ``path``.
+
+    ``benchmarks`` (the benchmark JSON files) defaults to
+    ``benchmarks/results`` beside the runs directory ``root``; a missing
+    folder is a clear error, not silently missing sections.
+    """
+    benchmarks = benchmarks or root.resolve().parent / "benchmarks" / "results"
+    if not benchmarks.is_dir():
+        raise FileNotFoundError(
+            f"{benchmarks}: no benchmark results folder (give it with --benchmarks)"
+        )
     runs = find_runs(root)
     out = [
         "# Results: the paper's claims and this project's measurements",
@@ -298,8 +308,9 @@ def write_results(root: Path, path: Path, benchmarks: Path = Path("benchmarks/re
         "",
         "Commands: `gollum experiment flat --seeds 5`; `gollum experiment slopes --ablation A "
         "--seeds 5` for A in none, no-neurogenesis, no-supplementary, naive-init; "
-        "`gollum experiment slopes-dysfunction --ablation A --seeds 5` for A in none, "
-        "no-supplementary; `gollum experiment terrains --seeds 5`; then `gollum results`.",
+        "`gollum experiment slopes-dysfunction --ablation A --seeds 5` and "
+        "`gollum experiment terrains --ablation A --seeds 5` for the same A; then "
+        "`gollum results --out docs/results.md`.",
         "",
         "| claim | paper | measured | p |",
         "|---|---|---|---|",
