@@ -252,3 +252,13 @@ def test_version(capsys):
     with pytest.raises(SystemExit) as e:
         main(["--version"])
     assert e.value.code == 0 and capsys.readouterr().out.strip() == f"gollum {__version__}"
+
+
+def test_demo_keeps_the_previous_demo(tmp_path, capsys):
+    out = tmp_path / "demo"
+    assert main(["demo", "--episodes", "2", "--out", str(out)]) == 0
+    (out / "mine.txt").write_text("written next to the demo")
+    assert main(["demo", "--episodes", "2", "--out", str(out)]) == 0
+    (kept,) = [p for p in tmp_path.iterdir() if p.name.startswith("demo-")]
+    assert (kept / "mine.txt").exists() and (out / "report.html").exists()
+    assert f"the previous demo was kept in {kept}" in capsys.readouterr().out

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -10,7 +9,7 @@ import numpy as np
 
 from gollum.envs.conditions import Condition, Schedule
 from gollum.envs.morf.env import MorfEnv
-from gollum.experiments.runner import run_one
+from gollum.experiments.runner import run_one, stamp
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig
 from gollum.network import load
@@ -26,6 +25,7 @@ class DemoResult:
     speeds: dict[str, float]
     final: float
     subnetworks: int
+    previous: Path | None = None
 
     def __str__(self) -> str:
         marks = ", ".join(f"episode {e}: {v:.1f} cm/s" for e, v in self.speeds.items())
@@ -35,6 +35,7 @@ class DemoResult:
             f"subnetworks: {self.subnetworks}\n"
             f"report:  {self.run_dir / 'report.html'}\n"
             f"figures: {self.run_dir / 'figures'}"
+            + (f"\nthe previous demo was kept in {self.previous}" if self.previous else "")
         )
 
 
@@ -72,14 +73,16 @@ def trained_activity(run_dir: Path, steps: int = 80) -> Path:
 
 def learning_demo(out: Path, episodes: int = 200, seed: int = 0) -> DemoResult:
     """Learn on the flat floor (speed reward) and write the report."""
+    previous = None
     if out.exists() and any(out.iterdir()):
         if not (out / "config.json").exists():
             raise ValueError(f"{out} exists and is not a run directory; choose another --out")
-        shutil.rmtree(out)  # the previous demo run
+        previous = out.with_name(f"{out.name}-{stamp()}")
+        out.rename(previous)  # keep the previous demo (and what was written into it)
     run_one(RunConfig(Schedule.constant(Condition(), episodes), seed=seed), out)
     trained_activity(out)
     network_demo(out / "figures")
     summary = summarise(out)
     return DemoResult(
-        out, summary["speed_cm_s_at"], summary["final_speed_cm_s"], summary["subnetworks"]
+        out, summary["speed_cm_s_at"], summary["final_speed_cm_s"], summary["subnetworks"], previous
     )
