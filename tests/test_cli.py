@@ -262,3 +262,19 @@ def test_demo_keeps_the_previous_demo(tmp_path, capsys):
     (kept,) = [p for p in tmp_path.iterdir() if p.name.startswith("demo-")]
     assert (kept / "mine.txt").exists() and (out / "report.html").exists()
     assert f"the previous demo was kept in {kept}" in capsys.readouterr().out
+
+
+def test_set_reaches_the_network_and_a_config_repeats_a_run(tmp_path):
+    first, again = tmp_path / "first", tmp_path / "again"
+    argv = ["learn", "--episodes", "3", "--set", "tau=0.25", "--set", "replay=4"]
+    assert main([*argv, "--out", str(first)]) == 0
+    config = json.loads((first / "config.json").read_text())
+    assert config["network"]["tau"] == 0.25 and config["learner"]["replay"] == 4
+    assert config["software"]["gollum"]
+    assert main(["learn", "--config", str(first / "config.json"), "--out", str(again)]) == 0
+    from gollum.faults import records_without_times
+
+    assert records_without_times(first) == records_without_times(again)
+    assert (
+        main(["learn", "--episodes", "2", "--set", "no_such=1", "--out", str(tmp_path / "x")]) == 2
+    )

@@ -12,7 +12,7 @@ from typing import Any
 
 
 def _overrides(pairs: list[str]) -> dict[str, Any]:
-    """``key=value`` pairs → LearnerConfig fields (values parsed as JSON when possible)."""
+    """``key=value`` pairs (values parsed as JSON when possible)."""
     out: dict[str, Any] = {}
     for pair in pairs:
         key, sep, value = pair.partition("=")
@@ -25,10 +25,26 @@ def _overrides(pairs: list[str]) -> dict[str, Any]:
     return out
 
 
-def _learner(pairs: list[str]):  # noqa: ANN202
-    from gollum.learning.config import LearnerConfig
+def _configs(pairs: list[str]) -> dict[str, Any]:
+    """``--set`` pairs → ``{"learner": LearnerConfig, "network": NetworkConfig}``
+    (only those that are overridden); a key of neither is a clear error."""
+    from dataclasses import fields
 
-    return LearnerConfig.from_dict(_overrides(pairs)) if pairs else None
+    from gollum.learning.config import LearnerConfig
+    from gollum.network import NetworkConfig
+
+    values = _overrides(pairs)
+    net_fields = {f.name for f in fields(NetworkConfig)} - {"constants"}
+    network = {k: values.pop(k) for k in list(values) if k in net_fields}
+    out: dict[str, Any] = {}
+    if values:
+        out["learner"] = LearnerConfig.from_dict(values)
+    if network:
+        try:
+            out["network"] = NetworkConfig(**network)
+        except TypeError as e:
+            raise ValueError(f"--set: a NetworkConfig field has the wrong type ({e})") from None
+    return out
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -60,16 +76,28 @@ def _learn(args: argparse.Namespace) -> int:
     from gollum.experiments.runner import run_dir_name, run_one, stamp
     from gollum.learning.config import LearnerConfig
     from gollum.learning.loop import RunConfig
+    from gollum.network import NetworkConfig
 
     frozen = tuple(j for j in args.frozen.split(",") if j)
     condition = Condition(args.terrain, args.slope, frozen)
-    learner = replace(_learner(args.set) or LearnerConfig(), reward=args.reward)
-    config = RunConfig(
-        Schedule.constant(condition, args.episodes),
-        learner,
-        seed=args.seed,
-        record_activity=args.record_activity,
-    )
+    if args.config:  # repeat a run exactly: its config.json
+        from gollum.runs import read_config
+
+        path = Path(args.config)
+        config = RunConfig.from_json(
+            read_config(path.parent) if path.name == "config.json" else json.loads(path.read_text())
+        )
+        condition = config.schedule.at(0)
+    else:
+        overrides = _configs(args.set)
+        learner = replace(overrides.get("learner", LearnerConfig()), reward=args.reward)
+        config = RunConfig(
+            Schedule.constant(condition, args.episodes),
+            learner,
+            overrides.get("network", NetworkConfig()),
+            seed=args.seed,
+            record_activity=args.record_activity,
+        )
     directory = (
         Path(args.out)
         if args.out
@@ -84,7 +112,6 @@ def _learn(args: argparse.Namespace) -> int:
 def _experiment(args: argparse.Namespace) -> int:
     from gollum.experiments.runner import run_experiment
 
-    learner = _learner(args.set)
     path = run_experiment(
         args.name,
         args.ablation,
@@ -93,7 +120,7 @@ def _experiment(args: argparse.Namespace) -> int:
         args.runs,
         args.episodes,
         record_activity=args.record_activity,
-        **({"learner": learner} if learner else {}),
+        **_configs(args.set),
     )
     print(f"experiment: {path}")
     return 0
@@ -302,7 +329,7 @@ def build_parser() -> argparse.ArgumentParser:
             action="append",
             default=[],
             metavar="KEY=VALUE",
-            help="override a LearnerConfig field (repeatable)",
+            help="override a LearnerConfig or NetworkConfig field, e.g. tau=0.25 (repeatable)",
         )
 
     p = cmd("demo", _demo, "learn to walk on the flat floor and write the report (make demo)")
@@ -317,6 +344,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--runs", default="runs", help="parent of the run directory")
     p.add_argument("--out", help="run directory (default: runs/learn__<condition>__<seed>__<time>)")
+    p.add_argument(
+        "--config",
+        help="a run's config.json (or such a JSON file): repeat that run exactly; "
+        "the condition, episode, seed and --set options are then ignored",
+    )
     p.add_argument(
         "--record-activity",
         action="store_true",

@@ -128,8 +128,10 @@ def write_config(directory: Path, config: dict[str, Any]) -> Path:
 
 
 def read_config(directory: str | Path) -> dict[str, Any]:
-    """``config.json`` as a dict (a :class:`RunError` if missing or not JSON)."""
-    path = Path(directory) / CONFIG
+    """``config.json`` of a run directory (or that JSON file itself) as a dict
+    (a :class:`RunError` if missing or not JSON)."""
+    path = Path(directory)
+    path, directory = (path, path.parent) if path.is_file() else (path / CONFIG, path)
     try:
         data = json.loads(path.read_text())
     except FileNotFoundError:

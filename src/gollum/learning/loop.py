@@ -88,6 +88,7 @@ class RunConfig:
             "seed": self.seed,
             "env_id": self.env_id,
             "record_activity": self.record_activity,
+            "software": software(),
         }
 
     @classmethod
@@ -115,6 +116,29 @@ class RunConfig:
             env_id=d["env_id"],
             record_activity=bool(d.get("record_activity", False)),
         )
+
+
+def software() -> dict[str, str]:
+    """The package version and, in a git checkout, its commit (recorded in
+    ``config.json``; not read back: a config of another version still runs)."""
+    import subprocess
+
+    from gollum import __version__
+
+    out = {"gollum": __version__}
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"],
+            cwd=Path(__file__).parent,
+            capture_output=True,
+            text=True,
+            timeout=5,
+        )
+        if commit.returncode == 0:
+            out["git_commit"] = commit.stdout.strip()
+    except (OSError, subprocess.TimeoutExpired):
+        pass
+    return out
 
 
 @dataclass
