@@ -236,3 +236,14 @@ def test_import_gollum_registers_the_env_gymnasium_style():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "gollum/MORF-v0"
+
+
+def test_a_scaled_schedule_keeps_every_condition_in_order():
+    from gollum.envs.conditions import PRESETS
+
+    full = PRESETS["terrains"]
+    short = full.scaled(0.02)
+    assert [c for _, c in short.changes] == [c for _, c in full.changes]
+    assert short.episodes < 30 and all(short.at(e) == c for e, c in short.changes)
+    with pytest.raises(ValueError, match="positive"):
+        full.scaled(0)

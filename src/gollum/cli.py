@@ -120,6 +120,7 @@ def _experiment(args: argparse.Namespace) -> int:
         args.runs,
         args.episodes,
         record_activity=args.record_activity,
+        scale=args.scale,
         **_configs(args.set),
     )
     print(f"experiment: {path}")
@@ -366,7 +367,16 @@ def build_parser() -> argparse.ArgumentParser:
         default=os.cpu_count() or 1,
         help="parallel processes (default: cores)",
     )
-    p.add_argument("--episodes", type=int, help="shorten the schedule (default: the paper's)")
+    p.add_argument(
+        "--episodes",
+        type=int,
+        help="cut the schedule here; later conditions are dropped (default: the paper's)",
+    )
+    p.add_argument(
+        "--scale",
+        type=float,
+        help="stretch every segment by this factor, keeping every condition (e.g. 0.1)",
+    )
     p.add_argument("--runs", default="runs", help="where run directories go")
     p.add_argument("--record-activity", action="store_true", help="keep every step's layer signals")
     set_arg(p)

@@ -78,6 +78,20 @@ class Schedule:
             current = condition
         return current
 
+    def scaled(self, factor: float) -> Schedule:
+        """Every segment ``factor`` times as long (at least one episode each),
+        so a short run still meets every condition in order."""
+        if factor <= 0:
+            raise ValueError(f"the scale must be positive, got {factor}")
+        ends = [e for e, _ in self.changes[1:]] + [self.episodes]
+        starts, lengths = [], [b - a for (a, _), b in zip(self.changes, ends, strict=True)]
+        start = 0
+        for length in lengths:
+            starts.append(start)
+            start += max(1, round(length * factor))
+        changes = tuple((s, c) for s, (_, c) in zip(starts, self.changes, strict=True))
+        return Schedule(changes, start)
+
     @classmethod
     def constant(cls, condition: Condition, episodes: int) -> Schedule:
         """One condition for ``episodes`` episodes."""

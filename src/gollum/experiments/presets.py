@@ -40,11 +40,15 @@ def default_config(
     learner: LearnerConfig | None = None,
     network: NetworkConfig | None = None,
     record_activity: bool = False,
+    scale: float | None = None,
 ) -> RunConfig:
     """The run configuration of ``experiment`` under ``ablation``.
 
-    ``episodes`` shortens (or lengthens) the schedule, keeping its changes
-    that fall inside; ``learner`` replaces the default learner constants
+    ``episodes`` cuts the schedule at that episode (changes after it are
+    dropped: 20 episodes of ``slopes`` never leave the level floor);
+    ``scale`` instead stretches every segment by that factor, keeping every
+    condition in order (``scale=0.1``: 65 episodes of ``slopes``, 16 per 0°,
+    7 per 10°, …); ``learner`` replaces the default learner constants
     (the ablation and the experiment's reward are applied on top);
     ``record_activity`` keeps every step's layer signals (``gollum activity``).
     """
@@ -53,6 +57,8 @@ def default_config(
     if ablation not in ABLATIONS:
         raise ValueError(f"unknown ablation {ablation!r}; choose one of {list(ABLATIONS)}")
     schedule = PRESETS[experiment]
+    if scale is not None:
+        schedule = schedule.scaled(scale)
     if episodes is not None:
         if episodes < 1:
             raise ValueError(f"episodes must be >= 1, got {episodes}")
