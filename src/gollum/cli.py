@@ -266,7 +266,13 @@ def _compare(args: argparse.Namespace) -> int:
         Path(args.out),
         settings=settings,
     )
-    print(json.dumps(result["speed_cm_s"], indent=1))
+    print(f"{'method':10s} {'episode 100':>22s} {'episode 200':>22s}  (cm/s, mean [min, max])")
+    for m, row in result["speed_cm_s"].items():
+        cells = [
+            f"{row[k]['mean']:.2f} [{row[k]['min']:.1f}, {row[k]['max']:.1f}]" if k in row else "—"
+            for k in ("100", "200")
+        ]
+        print(f"{m:10s} {cells[0]:>22s} {cells[1]:>22s}")
     print(f"written: {args.out} and {Path(args.out).with_suffix('.png')}")
     return 0
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import tempfile
+from collections.abc import Callable, Iterator
 from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
@@ -24,6 +25,36 @@ from gollum.runs import die_with_parent
 METHODS = ("gollum", "cpg-rbf", "ppo", "droq")
 MARKS = (100, 200)
 WINDOW = 10
+CPU_MINUTES = {"gollum": 0.1, "cpg-rbf": 0.1, "ppo": 2.0, "droq": 20.0}
+"""Rough CPU minutes of one 200-episode run per method on this project's
+2-core machine (DroQ's 20 critic updates per step: 17–30, docs/baselines.md)."""
+
+
+def announce(methods: list[str], episodes: int, workers: int) -> None:
+    """Before long work: the expected CPU time and wall time, on stderr."""
+    import sys
+
+    minutes = sum(CPU_MINUTES.get(m, 1.0) for m in methods) * episodes / 200
+    if minutes >= 5:
+        print(
+            f"{len(methods)} runs, about {minutes:.0f} CPU minutes "
+            f"(≈ {minutes / max(workers, 1):.0f} min on {workers} workers); "
+            "partial results are written after every run",
+            file=sys.stderr,
+            flush=True,
+        )
+
+
+def progress(results: Iterator[Any], total: int, label: Callable[[Any], str]) -> Iterator[Any]:
+    """``results`` with a progress bar (time estimate included) and one line
+    per finished run."""
+    from tqdm import tqdm
+
+    with tqdm(total=total, unit="run", dynamic_ncols=True) as bar:
+        for r in results:
+            bar.write(label(r))
+            bar.update(1)
+            yield r
 
 
 def speeds(
@@ -130,13 +161,15 @@ def run_comparison(
     curves, kept = _previous(out, episodes, methods)
     settings = {**kept, **settings}
     result: dict[str, Any] = {}
+    announce([j[0] for j in jobs], episodes, workers)
     with Pool(workers, initializer=die_with_parent) as pool:
-        for m, s, v in pool.imap_unordered(run_job, jobs):
+        done = pool.imap_unordered(run_job, jobs)
+        for m, s, v in progress(
+            done,
+            len(jobs),
+            lambda r: f"done: {r[0]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
+        ):
             curves[m][s] = v
-            print(
-                f"done: {m} seed {s}: last {WINDOW} episodes {np.mean(v[-WINDOW:]):.2f} cm/s",
-                flush=True,
-            )
             result = _write(curves, episodes, out, settings)  # partial results survive a stop
     return result
 

@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.experiments.compare import METHODS, WINDOW, Job, run_job
+from gollum.experiments.compare import METHODS, WINDOW, Job, announce, progress, run_job
 from gollum.runs import die_with_parent
 
 GRIDS: dict[str, dict[str | tuple[str, ...], tuple[Any, ...]]] = {
@@ -89,14 +89,16 @@ def tune(
                 for s in seeds
                 if str(s) not in t["last_speeds"]
             ]
+    announce([j[0] for j in jobs], episodes, workers)
     with Pool(workers, initializer=die_with_parent) as pool:
-        for m, s, v, settings in pool.imap_unordered(_tuning_job, jobs):
+        finished = pool.imap_unordered(_tuning_job, jobs)
+        for m, s, v, settings in progress(
+            finished,
+            len(jobs),
+            lambda r: f"done: {r[0]} {r[3]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
+        ):
             trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
             trial["last_speeds"][str(s)] = float(np.mean(v[-WINDOW:]))
-            print(
-                f"done: {m} {settings} seed {s}: {trial['last_speeds'][str(s)]:.2f} cm/s",
-                flush=True,
-            )
             _save(result, seeds, out)
     _save(result, seeds, out)
     return result
