@@ -227,9 +227,11 @@ def _interpret(args: argparse.Namespace) -> int:
             Path(args.controllers) if args.controllers else None,
             tuple(args.methods.split(",")),
         )
-        for method, values in result["metrics"].items():
-            means = {k: round(float(sum(v) / len(v)), 4) for k, v in values.items()}
-            print(method, means)
+        means = {
+            m: {k: float(sum(v) / len(v)) for k, v in values.items()}
+            for m, values in result["metrics"].items()
+        }
+        print(_metrics_table(means, f"mean of {args.seeds} seeds"))
         print(f"written: {Path(args.out) / 'xai_compare.json'}")
         return 0
     if not args.target:
@@ -247,8 +249,18 @@ def _interpret(args: argparse.Namespace) -> int:
         if not found:
             raise FileNotFoundError(f"{p} holds none of {sorted(FILES.values())}")
         method, folder = found[0], p
-    print(json.dumps({"method": method, **as_dict(evaluate(rollout(method, folder)))}, indent=2))
+    metrics = {k: float(v) for k, v in as_dict(evaluate(rollout(method, folder))).items()}
+    print(_metrics_table({method: metrics}, str(p)))
     return 0
+
+
+def _metrics_table(rows: dict[str, dict[str, float]], note: str) -> str:
+    """XAI metrics as a table, 4 significant digits (small errors stay visible)."""
+    keys = list(next(iter(rows.values())))
+    lines = [f"{'controller':12s}" + "".join(f"{k:>14s}" for k in keys) + f"   ({note})"]
+    for m, values in rows.items():
+        lines.append(f"{m:12s}" + "".join(f"{values[k]:14.4g}" for k in keys))
+    return "\n".join(lines)
 
 
 def _compare(args: argparse.Namespace) -> int:
