@@ -1,4 +1,4 @@
-"""Rewards and returns (paper §Experiments; DESIGN §4).
+"""Rewards and returns (paper §Experiments).
 
 Both rewards are computed from the env's ``info`` only (odometry velocity and
 per-motor electrical power), never from hidden simulator state.

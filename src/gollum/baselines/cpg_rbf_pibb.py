@@ -1,6 +1,6 @@
 """CPG-RBF network + PI^BB (Thor & Manoonpong), adapted to the 20 Hz MORF env.
 
-Facts: ../shared/reference/morf-and-cpgrbf-facts.md §1–3. Written here: no
+Source: Thor's CPG-RBFN framework (its CPG, RBF and PI^BB code). Written here: no
 library has it.
 
 - **CPG**: a two-neuron SO(2) oscillator, o ← tanh(W o), W = α [[cos φ,

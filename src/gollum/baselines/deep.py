@@ -1,6 +1,6 @@
 """DNN + PPO and DNN + DroQ on MORF, sized to a 6 000-step budget.
 
-Settings and their sources (../shared/reference/rl-baselines-facts.md):
+Settings and their sources (Stable-Baselines3 documentation; the GOLLUM paper's baseline settings):
 
 PPO (stable-baselines3): ``n_steps`` 300 (10 episodes per update, so 6 000
 steps give 20 updates, and the rollout divides the budget — §3.3),

@@ -2,7 +2,7 @@
 
 - :class:`StanceActions`: actions a ∈ [−1, 1]^18 are offsets from the same
   standing posture GOLLUM uses (q = q₀ + a, clipped to the joint limits), as
-  GOLLUM's motor layer M ∈ (−1, 1) is (rl-baselines-facts §1.6: position
+  GOLLUM's motor layer M ∈ (−1, 1) is (Stable-Baselines3 documentation: position
   targets in [−1, 1] around a nominal stance).
 - :class:`ProprioceptiveObservation`: the paper's 21 feedback signals plus
   joint angles and velocities (18 + 18). A feed-forward DNN needs the joint

@@ -2,7 +2,7 @@
 
 A :class:`Condition` is what the robot faces; a :class:`Schedule` says from
 which episode on each condition holds. The paper's three continual sequences
-are presets (DESIGN §5; the change points are the paper's approximate
+are presets (the paper's §Experimental Robotics Platform; the change points are the paper's approximate
 episodes).
 """
 

@@ -1,6 +1,6 @@
 """The paper's four experiments and its ablations, as run configurations.
 
-| experiment          | schedule (DESIGN §5)                          | reward |
+| experiment          | schedule (the paper's Results)               | reward |
 |---------------------|-----------------------------------------------|--------|
 | flat                | flat floor, 200 episodes                      | speed  |
 | slopes              | 0° → 10° → 15° → 25° → 0°, 650 episodes       | cot    |

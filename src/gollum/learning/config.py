@@ -1,4 +1,4 @@
-"""Every constant of the learner in one frozen dataclass (DESIGN §4)."""
+"""Every constant of the learner in one frozen dataclass (paper §Dual Layer Learning)."""
 
 from __future__ import annotations
 
@@ -21,7 +21,7 @@ class LearnerConfig:
         horizon: H of the paper's return.
         cut: last steps of an episode left out (returns cut short).
         primary_lr: lr of W_M; effective step η = lr · step_scale.
-        primary_sigma: initial σ of W_M exploration (DESIGN: 0.03 in
+        primary_sigma: initial σ of W_M exploration (the authors' code: 0.03 in
             [0.001, 0.05]; 0.08 measured faster on flat and slopes,
             docs/learning.md).
         primary_sigma_min: lower bound of that σ.
@@ -48,7 +48,7 @@ class LearnerConfig:
             paper says slow (authors' code 1: the bounds then shrink within
             ≈ 5 episodes and the first noisy episodes trigger growth).
         observation_lr: lr of W_O (MSE to FB).
-        mismatch_floor: floor of the mismatch thresholds (DESIGN: 0.01).
+        mismatch_floor: floor of the mismatch thresholds (the authors' code: 0.01).
         neurogenesis: grow new subnetworks (ablation: False).
         supplementary: learn the cross-subnetwork W_PM (ablation: False).
         transfer: ``previous`` (copy the previously active subnetwork, direct

@@ -1,6 +1,6 @@
 """GollumLearner: the episode loop glue of dual learning, critics and neurogenesis.
 
-Per episode (paper §Dual Layer Learning, §Neurogenesis; DESIGN §4):
+Per episode (paper §Dual Layer Learning, §Neurogenesis):
 
 1. :meth:`begin_episode` draws one noise sample for W_M (primary) and the
    cross-subnetwork W_PM (supplementary) and explores θ' = θ + ε;
@@ -174,7 +174,7 @@ class GollumLearner:
     def _advantages(
         self, samples: list[Episode], rs: list[np.ndarray] | None = None
     ) -> list[np.ndarray]:
-        """A = (R − V) / rms(R − V), clipped, negatives scaled (DESIGN §4)."""
+        """A = (R − V) / rms(R − V), clipped, negatives scaled (the authors' code)."""
         c = self.config
         rs = rs or [self._returns(e) for e in samples]
         gaps = []

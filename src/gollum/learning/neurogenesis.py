@@ -1,4 +1,4 @@
-"""Subnetwork neurogenesis (paper §Subnetwork Neurogenesis; DESIGN §4).
+"""Subnetwork neurogenesis (paper §Subnetwork Neurogenesis).
 
 A new condition is detected when BOTH
   - the value falls below its lower bound: mean_t(R − V) < −max(mean_t V_δ, floor), and

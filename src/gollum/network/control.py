@@ -12,7 +12,7 @@ One call of :meth:`GollumNetwork.step` advances the seven layers in order:
 
 and, read on demand from B, the critics V = W_V·B/ΣB, V_δ = max(ε, W_Vd·B/ΣB),
 O = W_Oᵀ B/ΣB, O_δ = max(ε, W_Odᵀ B/ΣB) (Eqs. vn, vcn, on, ocn). The ΣB and
-ΣPM normalisations and the tanh are the authors' code (DESIGN §4, facts).
+ΣPM normalisations and the tanh are the authors' code (the authors' GOLLUM code).
 Every signal is readable by name through :attr:`GollumNetwork.signals`.
 
 S is this project's reading of "only the classification signals that
@@ -221,7 +221,7 @@ class GollumNetwork:
         self._q = self.output.offsets.copy()
 
     def reset(self, fb: np.ndarray | None = None) -> np.ndarray:
-        """Clear the state and warm the rings up (DESIGN §4, facts).
+        """Clear the state and warm the rings up (the authors' GOLLUM code).
 
         Runs ``warmup_steps`` steps, then on until the strongest basis is a
         subnetwork's first neuron, so every episode starts at a stance onset.

@@ -1,6 +1,6 @@
 """The robot's output specification: joints, gains, standing offsets, limits.
 
-The motor layer produces M ∈ [−1, 1]^{N_a} (DESIGN §4, facts):
+The motor layer produces M ∈ [−1, 1]^{N_a} (the authors' GOLLUM code):
 M = tanh(g ⊙ (PM·W_M / ΣPM)); the joint target is q = clip(q₀ + M, q_lo, q_hi),
 with q₀ the standing offsets. So zero W_M gives the standing posture and every
 target lies inside the joint limits whatever the weights.

@@ -1,7 +1,7 @@
 """MORF hexapod constants: names, order, geometry, masses, joint conventions.
 
-Sources: ../shared/reference/morf-and-cpgrbf-facts.md §4 (decoded from the
-authors' CoppeliaSim scene ``MORF_base_behavior.ttt``) and DESIGN §5.
+Sources: the authors' CoppeliaSim scene ``MORF_base_behavior.ttt`` of Thor's
+CPG-RBFN framework (decoded) and the paper's §Experimental Robotics Platform.
 
 Frames: the body frame has x forward, y left, z up (the scene's body frame).
 Joint angles are 0 in the scene's saved pose (TC = 0, CF = 2.0595 rad,

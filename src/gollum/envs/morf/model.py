@@ -17,7 +17,7 @@ decoded from the authors' CoppeliaSim scene) and
 - Motor dysfunction: one disabled joint-equality per joint, switched on at
   run time to freeze that joint at its angle (over-torque protection lock).
 - Physics: dt 5 ms (10 sub-steps per 20 Hz control step), implicitfast,
-  elliptic cones, impratio 10 (mujoco-facts §0); solver tolerance 1e-6
+  elliptic cones, impratio 10 (MuJoCo documentation, solver options); solver tolerance 1e-6
   (not 1e-8: ≈ 7 % faster, same gait speed to 0.1 cm/s).
 - Ground: a static body, tilted at run time by the slope (+ the terrain's
   own incline) about y, holding a rigid plane, a soft plane and a height

@@ -5,7 +5,8 @@ Datasheet at 12 V: stall torque 4.1 N·m at 2.3 A, no-load speed 46 rpm
 K_e = 12/4.817 = 2.49 V·s/rad, back-EMF slope b = τ_stall/ω_nl = 0.851
 N·m·s/rad. In MuJoCo: a position actuator whose force is clamped to the stall
 torque plays (K_t/R)·V, and joint damping b plays −b·ω, which reproduces the
-datasheet's torque–speed line (../shared/reference/mujoco-facts.md §3).
+datasheet's torque–speed line (MuJoCo documentation: position actuators
+with forcerange, joint damping).
 The P gain 20 N·m/rad corresponds to the Dynamixel default K_P = 800
 (paper: "default P-controller with K_p = 800").
 """
