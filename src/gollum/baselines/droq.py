@@ -1,7 +1,7 @@
 """DroQ (Hiraoka et al., ICLR 2022) as a small subclass of stable-baselines3 SAC.
 
-Stable-Baselines3 2.9's SAC source and Hiraoka et al. (DroQ, ICLR 2022): SB3 2.9's SAC with ``gradient_steps=20`` has three
-departures from DroQ, fixed here:
+From Stable-Baselines3 2.9's SAC source and Hiraoka et al.: SB3's SAC with
+``gradient_steps=20`` has three departures from DroQ, fixed here:
 
 1. critics are Linear → Dropout(0.01) → LayerNorm → ReLU (``DroQCritic``);
 2. dropout stays ON in the target critic (SB3 puts targets in eval mode);

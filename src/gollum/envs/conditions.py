@@ -2,8 +2,8 @@
 
 A :class:`Condition` is what the robot faces; a :class:`Schedule` says from
 which episode on each condition holds. The paper's three continual sequences
-are presets (the paper's §Experimental Robotics Platform; the change points are the paper's approximate
-episodes).
+are presets (paper §Experimental Robotics Platform; the change points are
+the paper's approximate episodes).
 """
 
 from __future__ import annotations
