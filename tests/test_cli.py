@@ -32,7 +32,10 @@ def test_demo_learns_and_writes_report_and_figures(demo_dir):
     summary = json.loads((demo_dir / "summary.json").read_text())
     assert summary["episodes"] == 6
     assert summary["health"] == {"stalled_steps": 0, "never_active": 0}
-    assert "Ring health: 0 step(s)" in (demo_dir / "report.html").read_text()
+    page = (demo_dir / "report.html").read_text()
+    assert "Ring health: 0 step(s)" in page
+    assert page.count("<img ") == len(list((demo_dir / "figures").glob("*.png")))
+    assert 'alt="The layers of the trained network walking' in page and "gollum 0." in page
 
 
 def test_learn_report_video_resume(tmp_path, demo_dir):

@@ -15,6 +15,7 @@ from gollum.learning.loop import RunConfig
 from gollum.network import load
 from gollum.network.examples import pitch_schedule, two_skill_network
 from gollum.viz.activity import plot_activity, record
+from gollum.viz.report import write_report
 
 
 @dataclass(frozen=True)
@@ -82,6 +83,7 @@ def learning_demo(out: Path, episodes: int = 200, seed: int = 0) -> DemoResult:
     run_one(RunConfig(Schedule.constant(Condition(), episodes), seed=seed), out)
     trained_activity(out)
     network_demo(out / "figures")
+    write_report(out)  # again, now with the activity figures
     summary = summarise(out)
     return DemoResult(
         out, summary["speed_cm_s_at"], summary["final_speed_cm_s"], summary["subnetworks"], previous

@@ -7,6 +7,7 @@ import html
 import json
 from pathlib import Path
 
+from gollum import __version__
 from gollum.experiments.summary import summarise
 from gollum.network.io import load
 from gollum.runs import Records, read_config
@@ -31,14 +32,34 @@ def figures(run_dir: Path) -> list[Path]:
         net = load(run_dir / "network.npz")
         paths.append(plots.kappa_figure(net.structure.kappa, out / "kappa.png"))
         paths.append(plots.supplementary_matrix_figure(net.params.W_PM, out / "supplementary.png"))
-    return paths
+    drawn = set(paths)
+    return paths + sorted(p for p in out.glob("neural_activity*.png") if p not in drawn)
+
+
+CAPTIONS = {
+    "learning_curve": "Forward speed per episode (thin) and its running mean over 10 "
+    "episodes; condition changes marked",
+    "value": "Return, value prediction V and its lower bound V − Vδ: growth fires when the "
+    "return leaves the bound while the observation leaves its band",
+    "observation": "Feedback, its prediction O and the band O ± Oδ",
+    "skills": "Primary (which skill's bases are active) and supplementary (whose patterns "
+    "are drawn on) skill contributions",
+    "health": "Ring health: steps the C ring did not advance for a period; grown skills "
+    "never active",
+    "kappa": "κ, the transitions between the C neurons (one 4-neuron ring per skill)",
+    "supplementary": "Supplementary connections W_PM between skills",
+    "neural_activity": "The layers of the trained network walking (FB, I', I, C, B, PM, M)",
+    "neural_activity_two_skills": "A hand-made two-skill network switching skills",
+}
+"""Caption of each figure a run can have (also its alt text)."""
 
 
 def _img(path: Path) -> str:
     data = base64.b64encode(path.read_bytes()).decode()
+    caption = html.escape(CAPTIONS.get(path.stem, path.stem.replace("_", " ")))
     return (
-        f'<figure><img src="data:image/png;base64,{data}">'
-        f"<figcaption>{path.stem}</figcaption></figure>"
+        f'<figure><img src="data:image/png;base64,{data}" alt="{caption}">'
+        f"<figcaption>{caption}</figcaption></figure>"
     )
 
 
@@ -83,7 +104,8 @@ table{{border-collapse:collapse}}td,th{{border:1px solid #ccc;padding:3px 8px}}<
 Ring health: {_health(summary)}.</p>
 {_table(summary)}
 {images}
-<h2>Configuration</h2><pre>{config}</pre></body></html>"""
+<h2>Configuration</h2><pre>{config}</pre>
+<p><small>gollum {html.escape(__version__)}</small></p></body></html>"""
     path = run_dir / "report.html"
     path.write_text(page)
     return path
