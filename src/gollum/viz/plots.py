@@ -29,14 +29,14 @@ def _mark_changes(ax, changes: list[tuple[int, str]]) -> None:  # noqa: ANN001
         ax.axvline(episode, color="0.6", lw=0.8, ls="--")
         ax.text(
             episode,
-            1.0,
-            f" {label}",
+            1.01,
+            label,
             transform=ax.get_xaxis_transform(),
-            rotation=90,
-            va="top",
+            rotation=30,
+            va="bottom",
             ha="left",
-            fontsize=7,
-            color="0.35",
+            fontsize=8,
+            color="0.3",
         )
 
 
@@ -54,13 +54,14 @@ def learning_curves(
         kernel = np.ones(smooth) / smooth
         sm = np.array([np.convolve(r, kernel, mode="valid") for r in runs])
         x = np.arange(sm.shape[1]) + smooth
-        ax.plot(x, sm.mean(axis=0), label=f"{name} (n={len(runs)})")
+        band = ", min–max over seeds" if len(runs) > 1 else ""
+        ax.plot(x, sm.mean(axis=0), label=f"{name} (n={len(runs)}{band})")
         ax.fill_between(x, sm.min(axis=0), sm.max(axis=0), alpha=0.2)
     _mark_changes(ax, changes)
-    ax.set_xlabel("episode")
+    ax.set_xlabel(f"episode (running mean of the last {smooth} episodes)")
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
-    ax.legend(loc="upper left", fontsize=8)
+    ax.legend(loc="best", fontsize=8)  # condition labels sit above the axes
     return save_figure(fig, path)
 
 
@@ -111,15 +112,31 @@ def observation_figure(rec: Records, path: Path, sensors: tuple[str, ...] = ()) 
 
 def kappa_figure(kappa: np.ndarray, path: Path) -> Path:
     """The connection matrix κ with subnetwork blocks (Fig. c)."""
-    fig, ax = plt.subplots(figsize=(4.5, 4.5))
+    from matplotlib.patches import Patch
+
+    fig, ax = plt.subplots(figsize=(4.8, 4.8))
     ax.imshow(kappa, cmap="Greys", vmin=0, vmax=1)
     n = kappa.shape[0]
     for b in range(0, n + 1, NEURONS_PER_SUBNETWORK):
         ax.axhline(b - 0.5, color="tab:blue", lw=0.6)
         ax.axvline(b - 0.5, color="tab:blue", lw=0.6)
+    step = max(1, n // 16)
+    ax.set_xticks(range(0, n, step))
+    ax.set_yticks(range(0, n, step))
     ax.set_xlabel("to neuron C_c")
     ax.set_ylabel("from neuron C_r")
     ax.set_title(f"κ ({n // NEURONS_PER_SUBNETWORK} subnetworks)", fontsize=9)
+    ax.legend(
+        handles=[
+            Patch(color="black", label="transition C_r → C_c"),
+            Patch(color="tab:blue", label="skill (4-neuron ring) borders"),
+        ],
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.12),
+        fontsize=7,
+        ncol=2,
+        frameon=False,
+    )
     return save_figure(fig, path)
 
 
