@@ -292,7 +292,7 @@ def write_results(root: Path, path: Path, benchmarks: Path | None = None) -> Pat
     ``benchmarks/results`` beside the runs directory ``root``; a missing
     folder is a clear error, not silently missing sections.
     """
-    benchmarks = benchmarks or root.resolve().parent / "benchmarks" / "results"
+    benchmarks = benchmarks or root.parent / "benchmarks" / "results"
     if not benchmarks.is_dir():
         raise FileNotFoundError(
             f"{benchmarks}: no benchmark results folder (give it with --benchmarks)"
