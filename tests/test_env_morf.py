@@ -247,3 +247,18 @@ def test_a_scaled_schedule_keeps_every_condition_in_order():
     assert short.episodes < 30 and all(short.at(e) == c for e, c in short.changes)
     with pytest.raises(ValueError, match="positive"):
         full.scaled(0)
+
+
+def test_normalised_actions_and_joint_states_pass_check_env_without_warnings():
+    import warnings
+
+    env = MorfEnv(joint_states=True, normalized_actions=True)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        check_env(env, skip_render_check=True)
+    assert [str(w.message) for w in caught] == []
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (57,) and env.observation_structure["RH_FT_velocity"] == 56
+    obs, *_ = env.step(np.zeros(18, dtype=np.float32))  # zero offset: the standing posture
+    np.testing.assert_allclose(env.data.ctrl, K.standing_pose())
+    assert gym.make("gollum/MORF-v0").spec.max_episode_steps == 400

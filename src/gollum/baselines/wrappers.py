@@ -20,14 +20,7 @@ import gymnasium as gym
 import numpy as np
 
 from gollum.envs.morf import constants as K
-
-_Q0 = K.standing_pose()
-_LO, _HI = K.joint_limits()
-
-
-def stance_targets(action: np.ndarray) -> np.ndarray:
-    """Joint targets q = clip(q₀ + a, limits) of an action a ∈ [−1, 1]^18."""
-    return np.clip(_Q0 + np.asarray(action, dtype=float), _LO, _HI)
+from gollum.envs.morf.env import stance_targets
 
 
 class StanceActions(gym.ActionWrapper):
@@ -51,9 +44,7 @@ class ProprioceptiveObservation(gym.ObservationWrapper):
 
     def observation(self, observation: np.ndarray) -> np.ndarray:
         base: Any = self.env.unwrapped
-        q = base.data.qpos[base._qadr]
-        dq = base.data.qvel[base._dadr]
-        return np.concatenate([observation, q, 0.1 * dq])
+        return np.concatenate([observation, base.joint_state()])
 
 
 class ContinualEpisodes(gym.Wrapper):

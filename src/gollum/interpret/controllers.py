@@ -105,8 +105,8 @@ def dnn_rollout(folder: str | Path, method: str, steps: int = STEPS) -> Rollout:
     """Rollouts of a saved DNN + PPO or DNN + DroQ policy."""
     import torch
 
-    from gollum.baselines.wrappers import ProprioceptiveObservation, stance_targets
-    from gollum.envs.morf.env import MorfEnv
+    from gollum.baselines.wrappers import ProprioceptiveObservation
+    from gollum.envs.morf.env import MorfEnv, stance_targets
 
     policy, normalize = _load_dnn(Path(folder), method)
 

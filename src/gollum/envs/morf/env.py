@@ -30,8 +30,16 @@ MAX_HEADING = np.pi / 2
 """A robot facing more than 90° away from the slope direction is carried back
 and set facing up the slope again: otherwise a heading-relative reward pays
 for turning round and walking downhill."""
+VELOCITY_BOUND = 10.0
+"""Bound of the scaled joint velocities (0.1 · rad/s) in the observation."""
 FALL_COS = 0.3
 """A robot whose up axis leans more than ≈ 72° from the ground normal fell over."""
+
+
+def stance_targets(action: np.ndarray) -> np.ndarray:
+    """Joint targets q = clip(q₀ + a, limits) of a normalised action a ∈ [−1, 1]^18."""
+    lower, upper = K.joint_limits()
+    return np.clip(K.standing_pose() + np.asarray(action, dtype=float), lower, upper)
 
 
 class MorfEnv(MujocoEnv):
@@ -46,6 +54,11 @@ class MorfEnv(MujocoEnv):
     pose; +TC swings a leg backward, +CF raises the femur, +FT swings the
     tibia inward. The standing posture is TC 0, CF −0.4, FT −0.4.
 
+    With ``normalized_actions=True`` the action space is ``Box(-1, 1, (18,))``
+    instead: an action a is an offset from the standing posture,
+    q = clip(q₀ + a, limits) (:func:`stance_targets`), the range GOLLUM's own
+    motor layer M ∈ (−1, 1) uses.
+
     ## Observation space
     ``Box(21)``, the paper's feedback, named by :attr:`observation_structure`:
 
@@ -55,6 +68,11 @@ class MorfEnv(MujocoEnv):
     | 1–18 | ``<joint>_dysfunction``: 1 if that motor is frozen, else 0 | — |
     | 19 | hue_mean: mean hue of the ground under the body (ground camera) | 0–1 |
     | 20 | hue_std: standard deviation of that hue | 0–1 |
+
+    With ``joint_states=True`` the joint angles (18, rad, within ±π) and
+    velocities (18, rad/s × 0.1, within ±10) follow, ``Box(57)``: a
+    feed-forward policy needs them to make a rhythm; GOLLUM's rings make
+    their own.
 
     ## Reward
     ``reward = forward``: the body's displacement during the step projected on
@@ -83,9 +101,10 @@ class MorfEnv(MujocoEnv):
     where it lies. Both are reported in ``info``.
 
     ## Episodes
-    The env never terminates: continual learners run it without resets. For
-    episodic learners ``gymnasium.make("gollum/MORF-v0",
-    max_episode_steps=30)`` truncates and :meth:`reset` puts the robot
+    The env never terminates: continual learners run it without resets
+    (GOLLUM's loop uses the unwrapped env). ``gymnasium.make`` truncates
+    after 400 steps (20 s) by default; ``max_episode_steps=30`` gives the
+    paper's episodes to an episodic learner, and :meth:`reset` puts the robot
     standing at the start.
 
     ## Version history
@@ -102,10 +121,17 @@ class MorfEnv(MujocoEnv):
         render_mode: str | None = None,
         width: int = 480,
         height: int = 360,
+        joint_states: bool = False,
+        normalized_actions: bool = False,
     ) -> None:
         self._condition = Condition(terrain, slope_deg, tuple(frozen))
-        high = np.concatenate([[np.pi / 2], np.ones(len(K.JOINTS) + 2)])
-        low = np.concatenate([[-np.pi / 2], np.zeros(len(K.JOINTS) + 2)])
+        self._joint_states, self._normalized = joint_states, normalized_actions
+        n = len(K.JOINTS)
+        high = np.concatenate([[np.pi / 2], np.ones(n + 2)])
+        low = np.concatenate([[-np.pi / 2], np.zeros(n + 2)])
+        if joint_states:
+            bound = np.concatenate([np.full(n, np.pi), np.full(n, VELOCITY_BOUND)])
+            high, low = np.concatenate([high, bound]), np.concatenate([low, -bound])
         observation_space = spaces.Box(low, high, dtype=np.float64)
         super().__init__(
             str(MODEL_PATH),
@@ -126,7 +152,14 @@ class MorfEnv(MujocoEnv):
         self._hold = np.full(len(K.JOINTS), np.nan)  # frozen angle per joint, NaN if free
         self._ground: Ground = apply_ground(m, get_terrain(terrain), slope_deg)
         self._new_renderer()
-        self.observation_structure = {name: i for i, name in enumerate(OBSERVATION_NAMES)}
+        names = OBSERVATION_NAMES
+        if joint_states:
+            names += tuple(f"{j}_angle" for j in K.JOINTS) + tuple(
+                f"{j}_velocity" for j in K.JOINTS
+            )
+        self.observation_structure = {name: i for i, name in enumerate(names)}
+        if normalized_actions:
+            self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
 
     # ------------------------------------------------------------- conditions
     @property
@@ -255,6 +288,8 @@ class MorfEnv(MujocoEnv):
         action that is not 18 finite joint targets.
         """
         ctrl = np.asarray(action, dtype=float)
+        if self._normalized and ctrl.shape == self._lower.shape:
+            ctrl = stance_targets(ctrl)
         if ctrl.shape != self._lower.shape:
             raise ValueError(
                 f"action must have shape {self._lower.shape} (one target per joint), "
@@ -300,7 +335,15 @@ class MorfEnv(MujocoEnv):
         flags = (~np.isnan(self._hold)).astype(float)
         s, y, _, _ = self._pose
         hue_mean, hue_std = self._ground.camera.features(s, y)
-        return np.concatenate([[pitch], flags, [hue_mean, hue_std]])
+        fb = np.concatenate([[pitch], flags, [hue_mean, hue_std]])
+        return np.concatenate([fb, self.joint_state()]) if self._joint_states else fb
+
+    def joint_state(self) -> np.ndarray:
+        """Joint angles (rad, wrapped to ±π) and velocities (rad/s × 0.1,
+        clipped to ±10), 36 values."""
+        q = np.mod(self.data.qpos[self._qadr] + np.pi, 2 * np.pi) - np.pi
+        dq = np.clip(0.1 * self.data.qvel[self._dadr], -VELOCITY_BOUND, VELOCITY_BOUND)
+        return np.concatenate([q, dq])
 
     def _info(self, power: np.ndarray, terms: dict[str, float]) -> dict[str, Any]:
         d = self.data
