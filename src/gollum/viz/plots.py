@@ -24,6 +24,10 @@ def save_figure(fig, path: Path) -> Path:  # noqa: ANN001
     return path
 
 
+TITLE_PAD = 34
+"""Points between an axes and its title, room for the condition labels."""
+
+
 def _mark_changes(ax, changes: list[tuple[int, str]]) -> None:  # noqa: ANN001
     for episode, label in changes:
         ax.axvline(episode, color="0.6", lw=0.8, ls="--")
@@ -80,7 +84,9 @@ def value_figure(rec: Records, path: Path) -> Path:
     ax.set_ylabel("return")
     ax.legend(fontsize=8, loc="lower left")
     ax.grid(alpha=0.3)
-    ax.set_title("value prediction and boundary (red: growth, orange: reuse)", fontsize=9)
+    ax.set_title(
+        "value prediction and boundary (red: growth, orange: reuse)", fontsize=9, pad=TITLE_PAD
+    )
     return save_figure(fig, path)
 
 
@@ -152,7 +158,7 @@ def skills_figure(rec: Records, path: Path) -> Path:
         ax.stackplot(e, m.T, labels=[f"skill {k}" for k in range(m.shape[1])])
         ax.set_ylim(0, 1)
         ax.set_ylabel("share")
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=9, pad=TITLE_PAD)
         _mark_changes(ax, rec.changes())
     axes[0].legend(fontsize=7, loc="lower left", ncol=6)
     axes[1].set_xlabel("episode")
@@ -169,7 +175,7 @@ def health_figure(rec: Records, path: Path) -> Path:
     ):
         ax.step(e, rec.column(key), where="post", color="tab:red")
         ax.set_ylim(bottom=0)
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=9, pad=TITLE_PAD)
         _mark_changes(ax, rec.changes())
     axes[1].set_xlabel("episode")
     return save_figure(fig, path)
