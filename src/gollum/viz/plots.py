@@ -90,29 +90,45 @@ def value_figure(rec: Records, path: Path) -> Path:
     return save_figure(fig, path)
 
 
+UNITS = {"pitch": "rad", "hue_mean": "hue, 0–1", "hue_std": "hue, 0–1"}
+"""Units of the named feedback signals (motor flags are 0/1)."""
+
+
 def observation_figure(rec: Records, path: Path, sensors: tuple[str, ...] = ()) -> Path:
-    """Observation trajectories with their prediction boundaries (Fig. b)."""
-    names = sensors or tuple(
-        k.split("/")[1]
-        for k in rec.rows[0]
-        if k.endswith("/actual") and not k.split("/")[1].endswith("_dysfunction")
-    )
+    """Every feedback signal with its prediction and band (Fig. b): the
+    continuous sensors one panel each with their units, the 18
+    motor-dysfunction flags together as one strip (dark = frozen)."""
+    all_names = tuple(k.split("/")[1] for k in rec.rows[0] if k.endswith("/actual"))
+    flags = [n for n in all_names if n.endswith("_dysfunction")]
+    names = sensors or tuple(n for n in all_names if n not in flags)
     e = rec.column("episode")
-    fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.0 * len(names)), sharex=True)
-    for ax, name in zip(np.atleast_1d(axes), names, strict=True):
+    rows = len(names) + bool(flags)
+    fig, axes = plt.subplots(rows, 1, figsize=(9, 1.9 * rows), sharex=True)
+    axes = np.atleast_1d(axes)
+    for ax, name in zip(axes, names, strict=False):
         ax.plot(e, rec.column(f"obs/{name}/actual"), lw=0.8, label="actual")
-        ax.plot(e, rec.column(f"obs/{name}/predicted"), lw=1.2, label="predicted")
-        ax.fill_between(
-            e,
-            rec.column(f"obs/{name}/lower"),
-            rec.column(f"obs/{name}/upper"),
-            alpha=0.2,
-            label="boundary",
-        )
-        ax.set_ylabel(name, fontsize=8)
+        ax.plot(e, rec.column(f"obs/{name}/predicted"), lw=1.2, label="predicted O")
+        lower, upper = rec.column(f"obs/{name}/lower"), rec.column(f"obs/{name}/upper")
+        ax.fill_between(e, lower, upper, alpha=0.2, label="O ± Oδ")
+        ax.set_ylabel(f"{name} ({UNITS.get(name, '')})".replace(" ()", ""), fontsize=8)
         ax.grid(alpha=0.3)
-    np.atleast_1d(axes)[0].legend(fontsize=7, loc="upper right")
-    np.atleast_1d(axes)[-1].set_xlabel("episode")
+    if flags:
+        ax = axes[-1]
+        strip = np.array([rec.column(f"obs/{n}/actual") for n in flags])
+        ax.imshow(
+            strip,
+            aspect="auto",
+            cmap="Greys",
+            vmin=0,
+            vmax=1,
+            interpolation="nearest",
+            extent=(e[0] - 0.5, e[-1] + 0.5, len(flags) - 0.5, -0.5),
+        )
+        ax.set_yticks(range(len(flags)), [n.removesuffix("_dysfunction") for n in flags])
+        ax.tick_params(axis="y", labelsize=5)
+        ax.set_ylabel("motor frozen (0/1)", fontsize=8)
+    axes[0].legend(fontsize=7, loc="upper right")
+    axes[-1].set_xlabel("episode")
     return save_figure(fig, path)
 
 
