@@ -3,16 +3,44 @@ locomotion learning (Srisuchinnawong & Manoonpong, IJRR 2025).
 
 Importing ``gollum`` registers its Gymnasium environments, so
 ``gym.register_envs(gollum); gym.make("gollum/MORF-v0")`` works (the
-Gymnasium 1.x convention).
+Gymnasium 1.x convention). The names a user meets first are exported here;
+docs/api.md is the guide.
 """
 
 from __future__ import annotations
 
 from importlib.metadata import PackageNotFoundError, version
 
-from gollum import envs  # noqa: F401 - registers gollum/MORF-v0
-
 try:
     __version__ = version("gollum-locomotion")
 except PackageNotFoundError:  # a source tree that is not installed
     __version__ = "0+unknown"
+
+from gollum import envs  # noqa: E402, F401 - registers gollum/MORF-v0
+from gollum.envs.conditions import Condition, Schedule  # noqa: E402
+from gollum.learning import (  # noqa: E402
+    GollumLearner,
+    LearnerConfig,
+    RunConfig,
+    frozen,
+    learn,
+    resume,
+)
+from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, load, save  # noqa: E402
+
+__all__ = [
+    "Condition",
+    "GollumLearner",
+    "GollumNetwork",
+    "LearnerConfig",
+    "NetworkConfig",
+    "OutputSpec",
+    "RunConfig",
+    "Schedule",
+    "__version__",
+    "frozen",
+    "learn",
+    "load",
+    "resume",
+    "save",
+]

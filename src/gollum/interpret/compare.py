@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from gollum.experiments.compare import METHODS, controller_dir, speeds
+from gollum.experiments.compare import METHODS, announce, controller_dir, progress, speeds
 from gollum.interpret.controllers import FILES, rollout
 from gollum.interpret.metrics import as_dict, evaluate
 
@@ -34,6 +34,11 @@ def ensure_controller(method: str, seed: int, episodes: int, root: Path) -> Path
         print(f"training {method} seed {seed} ({episodes} episodes)", flush=True)
         speeds(method, seed, episodes, save=folder)
     return folder
+
+
+def _metrics(method: str, seed: int, episodes: int, root: Path) -> dict[str, float]:
+    """The XAI metrics of one controller (trained first if missing)."""
+    return as_dict(evaluate(rollout(method, ensure_controller(method, seed, episodes, root))))
 
 
 def compare(
@@ -55,13 +60,21 @@ def compare(
     kept, sources = _previous(out / "xai_compare.json", seeds, episodes, methods)
     if "gollum" not in methods and NAMES["gollum"] not in kept:
         raise ValueError("the comparison is against GOLLUM: include 'gollum' in methods")
+    jobs = [(m, s) for m in methods for s in range(seeds)]
+    missing = [m for m, s in jobs if not (controller_dir(root, m, s) / FILES[m]).exists()]
+    announce(missing, episodes, 1)  # missing controllers are trained here, one at a time
+    results = progress(
+        ((m, s, _metrics(m, s, episodes, root)) for m, s in jobs),
+        len(jobs),
+        lambda r: (
+            f"{NAMES[r[0]]} seed {r[1]}: " + ", ".join(f"{k} {v:.4g}" for k, v in r[2].items())
+        ),
+    )
     measured: dict = {}
-    for m in methods:
-        runs = []
-        for s in range(seeds):
-            runs.append(as_dict(evaluate(rollout(m, ensure_controller(m, s, episodes, root)))))
-            print(f"{NAMES[m]} seed {s}: {runs[-1]}", flush=True)
-        measured[NAMES[m]] = {f: [r[f] for r in runs] for f in FIELDS}
+    for m, _, metrics in results:
+        measured.setdefault(NAMES[m], {f: [] for f in FIELDS})
+        for f in FIELDS:
+            measured[NAMES[m]][f].append(metrics[f])
         sources[NAMES[m]] = str(root)
     order = [NAMES[m] for m in METHODS]
     both = {**kept, **measured}
