@@ -4,8 +4,9 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
 
 1. :meth:`begin_episode` draws one noise sample for W_M (primary) and the
    cross-subnetwork W_PM (supplementary) and explores θ' = θ + ε;
-2. :meth:`act` steps the network and keeps the trace (B, raw PM, M, FB);
-   :meth:`reward` keeps r;
+2. :meth:`act` steps the network and keeps the trace (B, raw PM, M, FB,
+   the selected subnetwork S, the leading C neuron); :meth:`reward` keeps r
+   (a non-finite one is refused);
 3. :meth:`end_episode` puts the episode into the replay (last N), restores θ
    and then either grows the network (no weight update that episode; the
    replay is cleared, as in the authors' code) or fits the critics and
