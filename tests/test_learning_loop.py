@@ -107,3 +107,16 @@ def test_learns_to_walk_on_flat_ground(tmp_path):
     speed = np.array([float(r["learn/speed_cm_s"]) for r in rows(tmp_path)])
     assert speed[-10:].mean() > 2.0, f"last 10 episodes {speed[-10:].mean():.2f} cm/s"
     assert speed[-10:].mean() > speed[:10].mean() + 1.5
+
+
+def test_a_checkpoint_from_before_the_selection_records_still_resumes(tmp_path):
+    """Replay episodes without ``selected`` (older checkpoints) take the
+    subnetwork whose bases led each step."""
+    run = start(SHORT, tmp_path)
+    advance(run, until=4, progress=False)
+    run.close()
+    a = dict(np.load(tmp_path / "checkpoint.npz"))
+    old = {k: v for k, v in a.items() if not k.endswith("/selected")}
+    assert len(old) < len(a)
+    np.savez(tmp_path / "checkpoint.npz", **old)
+    assert len(resume(tmp_path, progress=False).learner.replay) > 0

@@ -61,8 +61,17 @@ class Episode:
 
     @classmethod
     def from_arrays(cls, arrays: dict[str, np.ndarray], prefix: str) -> Episode:
-        """Inverse of :meth:`arrays`."""
-        return cls(**{f.name: np.array(arrays[f"{prefix}{f.name}"]) for f in fields(cls)})
+        """Inverse of :meth:`arrays`. Checkpoints written before ``selected``
+        existed get the subnetwork whose bases led each step instead."""
+        values = {
+            f.name: np.array(arrays[f"{prefix}{f.name}"])
+            for f in fields(cls)
+            if f"{prefix}{f.name}" in arrays or f.name != "selected"
+        }
+        if "selected" not in values:
+            b = values["B"]
+            values["selected"] = b.reshape(len(b), -1, NEURONS_PER_SUBNETWORK).sum(2).argmax(1)
+        return cls(**values)
 
 
 class Replay:
