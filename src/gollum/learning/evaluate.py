@@ -15,12 +15,11 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
 import gollum.envs  # noqa: F401 - registers the envs
 from gollum.envs.conditions import Condition, Schedule
-from gollum.learning.loop import RunConfig, advance, start
+from gollum.learning.loop import RunConfig, advance, make_env, start
 from gollum.network.control import GollumNetwork
 from gollum.rewards import RewardName, reward
 
@@ -46,9 +45,7 @@ def frozen(
 ) -> Evaluation:
     """Walk a copy of ``network`` on ``condition`` with learning off."""
     net = copy.deepcopy(network)
-    env = gym.make(
-        env_id, terrain=condition.terrain, slope_deg=condition.slope_deg, frozen=condition.frozen
-    ).unwrapped
+    env = make_env(env_id, condition)
     try:
         obs, _ = env.reset(seed=seed)
         net.reset(obs)

@@ -208,10 +208,14 @@ class GollumLearner:
             "it was undone (check the rewards and learning rates)"
         )
 
-    def _fit_critics(self, samples: list[Episode], rs: list[np.ndarray]) -> None:
+    def _fit_critics(
+        self, samples: list[Episode], rs: list[np.ndarray], owns: list[np.ndarray]
+    ) -> None:
         """V, V_δ, O, O_δ fitted on each step's own bases (Eqs. vn, vcn, on, ocn)."""
         c, p = self.config, self.net.params
-        bs = [(e.normalised_bases() * e.own())[: len(r)] for e, r in zip(samples, rs, strict=True)]
+        bs = [
+            (e.normalised_bases() * o)[: len(r)] for e, r, o in zip(samples, rs, owns, strict=True)
+        ]
         b, r = np.concatenate(bs), np.concatenate(rs)
         lam = critics.curvature(b)
         p.W_V[:] = critics.descend(p.W_V, b, r, c.value_lr, c.value_iterations, lam)
@@ -227,9 +231,10 @@ class GollumLearner:
         c = self.config
         samples = list(self.replay)
         rs = [self._returns(e) for e in samples]
-        self._fit_critics(samples, rs)
+        owns = [e.own() for e in samples]
+        self._fit_critics(samples, rs, owns)
         advantages = self._advantages(samples, rs)
-        masks = [(e.B > c.mask_epsilon) & e.own() for e in samples]  # 𝓜 per step
+        masks = [(e.B > c.mask_epsilon) & o for e, o in zip(samples, owns, strict=True)]  # 𝓜
         active_rows: np.ndarray = np.asarray(masks[-1].any(axis=0))
         gains = self.net.output.gains
         primary = []

@@ -163,14 +163,16 @@ class Run:
         self.lock.release()
 
 
-def _make_env(config: RunConfig) -> Any:
-    first = config.schedule.at(0)
+def make_env(env_id: str, condition: Condition) -> Any:
+    """The unwrapped env ``env_id`` set to ``condition`` (never reset by a
+    time limit: GOLLUM's protocol)."""
     return gym.make(
-        config.env_id,
-        terrain=first.terrain,
-        slope_deg=first.slope_deg,
-        frozen=first.frozen,
+        env_id, terrain=condition.terrain, slope_deg=condition.slope_deg, frozen=condition.frozen
     ).unwrapped
+
+
+def _make_env(config: RunConfig) -> Any:
+    return make_env(config.env_id, config.schedule.at(0))
 
 
 def start(config: RunConfig, directory: str | Path, network: GollumNetwork | None = None) -> Run:

@@ -7,6 +7,7 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from gollum.learning.contributions import primary_contribution
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
 
 
@@ -69,8 +70,7 @@ class Episode:
             if f"{prefix}{f.name}" in arrays or f.name != "selected"
         }
         if "selected" not in values:
-            b = values["B"]
-            values["selected"] = b.reshape(len(b), -1, NEURONS_PER_SUBNETWORK).sum(2).argmax(1)
+            values["selected"] = primary_contribution(values["B"]).argmax(axis=1)
         return cls(**values)
 
 

@@ -137,6 +137,7 @@ class GollumNetwork:
         self._x = self._blank_state(n)
         self.fb_bar = np.zeros(n_feedback)
         """FB̄, the low-passed feedback I' sees (NetworkConfig.selection_smoothing)."""
+        self._selected = 0
         self._derive()
         self._clear_outputs()
 
@@ -164,7 +165,6 @@ class GollumNetwork:
         self._smoothing = 1.0 / c.selection_smoothing if c.selection_smoothing else 0.0
         k = self.n_subnetworks
         self._onehot = np.repeat(np.eye(k), NEURONS_PER_SUBNETWORK, axis=1)
-        self._selected = min(getattr(self, "_selected", 0), k - 1)
         o = self.output
         # tanh keeps M in (−1, 1): clip only joints whose limits are tighter
         self._clip = bool(np.any(o.offsets - 1 < o.lower) or np.any(o.offsets + 1 > o.upper))
