@@ -21,16 +21,22 @@ import argparse
 import json
 import os
 import platform
-import subprocess
-import sys
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
 
 from gollum.envs.conditions import Condition, Schedule
-from gollum.faults import MUTATIONS, NAN_PROBES, READERS, kill_and_resume, mutate, probe
+from gollum.faults import (
+    MUTATIONS,
+    NAN_PROBES,
+    READERS,
+    cli,
+    kill_and_resume,
+    mutate,
+    probe,
+    writing,
+)
 from gollum.learning.loop import RunConfig, learn
 
 
@@ -89,24 +95,9 @@ def silent_nan() -> list[str]:
 def second_writer_refused(tmp: Path) -> bool:
     """Start a long ``gollum learn``; a second one into its directory must exit 2."""
     run = tmp / "shared"
-    cli = [sys.executable, "-m", "gollum.cli"]
-    first = subprocess.Popen(
-        [*cli, "learn", "--episodes", "400", "--out", str(run)],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    try:
-        for _ in range(300):
-            if (run / "checkpoint.npz").exists():
-                break
-            time.sleep(0.1)
-        second = subprocess.run(
-            [*cli, "learn", "--episodes", "5", "--out", str(run)], capture_output=True, text=True
-        )
-        return second.returncode == 2 and f"process {first.pid}" in second.stderr
-    finally:
-        first.kill()
-        first.wait()
+    with writing(run) as pid:
+        second = cli("learn", "--episodes", "5", "--out", str(run))
+    return second.returncode == 2 and f"process {pid}" in second.stderr
 
 
 def main() -> None:

@@ -16,7 +16,7 @@ from hypothesis import strategies as st
 from gollum.cli import main
 from gollum.envs.conditions import Condition, Schedule
 from gollum.envs.morf.env import MorfEnv
-from gollum.faults import MUTATIONS, NAN_PROBES, kill_and_resume, mutate, probe
+from gollum.faults import MUTATIONS, NAN_PROBES, cli, kill_and_resume, mutate, probe, writing
 from gollum.learning.config import LearnerConfig
 from gollum.learning.learner import GollumLearner
 from gollum.learning.loop import RunConfig, learn, reopen
@@ -52,26 +52,12 @@ def test_a_second_writer_is_refused_naming_the_holder(tmp_path):
 
 def test_a_second_command_line_writer_exits_2(tmp_path):
     run = tmp_path / "run"
-    first = subprocess.Popen(
-        [sys.executable, "-m", "gollum.cli", "learn", "--episodes", "400", "--out", str(run)],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    try:
-        for _ in range(200):
-            if (run / "checkpoint.npz").exists():
-                break
-            time.sleep(0.1)
+    with writing(run) as pid:
         for argv in (["learn", "--episodes", "5", "--out", str(run)], ["resume", str(run)]):
-            second = subprocess.run(
-                [sys.executable, "-m", "gollum.cli", *argv], capture_output=True, text=True
-            )
+            second = cli(*argv)
             assert second.returncode == 2
-            assert f"in use by process {first.pid}" in second.stderr
+            assert f"in use by process {pid}" in second.stderr
             assert "Traceback" not in second.stderr
-    finally:
-        first.kill()
-        first.wait()
 
 
 def test_pool_workers_end_when_their_parent_is_killed(tmp_path):

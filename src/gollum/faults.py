@@ -15,7 +15,8 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -103,6 +104,34 @@ def kill_and_resume(
         learn(config, reference, progress=False)
     same = records_without_times(directory) == records_without_times(reference)
     return KillReport(kills, killed, corrupted, same)
+
+
+CLI = [sys.executable, "-m", "gollum.cli"]
+
+
+@contextmanager
+def writing(run_dir: Path) -> Iterator[int]:
+    """A ``gollum learn`` writing ``run_dir`` in a child process (its PID is
+    yielded once its first checkpoint exists); killed on exit."""
+    first = subprocess.Popen(
+        [*CLI, "learn", "--episodes", "400", "--out", str(run_dir)],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        for _ in range(300):
+            if (run_dir / CHECKPOINT).exists():
+                break
+            time.sleep(0.1)
+        yield first.pid
+    finally:
+        first.kill()
+        first.wait()
+
+
+def cli(*argv: str) -> subprocess.CompletedProcess:
+    """``gollum ARGV`` in a child process, its output captured."""
+    return subprocess.run([*CLI, *argv], capture_output=True, text=True)
 
 
 MUTATIONS = ("flip", "truncate", "insert", "zero", "empty")
