@@ -9,9 +9,9 @@ import numpy as np
 
 from gollum.envs.conditions import Condition, Schedule
 from gollum.envs.morf.env import MorfEnv
-from gollum.experiments.runner import run_one, stamp
+from gollum.experiments.runner import stamp
 from gollum.experiments.summary import summarise
-from gollum.learning.loop import RunConfig
+from gollum.learning.loop import RunConfig, learn
 from gollum.network import load
 from gollum.network.examples import pitch_schedule, two_skill_network
 from gollum.viz.activity import plot_activity, record
@@ -80,10 +80,10 @@ def learning_demo(out: Path, episodes: int = 200, seed: int = 0) -> DemoResult:
             raise ValueError(f"{out} exists and is not a run directory; choose another --out")
         previous = out.with_name(f"{out.name}-{stamp()}")
         out.rename(previous)  # keep the previous demo (and what was written into it)
-    run_one(RunConfig(Schedule.constant(Condition(), episodes), seed=seed), out)
+    learn(RunConfig(Schedule.constant(Condition(), episodes), seed=seed), out)
     trained_activity(out)
     network_demo(out / "figures")
-    write_report(out)  # again, now with the activity figures
+    write_report(out)  # once, with the activity figures
     summary = summarise(out)
     return DemoResult(
         out, summary["speed_cm_s_at"], summary["final_speed_cm_s"], summary["subnetworks"], previous

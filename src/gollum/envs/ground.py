@@ -20,15 +20,6 @@ from gollum.envs.terrains import ARENA_X, ARENA_Y, CELL, GroundCamera, Terrain, 
 HIDDEN_GROUP = 4
 """Geom group not drawn by the default visual options."""
 RIGID = {"solref": (0.02, 1.0), "solimp": (0.9, 0.95, 0.001, 0.5, 2.0), "friction": 1.0}
-SLOPE_BOARD_FRICTION = 0.75
-"""Friction of the tilted platform of the slope conditions (the flat terrain
-at a slope ≠ 0). The paper's robot could not climb 25° ("beyond the robot
-capability": it slid backwards) while it walked 10° and 15°; with the level
-floor's friction 1.0 the frozen flat gait still climbed 25° (0.35 m in 10 s).
-Measured with that gait (5 seeds, inverse-CoT reward ratio to flat on
-10° / 15° / 25°): friction 1.0 0.69 / 0.49 / 0.21; 0.8 0.65 / 0.42 / 0.04
-(still +0.8 cm/s up 25°); 0.75 0.64 / 0.40 / −0.08 (slides back); 0.6
-0.55 / 0.25 / −0.85. Rubber tips on a painted board, μ 0.75."""
 
 
 @dataclass(frozen=True)
@@ -102,7 +93,8 @@ def apply_ground(m: mujoco.MjModel, terrain: Terrain, slope_deg: float) -> Groun
     """Configure ``m`` for ``terrain`` on ``slope_deg``; return the :class:`Ground`."""
     if not -45.0 <= slope_deg <= 45.0:
         raise ValueError(f"slope must be within ±45°, got {slope_deg}")
-    friction = SLOPE_BOARD_FRICTION if slope_deg and terrain.name == "flat" else terrain.friction
+    tilted = slope_deg and terrain.tilted_friction is not None
+    friction = terrain.tilted_friction if tilted else terrain.friction
     params = {"solref": terrain.solref, "solimp": terrain.solimp, "friction": friction}
     kind = terrain.kind
     _set_geom(
