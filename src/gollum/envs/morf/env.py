@@ -36,10 +36,13 @@ FALL_COS = 0.3
 """A robot whose up axis leans more than ≈ 72° from the ground normal fell over."""
 
 
+_Q0 = K.standing_pose()
+_LOWER, _UPPER = K.joint_limits()
+
+
 def stance_targets(action: np.ndarray) -> np.ndarray:
     """Joint targets q = clip(q₀ + a, limits) of a normalised action a ∈ [−1, 1]^18."""
-    lower, upper = K.joint_limits()
-    return np.clip(K.standing_pose() + np.asarray(action, dtype=float), lower, upper)
+    return np.clip(_Q0 + np.asarray(action, dtype=float), _LOWER, _UPPER)
 
 
 class MorfEnv(MujocoEnv):
@@ -339,9 +342,10 @@ class MorfEnv(MujocoEnv):
         return np.concatenate([fb, self.joint_state()]) if self._joint_states else fb
 
     def joint_state(self) -> np.ndarray:
-        """Joint angles (rad, wrapped to ±π) and velocities (rad/s × 0.1,
-        clipped to ±10), 36 values."""
-        q = np.mod(self.data.qpos[self._qadr] + np.pi, 2 * np.pi) - np.pi
+        """Joint angles (rad, clipped to ±π: the joint limits keep them inside)
+        and velocities (rad/s × 0.1, clipped to ±10), 36 values; in range they
+        are the raw values, bit for bit."""
+        q = np.clip(self.data.qpos[self._qadr], -np.pi, np.pi)
         dq = np.clip(0.1 * self.data.qvel[self._dadr], -VELOCITY_BOUND, VELOCITY_BOUND)
         return np.concatenate([q, dq])
 
