@@ -16,7 +16,7 @@ from scipy import stats
 
 from gollum.experiments.runner import seed_dirs
 from gollum.experiments.summary import segments
-from gollum.runs import Records
+from gollum.runs import Records, read_config
 
 WINDOW = 10
 
@@ -36,7 +36,7 @@ def find_runs(root: Path) -> dict[tuple[str, str], list[Path]]:
 
 
 def _seed(d: Path) -> int:
-    return int(json.loads((d / "config.json").read_text())["seed"])
+    return int(read_config(d)["seed"])
 
 
 def _segment_reward(d: Path, index: int, where: str = "first") -> float:

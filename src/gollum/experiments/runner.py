@@ -20,7 +20,7 @@ import numpy as np
 from gollum.experiments.presets import default_config
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig, learn
-from gollum.runs import Records, die_with_parent
+from gollum.runs import Records, die_with_parent, read_config
 from gollum.viz.plots import learning_curves
 from gollum.viz.report import write_report
 
@@ -117,7 +117,7 @@ def aggregate(parent: str | Path) -> dict[str, Any]:
     speed = np.array([r.column("learn/speed_cm_s") for r in records])
     reward = np.array([r.column("learn/reward") for r in records])
     result = {
-        "seeds": [json.loads((d / "config.json").read_text())["seed"] for d in runs],
+        "seeds": [read_config(d)["seed"] for d in runs],
         "final_speed_cm_s": _stats([s["final_speed_cm_s"] for s in summaries]),
         "final_reward": _stats([s["final_reward"] for s in summaries]),
         "subnetworks": _stats([s["subnetworks"] for s in summaries]),

@@ -14,6 +14,7 @@ writes) is :mod:`gollum.runs`.
 from __future__ import annotations
 
 import copy
+import functools
 import json
 import time
 from collections.abc import Callable
@@ -118,6 +119,7 @@ class RunConfig:
         )
 
 
+@functools.cache
 def software() -> dict[str, str]:
     """The package version and, in a git checkout, its commit (recorded in
     ``config.json``; not read back: a config of another version still runs)."""
