@@ -89,11 +89,6 @@ class Replay:
         the episodes before it belong to the condition the old skill met)."""
         self.episodes.clear()
 
-    @property
-    def newest(self) -> Episode:
-        """The last episode added."""
-        return self.episodes[-1]
-
     def __len__(self) -> int:
         return len(self.episodes)
 
