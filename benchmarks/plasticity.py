@@ -10,7 +10,7 @@ Two plasticities of primary learning:
 Each with and without neurogenesis, ``--seeds`` seeds, inverse-CoT reward.
 At the end of every segment the network is evaluated frozen (learning and
 exploration off, 5 s on a separate env) on every condition of the sequence
-(:func:`gollum.learning.evaluate.learn_evaluated`). Reported per variant:
+(the run's own ``evaluation.json``, :mod:`gollum.learning.evaluate`). Reported per variant:
 
 - ``recall``: frozen reward on 0° after the 25° segment ÷ frozen reward on 0°
   after the first 0° segment (the paper: ≈ 20 % without neurogenesis);
@@ -40,7 +40,9 @@ import numpy as np
 
 from gollum.experiments.presets import default_config
 from gollum.learning.config import LearnerConfig
-from gollum.learning.evaluate import distinct_conditions, learn_evaluated
+from gollum.learning.evaluate import Evaluations
+from gollum.learning.loop import learn
+from gollum.runs import Records
 
 PLASTICITY: dict[str, dict[str, Any]] = {
     "project": {},
@@ -62,9 +64,11 @@ def one_run(args: tuple[str, str, int]) -> dict[str, Any]:
     config = default_config(
         "slopes", ablation, seed, learner=LearnerConfig(**PLASTICITY[plasticity])
     )
-    level = distinct_conditions(config.schedule).index(config.schedule.at(0))
     with tempfile.TemporaryDirectory() as tmp:
-        records, matrix = learn_evaluated(config, tmp)
+        learn(config, tmp, progress=False)
+        evaluations, records = Evaluations.load(tmp), Records.load(tmp).rows
+    level = evaluations.conditions.index(config.schedule.at(0))
+    matrix = evaluations.results
     first, after_25, end = (matrix[i][level].reward for i in (0, 3, 4))
     return {
         "variant": f"{plasticity}/{ablation}",

@@ -99,7 +99,7 @@ def _running(pid):
 
 # -------------------------------------------------------------------- kills
 def test_ten_random_kills_resume_to_the_uninterrupted_records(tmp_path, finished_run):
-    config = RunConfig(Schedule.constant(Condition(), 600), seed=5)
+    config = RunConfig(Schedule(((0, Condition()), (200, Condition(slope_deg=10))), 600), seed=5)
     report = kill_and_resume(config, tmp_path / "killed", kills=10, seed=1)
     assert report.tried == 10 and report.killed_mid_run == 10
     assert report.corrupted_checkpoints == 0 and report.identical

@@ -69,6 +69,10 @@ def test_resume_gives_identical_records(tmp_path):
     run.close()
     resume(tmp_path / "split", progress=False)
     assert rows(tmp_path / "whole") == rows(tmp_path / "split")
+    evaluation = "evaluation.json"
+    assert (tmp_path / "whole" / evaluation).read_text() == (
+        tmp_path / "split" / evaluation
+    ).read_text()
 
 
 def test_checkpoint_is_atomic_and_errors_are_clear(tmp_path):

@@ -25,6 +25,7 @@ import numpy as np
 
 from gollum.envs.morf.env import MorfEnv
 from gollum.learning.config import LearnerConfig
+from gollum.learning.evaluate import EVALUATION
 from gollum.learning.learner import GollumLearner
 from gollum.learning.loop import CHECKPOINT_KEYS, RunConfig, learn, reopen
 from gollum.network.control import GollumNetwork
@@ -67,7 +68,7 @@ def records_without_times(directory: Path) -> list[dict[str, Any]]:
 class KillReport:
     """What :func:`kill_and_resume` saw: kills tried, kills that hit a running
     process, checkpoints left unreadable by a kill, and whether the resumed
-    run's records equal the uninterrupted run's."""
+    run's records and frozen evaluations equal the uninterrupted run's."""
 
     tried: int
     killed_mid_run: int
@@ -102,7 +103,9 @@ def kill_and_resume(
     if reference is None:
         reference = directory.parent / f"{directory.name}.reference"
         learn(config, reference, progress=False)
-    same = records_without_times(directory) == records_without_times(reference)
+    same = records_without_times(directory) == records_without_times(reference) and (
+        (directory / EVALUATION).read_bytes() == (reference / EVALUATION).read_bytes()
+    )
     return KillReport(kills, killed, corrupted, same)
 
 

@@ -27,10 +27,15 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
+from gollum.envs import make_env
 from gollum.envs.morf import constants as K
+from gollum.learning.evaluate import EVALUATION_STEPS, Evaluation, Evaluations, segment_ends
+from gollum.rewards import reward
+from gollum.runs import RECORDS, append_record
 
 N_KERNELS = 20
 ALPHA = 1.01
@@ -160,6 +165,18 @@ def initial_weights() -> np.ndarray:
     return np.zeros((3, N_KERNELS))
 
 
+def rollout(env, controller: CpgRbf, steps: int, reward_name: str = "speed") -> tuple[float, float]:  # noqa: ANN001
+    """``steps`` control steps of ``controller`` on ``env`` (no reset): the
+    mean reward and the mean progress (m/s)."""
+    rewards, speeds = [], []
+    obs = None
+    for _ in range(steps):
+        obs, _, _, _, info = env.step(controller.step(obs))
+        rewards.append(reward(reward_name, info))  # type: ignore[arg-type]
+        speeds.append(info["velocity"])
+    return float(np.mean(rewards)), float(np.mean(speeds))
+
+
 def train(  # noqa: ANN001
     env,
     episodes: int,
@@ -174,23 +191,86 @@ def train(  # noqa: ANN001
     the final controller. ``period`` is the CPG cycle in steps (default:
     ``steps``, one cycle per rollout)."""
     rng = np.random.default_rng(seed)
-    obs, _ = env.reset(seed=seed)
-    weights = initial_weights()
-    controller = CpgRbf(period=period or steps, weights=weights.copy())
-    pibb = PIBB(weights, sigma0, h=h)
+    env.reset(seed=seed)
+    controller = CpgRbf(period=period or steps, weights=initial_weights())
+    pibb = PIBB(initial_weights(), sigma0, h=h)
     speeds: list[float] = []
     while len(speeds) < episodes:
         noises = pibb.ask(rng)[: episodes - len(speeds)]
         fitness = []
         for eps in noises:
             controller.weights = pibb.theta + eps
-            total = 0.0
-            for _ in range(steps):
-                obs, _, _, _, info = env.step(controller.step(obs))
-                total += info["velocity"]
-            fitness.append(total / steps)
-            speeds.append(100.0 * total / steps)
+            fitness.append(rollout(env, controller, steps)[0])
+            speeds.append(100.0 * fitness[-1])
         if len(noises) == pibb.rollouts:
             pibb.tell(noises, np.array(fitness))
     controller.weights = pibb.theta
     return {"speeds": speeds, "controller": controller, "pibb": pibb}
+
+
+def fine_tune(  # noqa: ANN001
+    schedule, reward_name: str, seed: int, directory: Path, steps: int = 30
+) -> Evaluations:
+    """PI^BB through ``schedule`` on one env never reset (the condition
+    switches at its episode, as GOLLUM's loop does), one rollout per episode;
+    at every segment end the frozen controller (θ, no noise) walks
+    :data:`gollum.learning.evaluate.EVALUATION_STEPS` steps on each distinct
+    condition on a separate env. Writes ``records.csv`` (per episode:
+    condition, progress, reward) and ``evaluation.json`` in ``directory``."""
+    directory.mkdir(parents=True, exist_ok=True)
+    (directory / RECORDS).unlink(missing_ok=True)
+    rng = np.random.default_rng(seed)
+    env = make_env("gollum/MORF-v0", schedule.at(0))
+    env.reset(seed=seed)
+    controller = CpgRbf(period=steps, weights=initial_weights())
+    pibb = PIBB(initial_weights())
+    evaluations = Evaluations.empty(schedule)
+    ends, episode = set(segment_ends(schedule)), 0
+    while episode < schedule.episodes:
+        noises, fitness = pibb.ask(rng), []
+        for eps in noises:
+            condition = schedule.at(episode)
+            if condition != env.condition:
+                env.set_condition(condition)
+            controller.weights = pibb.theta + eps
+            r, v = rollout(env, controller, steps, reward_name)
+            fitness.append(r)
+            record = {
+                "episode": episode,
+                "condition": condition.label,
+                "learn/reward": r,
+                "learn/speed_cm_s": 100.0 * v,
+                "growth/active": 0,
+                "growth/event": "none",
+            }
+            append_record(directory, record)
+            episode += 1
+            if episode in ends:
+                evaluations.episodes.append(episode)
+                evaluations.results.append(
+                    [
+                        _frozen(pibb.theta, c, reward_name, seed, steps)
+                        for c in evaluations.conditions
+                    ]
+                )
+                evaluations.owners.append([0] * len(evaluations.conditions))
+            if episode >= schedule.episodes:
+                break
+        if len(fitness) == pibb.rollouts:
+            pibb.tell(noises, np.array(fitness))
+    env.close()
+    evaluations.save(directory)
+    return evaluations
+
+
+def _frozen(theta: np.ndarray, condition, reward_name: str, seed: int, period: int) -> Evaluation:  # noqa: ANN001
+    """The CPG-RBF with weights θ on ``condition``, learning off."""
+    env = make_env("gollum/MORF-v0", condition)
+    try:
+        env.reset(seed=seed)
+        r, v = rollout(
+            env, CpgRbf(period=period, weights=theta.copy()), EVALUATION_STEPS, reward_name
+        )
+    finally:
+        env.close()
+    return Evaluation(r, 100.0 * v, (1.0,))

@@ -3,11 +3,16 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING, Any
 
 # Headless rendering by default: EGL (Mesa llvmpipe or a GPU) unless the user chose.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+import gymnasium as gym  # noqa: E402
 from gymnasium.envs.registration import register, registry  # noqa: E402
+
+if TYPE_CHECKING:
+    from gollum.envs.conditions import Condition
 
 MAX_EPISODE_STEPS = 400
 """Truncation of ``gymnasium.make``'s env: 20 s at 20 Hz (GOLLUM's own loop
@@ -25,3 +30,11 @@ def register_envs() -> None:
 
 
 register_envs()
+
+
+def make_env(env_id: str, condition: Condition, commands: bool = False) -> Any:
+    """The unwrapped env ``env_id`` set to ``condition`` (never reset by a
+    time limit: GOLLUM's protocol); ``commands`` adds the command inputs to
+    its observation (a schedule that commands other directions needs them)."""
+    extra = {"commands": True} if commands else {}
+    return gym.make(env_id, **condition.to_dict(), **extra).unwrapped

@@ -1,16 +1,22 @@
-"""Conditions (terrain, slope, motor dysfunction) and schedules of them.
+"""Conditions (terrain, slope, motor dysfunction, lost legs, commanded
+direction) and schedules of them.
 
 A :class:`Condition` is what the robot faces; a :class:`Schedule` says from
 which episode on each condition holds. The paper's three continual sequences
 are presets (paper §Experimental Robotics Platform; the change points are
-the paper's approximate episodes).
+the paper's approximate episodes), with two sequences of skills that conflict
+by construction: ``directions`` (walking forward, backward and turning on the
+spot, which no single gait does at once; the authors' public code shows
+GOLLUM on a forward/backward switch) and ``leg-loss`` (the intact hexapod and
+the paper's amputated one, middle legs lost, in turn).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
+from typing import Any
 
-from gollum.envs.morf.constants import JOINTS, PAPER_NAMES
+from gollum.envs.morf.constants import JOINTS, LEGS, PAPER_NAMES
 from gollum.envs.terrains import TERRAINS
 
 
@@ -23,6 +29,18 @@ def joint_name(name: str) -> str:
     raise ValueError(f"unknown joint {name!r}; use e.g. 'RF_CF' or the paper's 'RF2'")
 
 
+COMMANDS = ("forward", "backward", "left", "right")
+"""Commanded directions: walk forward or backward along the heading, or turn
+on the spot to the left (counter-clockwise seen from above) or right."""
+
+
+def leg_name(name: str) -> str:
+    """Accept a leg name (``LM``); return it, or say which names exist."""
+    if name not in LEGS:
+        raise ValueError(f"unknown leg {name!r}; choose from {list(LEGS)}")
+    return name
+
+
 @dataclass(frozen=True)
 class Condition:
     """What the robot walks on.
@@ -31,11 +49,18 @@ class Condition:
         terrain: one of :data:`gollum.envs.terrains.TERRAINS`.
         slope_deg: platform slope (deg), rising in the walking direction.
         frozen: joints with a motor dysfunction (frozen at their angle).
+        legs_lost: legs amputated (the paper's supplementary robot lost its
+            middle legs, ``("LM", "RM")``): their lower links leave the
+            ground and their mass is gone; their motors still take commands.
+        command: the commanded direction, one of :data:`COMMANDS`; the
+            reward is the progress along it.
     """
 
     terrain: str = "flat"
     slope_deg: float = 0.0
     frozen: tuple[str, ...] = field(default=())
+    legs_lost: tuple[str, ...] = field(default=())
+    command: str = "forward"
 
     def __post_init__(self) -> None:
         if self.terrain not in TERRAINS:
@@ -44,13 +69,38 @@ class Condition:
             )
         if not -45.0 <= self.slope_deg <= 45.0:
             raise ValueError(f"Condition.slope_deg must be within ±45°, got {self.slope_deg}")
+        if self.command not in COMMANDS:
+            raise ValueError(
+                f"Condition.command {self.command!r} unknown; choose one of {COMMANDS}"
+            )
         object.__setattr__(self, "frozen", tuple(sorted({joint_name(j) for j in self.frozen})))
+        legs = {leg_name(leg) for leg in self.legs_lost}
+        object.__setattr__(self, "legs_lost", tuple(leg for leg in LEGS if leg in legs))
 
     @property
     def label(self) -> str:
-        """Short text, e.g. ``flat 10° RF_CF frozen``."""
+        """Short text, e.g. ``flat 10° RF_CF frozen``, ``flat LM+RM lost backward``."""
         text = self.terrain + (f" {self.slope_deg:g}°" if self.slope_deg else "")
-        return text + (f" {'+'.join(self.frozen)} frozen" if self.frozen else "")
+        text += f" {'+'.join(self.frozen)} frozen" if self.frozen else ""
+        text += f" {'+'.join(self.legs_lost)} lost" if self.legs_lost else ""
+        return text + (f" {self.command}" if self.command != "forward" else "")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (also the env's constructor arguments)."""
+        d = asdict(self)
+        return {**d, "frozen": list(self.frozen), "legs_lost": list(self.legs_lost)}
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> Condition:
+        """Inverse of :meth:`to_dict`; fields a config of an older version
+        lacks take their defaults."""
+        return cls(
+            d["terrain"],
+            d["slope_deg"],
+            tuple(d["frozen"]),
+            tuple(d.get("legs_lost", ())),
+            d.get("command", "forward"),
+        )
 
 
 @dataclass(frozen=True)
@@ -68,6 +118,12 @@ class Schedule:
             raise ValueError("Schedule.changes must have strictly increasing episodes")
         if self.episodes <= starts[-1]:
             raise ValueError("Schedule.episodes must be past the last change")
+
+    @property
+    def commanded(self) -> bool:
+        """Whether some condition commands another direction than forward
+        (the robot then needs its command inputs)."""
+        return any(c.command != "forward" for _, c in self.changes)
 
     def at(self, episode: int) -> Condition:
         """The condition during ``episode``."""
@@ -98,7 +154,15 @@ class Schedule:
         return cls(((0, condition),), episodes)
 
 
+def sequence(conditions: tuple[Condition, ...], episodes_each: int) -> Schedule:
+    """``conditions`` one after another, ``episodes_each`` episodes each."""
+    starts = range(0, episodes_each * len(conditions), episodes_each)
+    return Schedule(tuple(zip(starts, conditions, strict=True)), episodes_each * len(conditions))
+
+
 _RF2 = ("RF_CF",)
+_MIDDLE = ("LM", "RM")
+_DIRECTIONS = ("forward", "backward", "forward", "left", "right", "backward", "forward")
 PRESETS: dict[str, Schedule] = {
     "flat": Schedule.constant(Condition(), 200),
     "slopes": Schedule(
@@ -134,6 +198,10 @@ PRESETS: dict[str, Schedule] = {
             (510, Condition("gravel")),
         ),
         575,
+    ),
+    "directions": sequence(tuple(Condition(command=c) for c in _DIRECTIONS), 150),
+    "leg-loss": sequence(
+        (Condition(), Condition(legs_lost=_MIDDLE), Condition(), Condition(legs_lost=_MIDDLE)), 150
     ),
 }
 

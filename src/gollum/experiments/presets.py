@@ -1,4 +1,5 @@
-"""The paper's four experiments and its ablations, as run configurations.
+"""The paper's four experiments, two sequences of conflicting skills, and the
+paper's ablations, as run configurations.
 
 | experiment          | schedule (the paper's Results)               | reward |
 |---------------------|-----------------------------------------------|--------|
@@ -6,6 +7,10 @@
 | slopes              | 0° → 10° → 15° → 25° → 0°, 650 episodes       | cot    |
 | slopes-dysfunction  | 0° → 10° → 0° → RF2 frozen → 10° + RF2 → …    | cot    |
 | terrains            | flat → mat → sponge → mat → paver → incline → gravel | cot |
+| directions          | forward → backward → forward → left → right → backward → forward | speed |
+| leg-loss            | intact → middle legs lost → intact → lost     | speed  |
+
+(150 episodes per segment in both.)
 
 Ablations (paper): ``no-neurogenesis`` (one subnetwork forever),
 ``no-supplementary`` (W_PM never learned), ``naive-init`` (new subnetworks
@@ -23,7 +28,8 @@ from gollum.learning.loop import RunConfig
 from gollum.network import NetworkConfig
 from gollum.rewards import RewardName
 
-EXPERIMENTS = ("flat", "slopes", "slopes-dysfunction", "terrains")
+EXPERIMENTS = ("flat", "slopes", "slopes-dysfunction", "terrains", "directions", "leg-loss")
+SPEED_REWARD = ("flat", "directions", "leg-loss")
 ABLATIONS: dict[str, dict[str, Any]] = {
     "none": {},
     "no-neurogenesis": {"neurogenesis": False},
@@ -64,7 +70,7 @@ def default_config(
             raise ValueError(f"episodes must be >= 1, got {episodes}")
         changes = tuple((e, c) for e, c in schedule.changes if e < episodes)
         schedule = Schedule(changes, episodes)
-    reward: RewardName = "speed" if experiment == "flat" else "cot"
+    reward: RewardName = "speed" if experiment in SPEED_REWARD else "cot"
     learner = replace(learner or LearnerConfig(), reward=reward, **ABLATIONS[ablation])
     return RunConfig(
         schedule, learner, network or NetworkConfig(), seed, record_activity=record_activity

@@ -2,12 +2,13 @@
 Learning, §Subnetwork Neurogenesis)."""
 
 from gollum.learning.config import LearnerConfig
-from gollum.learning.evaluate import Evaluation, frozen, learn_evaluated
+from gollum.learning.evaluate import Evaluation, Evaluations, frozen
 from gollum.learning.learner import GollumLearner
 from gollum.learning.loop import Run, RunConfig, advance, learn, reopen, resume, start
 
 __all__ = [
     "Evaluation",
+    "Evaluations",
     "GollumLearner",
     "LearnerConfig",
     "Run",
@@ -15,7 +16,6 @@ __all__ = [
     "advance",
     "frozen",
     "learn",
-    "learn_evaluated",
     "reopen",
     "resume",
     "start",

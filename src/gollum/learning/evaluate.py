@@ -6,33 +6,43 @@ is evaluated with the current weights frozen. Here a copy of the network
 (its mean weights θ, no exploration noise) walks ``steps`` control steps on
 a separate env instance set to the condition, so the run being evaluated —
 its env, network state, learner and RNG — is left exactly as it was.
+
+A run evaluates itself at the end of every segment of its schedule on every
+distinct condition of the schedule (:class:`Evaluations`, written atomically
+to ``evaluation.json`` in the run directory): the matrix R[segment][condition]
+of :mod:`gollum.experiments.continual`'s metrics.
 """
 
 from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
+import json
+from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
-import gollum.envs  # noqa: F401 - registers the envs
+from gollum.atomic import write_text
+from gollum.envs import make_env
 from gollum.envs.conditions import Condition, Schedule
-from gollum.learning.loop import RunConfig, advance, make_env, start
 from gollum.network.control import GollumNetwork
 from gollum.rewards import RewardName, reward
+from gollum.runs import RECORDS, Records, RunError
 
+EVALUATION = "evaluation.json"
 EVALUATION_STEPS = 100
 """5 s of walking at 20 Hz."""
 
 
 @dataclass(frozen=True)
 class Evaluation:
-    """Mean per-step reward and forward speed of one frozen rollout."""
+    """One frozen rollout: mean per-step reward and progress (cm/s along the
+    command), and the share of its steps on which each subnetwork was the
+    one the I layer selected."""
 
     reward: float
     speed_cm_s: float
+    selected: tuple[float, ...] = ()
 
 
 def frozen(
@@ -42,21 +52,25 @@ def frozen(
     env_id: str = "gollum/MORF-v0",
     steps: int = EVALUATION_STEPS,
     seed: int = 0,
+    commands: bool = False,
 ) -> Evaluation:
-    """Walk a copy of ``network`` on ``condition`` with learning off."""
+    """Walk a copy of ``network`` on ``condition`` with learning off
+    (``commands``: the env has command inputs, see :func:`gollum.envs.make_env`)."""
     net = copy.deepcopy(network)
-    env = make_env(env_id, condition)
+    env = make_env(env_id, condition, commands)
     try:
         obs, _ = env.reset(seed=seed)
         net.reset(obs)
-        rewards, speeds = [], []
+        rewards, speeds, chosen = [], [], np.zeros(net.n_subnetworks)
         for _ in range(steps):
             obs, _, _, _, info = env.step(net.step(obs))
             rewards.append(reward(reward_name, info))
             speeds.append(info["velocity"])
+            chosen[net.selected] += 1
     finally:
         env.close()
-    return Evaluation(float(np.mean(rewards)), 100.0 * float(np.mean(speeds)))
+    share = tuple(float(c) for c in chosen / steps)
+    return Evaluation(float(np.mean(rewards)), 100.0 * float(np.mean(speeds)), share)
 
 
 def distinct_conditions(schedule: Schedule) -> list[Condition]:
@@ -73,35 +87,101 @@ def segment_ends(schedule: Schedule) -> list[int]:
     return [e for e, _ in schedule.changes[1:]] + [schedule.episodes]
 
 
-def learn_evaluated(
-    config: RunConfig, directory: str | Path, steps: int = EVALUATION_STEPS
-) -> tuple[list[dict[str, Any]], list[list[Evaluation]]]:
-    """Learn ``config``'s schedule in ``directory``; at the end of every
-    segment evaluate the frozen network on every distinct condition.
+def owners(records: Records, conditions: list[Condition]) -> list[int | None]:
+    """Per condition, the subnetwork that last learned it (active at the end
+    of the last episode on it), None if it was never met."""
+    labels, active = records.text("condition"), records.column("growth/active")
+    last = {label: int(a) for label, a in zip(labels, active, strict=True)}
+    return [last.get(c.label) for c in conditions]
 
-    Returns the records and the matrix R[segment][condition] (conditions in
-    :func:`distinct_conditions` order). The run itself is the same as
-    :func:`gollum.learning.loop.learn`'s.
+
+@dataclass
+class Evaluations:
+    """The frozen evaluations of one run, segment by segment, kept in
+    ``evaluation.json`` (rewritten atomically after each segment).
+
+    Attributes:
+        conditions: the schedule's distinct conditions (matrix columns).
+        episodes: episodes done at each evaluated segment end (matrix rows).
+        results: R[segment][condition].
+        owners: per segment and condition, the subnetwork that had learned
+            the condition by then (None: not met yet).
     """
-    conditions = distinct_conditions(config.schedule)
-    ends = set(segment_ends(config.schedule))
-    records: list[dict[str, Any]] = []
-    matrix: list[list[Evaluation]] = []
 
-    def on_record(record: dict[str, Any]) -> None:
-        records.append(record)
-        if record["episode"] + 1 in ends:
-            net = run.learner.net
-            matrix.append(
+    conditions: list[Condition]
+    episodes: list[int]
+    results: list[list[Evaluation]]
+    owners: list[list[int | None]]
+
+    @classmethod
+    def empty(cls, schedule: Schedule) -> Evaluations:
+        """No segment evaluated yet."""
+        return cls(distinct_conditions(schedule), [], [], [])
+
+    @classmethod
+    def load(cls, directory: str | Path) -> Evaluations:
+        """Read ``directory/evaluation.json`` (a :class:`RunError` if it is
+        missing or not an evaluation)."""
+        path = Path(directory) / EVALUATION
+        try:
+            d = json.loads(path.read_text())
+            return cls(
+                [Condition.from_dict(c) for c in d["conditions"]],
+                [int(e) for e in d["episodes"]],
                 [
-                    frozen(net, c, config.learner.reward, config.env_id, steps, config.seed)
-                    for c in conditions
-                ]
+                    [Evaluation(e["reward"], e["speed_cm_s"], tuple(e["selected"])) for e in row]
+                    for row in d["results"]
+                ],
+                [list(row) for row in d["owners"]],
             )
+        except FileNotFoundError:
+            raise RunError(f"{path}: missing (the run has not finished a segment)") from None
+        except (ValueError, KeyError, TypeError) as e:
+            raise RunError(f"{path}: not a frozen evaluation ({e})") from None
 
-    run = start(config, directory)
-    try:
-        advance(run, progress=False, on_record=on_record)
-    finally:
-        run.close()
-    return records, matrix
+    def save(self, directory: Path) -> Path:
+        """Write ``evaluation.json`` atomically."""
+        d = {
+            "conditions": [c.to_dict() for c in self.conditions],
+            "labels": [c.label for c in self.conditions],
+            "episodes": self.episodes,
+            "results": [[asdict(e) for e in row] for row in self.results],
+            "owners": self.owners,
+        }
+        return write_text(directory / EVALUATION, json.dumps(d, indent=1) + "\n")
+
+    def keep(self, episodes: int) -> Evaluations:
+        """Only the segments that ended by ``episodes`` (what a checkpoint at
+        that episode had seen)."""
+        n = sum(e <= episodes for e in self.episodes)
+        return Evaluations(self.conditions, self.episodes[:n], self.results[:n], self.owners[:n])
+
+    def matrix(self, key: str = "reward") -> np.ndarray:
+        """R[segment][condition] of ``reward`` or ``speed_cm_s``."""
+        return np.array([[getattr(e, key) for e in row] for row in self.results])
+
+
+def evaluate_segment(
+    evaluations: Evaluations,
+    network: GollumNetwork,
+    directory: Path,
+    episode: int,
+    *,
+    reward_name: RewardName,
+    env_id: str,
+    steps: int,
+    seed: int,
+    commands: bool,
+) -> None:
+    """Evaluate ``network`` on every condition at the end of a segment
+    (``episode`` episodes done), append the row and save."""
+    row = [
+        frozen(network, c, reward_name, env_id, steps, seed, commands)
+        for c in evaluations.conditions
+    ]
+    records = Records.load(directory) if (directory / RECORDS).exists() else None
+    known = owners(records, evaluations.conditions) if records else [None] * len(row)
+    evaluations.episodes.append(episode)
+    evaluations.results.append(row)
+    evaluations.owners.append(known)
+    evaluations.save(directory)

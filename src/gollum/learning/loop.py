@@ -22,14 +22,20 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
-import gollum.envs  # noqa: F401 - registers the envs
 from gollum.atomic import write_npz
+from gollum.envs import make_env
 from gollum.envs.conditions import Condition, Schedule
 from gollum.envs.morf import constants as morf
 from gollum.learning.config import LearnerConfig
+from gollum.learning.evaluate import (
+    EVALUATION,
+    EVALUATION_STEPS,
+    Evaluations,
+    evaluate_segment,
+    segment_ends,
+)
 from gollum.learning.learner import GollumLearner
 from gollum.network import GollumNetwork, NetworkConfig
 from gollum.network.io import network_arrays, network_from_arrays, save
@@ -68,6 +74,8 @@ class RunConfig:
             ``get_state`` and ``set_state_from`` (``gollum/MORF-v0``).
         record_activity: keep every step's layer signals (FB, I', I, C, B,
             PM, M) in ``activity/episode_NNNNN.npz`` for activity figures.
+        evaluation_steps: control steps of each frozen evaluation at the end
+            of a segment (:mod:`gollum.learning.evaluate`; 0: none).
     """
 
     schedule: Schedule
@@ -76,19 +84,27 @@ class RunConfig:
     seed: int = 0
     env_id: str = "gollum/MORF-v0"
     record_activity: bool = False
+    evaluation_steps: int = EVALUATION_STEPS
+
+    def __post_init__(self) -> None:
+        if self.evaluation_steps < 0:
+            raise ValueError(
+                f"RunConfig.evaluation_steps must be >= 0, got {self.evaluation_steps}"
+            )
 
     def to_json(self) -> dict[str, Any]:
         """JSON-ready form."""
         return {
             "schedule": {
                 "episodes": self.schedule.episodes,
-                "changes": [[e, asdict(c)] for e, c in self.schedule.changes],
+                "changes": [[e, c.to_dict()] for e, c in self.schedule.changes],
             },
             "learner": asdict(self.learner),
             "network": asdict(self.network),
             "seed": self.seed,
             "env_id": self.env_id,
             "record_activity": self.record_activity,
+            "evaluation_steps": self.evaluation_steps,
             "software": software(),
         }
 
@@ -103,10 +119,7 @@ class RunConfig:
 
     @classmethod
     def _from_json(cls, d: dict[str, Any]) -> RunConfig:
-        changes = tuple(
-            (int(e), Condition(c["terrain"], c["slope_deg"], tuple(c["frozen"])))
-            for e, c in d["schedule"]["changes"]
-        )
+        changes = tuple((int(e), Condition.from_dict(c)) for e, c in d["schedule"]["changes"])
         net = dict(d["network"])
         net["constants"] = NeuronConstants(**net["constants"])
         return cls(
@@ -116,6 +129,7 @@ class RunConfig:
             seed=int(d["seed"]),
             env_id=d["env_id"],
             record_activity=bool(d.get("record_activity", False)),
+            evaluation_steps=int(d.get("evaluation_steps", 0)),
         )
 
 
@@ -145,8 +159,9 @@ def software() -> dict[str, str]:
 
 @dataclass
 class Run:
-    """A run in progress: env, network, learner, last observation, and the
-    lock on its directory (held until :meth:`close` or the process ends)."""
+    """A run in progress: env, network, learner, last observation, its
+    frozen evaluations so far, and the lock on its directory (held until
+    :meth:`close` or the process ends)."""
 
     config: RunConfig
     directory: Path
@@ -154,6 +169,7 @@ class Run:
     learner: GollumLearner
     obs: np.ndarray
     lock: RunLock
+    evaluations: Evaluations
 
     @property
     def episode(self) -> int:
@@ -165,16 +181,8 @@ class Run:
         self.lock.release()
 
 
-def make_env(env_id: str, condition: Condition) -> Any:
-    """The unwrapped env ``env_id`` set to ``condition`` (never reset by a
-    time limit: GOLLUM's protocol)."""
-    return gym.make(
-        env_id, terrain=condition.terrain, slope_deg=condition.slope_deg, frozen=condition.frozen
-    ).unwrapped
-
-
 def _make_env(config: RunConfig) -> Any:
-    return make_env(config.env_id, config.schedule.at(0))
+    return make_env(config.env_id, config.schedule.at(0), config.schedule.commanded)
 
 
 def start(config: RunConfig, directory: str | Path, network: GollumNetwork | None = None) -> Run:
@@ -215,7 +223,8 @@ def _fresh(config: RunConfig, directory: Path, lock: RunLock, network: GollumNet
     learner = GollumLearner(net, config.learner, config.seed, names or None)
     net.reset(obs)
     (directory / RECORDS).unlink(missing_ok=True)
-    return Run(config, directory, env, learner, obs, lock)
+    (directory / EVALUATION).unlink(missing_ok=True)
+    return Run(config, directory, env, learner, obs, lock, Evaluations.empty(config.schedule))
 
 
 def run_episode(run: Run) -> dict[str, Any]:
@@ -313,7 +322,32 @@ def _restore(directory: Path, lock: RunLock) -> Run:
     if obs.shape != (net.n_feedback,) or not np.isfinite(obs).all():
         raise RunError(f"{path}: its observation is not {net.n_feedback} finite numbers")
     keep_records(directory, learner.episode)
-    return Run(config, directory, env, learner, obs, lock)
+    evaluations = (
+        Evaluations.load(directory).keep(learner.episode)
+        if (directory / EVALUATION).exists()
+        else Evaluations.empty(config.schedule)
+    )
+    run = Run(config, directory, env, learner, obs, lock, evaluations)
+    _evaluate_if_due(run)  # a run stopped between its checkpoint and its evaluation
+    return run
+
+
+def _evaluate_if_due(run: Run) -> None:
+    """At a segment end not evaluated yet, evaluate the frozen network."""
+    cfg = run.config
+    due = run.episode in segment_ends(cfg.schedule) and run.episode not in run.evaluations.episodes
+    if cfg.evaluation_steps and due:
+        evaluate_segment(
+            run.evaluations,
+            run.learner.net,
+            run.directory,
+            run.episode,
+            reward_name=cfg.learner.reward,
+            env_id=cfg.env_id,
+            steps=cfg.evaluation_steps,
+            seed=cfg.seed,
+            commands=cfg.schedule.commanded,
+        )
 
 
 def _progress(total: int, initial: int, enabled: bool) -> Any:
@@ -337,6 +371,7 @@ def advance(
             record = run_episode(run)
             append_record(run.directory, record)
             checkpoint(run)
+            _evaluate_if_due(run)
             bar.update(1)
             bar.set_postfix(
                 speed=f"{record['learn/speed_cm_s']:.1f}cm/s",

@@ -12,7 +12,7 @@ from gymnasium import spaces
 from gymnasium.envs.mujoco import MujocoEnv
 from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
 
-from gollum.envs.conditions import Condition
+from gollum.envs.conditions import COMMANDS, Condition
 from gollum.envs.ground import Ground, apply_ground
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.model import START_HEIGHT
@@ -23,9 +23,24 @@ MODEL_PATH = Path(__file__).parent / "assets" / "morf.xml"
 CONTROL_HZ = 20
 FRAME_SKIP = 10  # 10 × 5 ms physics steps per 50 ms control step
 OBSERVATION_NAMES = ("pitch", *(f"{j}_dysfunction" for j in K.JOINTS), "hue_mean", "hue_std")
+COMMAND_NAMES = tuple(f"command_{c}" for c in COMMANDS)
 AREA_LENGTH = 1.5
 """Length of the confined test area along the slope (m)."""
+AREA_REAR = 0.4
+"""Room behind the start: the area runs from s = −0.4 m to 1.5 m."""
 AREA_HALF_WIDTH = 0.45
+START_S = {"forward": 0.0, "backward": AREA_LENGTH - AREA_REAR, "left": 0.55, "right": 0.55}
+"""Where the robot starts and is carried back to, per command: 1.5 m of room
+in the walking direction (forward, backward), the middle of the area for
+turning on the spot."""
+TURN_RADIUS = 0.24
+"""Mean horizontal distance of the six feet from the body centre in the
+standing posture (m, measured in this model): a turn at yaw rate ω moves the
+feet at ω · 0.24 m/s, the progress a turn command is rewarded for (10 cm/s ≙
+0.42 rad/s)."""
+LOST_MASS_FACTOR = 1e-4
+"""A lost leg's femur and tibia keep this share of their mass and inertia
+(the dynamics stay well posed; 4.7 kg robot, ≈ 30 mg left per leg)."""
 MAX_HEADING = np.pi / 2
 """A robot facing more than 90° away from the slope direction is carried back
 and set facing up the slope again: otherwise a heading-relative reward pays
@@ -72,36 +87,50 @@ class MorfEnv(MujocoEnv):
     | 19 | hue_mean: mean hue of the ground under the body (ground camera) | 0–1 |
     | 20 | hue_std: standard deviation of that hue | 0–1 |
 
+    With ``commands=True`` the commanded direction follows as four one-hot
+    inputs ``command_forward``, ``command_backward``, ``command_left``,
+    ``command_right`` (so the I' layer can tell the commands apart).
+
     With ``joint_states=True`` the joint angles (18, rad, within ±π) and
     velocities (18, rad/s × 0.1, within ±10) follow, ``Box(57)``: a
     feed-forward policy needs them to make a rhythm; GOLLUM's rings make
     their own.
 
     ## Reward
-    ``reward = forward``: the body's displacement during the step projected on
-    its heading at the start of the step, in the ground plane, per second
-    (m/s): (Δs cos ψ + Δy sin ψ) / dt. A robot that turns earns no negative
-    reward for it. ``info["reward_terms"]`` holds the terms (they add up to
-    the reward); the cost of transport is computed from ``info["power"]`` by
+    ``reward = progress`` along the commanded direction (m/s). Forward: the
+    body's displacement during the step projected on its heading at the start
+    of the step, in the ground plane, per second: (Δs cos ψ + Δy sin ψ) / dt
+    (a robot that turns earns no negative reward for it); backward: minus
+    that; left / right: ± the yaw rate times :data:`TURN_RADIUS`.
+    ``info["reward_terms"]`` holds the terms (they add up to the reward); the
+    cost of transport is computed from ``info["power"]`` by
     :mod:`gollum.rewards`.
 
     ## Info
     ``pose`` (world x, y, z, yaw), ``ground_pose`` (s along the slope, y
-    across, heading ψ), ``velocity`` (the forward reward, m/s),
+    across, heading ψ), ``velocity`` (the progress reward, m/s),
+    ``forward`` (m/s) and ``yaw_rate`` (rad/s),
     ``joint_torque`` and ``joint_velocity`` (per joint, last physics step),
     ``power`` (electrical W per motor, mean over the step, no credit for
-    regeneration), ``terrain``, ``slope_deg``, ``frozen``, ``fell`` and
+    regeneration), ``terrain``, ``slope_deg``, ``frozen``, ``legs_lost``, ``command``, ``fell`` and
     ``carried_back`` (events of this step), ``reward_terms``.
 
     ## Conditions and the test area
-    ``terrain``, ``slope_deg`` and ``frozen`` are constructor arguments and
-    can change at run time through :meth:`set_condition` without resetting
-    the joints (a terrain or slope change carries the robot to the start of
-    the new ground, as in the paper). The test area is 1.5 m long: when the
-    body passes its end, leaves it sideways or turns more than 90° away from
-    the walking (up-slope) direction, the robot is carried back to the start,
-    facing up, joints untouched; a robot that falls over is set back upright
-    where it lies. Both are reported in ``info``.
+    ``terrain``, ``slope_deg``, ``frozen``, ``legs_lost`` and ``command``
+    are constructor arguments and can change at run time through
+    :meth:`set_condition` without resetting the joints (a terrain, slope or
+    command change carries the robot to the start of the new ground, as in
+    the paper). A frozen motor holds its angle; a lost leg's femur and tibia
+    stop touching anything and lose their mass (:data:`LOST_MASS_FACTOR`),
+    while its motors still take targets and report their states; the
+    ``<joint>_dysfunction`` input is 1 for the joints of a lost leg too (the
+    robot knows its faults, as the paper's robot knows a frozen motor). The
+    test area runs 1.9 m along the slope (s ∈ [−0.4, 1.5]) and ±0.45 m
+    across: when the body leaves it, or, walking forward or backward, turns
+    more than 90° away from the up-slope direction, the robot is carried
+    back to its start (:data:`START_S`), facing up, joints untouched; a
+    robot that falls over is set back upright where it lies. Both are
+    reported in ``info``.
 
     ## Episodes
     The env never terminates: continual learners run it without resets
@@ -121,17 +150,22 @@ class MorfEnv(MujocoEnv):
         terrain: str = "flat",
         slope_deg: float = 0.0,
         frozen: tuple[str, ...] = (),
+        legs_lost: tuple[str, ...] = (),
+        command: str = "forward",
         render_mode: str | None = None,
         width: int = 480,
         height: int = 360,
+        commands: bool = False,
         joint_states: bool = False,
         normalized_actions: bool = False,
     ) -> None:
-        self._condition = Condition(terrain, slope_deg, tuple(frozen))
+        self._condition = Condition(terrain, slope_deg, tuple(frozen), tuple(legs_lost), command)
+        self._commands = commands
         self._joint_states, self._normalized = joint_states, normalized_actions
         n = len(K.JOINTS)
-        high = np.concatenate([[np.pi / 2], np.ones(n + 2)])
-        low = np.concatenate([[-np.pi / 2], np.zeros(n + 2)])
+        n_commands = len(COMMANDS) if commands else 0
+        high = np.concatenate([[np.pi / 2], np.ones(n + 2 + n_commands)])
+        low = np.concatenate([[-np.pi / 2], np.zeros(n + 2 + n_commands)])
         if joint_states:
             bound = np.concatenate([np.full(n, np.pi), np.full(n, VELOCITY_BOUND)])
             high, low = np.concatenate([high, bound]), np.concatenate([low, -bound])
@@ -153,9 +187,13 @@ class MorfEnv(MujocoEnv):
         self._lower, self._upper = m.actuator_ctrlrange.T.copy()
         self._frozen: dict[str, float] = {}
         self._hold = np.full(len(K.JOINTS), np.nan)  # frozen angle per joint, NaN if free
+        self._faults = np.zeros(len(K.JOINTS), dtype=bool)  # frozen or lost, per joint
+        self._links = {leg: _lower_links(m, leg) for leg in K.LEGS}
+        self._intact = _link_properties(m)
         self._ground: Ground = apply_ground(m, get_terrain(terrain), slope_deg)
+        self._apply_legs()
         self._new_renderer()
-        names = OBSERVATION_NAMES
+        names = OBSERVATION_NAMES + (COMMAND_NAMES if commands else ())
         if joint_states:
             names += tuple(f"{j}_angle" for j in K.JOINTS) + tuple(
                 f"{j}_velocity" for j in K.JOINTS
@@ -171,16 +209,40 @@ class MorfEnv(MujocoEnv):
         return self._condition
 
     def set_condition(self, condition: Condition) -> None:
-        """Change terrain, slope and dysfunction now, without a reset."""
+        """Change terrain, slope, dysfunction, lost legs and command now,
+        without a reset."""
         old = self._condition
-        if (condition.terrain, condition.slope_deg) != (old.terrain, old.slope_deg):
+        self._condition = condition
+        ground_changed = (condition.terrain, condition.slope_deg) != (old.terrain, old.slope_deg)
+        if ground_changed:
             self._ground = apply_ground(
                 self.model, get_terrain(condition.terrain), condition.slope_deg
             )
+        if condition.legs_lost != old.legs_lost:
+            self._apply_legs()
+        if ground_changed or condition.legs_lost != old.legs_lost:
             self._new_renderer()
-            self._place(0.0, 0.0, 0.0)
-        self._condition = condition
+        if ground_changed or condition.command != old.command:
+            self._place(START_S[condition.command], 0.0, 0.0)
         self._apply_dysfunction()
+
+    def _apply_legs(self) -> None:
+        """Lost legs' lower links: no contact, no mass, invisible; the others
+        as built. The solver's constants derived from the masses at compile
+        time (``dof_invweight0``) are left as built: recomputing them
+        (``mj_setConst``) would also refresh the ground's bounding boxes and
+        so change every soft terrain's contacts."""
+        m, lost = self.model, set(self._condition.legs_lost)
+        for bodies, geoms in self._links.values():
+            for name, values in self._intact.items():
+                rows = bodies if name.startswith("body_") else geoms
+                getattr(m, name)[rows] = values[rows]
+        for leg in lost:
+            bodies, geoms = self._links[leg]
+            m.body_mass[bodies] *= LOST_MASS_FACTOR
+            m.body_inertia[bodies] *= LOST_MASS_FACTOR
+            m.geom_contype[geoms] = m.geom_conaffinity[geoms] = 0
+            m.geom_rgba[geoms, 3] = 0.0
 
     def _apply_dysfunction(self) -> None:
         """Freeze newly frozen joints at their angle now; repair the others."""
@@ -201,6 +263,9 @@ class MorfEnv(MujocoEnv):
         self._hold[:] = np.nan
         for j, q in self._frozen.items():
             self._hold[K.JOINTS.index(j)] = q
+        self._faults = ~np.isnan(self._hold)
+        for leg in self._condition.legs_lost:
+            self._faults[[K.JOINTS.index(f"{leg}_{t}") for t in K.JOINT_TYPES]] = True
 
     def _new_renderer(self) -> None:
         """A renderer that has uploaded the current ground texture and relief."""
@@ -220,19 +285,15 @@ class MorfEnv(MujocoEnv):
         return {
             "physics": physics,
             "pose": np.array(self._pose),
-            "condition": {
-                "terrain": self._condition.terrain,
-                "slope_deg": self._condition.slope_deg,
-                "frozen": list(self._condition.frozen),
-            },
+            "condition": self._condition.to_dict(),
             "frozen_at": dict(self._frozen),
         }
 
     def set_state_from(self, state: dict[str, Any]) -> None:
         """Inverse of :meth:`get_state`."""
-        c = state["condition"]
-        self._condition = Condition(c["terrain"], c["slope_deg"], tuple(c["frozen"]))
-        self._ground = apply_ground(self.model, get_terrain(c["terrain"]), c["slope_deg"])
+        c = self._condition = Condition.from_dict(state["condition"])
+        self._ground = apply_ground(self.model, get_terrain(c.terrain), c.slope_deg)
+        self._apply_legs()
         self._new_renderer()
         self._frozen = {j: float(q) for j, q in state["frozen_at"].items()}
         for j, q in self._frozen.items():
@@ -277,7 +338,7 @@ class MorfEnv(MujocoEnv):
         """Stand at the start of the area (joints at the standing posture)."""
         self._frozen.clear()
         self.data.qpos[self._qadr] = K.standing_pose()
-        self._place(0.0, 0.0, 0.0)
+        self._place(START_S[self._condition.command], 0.0, 0.0)
         self._settle()
         self._apply_dysfunction()
         return self._observe()
@@ -315,8 +376,10 @@ class MorfEnv(MujocoEnv):
         self._pose = s1, y1, _, psi1 = self._ground_pose()
         observation = self._observe()
         forward = ((s1 - s0) * np.cos(psi0) + (y1 - y0) * np.sin(psi0)) / self.dt
-        terms = {"forward": float(forward)}
+        yaw_rate = float(np.angle(np.exp(1j * (psi1 - psi0)))) / self.dt
+        terms = {"progress": _progress(self._condition.command, float(forward), yaw_rate)}
         info = self._info(power, terms)
+        info["forward"], info["yaw_rate"] = float(forward), yaw_rate
         info["fell"], info["carried_back"] = self._events(s1, y1, psi1)
         if self.render_mode == "human":
             self.render()
@@ -327,18 +390,20 @@ class MorfEnv(MujocoEnv):
         fell = bool(up @ self._ground.rotation[:, 2] < FALL_COS)
         if fell:
             self._place(s, y, psi)
-        turned = abs(psi) > MAX_HEADING
-        outside = s > AREA_LENGTH or s < -0.4 or abs(y) > AREA_HALF_WIDTH or turned
+        command = self._condition.command
+        turned = command in ("forward", "backward") and abs(psi) > MAX_HEADING
+        outside = s > AREA_LENGTH or s < -AREA_REAR or abs(y) > AREA_HALF_WIDTH or turned
         if outside:
-            self._place(0.0, 0.0, 0.0)
+            self._place(START_S[command], 0.0, 0.0)
         return fell, outside
 
     def _observe(self) -> np.ndarray:
         pitch = np.arcsin(np.clip(self.data.xmat[self._trunk, 6], -1.0, 1.0))
-        flags = (~np.isnan(self._hold)).astype(float)
         s, y, _, _ = self._pose
         hue_mean, hue_std = self._ground.camera.features(s, y)
-        fb = np.concatenate([[pitch], flags, [hue_mean, hue_std]])
+        fb = np.concatenate([[pitch], self._faults.astype(float), [hue_mean, hue_std]])
+        if self._commands:
+            fb = np.concatenate([fb, np.array(COMMANDS) == self._condition.command])
         return np.concatenate([fb, self.joint_state()]) if self._joint_states else fb
 
     def joint_state(self) -> np.ndarray:
@@ -359,7 +424,7 @@ class MorfEnv(MujocoEnv):
         return {
             "pose": np.array([*d.body("trunk").xpos, yaw]),
             "ground_pose": np.array([s, y, psi]),
-            "velocity": terms["forward"],
+            "velocity": terms["progress"],
             "joint_torque": d.actuator_force.copy(),
             "joint_velocity": d.qvel[self._dadr].copy(),
             "joint_position": d.qpos[self._qadr].copy(),
@@ -367,5 +432,34 @@ class MorfEnv(MujocoEnv):
             "terrain": self._condition.terrain,
             "slope_deg": self._condition.slope_deg,
             "frozen": self._condition.frozen,
+            "legs_lost": self._condition.legs_lost,
+            "command": self._condition.command,
             "reward_terms": terms,
         }
+
+
+def _progress(command: str, forward: float, yaw_rate: float) -> float:
+    """Progress along ``command`` (m/s): ± forward speed, or ± yaw rate times
+    :data:`TURN_RADIUS` for a turn (left = counter-clockwise = positive)."""
+    return {
+        "forward": forward,
+        "backward": -forward,
+        "left": yaw_rate * TURN_RADIUS,
+        "right": -yaw_rate * TURN_RADIUS,
+    }[command]
+
+
+def _lower_links(model: Any, leg: str) -> tuple[list[int], list[int]]:
+    """Body ids of ``leg``'s femur and tibia, and the ids of their geoms."""
+    bodies = [model.body(f"{leg}_{part}").id for part in ("femur", "tibia")]
+    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] in bodies]
+    return bodies, geoms
+
+
+LINK_FIELDS = ("body_mass", "body_inertia", "geom_contype", "geom_conaffinity", "geom_rgba")
+
+
+def _link_properties(model: Any) -> dict[str, np.ndarray]:
+    """The model's masses, inertias, contact and colour flags as built (only
+    the lower links' rows are ever restored from them)."""
+    return {name: getattr(model, name).copy() for name in LINK_FIELDS}

@@ -1,0 +1,265 @@
+"""Forgetting, measured as continual learning measures it, on every sequence.
+
+Experiments: ``directions`` (forward → backward → forward → left → right →
+backward → forward, 150 episodes each, speed reward), ``leg-loss`` (intact →
+middle legs lost → intact → lost, 150 each, speed reward) and the paper's
+``slopes``, ``slopes-dysfunction`` and ``terrains`` (inverse CoT reward).
+Variants, ``--seeds`` seeds each:
+
+- ``full``, ``no-neurogenesis``, ``no-supplementary``, ``naive-init``: GOLLUM
+  and the paper's ablations (:mod:`gollum.experiments.presets`);
+- ``isolated``: an upper bound, a fresh GOLLUM per condition that learns only
+  that condition's segments (it is told which condition it is); also the
+  from-scratch reference of forward transfer;
+- ``cpg-rbf``: CPG-RBF + PI^BB fine-tuned through the same sequence
+  (:func:`gollum.baselines.cpg_rbf_pibb.fine_tune`).
+
+Every run evaluates its frozen controller at each segment end on every
+condition (5 s each); metrics: :mod:`gollum.experiments.continual`. Runs are
+kept under ``--runs`` (default ``runs/continual``): a rerun resumes the
+unfinished ones and reuses the finished, so results land as they finish
+(``--json`` is rewritten after every run).
+
+JSON: experiment → variant → {metric: mean over seeds}, with ``per_seed``
+and ``seeds``; ``supplementary`` holds the Welch test of ``full`` against
+``no-supplementary`` on average performance per experiment.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import time
+from dataclasses import replace
+from multiprocessing import Pool
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from scipy import stats
+
+from gollum.baselines.cpg_rbf_pibb import fine_tune
+from gollum.experiments import continual as cl
+from gollum.experiments.presets import default_config
+from gollum.learning.evaluate import Evaluations, distinct_conditions
+from gollum.learning.loop import RunConfig, learn, resume
+from gollum.runs import CHECKPOINT, NETWORK, Records, die_with_parent
+
+EXPERIMENTS = ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains")
+ABLATION_OF = {
+    "full": "none",
+    "no-neurogenesis": "no-neurogenesis",
+    "no-supplementary": "no-supplementary",
+    "naive-init": "naive-init",
+}
+VARIANTS = (*ABLATION_OF, "isolated", "cpg-rbf")
+METRICS = (
+    "average_performance",
+    "forgetting",
+    "forward_transfer",
+    "selection_accuracy",
+    "recovery",
+    "growths",
+    "reuses",
+    "false_growths",
+)
+
+
+def _gollum_run(config: RunConfig, directory: Path) -> None:
+    """Learn ``config`` in ``directory``: reuse it if done, resume if started."""
+    if (directory / NETWORK).exists():
+        return
+    if (directory / CHECKPOINT).exists():
+        resume(directory, progress=False)
+    else:
+        learn(config, directory, progress=False)
+
+
+Job = tuple[str, str, int, int | None, str, float | None]
+
+
+def one_job(job: Job) -> tuple[str, str, int, float]:
+    """One run of the sweep (``condition`` set: one isolated condition)."""
+    experiment, variant, seed, condition, root, scale = job
+    t0 = time.perf_counter()
+    directory = run_dir(Path(root), experiment, variant, seed, condition)
+    config = default_config(experiment, ABLATION_OF.get(variant, "none"), seed, scale=scale)
+    if variant == "cpg-rbf":
+        if not (directory / "evaluation.json").exists():
+            fine_tune(config.schedule, config.learner.reward, seed, directory)
+    elif condition is None:
+        _gollum_run(config, directory)
+    else:
+        c = distinct_conditions(config.schedule)[condition]
+        schedule = cl.isolated_schedule(config.schedule, c)
+        _gollum_run(replace(config, schedule=schedule), directory)
+    return experiment, variant, seed, time.perf_counter() - t0
+
+
+def run_dir(root: Path, experiment: str, variant: str, seed: int, condition: int | None) -> Path:
+    """Where one run of the sweep lives."""
+    leaf = f"seed{seed}" + ("" if condition is None else f"/condition{condition}")
+    return root / experiment / variant / leaf
+
+
+def jobs(seeds: int, root: Path, scale: float | None) -> list[Job]:
+    """Every run of the sweep; ``full`` and ``no-neurogenesis`` first (the
+    goals), then the references, then the rest."""
+    out = []
+    for variant in (
+        "full",
+        "no-neurogenesis",
+        "isolated",
+        "no-supplementary",
+        "naive-init",
+        "cpg-rbf",
+    ):
+        for experiment in EXPERIMENTS:
+            n = len(distinct_conditions(default_config(experiment).schedule))
+            for seed in range(seeds):
+                for c in range(n) if variant == "isolated" else [None]:
+                    out.append((experiment, variant, seed, c, str(root), scale))
+    return out
+
+
+def metrics(
+    root: Path, experiment: str, variant: str, seed: int, scale: float | None
+) -> dict[str, Any] | None:
+    """The metrics of one finished run (None while it is not finished)."""
+    schedule = default_config(experiment, scale=scale).schedule
+    conditions = distinct_conditions(schedule)
+    iso = {}
+    for j, c in enumerate(conditions):
+        d = run_dir(root, experiment, "isolated", seed, j)
+        if not (d / NETWORK).exists():
+            return None
+        iso[c] = (Evaluations.load(d), Records.load(d))
+    if variant == "isolated":
+        evaluations = cl.isolated_matrix(schedule, conditions, {c: e for c, (e, _) in iso.items()})
+        records = None
+    else:
+        d = run_dir(root, experiment, variant, seed, None)
+        if not (d / "evaluation.json").exists() or (
+            variant != "cpg-rbf" and not (d / NETWORK).exists()
+        ):
+            return None
+        evaluations = Evaluations.load(d)
+        records = Records.load(d)
+    out = cl.run_metrics(evaluations, records, schedule)
+    transfers = []
+    for c in conditions[1:]:
+        e_ref, r_ref = iso[c]
+        length = (lambda s: s.end - s.start)(cl.segments(schedule)[cl.first_segment(schedule, c)])
+        auc_ref = float(r_ref.column("learn/reward")[:length].mean())
+        auc = auc_ref if records is None else cl.first_segment_auc(records, schedule, c)
+        transfers.append(cl.forward_transfer(auc, auc_ref, e_ref.results[-1][0].reward))
+    out["forward_transfer"] = float(np.nanmean(transfers)) if transfers else float("nan")
+    out["matrix_reward"] = evaluations.matrix("reward").round(5).tolist()
+    out["matrix_speed_cm_s"] = evaluations.matrix("speed_cm_s").round(2).tolist()
+    out["conditions"] = [c.label for c in conditions]
+    return out
+
+
+def _mean(values: list[float]) -> float | None:
+    v = [x for x in values if x is not None and np.isfinite(x)]
+    return float(np.mean(v)) if v else None
+
+
+def summary(root: Path, seeds: int, scale: float | None = None) -> dict[str, Any]:
+    """Everything finished so far, aggregated over seeds."""
+    out: dict[str, Any] = {
+        "seeds": seeds,
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+    }
+    for experiment in EXPERIMENTS:
+        block: dict[str, Any] = {}
+        for variant in VARIANTS:
+            per_seed = [
+                m for s in range(seeds) if (m := metrics(root, experiment, variant, s, scale))
+            ]
+            if not per_seed:
+                continue
+            row: dict[str, Any] = {k: _mean([m.get(k) for m in per_seed]) for k in METRICS}
+            labels = per_seed[0]["conditions"]
+            row["final_speed_cm_s"] = {
+                c: _mean([m["final_speed_cm_s"][c] for m in per_seed]) for c in labels
+            }
+            row["matrix_speed_cm_s"] = (
+                np.nanmean([m["matrix_speed_cm_s"] for m in per_seed], axis=0).round(2).tolist()
+            )
+            row["seeds"] = len(per_seed)
+            row["per_seed"] = per_seed
+            block[variant] = row
+        if "full" in block and "no-supplementary" in block:
+            a = [m["average_performance"] for m in block["full"]["per_seed"]]
+            b = [m["average_performance"] for m in block["no-supplementary"]["per_seed"]]
+            if len(a) > 1 and len(b) > 1:
+                block["supplementary"] = {
+                    "full": float(np.mean(a)),
+                    "no_supplementary": float(np.mean(b)),
+                    "p_welch": float(stats.ttest_ind(a, b, equal_var=False).pvalue),
+                }
+        if block:
+            out[experiment] = block
+    return out
+
+
+def table(result: dict[str, Any]) -> str:
+    """The summary as a text table."""
+    keys = (
+        "average_performance",
+        "forgetting",
+        "forward_transfer",
+        "selection_accuracy",
+        "recovery",
+        "growths",
+        "false_growths",
+    )
+    lines = [f"{'experiment':<19}{'variant':<17}" + "".join(f"{k[:12]:>13}" for k in keys)]
+    for experiment in EXPERIMENTS:
+        for variant, row in result.get(experiment, {}).items():
+            if variant == "supplementary":
+                continue
+            cells = "".join(f"{row[k]:13.3f}" if row[k] is not None else f"{'-':>13}" for k in keys)
+            lines.append(f"{experiment:<19}{variant:<17}{cells}")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="write results here")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--runs", type=Path, default=Path("runs/continual"))
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--scale", type=float, help="every segment this many times as long")
+    parser.add_argument("--summary-only", action="store_true", help="only aggregate the runs kept")
+    args = parser.parse_args()
+    todo = [] if args.summary_only else jobs(args.seeds, args.runs, args.scale)
+    t0 = time.perf_counter()
+    with Pool(args.workers, initializer=die_with_parent) as pool:
+        for i, (experiment, variant, seed, seconds) in enumerate(pool.imap(one_job, todo), 1):
+            eta = (time.perf_counter() - t0) / i * (len(todo) - i)
+            print(
+                f"[{i}/{len(todo)}] {experiment} {variant} seed {seed}: {seconds:.0f} s "
+                f"(ETA {eta / 60:.0f} min)",
+                flush=True,
+            )
+            if args.json and i % 10 == 0:
+                _write(args.json, summary(args.runs, args.seeds, args.scale))
+    result = summary(args.runs, args.seeds, args.scale)
+    if args.json:
+        _write(args.json, result)
+    print(table(result))
+
+
+def _write(path: Path, result: dict[str, Any]) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(result, indent=1) + "\n")
+    tmp.replace(path)
+
+
+if __name__ == "__main__":
+    main()
