@@ -159,6 +159,7 @@ def metrics(
     out["matrix_reward"] = evaluations.matrix("reward").round(5).tolist()
     out["matrix_speed_cm_s"] = evaluations.matrix("speed_cm_s").round(2).tolist()
     out["conditions"] = [c.label for c in conditions]
+    out["segments"] = [f"{s.condition.label} (ep {s.end})" for s in cl.segments(schedule)]
     return out
 
 

@@ -55,12 +55,19 @@ def _demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def _sim(args: argparse.Namespace) -> int:
+def _condition(args: argparse.Namespace) -> Any:  # noqa: ANN401 - a Condition
     from gollum.envs.conditions import Condition
+
+    def names(text: str) -> tuple[str, ...]:
+        return tuple(j for j in text.split(",") if j)
+
+    return Condition(args.terrain, args.slope, names(args.frozen), names(args.lost), args.direction)
+
+
+def _sim(args: argparse.Namespace) -> int:
     from gollum.sim import simulate
 
-    frozen = tuple(j for j in args.frozen.split(",") if j)
-    condition = Condition(args.terrain, args.slope, frozen)
+    condition = _condition(args)
     video = Path(args.video) if args.video else None
     result = simulate(condition, args.policy, args.seconds, video, (args.width, args.height))
     print(f"{condition.label}: {result.speed_cm_s:.1f} cm/s over {result.seconds:g} s")
@@ -72,14 +79,13 @@ def _sim(args: argparse.Namespace) -> int:
 def _learn(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
-    from gollum.envs.conditions import Condition, Schedule
+    from gollum.envs.conditions import Schedule
     from gollum.experiments.runner import run_dir_name, run_one, stamp
     from gollum.learning.config import LearnerConfig
     from gollum.learning.loop import RunConfig
     from gollum.network import NetworkConfig
 
-    frozen = tuple(j for j in args.frozen.split(",") if j)
-    condition = Condition(args.terrain, args.slope, frozen)
+    condition = _condition(args)
     if args.config:  # repeat a run exactly: its config.json
         from gollum.runs import read_config
 
@@ -341,6 +347,13 @@ def build_parser() -> argparse.ArgumentParser:
         )
         p.add_argument("--slope", type=float, default=0.0, help="slope in degrees (default: 0)")
         p.add_argument("--frozen", default="", help="comma-separated frozen joints, e.g. RF2")
+        p.add_argument("--lost", default="", help="comma-separated lost legs, e.g. LM,RM")
+        p.add_argument(
+            "--direction",
+            default="forward",
+            choices=("forward", "backward", "left", "right"),
+            help="commanded direction: walk forward or backward, turn left or right",
+        )
 
     def set_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument(

@@ -9,7 +9,7 @@ import numpy as np
 
 from gollum.envs.conditions import Condition
 from gollum.envs.morf import constants as K
-from gollum.envs.morf.env import MorfEnv
+from gollum.envs.morf.env import COMMAND_NAMES, OBSERVATION_NAMES, MorfEnv
 from gollum.envs.morf.gaits import Tripod
 from gollum.viz.video import Policy, record_policy, write_video
 
@@ -24,22 +24,35 @@ class SimResult:
 
     @property
     def speed_cm_s(self) -> float:
-        """Mean forward speed."""
+        """Mean progress along the command (cm/s)."""
         return 100.0 * self.progress_m / self.seconds
 
 
-def make_policy(name: str) -> Policy:
-    """``tripod``, ``stand``, or the path of a saved GOLLUM network (run as is)."""
+def make_policy(name: str) -> tuple[Policy, int | None]:
+    """``tripod``, ``stand``, or the path of a saved GOLLUM network (run as
+    is); with the number of feedback signals the policy reads (None: any)."""
     if name == "tripod":
         gait = Tripod()
-        return lambda obs, t: gait(t)
+        return (lambda obs, t: gait(t)), None
     if name == "stand":
-        return lambda obs, t: K.standing_pose()
+        return (lambda obs, t: K.standing_pose()), None
     from gollum.network import load
 
     net = load(name)
     net.reset()
-    return lambda obs, t: net.step(obs)
+    return (lambda obs, t: net.step(obs)), net.n_feedback
+
+
+def _env(condition: Condition, n_feedback: int | None, **render: object) -> MorfEnv:
+    """MORF on ``condition``, with the command inputs if the policy reads them."""
+    plain = len(OBSERVATION_NAMES)
+    commands = n_feedback == plain + len(COMMAND_NAMES)
+    if n_feedback not in (None, plain) and not commands:
+        raise ValueError(
+            f"the network reads {n_feedback} feedback signals; MORF gives {plain} "
+            f"(or {plain + len(COMMAND_NAMES)} with its command inputs)"
+        )
+    return MorfEnv(**condition.to_dict(), commands=commands, **render)  # type: ignore[arg-type]
 
 
 MAX_FRAME = 4096
@@ -65,11 +78,10 @@ def simulate(
     if seconds <= 0:
         raise ValueError(f"seconds must be positive, got {seconds}")
     check_frame_size(size)
-    act = make_policy(policy)
-    env = MorfEnv(
-        condition.terrain,
-        condition.slope_deg,
-        condition.frozen,
+    act, n_feedback = make_policy(policy)
+    env = _env(
+        condition,
+        n_feedback,
         render_mode="rgb_array" if video else None,
         width=size[0],
         height=size[1],
@@ -107,9 +119,9 @@ def film_run(
     from gollum.network import load
     from gollum.viz.video import record_with_activity
 
-    env = MorfEnv(condition.terrain, condition.slope_deg, condition.frozen, render_mode="rgb_array")
-    obs, _ = env.reset(seed=0)
     net = load(network)
+    env = _env(condition, net.n_feedback, render_mode="rgb_array")
+    obs, _ = env.reset(seed=0)
     net.reset(obs)
     write_video(record_with_activity(env, net, seconds), out)
     env.close()

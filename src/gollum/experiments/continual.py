@@ -99,7 +99,7 @@ def growth_counts(records: Records, schedule: Schedule) -> dict[str, int]:
     """Growths, reuses and false growths (see module) of one run."""
     events = records.text("growth/event")
     learned = {schedule.at(0)}
-    first_end = {}
+    first_end: dict[Condition, int] = {}
     for s in segments(schedule):
         first_end.setdefault(s.condition, s.end)
     false = 0

@@ -17,6 +17,7 @@ from scipy import stats
 from gollum.experiments.runner import seed_dirs
 from gollum.experiments.summary import segments
 from gollum.runs import Records, read_config
+from gollum.viz import plots
 
 WINDOW = 10
 
@@ -285,6 +286,67 @@ def _xai(path: Path, out: list[str], which: str) -> None:
         out.append(f"| {f} | " + " | ".join(cells) + f" | {paper} |")
 
 
+CONTINUAL_COLUMNS = {
+    "average_performance": ("average R", "{:.4f}"),
+    "forgetting": ("forgetting", "{:.0%}"),
+    "forward_transfer": ("forward transfer", "{:.2f}"),
+    "selection_accuracy": ("selection", "{:.2f}"),
+    "recovery": ("recovered ≤ 5 ep", "{:.0%}"),
+    "growths": ("growths", "{:.1f}"),
+    "false_growths": ("false growths", "{:.1f}"),
+}
+
+
+def _continual(path: Path, out: list[str], images: Path) -> None:
+    """The frozen-evaluation metrics of ``benchmarks/continual.py``, per
+    sequence: a table of the variants and the heatmaps of ``full`` and
+    ``no-neurogenesis``."""
+    if not path.exists():
+        return
+    d = json.loads(path.read_text())
+    out.append(f"\n## Forgetting by frozen evaluation (`{path}`)\n")
+    out.append(
+        "After every segment the network is evaluated with learning and exploration "
+        "off on every condition of the sequence (5 s each, a separate env); metrics as "
+        "Continual World defines them, adapted in docs/experiments.md; mean over "
+        f"seeds; `python benchmarks/continual.py --seeds {d['seeds']} --json {path}`."
+    )
+    for experiment, block in d.items():
+        if not isinstance(block, dict):
+            continue
+        variants = {k: v for k, v in block.items() if k != "supplementary"}
+        labels = next(iter(variants.values()))["per_seed"][0]["conditions"]
+        out.append(f"\n### {experiment}\n")
+        head = ["variant", "seeds", *(c for c, _ in CONTINUAL_COLUMNS.values())]
+        head += [f"final {c} (cm/s)" for c in labels]
+        out += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+        for variant, row in variants.items():
+            cells = [
+                "—" if row.get(k) is None else f.format(row[k])
+                for k, (_, f) in CONTINUAL_COLUMNS.items()
+            ]
+            speeds = [f"{row['final_speed_cm_s'][c]:.1f}" for c in labels]
+            out.append(f"| {variant} | {row['seeds']} | " + " | ".join(cells + speeds) + " |")
+        if "supplementary" in block:
+            t = block["supplementary"]
+            out.append(
+                f"\nSupplementary learning: average R {t['full']:.4f} with, "
+                f"{t['no_supplementary']:.4f} without (Welch p {t['p_welch']:.2g})."
+            )
+        for variant in ("full", "no-neurogenesis"):
+            if variant not in variants:
+                continue
+            rows = variants[variant]["per_seed"][0]["segments"]
+            f = plots.evaluation_figure(
+                np.array(variants[variant]["matrix_speed_cm_s"]),
+                rows,
+                labels,
+                images / f"continual_{experiment}_{variant}.png",
+                f"{experiment}, {variant} (mean over seeds)",
+            )
+            out.append(f"\n![{experiment} {variant}](images/{f.name})")
+
+
 def write_results(root: Path, path: Path, benchmarks: Path | None = None) -> Path:
     """Write the results table (markdown) and its figures next to ``path``.
 
@@ -333,6 +395,7 @@ def write_results(root: Path, path: Path, benchmarks: Path | None = None) -> Pat
     _tuning(benchmarks / "tune_flat.json", out)
     _xai(benchmarks / "xai_compare.json", out, "published-settings")
     _xai(benchmarks / "xai_compare_tuned.json", out, "tuned")
+    _continual(benchmarks / "continual.json", out, path.parent / "images")
     out.append(
         "\nWhere this falls short of the paper, and why: "
         "[results_analysis.md](results_analysis.md)."

@@ -180,7 +180,9 @@ def evaluate_segment(
         for c in evaluations.conditions
     ]
     records = Records.load(directory) if (directory / RECORDS).exists() else None
-    known = owners(records, evaluations.conditions) if records else [None] * len(row)
+    known: list[int | None] = (
+        owners(records, evaluations.conditions) if records else [None] * len(row)
+    )
     evaluations.episodes.append(episode)
     evaluations.results.append(row)
     evaluations.owners.append(known)

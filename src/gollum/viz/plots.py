@@ -214,3 +214,30 @@ def supplementary_matrix_figure(w_pm: np.ndarray, path: Path) -> Path:
     ax.set_ylabel("patterns used (PM)")
     fig.colorbar(im, ax=ax, shrink=0.8)
     return save_figure(fig, path)
+
+
+def evaluation_figure(
+    matrix: np.ndarray,
+    segments: list[str],
+    conditions: list[str],
+    path: Path,
+    title: str = "",
+) -> Path:
+    """The frozen-evaluation matrix R[segment][condition] as a heatmap
+    (progress in cm/s; rows: the segment after which the network was
+    evaluated; columns: the condition it walked on)."""
+    m = np.asarray(matrix, dtype=float)
+    bound = max(float(np.nanmax(np.abs(m))) if np.isfinite(m).any() else 1.0, 1e-9)
+    fig, ax = plt.subplots(figsize=(1.4 * len(conditions) + 3.2, 0.42 * len(segments) + 1.8))
+    im = ax.imshow(m, cmap="RdBu", vmin=-bound, vmax=bound, aspect="auto")
+    for (i, j), v in np.ndenumerate(m):
+        if np.isfinite(v):
+            ax.text(j, i, f"{v:.1f}", ha="center", va="center", fontsize=8)
+    ax.set_xticks(range(len(conditions)), conditions, rotation=30, ha="right", fontsize=8)
+    ax.set_yticks(range(len(segments)), segments, fontsize=8)
+    ax.set_xlabel("evaluated on (learning off)")
+    ax.set_ylabel("after segment")
+    if title:
+        ax.set_title(title, fontsize=9)
+    fig.colorbar(im, ax=ax, shrink=0.8, label="progress (cm/s)")
+    return save_figure(fig, path)

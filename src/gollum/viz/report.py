@@ -9,6 +9,8 @@ from pathlib import Path
 
 from gollum import __version__
 from gollum.experiments.summary import summarise
+from gollum.learning.evaluate import EVALUATION, Evaluations
+from gollum.learning.loop import RunConfig
 from gollum.network.io import load
 from gollum.runs import Records, read_config
 from gollum.viz import plots
@@ -28,12 +30,24 @@ def figures(run_dir: Path) -> list[Path]:
     ]
     if "health/stalled_steps" in rec.rows[0]:
         paths.append(plots.health_figure(rec, out / "health.png"))
+    if (run_dir / EVALUATION).exists():
+        paths.append(evaluation_heatmap(run_dir, out / "evaluation.png"))
     if (run_dir / "network.npz").exists():
         net = load(run_dir / "network.npz")
         paths.append(plots.kappa_figure(net.structure.kappa, out / "kappa.png"))
         paths.append(plots.supplementary_matrix_figure(net.params.W_PM, out / "supplementary.png"))
     drawn = set(paths)
     return paths + sorted(p for p in out.glob("neural_activity*.png") if p not in drawn)
+
+
+def evaluation_heatmap(run_dir: Path, path: Path) -> Path:
+    """The run's frozen-evaluation matrix (``evaluation.json``) as a heatmap."""
+    e = Evaluations.load(run_dir)
+    schedule = RunConfig.from_json(read_config(run_dir)).schedule
+    rows = [f"{schedule.at(n - 1).label} (ep {n})" for n in e.episodes]
+    return plots.evaluation_figure(
+        e.matrix("speed_cm_s"), rows, [c.label for c in e.conditions], path
+    )
 
 
 CAPTIONS = {
@@ -46,6 +60,9 @@ CAPTIONS = {
     "are drawn on) skill contributions",
     "health": "Ring health: steps the C ring did not advance for a period; grown skills "
     "never active",
+    "evaluation": "Frozen evaluation: the network after each segment walking every "
+    "condition with learning off (progress along the command, cm/s); a drop down a "
+    "column is forgetting",
     "kappa": "κ, the transitions between the C neurons (one 4-neuron ring per skill)",
     "supplementary": "Supplementary connections W_PM between skills",
     "neural_activity": "The layers of the trained network walking (FB, I', I, C, B, PM, M)",
