@@ -8,6 +8,8 @@ Variants, ``--seeds`` seeds each:
 
 - ``full``, ``no-neurogenesis``, ``no-supplementary``, ``naive-init``: GOLLUM
   and the paper's ablations (:mod:`gollum.experiments.presets`);
+- ``paper-growth``: GOLLUM with the paper's growth rule (value AND
+  observation mismatch, at once, copying the previously active skill);
 - ``isolated``: an upper bound, a fresh GOLLUM per condition that learns only
   that condition's segments (it is told which condition it is); also the
   from-scratch reference of forward transfer;
@@ -53,6 +55,7 @@ ABLATION_OF = {
     "no-neurogenesis": "no-neurogenesis",
     "no-supplementary": "no-supplementary",
     "naive-init": "naive-init",
+    "paper-growth": "paper-growth",
 }
 VARIANTS = (*ABLATION_OF, "isolated", "cpg-rbf")
 METRICS = (

@@ -78,7 +78,7 @@ def test_growth_from_a_later_skill_enters_and_cycles_the_new_ring():
         net = chain([0], seed=1)
         net.reset(TEMPLATES[0])
         leads(net, TEMPLATES[1], 100)
-        learner = GollumLearner(net, LearnerConfig(transfer=transfer), seed=0)
+        learner = GollumLearner(net, LearnerConfig(transfer=transfer, growth_patience=1), seed=0)
         learner.begin_episode(new)
         for _ in range(30):
             learner.act(new)

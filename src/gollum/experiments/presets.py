@@ -14,7 +14,10 @@ paper's ablations, as run configurations.
 
 Ablations (paper): ``no-neurogenesis`` (one subnetwork forever),
 ``no-supplementary`` (W_PM never learned), ``naive-init`` (new subnetworks
-copy the first one instead of the previously active one).
+copy the first one instead of the previously active one); ``paper-growth``
+is the paper's growth rule (value AND observation mismatch, at once, always
+copying the previously active skill) in place of this project's
+(docs/learning.md).
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ from dataclasses import replace
 from typing import Any
 
 from gollum.envs.conditions import PRESETS, Schedule
-from gollum.learning.config import LearnerConfig
+from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.loop import RunConfig
 from gollum.network import NetworkConfig
 from gollum.rewards import RewardName
@@ -35,6 +38,7 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "no-neurogenesis": {"neurogenesis": False},
     "no-supplementary": {"supplementary": False},
     "naive-init": {"transfer": "first"},
+    "paper-growth": {**PAPER_GROWTH, "transfer": "previous"},
 }
 
 

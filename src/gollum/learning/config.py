@@ -7,6 +7,9 @@ from typing import Any
 
 from gollum.rewards import ReturnMode, RewardName
 
+PAPER_GROWTH: dict[str, Any] = {"growth": "paper", "growth_patience": 1}
+"""The growth constants of the paper (and of configs from before the novelty rule)."""
+
 
 @dataclass(frozen=True)
 class LearnerConfig:
@@ -50,9 +53,21 @@ class LearnerConfig:
         observation_lr: lr of W_O (MSE to FB).
         mismatch_floor: floor of the mismatch thresholds (the authors' code: 0.01).
         neurogenesis: grow new subnetworks (ablation: False).
+        growth: when to grow. ``paper``: the value AND the observation
+            mismatch (paper §Neurogenesis); ``novelty``: the observation
+            mismatches and the feedback is outside every subnetwork's
+            template band (no skill has met it), whatever the value says
+            (docs/learning.md: a weak skill's value never mismatches, so the
+            paper's rule lets it be retrained on a conflicting condition).
+        growth_patience: episodes in a row that must ask for growth before a
+            subnetwork grows (1: the paper, at once; 2: a one-episode
+            transient after a skill switch grows nothing).
         supplementary: learn the cross-subnetwork W_PM (ablation: False).
         transfer: ``previous`` (copy the previously active subnetwork, direct
-            transfer) or ``first`` (naive initialisation: copy subnetwork 0).
+            transfer), ``first`` (naive initialisation: copy subnetwork 0) or
+            ``helpful`` (copy the previously active one if it still earned a
+            positive reward on the episode that asked for growth, else start
+            blank: a gait walking the wrong way is a worse start than standing).
         reset_each_episode: reset (warm up) the network at each episode start.
         max_subnetworks: growth stops here.
     """
@@ -84,8 +99,10 @@ class LearnerConfig:
     observation_lr: float = 1.0
     mismatch_floor: float = 0.01
     neurogenesis: bool = True
+    growth: str = "novelty"
+    growth_patience: int = 2
     supplementary: bool = True
-    transfer: str = "previous"
+    transfer: str = "helpful"
     reset_each_episode: bool = False
     max_subnetworks: int = 64
 
@@ -94,7 +111,7 @@ class LearnerConfig:
             "steps_per_episode replay horizon primary_lr primary_sigma supplementary_lr "
             "supplementary_sigma step_scale sigma_step_scale step_clip supplementary_step_clip "
             "advantage_clip "
-            "value_lr value_iterations bound_lr observation_lr max_subnetworks"
+            "value_lr value_iterations bound_lr observation_lr max_subnetworks growth_patience"
         ).split()
         for name in positive:
             if not getattr(self, name) > 0:
@@ -114,9 +131,14 @@ class LearnerConfig:
             raise ValueError(f"LearnerConfig.return_mode unknown: {self.return_mode!r}")
         if self.reward not in ("speed", "cot"):
             raise ValueError(f"LearnerConfig.reward must be 'speed' or 'cot', got {self.reward!r}")
-        if self.transfer not in ("previous", "first"):
+        if self.growth not in ("paper", "novelty"):
             raise ValueError(
-                f"LearnerConfig.transfer must be 'previous' or 'first', got {self.transfer!r}"
+                f"LearnerConfig.growth must be 'paper' or 'novelty', got {self.growth!r}"
+            )
+        if self.transfer not in ("previous", "first", "helpful"):
+            raise ValueError(
+                "LearnerConfig.transfer must be 'previous', 'first' or 'helpful', "
+                f"got {self.transfer!r}"
             )
         if not 0 <= self.negative_advantage_scale <= 1:
             raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")

@@ -32,7 +32,7 @@ from gollum.learning import critics
 from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution, supplementary_contribution
 from gollum.learning.health import RingHealth
-from gollum.learning.neurogenesis import Decision, decide
+from gollum.learning.neurogenesis import BLANK, Decision, decide
 from gollum.learning.pgpe import PGPE, Sample
 from gollum.learning.replay import Episode, Replay
 from gollum.network import gradients
@@ -87,6 +87,7 @@ class GollumLearner:
             c.supplementary_sigma_max,
         )
         self.episode = 0
+        self.pending = 0  # consecutive episodes that asked for growth so far
         self.health = RingHealth(network)
         self._trace: dict[str, list[Any]] | None = None
         self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
@@ -154,16 +155,30 @@ class GollumLearner:
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
-        decision = decide(self.net, episode, self._returns(episode), active, self.config)
+        asked = decide(self.net, episode, self._returns(episode), active, self.config)
+        decision = self._patient(asked)
         record = self._record(episode, active, decision)
         record.update(health)
         if decision.kind == "grow":
             self._grow(decision.subnetwork, episode)
-        else:
+        elif asked.kind != "grow":  # waiting to grow, no skill learns the foreign episode
             self._finite_update(episode)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
         self.episode += 1
         return record
+
+    def _patient(self, decision: Decision) -> Decision:
+        """Grow only once ``growth_patience`` episodes in a row asked for it
+        (a one-episode transient after a skill switch is not a new condition);
+        while it waits, no update is made (:meth:`end_episode`)."""
+        if decision.kind != "grow":
+            self.pending = 0
+            return decision
+        self.pending += 1
+        if self.pending < self.config.growth_patience:
+            return Decision("none", decision.subnetwork, decision.mismatch)
+        self.pending = 0
+        return decision
 
     # ------------------------------------------------------------ learning
     def _returns(self, e: Episode) -> np.ndarray:
@@ -260,10 +275,18 @@ class GollumLearner:
         self.net.params.W_PM[:] = self.theta_PM
 
     def _grow(self, source: int, newest: Episode) -> None:
-        """Add a subnetwork copied from ``source`` with the current template."""
+        """Add a subnetwork copied from ``source`` (or, from :data:`BLANK`, a
+        copy of the active one with its motor weights, value and
+        supplementary links cleared: a skill learning from standing) with the
+        current template."""
         c, net = self.config, self.net
-        new = net.grow(source)
+        active = int(primary_contribution(newest.B).mean(axis=0).argmax())
+        new = net.grow(active if source == BLANK else source)
         rows = net.structure.neurons(new)
+        if source == BLANK:
+            p = net.params
+            p.W_M[rows] = p.W_V[rows] = 0.0
+            p.W_PM[rows, : rows.start] = p.W_PM[: rows.start, rows] = 0.0
         net.params.W_O[rows] = newest.FB.mean(axis=0)
         net.params.W_Od[rows] = 1.0
         net.params.W_Vd[rows] = 1.0
@@ -289,6 +312,7 @@ class GollumLearner:
             "sigma_M": self.sigma_M,
             "sigma_PM": self.sigma_PM,
             "episode": np.array(self.episode),
+            "pending": np.array(self.pending),
             "rng": np.array(json.dumps(self.rng.bit_generator.state)),
             "replay_size": np.array(len(self.replay)),
         }
@@ -304,6 +328,7 @@ class GollumLearner:
         self.sigma_M = np.array(a["sigma_M"])
         self.sigma_PM = np.array(a["sigma_PM"])
         self.episode = int(a["episode"])
+        self.pending = int(a.get("pending", 0))  # absent in checkpoints of before it
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
         self.health.load_state_arrays({k[7:]: v for k, v in a.items() if k.startswith("health/")})
         self.replay = Replay(self.config.replay)

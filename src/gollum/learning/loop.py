@@ -28,7 +28,7 @@ from gollum.atomic import write_npz
 from gollum.envs import make_env
 from gollum.envs.conditions import Condition, Schedule
 from gollum.envs.morf import constants as morf
-from gollum.learning.config import LearnerConfig
+from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.evaluate import (
     EVALUATION,
     EVALUATION_STEPS,
@@ -124,7 +124,8 @@ class RunConfig:
         net["constants"] = NeuronConstants(**net["constants"])
         return cls(
             schedule=Schedule(changes, int(d["schedule"]["episodes"])),
-            learner=LearnerConfig.from_dict(d["learner"]),
+            # a config from before the novelty rule ran the paper's: resume it so
+            learner=LearnerConfig.from_dict({**PAPER_GROWTH, **d["learner"]}),
             network=NetworkConfig(**net),
             seed=int(d["seed"]),
             env_id=d["env_id"],

@@ -31,6 +31,8 @@ from gollum.network.control import GollumNetwork, winner
 from gollum.network.layers import sigmoid
 
 Kind = Literal["none", "reuse", "grow"]
+BLANK = -1
+"""The source of a skill grown blank (no transfer)."""
 
 
 @dataclass(frozen=True)
@@ -50,7 +52,8 @@ class Mismatch:
 
 @dataclass(frozen=True)
 class Decision:
-    """What neurogenesis did: nothing, reuse subnetwork k, or grow from k."""
+    """What neurogenesis did: nothing, reuse subnetwork k, or grow from k
+    (:data:`BLANK`: a blank skill)."""
 
     kind: Kind
     subnetwork: int
@@ -94,21 +97,47 @@ def preferred_subnetwork(net: GollumNetwork, fb: np.ndarray) -> int:
     return winner(sigmoid(net.params.W_Ip @ fb + net.params.b_Ip), net.n_subnetworks)
 
 
+def holders(net: GollumNetwork, fb: np.ndarray, floor: float) -> np.ndarray:
+    """Per subnetwork, whether its template holds ``fb`` inside its band, (K,)."""
+    o, band = templates(net)
+    return np.all(np.abs(fb - o) <= np.maximum(band, floor), axis=1)
+
+
 def decide(
     net: GollumNetwork, episode: Episode, r: np.ndarray, active: int, cfg: LearnerConfig
 ) -> Decision:
     """Nothing, reuse, or grow (see the module docstring)."""
     test = mismatch(net, episode, r, cfg)
+    if cfg.growth == "novelty":
+        if not (cfg.neurogenesis and test.observation):
+            return Decision("none", active, test)
+        fb = np.median(episode.FB, axis=0)  # robust to the step the env changed on
+        held = holders(net, fb, cfg.mismatch_floor)
+        if held.any():
+            best = preferred_subnetwork(net, fb)
+            best = best if held[best] else int(np.flatnonzero(held)[0])
+            return Decision("reuse" if best != active else "none", best, test)
+        return _grow(net, active, test, cfg, episode)
     if not (cfg.neurogenesis and test.both):
         return Decision("none", active, test)
     fb = episode.FB.mean(axis=0)
     best = preferred_subnetwork(net, fb)
-    o, band = templates(net)
-    if best != active and np.all(
-        np.abs(fb - o[best]) <= np.maximum(band[best], cfg.mismatch_floor)
-    ):
+    if best != active and holders(net, fb, cfg.mismatch_floor)[best]:
         return Decision("reuse", best, test)
+    return _grow(net, active, test, cfg, episode)
+
+
+def _grow(
+    net: GollumNetwork, active: int, test: Mismatch, cfg: LearnerConfig, episode: Episode
+) -> Decision:
+    """Grow, room permitting, from the previously active subnetwork
+    (``previous``), the first (``first``), or (``helpful``) the previously
+    active one if it still earned a positive reward on this episode, else
+    from a blank skill (:data:`BLANK`: zero motor weights, standing)."""
     if net.n_subnetworks >= cfg.max_subnetworks:
         return Decision("none", active, test)
-    source = active if cfg.transfer == "previous" else 0
-    return Decision("grow", source, test)
+    if cfg.transfer == "first":
+        return Decision("grow", 0, test)
+    if cfg.transfer == "helpful" and float(np.mean(episode.r)) <= 0:
+        return Decision("grow", BLANK, test)
+    return Decision("grow", active, test)
