@@ -281,3 +281,25 @@ def test_set_reaches_the_network_and_a_config_repeats_a_run(tmp_path):
     assert (
         main(["learn", "--episodes", "2", "--set", "no_such=1", "--out", str(tmp_path / "x")]) == 2
     )
+
+
+def test_tensorboard_gets_every_record_field_as_scalars(tmp_path):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    from gollum.runs import Records
+
+    run = tmp_path / "run"
+    assert (
+        main(["learn", "--episodes", "4", "--out", str(run), "--tensorboard", str(tmp_path / "tb")])
+        == 0
+    )
+    logs = list((tmp_path / "tb").iterdir())
+    assert [p.name for p in logs] == ["run"]
+    events = EventAccumulator(str(logs[0]))
+    events.Reload()
+    tags = events.Tags()["scalars"]
+    assert {"learn/speed_cm_s", "growth/value_gap", "contrib/primary/0"} <= set(tags)
+    speed = [e.value for e in events.Scalars("learn/speed_cm_s")]
+    assert [e.step for e in events.Scalars("learn/speed_cm_s")] == [0, 1, 2, 3]
+    expected = Records.load(run).column("learn/speed_cm_s")
+    assert speed == pytest.approx(expected, rel=1e-6)

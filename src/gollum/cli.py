@@ -110,7 +110,7 @@ def _learn(args: argparse.Namespace) -> int:
         else Path(args.runs)
         / run_dir_name("learn", condition.label.replace(" ", "_"), args.seed, stamp())
     )
-    run_one(config, directory)
+    run_one(config, directory, tensorboard=Path(args.tensorboard) if args.tensorboard else None)
     print(f"run: {directory}\nreport: {directory / 'report.html'}")
     return 0
 
@@ -127,6 +127,7 @@ def _experiment(args: argparse.Namespace) -> int:
         args.episodes,
         record_activity=args.record_activity,
         scale=args.scale,
+        tensorboard=args.tensorboard,
         **_configs(args.set),
     )
     print(f"experiment: {path}")
@@ -137,7 +138,16 @@ def _resume(args: argparse.Namespace) -> int:
     from gollum.learning.loop import resume
     from gollum.viz.report import write_report
 
-    run = resume(args.run_dir)
+    log = None
+    if args.tensorboard:
+        from gollum.tensorboard import TensorBoard
+
+        log = TensorBoard(Path(args.tensorboard) / Path(args.run_dir).resolve().name)
+    try:
+        run = resume(args.run_dir, on_record=log)
+    finally:
+        if log is not None:
+            log.close()
     print(f"resumed to episode {run.episode}; report: {write_report(args.run_dir)}")
     return 0
 
@@ -355,6 +365,14 @@ def build_parser() -> argparse.ArgumentParser:
             help="commanded direction: walk forward or backward, turn left or right",
         )
 
+    def tensorboard_arg(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--tensorboard",
+            metavar="DIR",
+            help="also log every record field as TensorBoard scalars, one event file per run "
+            "in DIR/<run name> (needs the tensorboard extra)",
+        )
+
     def set_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--set",
@@ -370,6 +388,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
 
     p = cmd("learn", _learn, "one learning run on a chosen condition")
+    tensorboard_arg(p)
     condition_args(p)
     p.add_argument("--reward", choices=("speed", "cot"), default="speed")
     p.add_argument("--episodes", type=int, default=200)
@@ -389,6 +408,7 @@ def build_parser() -> argparse.ArgumentParser:
     set_arg(p)
 
     p = cmd("experiment", _experiment, "one of the paper's experiments, over seeds")
+    tensorboard_arg(p)
     p.add_argument("name", choices=EXPERIMENTS)
     p.add_argument("--ablation", choices=list(ABLATIONS), default="none")
     p.add_argument("--seeds", type=int, default=1)
@@ -434,6 +454,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", required=True, help="A:B, e.g. 150:152")
 
     p = cmd("resume", _resume, "continue an interrupted run from its checkpoint")
+    tensorboard_arg(p)
     p.add_argument("run_dir")
 
     p = cmd("report", _report, "write summary, figures and report.html of a run or experiment")

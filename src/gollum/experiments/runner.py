@@ -35,16 +35,28 @@ def run_dir_name(experiment: str, variant: str, seed: int, when: str) -> str:
     return f"{experiment}__{variant}__{seed}__{when}"
 
 
-def run_one(config: RunConfig, directory: Path, progress: bool = True) -> Path:
-    """Learn one run and write its summary, figures and report."""
-    learn(config, directory, progress=progress)
+def run_one(
+    config: RunConfig, directory: Path, progress: bool = True, tensorboard: Path | None = None
+) -> Path:
+    """Learn one run and write its summary, figures and report (and its
+    records as TensorBoard scalars in ``tensorboard/<run name>``)."""
+    log = None
+    if tensorboard is not None:
+        from gollum.tensorboard import TensorBoard
+
+        log = TensorBoard(Path(tensorboard) / directory.name)
+    try:
+        learn(config, directory, progress=progress, on_record=log)
+    finally:
+        if log is not None:
+            log.close()
     write_report(directory)
     return directory
 
 
-def _worker(args: tuple[RunConfig, str]) -> str:
-    config, directory = args
-    run_one(config, Path(directory), progress=False)
+def _worker(args: tuple[RunConfig, str, str | None]) -> str:
+    config, directory, tensorboard = args
+    run_one(config, Path(directory), False, Path(tensorboard) if tensorboard else None)
     return directory
 
 
@@ -76,10 +88,12 @@ def run_experiment(
     root: str | Path = "runs",
     episodes: int | None = None,
     first_seed: int = 0,
+    tensorboard: str | Path | None = None,
     **config: Any,  # noqa: ANN401
 ) -> Path:
     """Run ``seeds`` seeds of an experiment variant; return its directory
-    (the run directory for one seed, else the parent with the aggregate)."""
+    (the run directory for one seed, else the parent with the aggregate);
+    ``tensorboard``: a folder for every run's TensorBoard event file."""
     if seeds < 1 or workers < 1:
         raise ValueError("seeds and workers must be >= 1")
     when = stamp()
@@ -89,11 +103,16 @@ def run_experiment(
     ]
     root = Path(root)
     if seeds == 1:
-        return run_one(configs[0], root / run_dir_name(experiment, ablation, first_seed, when))
+        tb = Path(tensorboard) if tensorboard else None
+        return run_one(
+            configs[0], root / run_dir_name(experiment, ablation, first_seed, when), True, tb
+        )
     parent = root / f"{experiment}__{ablation}__{when}"
     dirs = [parent / run_dir_name(experiment, ablation, c.seed, when) for c in configs]
     with Pool(min(workers, seeds), initializer=die_with_parent) as pool:
-        pending = pool.map_async(_worker, [(c, str(d)) for c, d in zip(configs, dirs, strict=True)])
+        tb = str(tensorboard) if tensorboard else None
+        jobs = [(c, str(d), tb) for c, d in zip(configs, dirs, strict=True)]
+        pending = pool.map_async(_worker, jobs)
         _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
         pending.get()
     aggregate(parent)

@@ -388,20 +388,30 @@ def advance(
     return run
 
 
-def learn(config: RunConfig, directory: str | Path, progress: bool = True) -> Run:
+def learn(
+    config: RunConfig,
+    directory: str | Path,
+    progress: bool = True,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+) -> Run:
     """A whole run from scratch (see the module docstring); the directory is
-    released at the end."""
+    released at the end. ``on_record`` sees every record (e.g.
+    :class:`gollum.tensorboard.TensorBoard`)."""
     run = start(config, directory)
     try:
-        return advance(run, progress=progress)
+        return advance(run, progress=progress, on_record=on_record)
     finally:
         run.close()
 
 
-def resume(directory: str | Path, progress: bool = True) -> Run:
+def resume(
+    directory: str | Path,
+    progress: bool = True,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+) -> Run:
     """Continue the run in ``directory`` from its last checkpoint to its end."""
     run = reopen(directory)
     try:
-        return advance(run, progress=progress)
+        return advance(run, progress=progress, on_record=on_record)
     finally:
         run.close()

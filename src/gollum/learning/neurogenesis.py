@@ -1,6 +1,7 @@
-"""Subnetwork neurogenesis (paper §Subnetwork Neurogenesis).
+"""Subnetwork neurogenesis (paper §Subnetwork Neurogenesis), and the growth
+rule this project uses by default.
 
-A new condition is detected when BOTH
+The paper's rule (``growth="paper"``): a new condition is detected when BOTH
   - the value falls below its lower bound: mean_t(R − V) < −max(mean_t V_δ, floor), and
   - some sensor leaves its band: mean_t |FB_i − O_i| > max(mean_t O_δi, floor),
 on the newest episode's settled steps (those on which the ring runs in the
@@ -15,6 +16,20 @@ of I': :mod:`gollum.network.structure`) and nothing grows. Only if the
 active skill still mismatches is a new subnetwork grown, copied from the
 previously active one (direct transfer) or from the first (naive
 initialisation, an ablation: the structure is the same either way).
+
+The default rule (``growth="novelty"``, measured in docs/learning.md): the
+observation mismatch as above, and then the episode's median feedback is
+held by some subnetwork's template (reuse it, or nothing if it is the
+active one) or by none — a condition no skill has met, and a subnetwork
+grows whatever the value says. The paper's value test cannot see a conflict
+when the I layer sends a new condition to a weak skill (its V − V_δ is near
+zero, so no reward is "too low"), and that skill is then retrained on the
+conflicting condition. With ``transfer="helpful"`` the new subnetwork copies
+the previously active one only if it still earned a positive reward on the
+episode; otherwise it starts blank (:data:`BLANK`), standing, since a gait
+walking the wrong way is a worse start than none. The learner grows only
+after ``growth_patience`` episodes in a row asked for it
+(:class:`gollum.learning.learner.GollumLearner`).
 """
 
 from __future__ import annotations
