@@ -110,8 +110,8 @@ def run_experiment(
     parent = root / f"{experiment}__{ablation}__{when}"
     dirs = [parent / run_dir_name(experiment, ablation, c.seed, when) for c in configs]
     with Pool(min(workers, seeds), initializer=die_with_parent) as pool:
-        tb = str(tensorboard) if tensorboard else None
-        jobs = [(c, str(d), tb) for c, d in zip(configs, dirs, strict=True)]
+        log_dir = str(tensorboard) if tensorboard else None
+        jobs = [(c, str(d), log_dir) for c, d in zip(configs, dirs, strict=True)]
         pending = pool.map_async(_worker, jobs)
         _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
         pending.get()
