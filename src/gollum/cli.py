@@ -128,6 +128,9 @@ def _experiment(args: argparse.Namespace) -> int:
         record_activity=args.record_activity,
         scale=args.scale,
         tensorboard=args.tensorboard,
+        backend=args.backend,
+        address=args.address,
+        out=args.out,
         **_configs(args.set),
     )
     print(f"experiment: {path}")
@@ -409,6 +412,18 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("experiment", _experiment, "one of the paper's experiments, over seeds")
     tensorboard_arg(p)
+    p.add_argument(
+        "--backend",
+        choices=("local", "ray"),
+        default="local",
+        help="local: a process pool (default); ray: one Ray task per run (the ray extra)",
+    )
+    p.add_argument("--address", help="with --backend ray: an existing Ray cluster's address")
+    p.add_argument(
+        "--out",
+        help="experiment directory; given again after a stop, finished runs are kept and "
+        "started ones resume (default: RUNS/<experiment>__<ablation>__<time>)",
+    )
     p.add_argument("name", choices=EXPERIMENTS)
     p.add_argument("--ablation", choices=list(ABLATIONS), default="none")
     p.add_argument("--seeds", type=int, default=1)

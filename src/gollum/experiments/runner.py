@@ -19,8 +19,8 @@ import numpy as np
 
 from gollum.experiments.presets import default_config
 from gollum.experiments.summary import summarise
-from gollum.learning.loop import RunConfig, learn
-from gollum.runs import Records, die_with_parent, read_config
+from gollum.learning.loop import RunConfig, learn, resume
+from gollum.runs import CHECKPOINT, NETWORK, Records, die_with_parent, read_config
 from gollum.viz.plots import learning_curves
 from gollum.viz.report import write_report
 
@@ -38,15 +38,22 @@ def run_dir_name(experiment: str, variant: str, seed: int, when: str) -> str:
 def run_one(
     config: RunConfig, directory: Path, progress: bool = True, tensorboard: Path | None = None
 ) -> Path:
-    """Learn one run and write its summary, figures and report (and its
-    records as TensorBoard scalars in ``tensorboard/<run name>``)."""
+    """Learn one run — or, in a directory that holds one, finish it: a
+    finished run is left as it is, a started one resumes from its checkpoint
+    — and write its summary, figures and report (and its records as
+    TensorBoard scalars in ``tensorboard/<run name>``)."""
+    if (directory / NETWORK).exists():
+        return directory
     log = None
     if tensorboard is not None:
         from gollum.tensorboard import TensorBoard
 
         log = TensorBoard(Path(tensorboard) / directory.name)
     try:
-        learn(config, directory, progress=progress, on_record=log)
+        if (directory / CHECKPOINT).exists():
+            resume(directory, progress=progress, on_record=log)
+        else:
+            learn(config, directory, progress=progress, on_record=log)
     finally:
         if log is not None:
             log.close()
@@ -54,10 +61,80 @@ def run_one(
     return directory
 
 
-def _worker(args: tuple[RunConfig, str, str | None]) -> str:
-    config, directory, tensorboard = args
+Job = tuple[RunConfig, str, str | None]
+
+
+def _worker(job: Job) -> str:
+    config, directory, tensorboard = job
     run_one(config, Path(directory), False, Path(tensorboard) if tensorboard else None)
     return directory
+
+
+BACKENDS = ("local", "ray")
+
+
+def run_all(
+    jobs: list[Job], workers: int, backend: str = "local", address: str | None = None
+) -> Any:  # noqa: ANN401
+    """Start ``jobs`` on a local process pool or on Ray; a handle with
+    ``ready()``, ``wait(seconds)`` and ``get()``."""
+    if backend == "local":
+        return _Local(jobs, workers)
+    if backend == "ray":
+        return _Ray(jobs, workers, address)
+    raise ValueError(f"unknown backend {backend!r}; choose one of {list(BACKENDS)}")
+
+
+class _Local:
+    """The process pool (one worker per core by default)."""
+
+    def __init__(self, jobs: list[Job], workers: int) -> None:
+        self.pool = Pool(min(workers, len(jobs)), initializer=die_with_parent)
+        self.pending = self.pool.map_async(_worker, jobs)
+
+    def ready(self) -> bool:
+        return self.pending.ready()
+
+    def wait(self, seconds: float) -> None:
+        self.pending.wait(seconds)
+
+    def get(self) -> list[str]:
+        try:
+            return self.pending.get()
+        finally:
+            self.pool.close()
+            self.pool.join()
+
+
+class _Ray:
+    """One Ray task per run: a local Ray with ``workers`` CPUs, or the cluster
+    at ``address`` (run directories must then be on storage every node sees)."""
+
+    def __init__(self, jobs: list[Job], workers: int, address: str | None) -> None:
+        try:
+            import ray
+        except ImportError:
+            raise RuntimeError(
+                "--backend ray needs the ray extra: pip install 'gollum-locomotion[ray]'"
+            ) from None
+        self.ray = ray
+        if not ray.is_initialized():
+            if address:
+                ray.init(address=address, log_to_driver=False)
+            else:
+                ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+        task = ray.remote(num_cpus=1)(_worker)
+        self.refs = [task.remote(job) for job in jobs]
+
+    def ready(self) -> bool:
+        done, _ = self.ray.wait(self.refs, num_returns=len(self.refs), timeout=0)
+        return len(done) == len(self.refs)
+
+    def wait(self, seconds: float) -> None:
+        self.ray.wait(self.refs, num_returns=len(self.refs), timeout=seconds)
+
+    def get(self) -> list[str]:
+        return self.ray.get(self.refs)
 
 
 def _watch(dirs: list[Path], total: int, pending: Any) -> None:  # noqa: ANN401
@@ -89,32 +166,40 @@ def run_experiment(
     episodes: int | None = None,
     first_seed: int = 0,
     tensorboard: str | Path | None = None,
+    backend: str = "local",
+    address: str | None = None,
+    out: str | Path | None = None,
     **config: Any,  # noqa: ANN401
 ) -> Path:
     """Run ``seeds`` seeds of an experiment variant; return its directory
-    (the run directory for one seed, else the parent with the aggregate);
-    ``tensorboard``: a folder for every run's TensorBoard event file."""
+    (the run directory for one seed, else the parent with the aggregate).
+
+    ``backend``: ``local`` (a process pool of ``workers``) or ``ray`` (a local
+    Ray with ``workers`` CPUs, or the cluster at ``address``); the runs are
+    the same either way. ``out``: the experiment directory (default
+    ``root/{experiment}__{ablation}__{time}``); given again after a stop, the
+    sweep goes on: finished runs are kept, started ones resume from their
+    checkpoints. ``tensorboard``: a folder for every run's event file.
+    """
     if seeds < 1 or workers < 1:
         raise ValueError("seeds and workers must be >= 1")
-    when = stamp()
+    when = Path(out).name.split("__")[-1] if out else stamp()
     configs = [
         default_config(experiment, ablation, s, episodes, **config)
         for s in range(first_seed, first_seed + seeds)
     ]
     root = Path(root)
-    if seeds == 1:
-        tb = Path(tensorboard) if tensorboard else None
-        return run_one(
-            configs[0], root / run_dir_name(experiment, ablation, first_seed, when), True, tb
-        )
-    parent = root / f"{experiment}__{ablation}__{when}"
+    if seeds == 1 and backend == "local" and out is None:
+        log = Path(tensorboard) if tensorboard else None
+        directory = root / run_dir_name(experiment, ablation, first_seed, when)
+        return run_one(configs[0], directory, True, log)
+    parent = Path(out) if out else root / f"{experiment}__{ablation}__{when}"
     dirs = [parent / run_dir_name(experiment, ablation, c.seed, when) for c in configs]
-    with Pool(min(workers, seeds), initializer=die_with_parent) as pool:
-        log_dir = str(tensorboard) if tensorboard else None
-        jobs = [(c, str(d), log_dir) for c, d in zip(configs, dirs, strict=True)]
-        pending = pool.map_async(_worker, jobs)
-        _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
-        pending.get()
+    log_dir = str(tensorboard) if tensorboard else None
+    jobs = [(c, str(d), log_dir) for c, d in zip(configs, dirs, strict=True)]
+    pending = run_all(jobs, workers, backend, address)
+    _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
+    pending.get()
     aggregate(parent)
     return parent
 

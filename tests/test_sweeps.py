@@ -1,0 +1,46 @@
+"""Sweeps over seeds: the local pool and Ray give the same runs, and a
+stopped sweep given its directory again keeps what finished and resumes the rest."""
+
+from gollum.experiments.presets import default_config
+from gollum.experiments.runner import run_experiment
+from gollum.faults import records_without_times
+from gollum.learning.loop import advance, start
+from gollum.runs import NETWORK
+
+EPISODES = 6
+
+
+def _seed_dirs(parent):
+    return sorted(p for p in parent.iterdir() if (p / "records.csv").exists())
+
+
+def test_ray_gives_the_runs_of_the_local_pool(tmp_path):
+    import ray  # the ray extra, which `make test` installs
+
+    local = run_experiment("flat", seeds=2, workers=2, episodes=EPISODES, out=tmp_path / "local")
+    try:
+        on_ray = run_experiment(
+            "flat", seeds=2, workers=2, episodes=EPISODES, out=tmp_path / "ray", backend="ray"
+        )
+    finally:
+        ray.shutdown()
+    a, b = _seed_dirs(local), _seed_dirs(on_ray)
+    assert len(a) == len(b) == 2
+    for x, y in zip(a, b, strict=True):
+        assert records_without_times(x) == records_without_times(y)
+
+
+def test_a_stopped_sweep_keeps_finished_runs_and_resumes_the_others(tmp_path):
+    parent = tmp_path / "flat__none__sweep"
+    whole = run_experiment("flat", seeds=3, workers=2, episodes=EPISODES, out=tmp_path / "whole")
+    # the state a stop leaves: seed 0 finished, seed 1 half-way, seed 2 not started
+    run_experiment("flat", seeds=1, workers=1, episodes=EPISODES, out=parent)
+    done = _seed_dirs(parent)[0]
+    finished_at = (done / NETWORK).stat().st_mtime_ns
+    half = start(default_config("flat", seed=1, episodes=EPISODES), parent / "flat__none__1__sweep")
+    advance(half, until=3, progress=False)
+    half.close()
+    run_experiment("flat", seeds=3, workers=2, episodes=EPISODES, out=parent)
+    assert (done / NETWORK).stat().st_mtime_ns == finished_at, "a finished run was redone"
+    for x, y in zip(_seed_dirs(whole), _seed_dirs(parent), strict=True):
+        assert records_without_times(x) == records_without_times(y)
