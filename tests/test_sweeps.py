@@ -1,6 +1,9 @@
 """Sweeps over seeds: the local pool and Ray give the same runs, and a
 stopped sweep given its directory again keeps what finished and resumes the rest."""
 
+import json
+
+from gollum.experiments.compare import run_comparison
 from gollum.experiments.presets import default_config
 from gollum.experiments.runner import run_experiment
 from gollum.faults import records_without_times
@@ -14,20 +17,26 @@ def _seed_dirs(parent):
     return sorted(p for p in parent.iterdir() if (p / "records.csv").exists())
 
 
-def test_ray_gives_the_runs_of_the_local_pool(tmp_path):
+def test_ray_gives_the_runs_and_comparisons_of_the_local_pool(tmp_path):
     import ray  # the ray extra, which `make test` installs
 
-    local = run_experiment("flat", seeds=2, workers=2, episodes=EPISODES, out=tmp_path / "local")
-    try:
-        on_ray = run_experiment(
-            "flat", seeds=2, workers=2, episodes=EPISODES, out=tmp_path / "ray", backend="ray"
+    def sweep(backend):
+        parent = run_experiment(
+            "flat", seeds=2, workers=2, episodes=EPISODES, out=tmp_path / backend, backend=backend
         )
+        out = tmp_path / f"compare_{backend}.json"
+        run_comparison(("gollum", "cpg-rbf"), 2, 10, 2, out, backend=backend)
+        return _seed_dirs(parent), json.loads(out.read_text())["curves"]
+
+    local_runs, local_curves = sweep("local")
+    try:
+        ray_runs, ray_curves = sweep("ray")
     finally:
         ray.shutdown()
-    a, b = _seed_dirs(local), _seed_dirs(on_ray)
-    assert len(a) == len(b) == 2
-    for x, y in zip(a, b, strict=True):
+    assert len(local_runs) == len(ray_runs) == 2
+    for x, y in zip(local_runs, ray_runs, strict=True):
         assert records_without_times(x) == records_without_times(y)
+    assert local_curves == ray_curves
 
 
 def test_a_stopped_sweep_keeps_finished_runs_and_resumes_the_others(tmp_path):

@@ -296,6 +296,8 @@ def _compare(args: argparse.Namespace) -> int:
         args.workers,
         Path(args.out),
         settings=settings,
+        backend=args.backend,
+        address=args.address,
     )
     print(f"{'method':10s} {'episode 100':>22s} {'episode 200':>22s}  (cm/s, mean [min, max])")
     for m, row in result["speed_cm_s"].items():
@@ -313,7 +315,13 @@ def _tune(args: argparse.Namespace) -> int:
 
     seeds = tuple(int(x) for x in args.seeds.split(","))
     result = tune(
-        tuple(args.methods.split(",")), seeds, args.episodes, args.workers, Path(args.out)
+        tuple(args.methods.split(",")),
+        seeds,
+        args.episodes,
+        args.workers,
+        Path(args.out),
+        args.backend,
+        args.address,
     )
     print(table(result))
     print(f"written: {args.out}")
@@ -368,6 +376,15 @@ def build_parser() -> argparse.ArgumentParser:
             help="commanded direction: walk forward or backward, turn left or right",
         )
 
+    def backend_args(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--backend",
+            choices=("local", "ray"),
+            default="local",
+            help="local: a process pool (default); ray: one Ray task per run (the ray extra)",
+        )
+        p.add_argument("--address", help="with --backend ray: an existing Ray cluster's address")
+
     def tensorboard_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--tensorboard",
@@ -412,13 +429,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("experiment", _experiment, "one of the paper's experiments, over seeds")
     tensorboard_arg(p)
-    p.add_argument(
-        "--backend",
-        choices=("local", "ray"),
-        default="local",
-        help="local: a process pool (default); ray: one Ray task per run (the ray extra)",
-    )
-    p.add_argument("--address", help="with --backend ray: an existing Ray cluster's address")
+    backend_args(p)
     p.add_argument(
         "--out",
         help="experiment directory; given again after a stop, finished runs are kept and "
@@ -448,6 +459,7 @@ def build_parser() -> argparse.ArgumentParser:
     set_arg(p)
 
     p = cmd("compare", _compare, "GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ (flat floor)")
+    backend_args(p)
     p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=200)
@@ -458,6 +470,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
 
     p = cmd("tune", _tune, "the same small grid search for every method (flat floor)")
+    backend_args(p)
     p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
     p.add_argument("--seeds", default="100,101", help="tuning seeds (not the comparison's 0…n−1)")
     p.add_argument("--episodes", type=int, default=200)

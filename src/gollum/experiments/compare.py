@@ -13,14 +13,13 @@ from __future__ import annotations
 import json
 import tempfile
 from collections.abc import Callable, Iterator
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from scipy import stats
 
-from gollum.runs import die_with_parent
+from gollum.experiments.backends import unordered
 
 METHODS = ("gollum", "cpg-rbf", "ppo", "droq")
 MARKS = (100, 200)
@@ -136,6 +135,8 @@ def run_comparison(
     out: Path,
     controllers: Path | None = None,
     settings: dict[str, dict[str, Any]] | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict[str, Any]:
     """Run every (method, seed); write ``out`` (JSON) and a figure beside it.
 
@@ -145,6 +146,7 @@ def run_comparison(
     ``settings`` (method → overrides, e.g. the ``chosen`` ones of
     :mod:`gollum.experiments.tuning`) are recorded in ``out``. With ``out``
     already holding finished seeds of other methods, those are kept.
+    ``backend``/``address``: the local pool or Ray (:mod:`gollum.experiments.backends`).
     """
     settings = settings or {}
     for m in methods:
@@ -162,15 +164,14 @@ def run_comparison(
     settings = {**kept, **settings}
     result: dict[str, Any] = {}
     announce([j[0] for j in jobs], episodes, workers)
-    with Pool(workers, initializer=die_with_parent) as pool:
-        done = pool.imap_unordered(run_job, jobs)
-        for m, s, v in progress(
-            done,
-            len(jobs),
-            lambda r: f"done: {r[0]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
-        ):
-            curves[m][s] = v
-            result = _write(curves, episodes, out, settings)  # partial results survive a stop
+    done = unordered(run_job, jobs, workers, backend, address)
+    for m, s, v in progress(
+        done,
+        len(jobs),
+        lambda r: f"done: {r[0]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
+    ):
+        curves[m][s] = v
+        result = _write(curves, episodes, out, settings)  # partial results survive a stop
     return result
 
 

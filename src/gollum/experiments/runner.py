@@ -11,16 +11,16 @@ from __future__ import annotations
 
 import json
 import time
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig, learn, resume
-from gollum.runs import CHECKPOINT, NETWORK, Records, die_with_parent, read_config
+from gollum.runs import CHECKPOINT, NETWORK, Records, read_config
 from gollum.viz.plots import learning_curves
 from gollum.viz.report import write_report
 
@@ -68,73 +68,6 @@ def _worker(job: Job) -> str:
     config, directory, tensorboard = job
     run_one(config, Path(directory), False, Path(tensorboard) if tensorboard else None)
     return directory
-
-
-BACKENDS = ("local", "ray")
-
-
-def run_all(
-    jobs: list[Job], workers: int, backend: str = "local", address: str | None = None
-) -> Any:  # noqa: ANN401
-    """Start ``jobs`` on a local process pool or on Ray; a handle with
-    ``ready()``, ``wait(seconds)`` and ``get()``."""
-    if backend == "local":
-        return _Local(jobs, workers)
-    if backend == "ray":
-        return _Ray(jobs, workers, address)
-    raise ValueError(f"unknown backend {backend!r}; choose one of {list(BACKENDS)}")
-
-
-class _Local:
-    """The process pool (one worker per core by default)."""
-
-    def __init__(self, jobs: list[Job], workers: int) -> None:
-        self.pool = Pool(min(workers, len(jobs)), initializer=die_with_parent)
-        self.pending = self.pool.map_async(_worker, jobs)
-
-    def ready(self) -> bool:
-        return self.pending.ready()
-
-    def wait(self, seconds: float) -> None:
-        self.pending.wait(seconds)
-
-    def get(self) -> list[str]:
-        try:
-            return self.pending.get()
-        finally:
-            self.pool.close()
-            self.pool.join()
-
-
-class _Ray:
-    """One Ray task per run: a local Ray with ``workers`` CPUs, or the cluster
-    at ``address`` (run directories must then be on storage every node sees)."""
-
-    def __init__(self, jobs: list[Job], workers: int, address: str | None) -> None:
-        try:
-            import ray
-        except ImportError:
-            raise RuntimeError(
-                "--backend ray needs the ray extra: pip install 'gollum-locomotion[ray]'"
-            ) from None
-        self.ray = ray
-        if not ray.is_initialized():
-            if address:
-                ray.init(address=address, log_to_driver=False)
-            else:
-                ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
-        task = ray.remote(num_cpus=1)(_worker)
-        self.refs = [task.remote(job) for job in jobs]
-
-    def ready(self) -> bool:
-        done, _ = self.ray.wait(self.refs, num_returns=len(self.refs), timeout=0)
-        return len(done) == len(self.refs)
-
-    def wait(self, seconds: float) -> None:
-        self.ray.wait(self.refs, num_returns=len(self.refs), timeout=seconds)
-
-    def get(self) -> list[str]:
-        return self.ray.get(self.refs)
 
 
 def _watch(dirs: list[Path], total: int, pending: Any) -> None:  # noqa: ANN401
@@ -197,7 +130,7 @@ def run_experiment(
     dirs = [parent / run_dir_name(experiment, ablation, c.seed, when) for c in configs]
     log_dir = str(tensorboard) if tensorboard else None
     jobs = [(c, str(d), log_dir) for c, d in zip(configs, dirs, strict=True)]
-    pending = run_all(jobs, workers, backend, address)
+    pending = start_all(_worker, jobs, workers, backend, address)
     _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
     pending.get()
     aggregate(parent)

@@ -16,14 +16,13 @@ from __future__ import annotations
 
 import itertools
 import json
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from gollum.experiments.backends import unordered
 from gollum.experiments.compare import METHODS, WINDOW, Job, announce, progress, run_job
-from gollum.runs import die_with_parent
 
 GRIDS: dict[str, dict[str | tuple[str, ...], tuple[Any, ...]]] = {
     # LearnerConfig: σ₀ (its upper bound moves with it: σ starts at the bound)
@@ -72,8 +71,11 @@ def tune(
     episodes: int = 200,
     workers: int = 1,
     out: Path = Path("runs/tune_flat.json"),
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict[str, Any]:
-    """Run the grid of every method on ``seeds``; write ``out`` after each run."""
+    """Run the grid of every method on ``seeds``; write ``out`` after each run
+    (on the local pool or Ray: :mod:`gollum.experiments.backends`)."""
     result = _load(out, episodes)
     jobs: list[Job] = []
     for m in methods:
@@ -90,16 +92,15 @@ def tune(
                 if str(s) not in t["last_speeds"]
             ]
     announce([j[0] for j in jobs], episodes, workers)
-    with Pool(workers, initializer=die_with_parent) as pool:
-        finished = pool.imap_unordered(_tuning_job, jobs)
-        for m, s, v, settings in progress(
-            finished,
-            len(jobs),
-            lambda r: f"done: {r[0]} {r[3]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
-        ):
-            trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
-            trial["last_speeds"][str(s)] = float(np.mean(v[-WINDOW:]))
-            _save(result, seeds, out)
+    finished = unordered(_tuning_job, jobs, workers, backend, address) if jobs else iter(())
+    for m, s, v, settings in progress(
+        finished,
+        len(jobs),
+        lambda r: f"done: {r[0]} {r[3]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
+    ):
+        trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
+        trial["last_speeds"][str(s)] = float(np.mean(v[-WINDOW:]))
+        _save(result, seeds, out)
     _save(result, seeds, out)
     return result
 
