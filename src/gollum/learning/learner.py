@@ -160,7 +160,7 @@ class GollumLearner:
         record = self._record(episode, active, decision)
         record.update(health)
         if decision.kind == "grow":
-            self._grow(decision.subnetwork, episode)
+            self._grow(decision.subnetwork, episode, active)
         elif asked.kind != "grow":  # waiting to grow, no skill learns the foreign episode
             self._finite_update(episode)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
@@ -274,13 +274,12 @@ class GollumLearner:
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
 
-    def _grow(self, source: int, newest: Episode) -> None:
+    def _grow(self, source: int, newest: Episode, active: int) -> None:
         """Add a subnetwork copied from ``source`` (or, from :data:`BLANK`, a
-        copy of the active one with its motor weights, value and
+        copy of the ``active`` one with its motor weights, value and
         supplementary links cleared: a skill learning from standing) with the
         current template."""
         c, net = self.config, self.net
-        active = int(primary_contribution(newest.B).mean(axis=0).argmax())
         new = net.grow(active if source == BLANK else source)
         rows = net.structure.neurons(new)
         if source == BLANK:
