@@ -11,9 +11,9 @@ the settings ``benchmarks/tune_flat.py`` chose.
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
+from gollum.experiments.backends import add_arguments
 from gollum.experiments.compare import METHODS, run_comparison
 from gollum.experiments.tuning import chosen_settings
 
@@ -24,7 +24,7 @@ def main() -> None:
     parser.add_argument("--methods", default=",".join(METHODS))
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--episodes", type=int, default=200)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    add_arguments(parser)
     parser.add_argument("--settings", type=Path, help="tune_flat.py JSON: use the chosen settings")
     args = parser.parse_args()
     settings = chosen_settings(args.settings) if args.settings else None
@@ -35,6 +35,8 @@ def main() -> None:
         args.workers,
         args.json,
         settings=settings,
+        backend=args.backend,
+        address=args.address,
     )
     print(f"{'method':10s} " + " ".join(f"{'ep ' + k:>22s}" for k in ("100", "200")))
     for m, row in result["speed_cm_s"].items():

@@ -35,7 +35,6 @@ import os
 import platform
 import time
 from dataclasses import replace
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
@@ -44,10 +43,11 @@ from scipy import stats
 
 from gollum.baselines.cpg_rbf_pibb import fine_tune
 from gollum.experiments import continual as cl
+from gollum.experiments.backends import add_arguments, unordered
 from gollum.experiments.presets import default_config
 from gollum.learning.evaluate import Evaluations, distinct_conditions
 from gollum.learning.loop import RunConfig, learn, resume
-from gollum.runs import CHECKPOINT, NETWORK, Records, die_with_parent
+from gollum.runs import CHECKPOINT, NETWORK, Records
 
 EXPERIMENTS = ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains")
 ABLATION_OF = {
@@ -236,22 +236,22 @@ def main() -> None:
     parser.add_argument("--json", type=Path, help="write results here")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--runs", type=Path, default=Path("runs/continual"))
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    add_arguments(parser)
     parser.add_argument("--scale", type=float, help="every segment this many times as long")
     parser.add_argument("--summary-only", action="store_true", help="only aggregate the runs kept")
     args = parser.parse_args()
     todo = [] if args.summary_only else jobs(args.seeds, args.runs, args.scale)
     t0 = time.perf_counter()
-    with Pool(args.workers, initializer=die_with_parent) as pool:
-        for i, (experiment, variant, seed, seconds) in enumerate(pool.imap(one_job, todo), 1):
-            eta = (time.perf_counter() - t0) / i * (len(todo) - i)
-            print(
-                f"[{i}/{len(todo)}] {experiment} {variant} seed {seed}: {seconds:.0f} s "
-                f"(ETA {eta / 60:.0f} min)",
-                flush=True,
-            )
-            if args.json and i % 10 == 0:
-                _write(args.json, summary(args.runs, args.seeds, args.scale))
+    finished = unordered(one_job, todo, args.workers, args.backend, args.address) if todo else []
+    for i, (experiment, variant, seed, seconds) in enumerate(finished, 1):
+        eta = (time.perf_counter() - t0) / i * (len(todo) - i)
+        print(
+            f"[{i}/{len(todo)}] {experiment} {variant} seed {seed}: {seconds:.0f} s "
+            f"(ETA {eta / 60:.0f} min)",
+            flush=True,
+        )
+        if args.json and i % 10 == 0:
+            _write(args.json, summary(args.runs, args.seeds, args.scale))
     result = summary(args.runs, args.seeds, args.scale)
     if args.json:
         _write(args.json, result)

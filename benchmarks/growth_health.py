@@ -29,13 +29,13 @@ import json
 import os
 import platform
 import tempfile
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from scipy import stats
 
+from gollum.experiments.backends import add_arguments, start_all
 from gollum.experiments.presets import default_config
 from gollum.learning import critics
 from gollum.learning.loop import learn
@@ -89,22 +89,29 @@ def critic_residuals() -> tuple[float, float]:
     return one, ring
 
 
+def _synthetic(job: tuple[str, dict[str, Any], int]) -> float:
+    """One seed of the synthetic supplementary task under one case."""
+    _, overrides, seed = job
+    return supplementary_task_reward(overrides, seed)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path, help="write results here")
     parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    add_arguments(parser)
     args = parser.parse_args()
     jobs = [(e, s) for e in SEQUENCES for s in range(args.seeds)]
     cases = {"on": ({}, True), "off": ({"supplementary": False}, True)}
     cases.update({"frozen_on": (FROZEN_PRIMARY, False)})
     cases["frozen_off"] = ({**FROZEN_PRIMARY, "supplementary": False}, False)
-    with Pool(args.workers) as pool:
-        runs = pool.map(one_run, jobs)
-        synth = {
-            name: pool.starmap(supplementary_task_reward, [(o, s) for s in range(6)])
-            for name, (o, _) in cases.items()
-        }
+    runs = start_all(one_run, jobs, args.workers, args.backend, args.address).get()
+    synth_jobs = [(name, o, s) for name, (o, _) in cases.items() for s in range(6)]
+    rewards = start_all(_synthetic, synth_jobs, args.workers, args.backend, args.address).get()
+    synth = {
+        name: [r for (n, _, _), r in zip(synth_jobs, rewards, strict=True) if n == name]
+        for name in cases
+    }
     result: dict[str, Any] = {k: {} for k in ("stalled_steps", "never_active", "growths")}
     print(f"{'experiment':<20} {'stalled':>8} {'never':>6} {'growths':>8}   ({args.seeds} seeds)")
     for e in SEQUENCES:

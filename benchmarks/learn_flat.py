@@ -21,12 +21,12 @@ import os
 import platform
 import tempfile
 import time
-from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
 
 from gollum.envs.conditions import PRESETS, Schedule
+from gollum.experiments.backends import add_arguments, start_all
 from gollum.learning.loop import RunConfig, run_episode, start
 from gollum.network.control import NetworkConfig
 
@@ -62,11 +62,11 @@ def main() -> None:
     parser.add_argument("--json", type=Path, help="write results here")
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--episodes", type=int, default=200)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    add_arguments(parser)
     parser.add_argument("--tau", type=float, default=NetworkConfig().tau, help="walking frequency")
     args = parser.parse_args()
-    with Pool(args.workers) as pool:
-        runs = pool.map(one_seed, [(s, args.episodes, args.tau) for s in range(args.seeds)])
+    jobs = [(s, args.episodes, args.tau) for s in range(args.seeds)]
+    runs = start_all(one_seed, jobs, args.workers, args.backend, args.address).get()
     speeds = np.array([r["speeds"] for r in runs])
     table = {}
     for mark in (m for m in MARKS if m <= args.episodes):

@@ -32,12 +32,12 @@ import json
 import os
 import platform
 import tempfile
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from gollum.experiments.backends import add_arguments, unordered
 from gollum.experiments.presets import default_config
 from gollum.learning.config import LearnerConfig
 from gollum.learning.evaluate import Evaluations
@@ -103,7 +103,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path, help="write results here")
     parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    add_arguments(parser)
     args = parser.parse_args()
     runs: list[dict[str, Any]] = []
     if args.json and args.json.exists():
@@ -116,12 +116,11 @@ def main() -> None:
         for s in range(args.seeds)
         if (f"{p}/{a}", s) not in done
     ]
-    with Pool(args.workers) as pool:
-        for run in pool.imap_unordered(one_run, jobs):
-            runs.append(run)
-            if args.json:
-                args.json.parent.mkdir(parents=True, exist_ok=True)
-                args.json.write_text(json.dumps(_summary(runs, args.seeds), indent=2) + "\n")
+    for run in unordered(one_run, jobs, args.workers, args.backend, args.address) if jobs else []:
+        runs.append(run)
+        if args.json:
+            args.json.parent.mkdir(parents=True, exist_ok=True)
+            args.json.write_text(json.dumps(_summary(runs, args.seeds), indent=2) + "\n")
     result = _summary(runs, args.seeds)
     print(f"{'variant':<28}" + "".join(f"{k:>22}" for k in KEYS))
     for variant in sorted({r["variant"] for r in runs}):

@@ -8,9 +8,9 @@ already in the JSON are skipped. DroQ trials cost ≈ 16 CPU minutes a seed.
 from __future__ import annotations
 
 import argparse
-import os
 from pathlib import Path
 
+from gollum.experiments.backends import add_arguments
 from gollum.experiments.compare import METHODS
 from gollum.experiments.tuning import TUNING_SEEDS, table, tune
 
@@ -21,11 +21,21 @@ def main() -> None:
     parser.add_argument("--methods", default=",".join(METHODS))
     parser.add_argument("--seeds", default=",".join(map(str, TUNING_SEEDS)))
     parser.add_argument("--episodes", type=int, default=200)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    add_arguments(parser)
     args = parser.parse_args()
     seeds = tuple(int(s) for s in args.seeds.split(","))
     print(
-        table(tune(tuple(args.methods.split(",")), seeds, args.episodes, args.workers, args.json))
+        table(
+            tune(
+                tuple(args.methods.split(",")),
+                seeds,
+                args.episodes,
+                args.workers,
+                args.json,
+                args.backend,
+                args.address,
+            )
+        )
     )
 
 

@@ -377,13 +377,9 @@ def build_parser() -> argparse.ArgumentParser:
         )
 
     def backend_args(p: argparse.ArgumentParser) -> None:
-        p.add_argument(
-            "--backend",
-            choices=("local", "ray"),
-            default="local",
-            help="local: a process pool (default); ray: one Ray task per run (the ray extra)",
-        )
-        p.add_argument("--address", help="with --backend ray: an existing Ray cluster's address")
+        from gollum.experiments.backends import add_arguments
+
+        add_arguments(p, workers=False)
 
     def tensorboard_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument(

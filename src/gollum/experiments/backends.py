@@ -119,3 +119,18 @@ class _Ray:
         while left:
             done, left = self.ray.wait(left, num_returns=1)
             yield self.ray.get(done[0])
+
+
+def add_arguments(parser: Any, workers: bool = True) -> None:  # noqa: ANN401 - an ArgumentParser
+    """``--backend``, ``--address`` (and ``--workers``) on a command line."""
+    import os
+
+    if workers:
+        parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument(
+        "--backend",
+        choices=BACKENDS,
+        default="local",
+        help="local: a process pool (default); ray: one Ray task per run (the ray extra)",
+    )
+    parser.add_argument("--address", help="with --backend ray: an existing Ray cluster's address")
