@@ -53,3 +53,20 @@ def test_a_stopped_sweep_keeps_finished_runs_and_resumes_the_others(tmp_path):
     assert (done / NETWORK).stat().st_mtime_ns == finished_at, "a finished run was redone"
     for x, y in zip(_seed_dirs(whole), _seed_dirs(parent), strict=True):
         assert records_without_times(x) == records_without_times(y)
+
+
+def test_the_grid_on_ray_tune_scores_as_on_the_pool(tmp_path):
+    import ray
+
+    from gollum.experiments.tuning import tune
+
+    budget = (("gollum", "cpg-rbf"), (100,), 6, 2)
+    local = tune(*budget, out=tmp_path / "local.json")
+    try:
+        on_tune = tune(*budget, out=tmp_path / "ray.json", backend="ray")
+    finally:
+        ray.shutdown()
+    for m in ("gollum", "cpg-rbf"):
+        a, b = local["methods"][m], on_tune["methods"][m]
+        assert a["chosen"] == b["chosen"] and a["complete"] and b["complete"]
+        assert [t["last_speeds"] for t in a["trials"]] == [t["last_speeds"] for t in b["trials"]]

@@ -9,13 +9,15 @@ averaged over the tuning seeds; the best trial's settings are ``chosen``
 and ``gollum compare --settings`` runs with them.
 
 Every finished (method, trial, seed) is written at once and skipped when the
-same command runs again, so a stopped search resumes where it was.
+same command runs again, so a stopped search resumes where it was. On
+``backend="ray"`` the grid runs on Ray Tune (:func:`on_ray_tune`).
 """
 
 from __future__ import annotations
 
 import itertools
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -92,17 +94,68 @@ def tune(
                 if str(s) not in t["last_speeds"]
             ]
     announce([j[0] for j in jobs], episodes, workers)
-    finished = unordered(_tuning_job, jobs, workers, backend, address) if jobs else iter(())
-    for m, s, v, settings in progress(
-        finished,
-        len(jobs),
-        lambda r: f"done: {r[0]} {r[3]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
-    ):
+
+    def take(done: tuple[str, int, list[float], dict[str, Any]]) -> None:
+        m, s, v, settings = done
         trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
         trial["last_speeds"][str(s)] = float(np.mean(v[-WINDOW:]))
         _save(result, seeds, out)
+
+    if backend == "ray" and jobs:
+        on_ray_tune(jobs, workers, address, take)
+    else:
+        finished = unordered(_tuning_job, jobs, workers, backend, address) if jobs else iter(())
+        for done in progress(
+            finished,
+            len(jobs),
+            lambda r: f"done: {r[0]} {r[3]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
+        ):
+            take(done)
     _save(result, seeds, out)
     return result
+
+
+def on_ray_tune(
+    jobs: list[Job],
+    workers: int,
+    address: str | None,
+    take: Callable[[tuple[str, int, list[float], dict[str, Any]]], None],
+) -> None:
+    """The grid on Ray Tune: one trial per (method, settings, seed), a grid
+    search over them (``tune.grid_search``), ``workers`` at a time (a local
+    Ray, or the cluster at ``address``); each finished trial is handed to
+    ``take`` at once, so the JSON is written as on the pool."""
+    import tempfile
+
+    import ray
+    from ray import tune as ray_tune
+
+    if not ray.is_initialized():
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+
+    def trainable(config: dict[str, Any]) -> None:
+        m, s, v, settings = _tuning_job(config["job"])
+        ray_tune.report({"method": m, "seed": s, "speeds": v, "settings": settings})
+
+    class Stream(ray_tune.Callback):
+        def on_trial_result(
+            self, iteration: int, trials: Any, trial: Any, result: Any, **info: Any
+        ) -> None:  # noqa: ANN401
+            take((result["method"], result["seed"], result["speeds"], result["settings"]))
+
+    with tempfile.TemporaryDirectory() as storage:
+        tuner = ray_tune.Tuner(
+            ray_tune.with_resources(trainable, {"cpu": 1}),
+            param_space={"job": ray_tune.grid_search(jobs)},
+            tune_config=ray_tune.TuneConfig(max_concurrent_trials=workers),
+            run_config=ray_tune.RunConfig(
+                storage_path=storage, name="gollum_tune", verbose=0, callbacks=[Stream()]
+            ),
+        )
+        tuner.fit()
 
 
 def _save(result: dict[str, Any], seeds: tuple[int, ...], out: Path) -> None:
