@@ -303,3 +303,48 @@ def test_tensorboard_gets_every_record_field_as_scalars(tmp_path):
     assert [e.step for e in events.Scalars("learn/speed_cm_s")] == [0, 1, 2, 3]
     expected = Records.load(run).column("learn/speed_cm_s")
     assert speed == pytest.approx(expected, rel=1e-6)
+
+
+def _wandb_history(run_dir):
+    """The history rows of the run's offline W&B file: wandb's datastore is the
+    LevelDB log format (a 7-byte file header, then 32 KiB blocks of records
+    with a 7-byte header: crc32, length, type) holding protobuf Records."""
+    import struct
+
+    from wandb.proto import wandb_internal_pb2 as pb
+
+    (path,) = run_dir.glob("wandb/offline-run-*/run-*.wandb")
+    data, pos, block, parts, rows = path.read_bytes(), 7, 32768, b"", []
+    while pos + 7 <= len(data):
+        if block - pos % block < 7:
+            pos += block - pos % block
+            continue
+        _, length, kind = struct.unpack("<IHB", data[pos : pos + 7])
+        chunk, pos = data[pos + 7 : pos + 7 + length], pos + 7 + length
+        if kind == 0:
+            break
+        parts = chunk if kind in (1, 2) else parts + chunk
+        if kind in (1, 4):
+            record = pb.Record()
+            record.ParseFromString(parts)
+            if record.WhichOneof("record_type") == "history":
+                items = record.history.item
+                rows.append(
+                    {i.key or "/".join(i.nested_key): json.loads(i.value_json) for i in items}
+                )
+    return rows
+
+
+def test_wandb_gets_every_record_field_offline(tmp_path, monkeypatch):
+    from gollum.runs import Records
+
+    monkeypatch.setenv("WANDB_SILENT", "true")
+    monkeypatch.delenv("WANDB_MODE", raising=False)  # offline by default
+    run = tmp_path / "run"
+    assert main(["learn", "--episodes", "3", "--out", str(run), "--wandb", "gollum-test"]) == 0
+    rows = _wandb_history(run)
+    assert [r["_step"] for r in rows] == [0, 1, 2]
+    assert [r["learn/speed_cm_s"] for r in rows] == pytest.approx(
+        list(Records.load(run).column("learn/speed_cm_s"))
+    )
+    assert "contrib/primary/0" in rows[0] and "condition" not in rows[0]

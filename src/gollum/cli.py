@@ -110,7 +110,7 @@ def _learn(args: argparse.Namespace) -> int:
         else Path(args.runs)
         / run_dir_name("learn", condition.label.replace(" ", "_"), args.seed, stamp())
     )
-    run_one(config, directory, tensorboard=Path(args.tensorboard) if args.tensorboard else None)
+    run_one(config, directory, logs=_logs(args))
     print(f"run: {directory}\nreport: {directory / 'report.html'}")
     return 0
 
@@ -127,7 +127,7 @@ def _experiment(args: argparse.Namespace) -> int:
         args.episodes,
         record_activity=args.record_activity,
         scale=args.scale,
-        tensorboard=args.tensorboard,
+        logs=_logs(args),
         backend=args.backend,
         address=args.address,
         out=args.out,
@@ -137,20 +137,21 @@ def _experiment(args: argparse.Namespace) -> int:
     return 0
 
 
+def _logs(args: argparse.Namespace) -> Any:  # noqa: ANN401 - a gollum.logs.Logs
+    from gollum.logs import Logs
+
+    return Logs(args.tensorboard, args.wandb)
+
+
 def _resume(args: argparse.Namespace) -> int:
     from gollum.learning.loop import resume
     from gollum.viz.report import write_report
 
-    log = None
-    if args.tensorboard:
-        from gollum.tensorboard import TensorBoard
-
-        log = TensorBoard(Path(args.tensorboard) / Path(args.run_dir).resolve().name)
+    log = _logs(args).open(Path(args.run_dir))
     try:
         run = resume(args.run_dir, on_record=log)
     finally:
-        if log is not None:
-            log.close()
+        log.close()
     print(f"resumed to episode {run.episode}; report: {write_report(args.run_dir)}")
     return 0
 
@@ -387,6 +388,12 @@ def build_parser() -> argparse.ArgumentParser:
             metavar="DIR",
             help="also log every record field as TensorBoard scalars, one event file per run "
             "in DIR/<run name> (needs the tensorboard extra)",
+        )
+        p.add_argument(
+            "--wandb",
+            metavar="PROJECT",
+            help="also log every record field to a Weights & Biases run in PROJECT, offline "
+            "unless WANDB_MODE says otherwise (needs the wandb extra)",
         )
 
     def set_arg(p: argparse.ArgumentParser) -> None:

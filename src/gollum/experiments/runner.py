@@ -20,6 +20,7 @@ from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig, learn, resume
+from gollum.logs import NO_LOGS, Logs
 from gollum.runs import CHECKPOINT, NETWORK, Records, read_config
 from gollum.viz.plots import learning_curves
 from gollum.viz.report import write_report
@@ -36,37 +37,32 @@ def run_dir_name(experiment: str, variant: str, seed: int, when: str) -> str:
 
 
 def run_one(
-    config: RunConfig, directory: Path, progress: bool = True, tensorboard: Path | None = None
+    config: RunConfig, directory: Path, progress: bool = True, logs: Logs = NO_LOGS
 ) -> Path:
     """Learn one run — or, in a directory that holds one, finish it: a
     finished run is left as it is, a started one resumes from its checkpoint
     — and write its summary, figures and report (and its records as
-    TensorBoard scalars in ``tensorboard/<run name>``)."""
+    TensorBoard scalars or a Weights & Biases run: :class:`gollum.logs.Logs`)."""
     if (directory / NETWORK).exists():
         return directory
-    log = None
-    if tensorboard is not None:
-        from gollum.tensorboard import TensorBoard
-
-        log = TensorBoard(Path(tensorboard) / directory.name)
+    log = logs.open(directory)
     try:
         if (directory / CHECKPOINT).exists():
             resume(directory, progress=progress, on_record=log)
         else:
             learn(config, directory, progress=progress, on_record=log)
     finally:
-        if log is not None:
-            log.close()
+        log.close()
     write_report(directory)
     return directory
 
 
-Job = tuple[RunConfig, str, str | None]
+Job = tuple[RunConfig, str, Logs]
 
 
 def _worker(job: Job) -> str:
-    config, directory, tensorboard = job
-    run_one(config, Path(directory), False, Path(tensorboard) if tensorboard else None)
+    config, directory, logs = job
+    run_one(config, Path(directory), False, logs)
     return directory
 
 
@@ -98,7 +94,7 @@ def run_experiment(
     root: str | Path = "runs",
     episodes: int | None = None,
     first_seed: int = 0,
-    tensorboard: str | Path | None = None,
+    logs: Logs = NO_LOGS,
     backend: str = "local",
     address: str | None = None,
     out: str | Path | None = None,
@@ -112,7 +108,7 @@ def run_experiment(
     the same either way. ``out``: the experiment directory (default
     ``root/{experiment}__{ablation}__{time}``); given again after a stop, the
     sweep goes on: finished runs are kept, started ones resume from their
-    checkpoints. ``tensorboard``: a folder for every run's event file.
+    checkpoints. ``logs``: TensorBoard / Weights & Biases for every run.
     """
     if seeds < 1 or workers < 1:
         raise ValueError("seeds and workers must be >= 1")
@@ -123,13 +119,11 @@ def run_experiment(
     ]
     root = Path(root)
     if seeds == 1 and backend == "local" and out is None:
-        log = Path(tensorboard) if tensorboard else None
         directory = root / run_dir_name(experiment, ablation, first_seed, when)
-        return run_one(configs[0], directory, True, log)
+        return run_one(configs[0], directory, True, logs)
     parent = Path(out) if out else root / f"{experiment}__{ablation}__{when}"
     dirs = [parent / run_dir_name(experiment, ablation, c.seed, when) for c in configs]
-    log_dir = str(tensorboard) if tensorboard else None
-    jobs = [(c, str(d), log_dir) for c, d in zip(configs, dirs, strict=True)]
+    jobs = [(c, str(d), logs) for c, d in zip(configs, dirs, strict=True)]
     pending = start_all(_worker, jobs, workers, backend, address)
     _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
     pending.get()

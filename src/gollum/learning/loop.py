@@ -396,7 +396,7 @@ def learn(
 ) -> Run:
     """A whole run from scratch (see the module docstring); the directory is
     released at the end. ``on_record`` sees every record (e.g.
-    :class:`gollum.tensorboard.TensorBoard`)."""
+    :class:`gollum.logs.TensorBoard`)."""
     run = start(config, directory)
     try:
         return advance(run, progress=progress, on_record=on_record)
