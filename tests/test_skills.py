@@ -131,3 +131,32 @@ def test_frozen_evaluation_changes_nothing_in_the_run(tmp_path):
     for row in e.results:
         for cell in row:
             assert sum(cell.selected) == pytest.approx(1.0)
+
+
+def test_the_amputated_hexapod_drives_twelve_joints_and_never_regrows_its_legs():
+    from gollum.envs.morf.amputated import KEPT
+
+    env = gym.make("gollum/MORF-amputated-v0").unwrapped
+    env.reset(seed=0)
+    assert env.action_space.shape == (12,) and env.output_spec.names == KEPT
+    env.set_condition(Condition(slope_deg=10))  # a condition that does not say "lost"
+    assert env.condition.legs_lost == ("LM", "RM")
+    rng = np.random.default_rng(0)
+    for _ in range(100):
+        env.step(env.action_space.sample() if rng.random() < 0.5 else env.output_spec.offsets)
+        assert _touching(env, ("LM", "RM")) == 0
+    # the middle legs' motors (LM_CF, RM_CF) are held at the standing posture
+    assert np.allclose(env.data.ctrl[[4, 13]], env.output_spec.offsets[1])
+    with pytest.raises(ValueError, match="12"):
+        env.step(np.zeros(18))
+
+
+def test_gollum_learns_on_the_amputated_hexapod_from_the_command_line(tmp_path):
+    from gollum.cli import main
+    from gollum.network import load
+
+    run = tmp_path / "amputated"
+    argv = ["learn", "--env", "gollum/MORF-amputated-v0", "--episodes", "4", "--out", str(run)]
+    assert main(argv) == 0
+    net = load(run / "network.npz")
+    assert net.output.n_joints == 12 and (run / "evaluation.json").exists()

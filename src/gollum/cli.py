@@ -102,6 +102,7 @@ def _learn(args: argparse.Namespace) -> int:
             learner,
             overrides.get("network", NetworkConfig()),
             seed=args.seed,
+            env_id=args.env,
             record_activity=args.record_activity,
         )
     directory = (
@@ -128,6 +129,7 @@ def _experiment(args: argparse.Namespace) -> int:
         record_activity=args.record_activity,
         scale=args.scale,
         logs=_logs(args),
+        env_id=args.env,
         backend=args.backend,
         address=args.address,
         out=args.out,
@@ -382,6 +384,14 @@ def build_parser() -> argparse.ArgumentParser:
 
         add_arguments(p, workers=False)
 
+    def env_arg(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--env",
+            default="gollum/MORF-v0",
+            help="the robot: gollum/MORF-v0 (default), gollum/MORF-amputated-v0, or any "
+            "registered env meeting the contract of docs/robots.md",
+        )
+
     def tensorboard_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--tensorboard",
@@ -412,6 +422,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("learn", _learn, "one learning run on a chosen condition")
     tensorboard_arg(p)
+    env_arg(p)
     condition_args(p)
     p.add_argument("--reward", choices=("speed", "cot"), default="speed")
     p.add_argument("--episodes", type=int, default=200)
@@ -432,6 +443,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("experiment", _experiment, "one of the paper's experiments, over seeds")
     tensorboard_arg(p)
+    env_arg(p)
     backend_args(p)
     p.add_argument(
         "--out",

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
+import gymnasium as gym
 import numpy as np
 
+import gollum.envs  # noqa: F401 - registers the robots
 from gollum.envs.conditions import Condition
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import COMMAND_NAMES, OBSERVATION_NAMES, MorfEnv
@@ -43,8 +46,11 @@ def make_policy(name: str) -> tuple[Policy, int | None]:
     return (lambda obs, t: net.step(obs)), net.n_feedback
 
 
-def _env(condition: Condition, n_feedback: int | None, **render: object) -> MorfEnv:
-    """MORF on ``condition``, with the command inputs if the policy reads them."""
+def _env(
+    condition: Condition, n_feedback: int | None, env_id: str = "gollum/MORF-v0", **render: Any
+) -> MorfEnv:
+    """The robot ``env_id`` on ``condition``, with the command inputs if the
+    policy reads them."""
     plain = len(OBSERVATION_NAMES)
     commands = n_feedback == plain + len(COMMAND_NAMES)
     if n_feedback not in (None, plain) and not commands:
@@ -52,7 +58,10 @@ def _env(condition: Condition, n_feedback: int | None, **render: object) -> Morf
             f"the network reads {n_feedback} feedback signals; MORF gives {plain} "
             f"(or {plain + len(COMMAND_NAMES)} with its command inputs)"
         )
-    return MorfEnv(**condition.to_dict(), commands=commands, **render)  # type: ignore[arg-type]
+    env = gym.make(env_id, **condition.to_dict(), commands=commands, **render).unwrapped
+    if not isinstance(env, MorfEnv):
+        raise ValueError(f"gollum sim and video drive MORF robots; {env_id} is not one")
+    return env
 
 
 MAX_FRAME = 4096
@@ -73,8 +82,10 @@ def simulate(
     seconds: float = 5.0,
     video: Path | None = None,
     size: tuple[int, int] = (480, 360),
+    env_id: str = "gollum/MORF-v0",
 ) -> SimResult:
-    """Run ``policy`` on ``condition`` for ``seconds``; film it if ``video``."""
+    """Run ``policy`` on ``condition`` for ``seconds`` on the robot
+    ``env_id``; film it if ``video``."""
     if seconds <= 0:
         raise ValueError(f"seconds must be positive, got {seconds}")
     check_frame_size(size)
@@ -82,6 +93,7 @@ def simulate(
     env = _env(
         condition,
         n_feedback,
+        env_id,
         render_mode="rgb_array" if video else None,
         width=size[0],
         height=size[1],
@@ -114,13 +126,13 @@ def film_run(
     condition = config.schedule.at(config.schedule.episodes - 1)
     out = out or run_dir / "video.mp4"
     if not activity:
-        simulate(condition, str(network), seconds, out)
+        simulate(condition, str(network), seconds, out, env_id=config.env_id)
         return out
     from gollum.network import load
     from gollum.viz.video import record_with_activity
 
     net = load(network)
-    env = _env(condition, net.n_feedback, render_mode="rgb_array")
+    env = _env(condition, net.n_feedback, config.env_id, render_mode="rgb_array")
     obs, _ = env.reset(seed=0)
     net.reset(obs)
     write_video(record_with_activity(env, net, seconds), out)

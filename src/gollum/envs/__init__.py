@@ -1,4 +1,5 @@
-"""Simulated robots and conditions. Importing this registers ``gollum/MORF-v0``."""
+"""Simulated robots and conditions. Importing this registers ``gollum/MORF-v0``
+and ``gollum/MORF-amputated-v0``."""
 
 from __future__ import annotations
 
@@ -19,14 +20,18 @@ MAX_EPISODE_STEPS = 400
 runs the unwrapped env, never reset, as the paper's protocol)."""
 
 
+ENVS = {
+    "gollum/MORF-v0": "gollum.envs.morf.env:MorfEnv",
+    "gollum/MORF-amputated-v0": "gollum.envs.morf.amputated:AmputatedMorfEnv",
+}
+"""The robots GOLLUM registers (docs/robots.md)."""
+
+
 def register_envs() -> None:
     """Register the GOLLUM environments with Gymnasium (idempotent)."""
-    if "gollum/MORF-v0" not in registry:
-        register(
-            id="gollum/MORF-v0",
-            entry_point="gollum.envs.morf.env:MorfEnv",
-            max_episode_steps=MAX_EPISODE_STEPS,
-        )
+    for env_id, entry_point in ENVS.items():
+        if env_id not in registry:
+            register(id=env_id, entry_point=entry_point, max_episode_steps=MAX_EPISODE_STEPS)
 
 
 register_envs()

@@ -51,6 +51,7 @@ def default_config(
     network: NetworkConfig | None = None,
     record_activity: bool = False,
     scale: float | None = None,
+    env_id: str = "gollum/MORF-v0",
 ) -> RunConfig:
     """The run configuration of ``experiment`` under ``ablation``.
 
@@ -60,7 +61,8 @@ def default_config(
     condition in order (``scale=0.1``: 65 episodes of ``slopes``, 16 per 0°,
     7 per 10°, …); ``learner`` replaces the default learner constants
     (the ablation and the experiment's reward are applied on top);
-    ``record_activity`` keeps every step's layer signals (``gollum activity``).
+    ``record_activity`` keeps every step's layer signals (``gollum activity``);
+    ``env_id`` the robot (docs/robots.md).
     """
     if experiment not in EXPERIMENTS:
         raise ValueError(f"unknown experiment {experiment!r}; choose one of {list(EXPERIMENTS)}")
@@ -77,5 +79,10 @@ def default_config(
     reward: RewardName = "speed" if experiment in SPEED_REWARD else "cot"
     learner = replace(learner or LearnerConfig(), reward=reward, **ABLATIONS[ablation])
     return RunConfig(
-        schedule, learner, network or NetworkConfig(), seed, record_activity=record_activity
+        schedule,
+        learner,
+        network or NetworkConfig(),
+        seed,
+        env_id=env_id,
+        record_activity=record_activity,
     )

@@ -27,7 +27,6 @@ import numpy as np
 from gollum.atomic import write_npz
 from gollum.envs import make_env
 from gollum.envs.conditions import Condition, Schedule
-from gollum.envs.morf import constants as morf
 from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.evaluate import (
     EVALUATION,
@@ -190,9 +189,9 @@ def start(config: RunConfig, directory: str | Path, network: GollumNetwork | Non
     """A new run in ``directory`` (created; must not hold a run already).
 
     ``network`` (copied) continues a trained controller, e.g. the flat-floor
-    gait on a new condition; by default a fresh one-ring network. The motor
-    layer uses MORF's output spec (joints, gains, standing posture, limits);
-    another robot needs its own spec here.
+    gait on a new condition; by default a fresh one-ring network sized from
+    the env: its observation and its ``output_spec`` (joints, gains,
+    standing posture, limits).
     """
     directory = Path(directory)
     lock = RunLock(directory).acquire()
@@ -213,7 +212,7 @@ def _fresh(config: RunConfig, directory: Path, lock: RunLock, network: GollumNet
     env = _make_env(config)
     obs, _ = env.reset(seed=config.seed)
     if network is None:
-        net = GollumNetwork(len(obs), morf.output_spec(), config.network)
+        net = GollumNetwork(len(obs), _output_spec(env, config.env_id), config.network)
     elif network.n_feedback != len(obs):
         raise ValueError(
             f"the network takes {network.n_feedback} feedback signals, the env {len(obs)}"
@@ -226,6 +225,17 @@ def _fresh(config: RunConfig, directory: Path, lock: RunLock, network: GollumNet
     (directory / RECORDS).unlink(missing_ok=True)
     (directory / EVALUATION).unlink(missing_ok=True)
     return Run(config, directory, env, learner, obs, lock, Evaluations.empty(config.schedule))
+
+
+def _output_spec(env: Any, env_id: str) -> Any:  # noqa: ANN401
+    """The motor layer's spec from the env (the env contract, docs/robots.md)."""
+    spec = getattr(env, "output_spec", None)
+    if spec is None:
+        raise ValueError(
+            f"{env_id} has no output_spec (joints, gains, standing posture, limits); "
+            "see docs/robots.md for what a robot env must provide"
+        )
+    return spec
 
 
 def run_episode(run: Run) -> dict[str, Any]:

@@ -85,15 +85,18 @@ def standing_pose() -> np.ndarray:
     return np.array([STANDING[j] for _ in LEGS for j in JOINT_TYPES])
 
 
-def output_spec():  # noqa: ANN201 - avoids importing the network at module load
-    """The GOLLUM motor-layer spec of MORF (:class:`gollum.network.OutputSpec`)."""
+def output_spec(joints: tuple[str, ...] = JOINTS):  # noqa: ANN201 - no network import at load
+    """The GOLLUM motor-layer spec of MORF's ``joints`` (default: all 18;
+    :class:`gollum.network.OutputSpec`)."""
     from gollum.network.output import OutputSpec
 
     lower, upper = joint_limits()
+    gains = np.array([GAINS[j] for _ in LEGS for j in JOINT_TYPES])
+    keep = [JOINTS.index(j) for j in joints]
     return OutputSpec(
-        names=JOINTS,
-        gains=np.array([GAINS[j] for _ in LEGS for j in JOINT_TYPES]),
-        offsets=standing_pose(),
-        lower=lower,
-        upper=upper,
+        names=tuple(joints),
+        gains=gains[keep],
+        offsets=standing_pose()[keep],
+        lower=lower[keep],
+        upper=upper[keep],
     )

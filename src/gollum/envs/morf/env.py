@@ -202,6 +202,12 @@ class MorfEnv(MujocoEnv):
         if normalized_actions:
             self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
 
+    @property
+    def output_spec(self):  # noqa: ANN201 - a gollum.network.OutputSpec
+        """What a controller drives: joints, gains, standing posture, limits
+        (the env contract, docs/robots.md)."""
+        return K.output_spec()
+
     # ------------------------------------------------------------- conditions
     @property
     def condition(self) -> Condition:
