@@ -69,10 +69,14 @@ class CpgRbf:
     Attributes:
         period: steps per gait cycle (30 = one episode at 20 Hz).
         weights: W, 3 × 20 (TC, CF, FT rows).
+        gait: two groups of legs in anti-phase, the indirect encoding (MORF's
+            tripods; a four-legged body's diagonal pairs, a trot); the
+            targets are those of the groups' legs, in MORF's leg order.
     """
 
     period: int = 30
     weights: np.ndarray | None = None
+    gait: tuple[tuple[str, ...], tuple[str, ...]] = K.TRIPODS
 
     def __post_init__(self) -> None:
         self.phi = 2 * np.pi / self.period
@@ -82,9 +86,10 @@ class CpgRbf:
         self.centres = cycle[idx]
         if self.weights is None:
             self.weights = np.zeros((3, N_KERNELS))
-        self.offsets = K.standing_pose()
-        self.lower, self.upper = K.joint_limits()
-        self.delayed = {K.LEGS.index(leg) for leg in K.TRIPODS[1]}
+        legs = [leg for leg in K.LEGS if leg in self.gait[0] + self.gait[1]]
+        spec = K.output_spec(tuple(f"{leg}_{j}" for leg in legs for j in K.JOINT_TYPES))
+        self.offsets, self.lower, self.upper = spec.offsets, spec.lower, spec.upper
+        self.delayed = [leg in self.gait[1] for leg in legs]
         self.reset()
 
     def reset(self) -> None:
@@ -110,8 +115,8 @@ class CpgRbf:
         assert self.weights is not None
         now, late = self.weights @ k, self.weights @ kd  # per joint type
         q = self.offsets.copy()
-        for leg in range(len(K.LEGS)):
-            q[3 * leg : 3 * leg + 3] += late if leg in self.delayed else now
+        for i, delayed in enumerate(self.delayed):
+            q[3 * i : 3 * i + 3] += late if delayed else now
         self.activity = np.concatenate([k, kd])
         return np.clip(q, self.lower, self.upper)
 
@@ -189,10 +194,12 @@ def train(  # noqa: ANN001
     """Learn with PI^BB on ``env`` for ``episodes`` rollouts back to back
     (no simulation reset, as GOLLUM); returns per-episode speeds (cm/s) and
     the final controller. ``period`` is the CPG cycle in steps (default:
-    ``steps``, one cycle per rollout)."""
+    ``steps``, one cycle per rollout). The encoding follows the env's
+    ``gait`` (MORF's tripods by default)."""
     rng = np.random.default_rng(seed)
     env.reset(seed=seed)
-    controller = CpgRbf(period=period or steps, weights=initial_weights())
+    gait = getattr(env.unwrapped, "gait", K.TRIPODS)
+    controller = CpgRbf(period=period or steps, weights=initial_weights(), gait=gait)
     pibb = PIBB(initial_weights(), sigma0, h=h)
     speeds: list[float] = []
     while len(speeds) < episodes:

@@ -29,6 +29,9 @@ class AmputatedMorfEnv(MorfEnv):
     dysfunction flags read 1).
     """
 
+    gait = (("LF", "RH"), ("LH", "RF"))
+    """Diagonal pairs in anti-phase (a trot): the gait a four-legged body suggests."""
+
     def __init__(
         self,
         terrain: str = "flat",

@@ -144,6 +144,8 @@ class MorfEnv(MujocoEnv):
     """
 
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": CONTROL_HZ}
+    gait: tuple[tuple[str, ...], tuple[str, ...]] = K.TRIPODS
+    """The legs' two anti-phase groups, for a baseline's indirect encoding."""
 
     def __init__(
         self,

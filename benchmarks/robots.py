@@ -1,0 +1,91 @@
+"""GOLLUM and CPG-RBF + PI^BB on every registered robot, flat floor, speed reward.
+
+Robots: ``morf`` (``gollum/MORF-v0``, 18 joints) and ``morf-amputated``
+(``gollum/MORF-amputated-v0``, 12 joints, the paper's supplementary robot).
+Each method learns ``--episodes`` episodes (default 200) from scratch on
+each robot, ``--seeds`` seeds; CPG-RBF's indirect encoding follows the
+body's ``gait`` (MORF's tripods; the amputated body's diagonal pairs, a
+trot). Speed at an episode = mean of the 10 episodes up to it (cm/s).
+
+JSON: ``speed_cm_s``: robot → method → {"100": mean, "200": mean}, plus
+``per_seed`` (the same per seed), ``seeds``, ``machine``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+import gollum.envs  # noqa: F401 - registers the robots
+from gollum.baselines.cpg_rbf_pibb import train
+from gollum.envs.conditions import Condition, Schedule
+from gollum.experiments.backends import add_arguments, unordered
+from gollum.learning.loop import RunConfig, learn
+from gollum.runs import Records
+
+ROBOTS = {"morf": "gollum/MORF-v0", "morf-amputated": "gollum/MORF-amputated-v0"}
+METHODS = ("gollum", "cpg-rbf")
+MARKS = (100, 200)
+WINDOW = 10
+
+
+def one_run(job: tuple[str, str, int, int]) -> tuple[str, str, int, list[float]]:
+    """Per-episode speeds (cm/s) of one method on one robot, one seed."""
+    robot, method, seed, episodes = job
+    env_id = ROBOTS[robot]
+    if method == "cpg-rbf":
+        env = gym.make(env_id).unwrapped
+        speeds = train(env, episodes, seed)["speeds"]
+        env.close()
+        return robot, method, seed, speeds
+    config = RunConfig(Schedule.constant(Condition(), episodes), seed=seed, env_id=env_id)
+    with tempfile.TemporaryDirectory() as tmp:
+        learn(config, tmp, progress=False)
+        return robot, method, seed, list(Records.load(tmp).column("learn/speed_cm_s"))
+
+
+def marks(speeds: list[float]) -> dict[str, float]:
+    """Speed at each mark: the mean of the 10 episodes up to it."""
+    return {str(m): float(np.mean(speeds[m - WINDOW : m])) for m in MARKS if m <= len(speeds)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="write results here")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--episodes", type=int, default=200)
+    add_arguments(parser)
+    args = parser.parse_args()
+    jobs = [(r, m, s, args.episodes) for r in ROBOTS for m in METHODS for s in range(args.seeds)]
+    per_seed: dict[str, dict[str, dict[int, dict[str, float]]]] = {
+        r: {m: {} for m in METHODS} for r in ROBOTS
+    }
+    for robot, method, seed, speeds in unordered(
+        one_run, jobs, args.workers, args.backend, args.address
+    ):
+        per_seed[robot][method][seed] = marks(speeds)
+    result: dict[str, Any] = {"speed_cm_s": {}, "per_seed": per_seed, "seeds": args.seeds}
+    print(f"{'robot':<16}{'method':<10}" + "".join(f"{'ep ' + str(m):>10}" for m in MARKS))
+    for robot in ROBOTS:
+        result["speed_cm_s"][robot] = {}
+        for method in METHODS:
+            runs = list(per_seed[robot][method].values())
+            row = {k: float(np.mean([r[k] for r in runs])) for k in runs[0]}
+            result["speed_cm_s"][robot][method] = row
+            print(f"{robot:<16}{method:<10}" + "".join(f"{v:10.2f}" for v in row.values()))
+    result["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
+    if args.json:
+        args.json.parent.mkdir(parents=True, exist_ok=True)
+        args.json.write_text(json.dumps(result, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
