@@ -77,3 +77,16 @@ def test_pibb_climbs_a_synthetic_quadratic():
 def test_trains_at_a_tiny_budget():
     out = train(MorfEnv(), episodes=12, seed=0)
     assert len(out["speeds"]) == 12 and out["pibb"].iteration == 1
+
+
+def test_the_encoding_follows_the_body_a_trot_on_the_amputated_hexapod():
+    from gollum.envs.morf.amputated import AmputatedMorfEnv
+
+    rng = np.random.default_rng(0)
+    cpg = CpgRbf(weights=rng.normal(0, 0.02, (3, 20)), gait=AmputatedMorfEnv.gait)  # unclipped
+    q = np.array([cpg.step() for _ in range(30)])
+    assert q.shape == (30, 12)  # LF, LH, RF, RH × TC, CF, FT
+    lf, lh, rf, rh = (q[:, 3 * i] for i in range(4))
+    np.testing.assert_allclose(lf - lf.mean(), rh - rh.mean(), atol=1e-9)  # a diagonal pair
+    assert not np.allclose(lf - lf.mean(), lh - lh.mean(), atol=1e-3)  # the other pair is late
+    np.testing.assert_allclose(lh - lh.mean(), rf - rf.mean(), atol=1e-9)
