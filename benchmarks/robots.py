@@ -1,7 +1,9 @@
 """GOLLUM and CPG-RBF + PI^BB on every registered robot, flat floor, speed reward.
 
-Robots: ``morf`` (``gollum/MORF-v0``, 18 joints) and ``morf-amputated``
-(``gollum/MORF-amputated-v0``, 12 joints, the paper's supplementary robot).
+Robots: ``morf`` (``gollum/MORF-v0``, 18 joints), ``morf-amputated``
+(``gollum/MORF-amputated-v0``, 12 joints, the paper's supplementary robot)
+and ``ant`` (``gollum/Ant-v0``: Gymnasium's Ant-v5 through a PD adapter, 8
+joints; GOLLUM only, see :data:`WITHOUT_CPG`).
 Each method learns ``--episodes`` episodes (default 200) from scratch on
 each robot, ``--seeds`` seeds; CPG-RBF's indirect encoding follows the
 body's ``gait`` (MORF's tripods; the amputated body's diagonal pairs, a
@@ -31,7 +33,14 @@ from gollum.experiments.backends import add_arguments, unordered
 from gollum.learning.loop import RunConfig, learn
 from gollum.runs import Records
 
-ROBOTS = {"morf": "gollum/MORF-v0", "morf-amputated": "gollum/MORF-amputated-v0"}
+ROBOTS = {
+    "morf": "gollum/MORF-v0",
+    "morf-amputated": "gollum/MORF-amputated-v0",
+    "ant": "gollum/Ant-v0",
+}
+WITHOUT_CPG = ("ant",)
+"""Bodies CPG-RBF + PI^BB has no encoding for yet (its encoding drives
+TC/CF/FT legs)."""
 METHODS = ("gollum", "cpg-rbf")
 MARKS = (100, 200)
 WINDOW = 10
@@ -64,7 +73,13 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=200)
     add_arguments(parser)
     args = parser.parse_args()
-    jobs = [(r, m, s, args.episodes) for r in ROBOTS for m in METHODS for s in range(args.seeds)]
+    jobs = [
+        (r, m, s, args.episodes)
+        for r in ROBOTS
+        for m in METHODS
+        for s in range(args.seeds)
+        if not (m == "cpg-rbf" and r in WITHOUT_CPG)
+    ]
     per_seed: dict[str, dict[str, dict[int, dict[str, float]]]] = {
         r: {m: {} for m in METHODS} for r in ROBOTS
     }
@@ -78,6 +93,8 @@ def main() -> None:
         result["speed_cm_s"][robot] = {}
         for method in METHODS:
             runs = list(per_seed[robot][method].values())
+            if not runs:
+                continue
             row = {k: float(np.mean([r[k] for r in runs])) for k in runs[0]}
             result["speed_cm_s"][robot][method] = row
             print(f"{robot:<16}{method:<10}" + "".join(f"{v:10.2f}" for v in row.values()))

@@ -160,3 +160,20 @@ def test_gollum_learns_on_the_amputated_hexapod_from_the_command_line(tmp_path):
     assert main(argv) == 0
     net = load(run / "network.npz")
     assert net.output.n_joints == 12 and (run / "evaluation.json").exists()
+
+
+def test_the_ant_learns_through_the_adapter_and_resumes_exactly(tmp_path):
+    from gollum.learning import resume, start
+    from gollum.learning.loop import advance
+
+    config = RunConfig(Schedule.constant(Condition(), 6), seed=1, env_id="gollum/Ant-v0")
+    learn(config, tmp_path / "whole", progress=False)
+    run = start(config, tmp_path / "split")
+    advance(run, until=3, progress=False)
+    run.close()
+    resume(tmp_path / "split", progress=False)
+    assert _rows(tmp_path / "whole") == _rows(tmp_path / "split")
+    env = make_env("gollum/Ant-v0", Condition())
+    assert env.output_spec.names[:2] == ("hip_4", "ankle_4") and env.action_space.shape == (8,)
+    with pytest.raises(ValueError, match="no conditions"):
+        make_env("gollum/Ant-v0", Condition(slope_deg=10))

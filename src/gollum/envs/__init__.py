@@ -1,5 +1,5 @@
-"""Simulated robots and conditions. Importing this registers ``gollum/MORF-v0``
-and ``gollum/MORF-amputated-v0``."""
+"""Simulated robots and conditions. Importing this registers ``gollum/MORF-v0``,
+``gollum/MORF-amputated-v0`` and ``gollum/Ant-v0``."""
 
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ runs the unwrapped env, never reset, as the paper's protocol)."""
 ENVS = {
     "gollum/MORF-v0": "gollum.envs.morf.env:MorfEnv",
     "gollum/MORF-amputated-v0": "gollum.envs.morf.amputated:AmputatedMorfEnv",
+    "gollum/Ant-v0": "gollum.envs.ant:AntEnv",
 }
 """The robots GOLLUM registers (docs/robots.md)."""
 
