@@ -41,6 +41,19 @@ register_envs()
 def make_env(env_id: str, condition: Condition, commands: bool = False) -> Any:
     """The unwrapped env ``env_id`` set to ``condition`` (never reset by a
     time limit: GOLLUM's protocol); ``commands`` adds the command inputs to
-    its observation (a schedule that commands other directions needs them)."""
-    extra = {"commands": True} if commands else {}
-    return gym.make(env_id, **condition.to_dict(), **extra).unwrapped
+    its observation (a schedule that commands other directions needs them).
+
+    Only the condition's fields that differ from the level floor walking
+    forward are passed, so a robot without conditions takes none; one that
+    lacks a field it is given is a clear error."""
+    from gollum.envs.conditions import Condition
+
+    level = Condition().to_dict()
+    kwargs = {k: v for k, v in condition.to_dict().items() if v != level[k]}
+    kwargs.update({"commands": True} if commands else {})
+    try:
+        return gym.make(env_id, **kwargs).unwrapped
+    except TypeError as e:
+        if not kwargs or "argument" not in str(e):
+            raise
+        raise ValueError(f"{env_id} has no condition {sorted(kwargs)} ({e})") from None

@@ -56,7 +56,7 @@ from gollum.runs import (
     write_config,
 )
 
-CHECKPOINT_KEYS = ("env/physics", "env/pose", "env/meta", "obs", "learner/episode", "learner/rng")
+CHECKPOINT_KEYS = ("env/meta", "obs", "learner/episode", "learner/rng")
 """Arrays a checkpoint must hold to be resumed (the network's are checked on load)."""
 
 
@@ -242,7 +242,7 @@ def run_episode(run: Run) -> dict[str, Any]:
     """One episode: condition, explore, act, learn; returns its record."""
     e = run.episode
     condition = run.config.schedule.at(e)
-    if condition != run.env.condition:
+    if condition != getattr(run.env, "condition", Condition()):
         run.env.set_condition(condition)
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
@@ -255,8 +255,8 @@ def run_episode(run: Run) -> dict[str, Any]:
         run.obs, _, _, _, info = run.env.step(q)
         learner.reward(reward(cfg.reward, info))
         speeds.append(info["velocity"])
-        falls += info["fell"]
-        carries += info["carried_back"]
+        falls += info.get("fell", False)
+        carries += info.get("carried_back", False)
     record = {
         "episode": e,
         "condition": condition.label,
@@ -279,10 +279,10 @@ def checkpoint(run: Run) -> Path:
     """Atomically write the run's whole state to ``checkpoint.npz``."""
     arrays: dict[str, Any] = {f"net/{k}": v for k, v in network_arrays(run.learner.net).items()}
     arrays.update({f"learner/{k}": v for k, v in run.learner.state_arrays().items()})
-    state = run.env.get_state()
-    arrays["env/physics"] = state.pop("physics")
-    arrays["env/pose"] = state.pop("pose")
-    arrays["env/meta"] = np.array(json.dumps(state))
+    state = run.env.get_state()  # arrays and JSON-able values (docs/robots.md)
+    arrays.update({f"env/{k}": v for k, v in state.items() if isinstance(v, np.ndarray)})
+    meta = {k: v for k, v in state.items() if not isinstance(v, np.ndarray)}
+    arrays["env/meta"] = np.array(json.dumps(meta))
     arrays["obs"] = run.obs
     return write_checkpoint(run.directory, arrays)
 
@@ -319,7 +319,8 @@ def _restore(directory: Path, lock: RunLock) -> Run:
     path = directory / CHECKPOINT
     try:
         meta = json.loads(str(a["env/meta"]))
-        env.set_state_from({"physics": a["env/physics"], "pose": a["env/pose"], **meta})
+        arrays = {k[4:]: v for k, v in a.items() if k.startswith("env/") and k != "env/meta"}
+        env.set_state_from({**arrays, **meta})
         net = network_from_arrays({k[4:]: v for k, v in a.items() if k.startswith("net/")})
         names = tuple(getattr(env, "observation_structure", {}) or ())
         learner = GollumLearner(net, config.learner, config.seed, names or None)

@@ -1,0 +1,28 @@
+"""docs/robots.md's "bring your own robot" runs as written, and a run on it resumes."""
+
+import re
+from pathlib import Path
+
+from gollum.faults import records_without_times
+from gollum.learning import resume, start
+from gollum.learning.loop import advance
+
+GUIDE = Path(__file__).parents[1] / "docs" / "robots.md"
+
+
+def test_a_robot_of_thirty_lines_runs_and_resumes_exactly(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    blocks = re.findall(r"```python\n(.*?)```", GUIDE.read_text(), flags=re.S)
+    env_code = blocks[0]
+    assert len([line for line in env_code.splitlines() if line.strip()]) <= 30
+    namespace: dict = {}
+    for i, code in enumerate(blocks):
+        exec(compile(code, f"{GUIDE.name} block {i + 1}", "exec"), namespace)
+    assert namespace["run"].learner.net.output.n_joints == 2
+    split = start(namespace["config"], tmp_path / "split")
+    advance(split, until=1, progress=False)
+    split.close()
+    resume(tmp_path / "split", progress=False)
+    assert records_without_times(tmp_path / "runs/my-swimmer") == records_without_times(
+        tmp_path / "split"
+    )
