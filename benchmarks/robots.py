@@ -2,8 +2,9 @@
 
 Robots: ``morf`` (``gollum/MORF-v0``, 18 joints), ``morf-amputated``
 (``gollum/MORF-amputated-v0``, 12 joints, the paper's supplementary robot)
-and ``ant`` (``gollum/Ant-v0``: Gymnasium's Ant-v5 through a PD adapter, 8
-joints; GOLLUM only, see :data:`WITHOUT_CPG`).
+``ant`` (``gollum/Ant-v0``: Gymnasium's Ant-v5 through a PD adapter, 8
+joints) and ``half-cheetah`` (``gollum/HalfCheetah-v0``, 6 joints, a rhythmic
+bound); GOLLUM only on the last two (:data:`WITHOUT_CPG`).
 Each method learns ``--episodes`` episodes (default 200) from scratch on
 each robot, ``--seeds`` seeds; CPG-RBF's indirect encoding follows the
 body's ``gait`` (MORF's tripods; the amputated body's diagonal pairs, a
@@ -37,8 +38,9 @@ ROBOTS = {
     "morf": "gollum/MORF-v0",
     "morf-amputated": "gollum/MORF-amputated-v0",
     "ant": "gollum/Ant-v0",
+    "half-cheetah": "gollum/HalfCheetah-v0",
 }
-WITHOUT_CPG = ("ant",)
+WITHOUT_CPG = ("ant", "half-cheetah")
 """Bodies CPG-RBF + PI^BB has no encoding for yet (its encoding drives
 TC/CF/FT legs)."""
 METHODS = ("gollum", "cpg-rbf")

@@ -26,3 +26,21 @@ def test_a_robot_of_thirty_lines_runs_and_resumes_exactly(tmp_path, monkeypatch)
     assert records_without_times(tmp_path / "runs/my-swimmer") == records_without_times(
         tmp_path / "split"
     )
+
+
+def test_the_half_cheetah_learns_from_the_command_line_and_resumes_exactly(tmp_path):
+    from gollum.cli import main
+    from gollum.envs.conditions import Condition, Schedule
+    from gollum.learning import RunConfig
+    from gollum.network import load
+
+    run = tmp_path / "cheetah"
+    argv = ["learn", "--env", "gollum/HalfCheetah-v0", "--episodes", "4", "--out", str(run)]
+    assert main(argv) == 0
+    assert load(run / "network.npz").output.n_joints == 6
+    config = RunConfig(Schedule.constant(Condition(), 4), seed=0, env_id="gollum/HalfCheetah-v0")
+    split = start(config, tmp_path / "split")
+    advance(split, until=2, progress=False)
+    split.close()
+    resume(tmp_path / "split", progress=False)
+    assert records_without_times(run) == records_without_times(tmp_path / "split")

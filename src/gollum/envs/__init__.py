@@ -1,5 +1,5 @@
 """Simulated robots and conditions. Importing this registers ``gollum/MORF-v0``,
-``gollum/MORF-amputated-v0`` and ``gollum/Ant-v0``."""
+``gollum/MORF-amputated-v0``, ``gollum/Ant-v0`` and ``gollum/HalfCheetah-v0``."""
 
 from __future__ import annotations
 
@@ -24,6 +24,7 @@ ENVS = {
     "gollum/MORF-v0": "gollum.envs.morf.env:MorfEnv",
     "gollum/MORF-amputated-v0": "gollum.envs.morf.amputated:AmputatedMorfEnv",
     "gollum/Ant-v0": "gollum.envs.ant:AntEnv",
+    "gollum/HalfCheetah-v0": "gollum.envs.cheetah:HalfCheetahEnv",
 }
 """The robots GOLLUM registers (docs/robots.md)."""
 
