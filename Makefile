@@ -40,6 +40,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/network_step.py --json benchmarks/results/network_step.json
 	$(BIN)/python benchmarks/sim_speed.py --json benchmarks/results/sim_speed.json
 	$(BIN)/python benchmarks/learn_flat.py --seeds 5 --json benchmarks/results/learn_flat.json
+	$(BIN)/python benchmarks/robots.py --seeds 5 --json benchmarks/results/robots.json
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache
