@@ -4,11 +4,13 @@ Robots: ``morf`` (``gollum/MORF-v0``, 18 joints), ``morf-amputated``
 (``gollum/MORF-amputated-v0``, 12 joints, the paper's supplementary robot)
 ``ant`` (``gollum/Ant-v0``: Gymnasium's Ant-v5 through a PD adapter, 8
 joints) and ``half-cheetah`` (``gollum/HalfCheetah-v0``, 6 joints, a rhythmic
-bound); GOLLUM only on the last two (:data:`WITHOUT_CPG`).
+bound).
 Each method learns ``--episodes`` episodes (default 200) from scratch on
 each robot, ``--seeds`` seeds; CPG-RBF's indirect encoding follows the
 body's ``gait`` (MORF's tripods; the amputated body's diagonal pairs, a
-trot). Speed at an episode = mean of the 10 episodes up to it (cm/s).
+trot; on the Ant and the HalfCheetah, whose legs are not MORF's, the direct
+encoding: one row of RBF weights per joint). Speed at an episode = mean of
+the 10 episodes up to it (cm/s).
 
 JSON: ``speed_cm_s``: robot → method → {"100": mean, "200": mean}, plus
 ``per_seed`` (the same per seed), ``seeds``, ``machine``.
@@ -40,9 +42,6 @@ ROBOTS = {
     "ant": "gollum/Ant-v0",
     "half-cheetah": "gollum/HalfCheetah-v0",
 }
-WITHOUT_CPG = ("ant", "half-cheetah")
-"""Bodies CPG-RBF + PI^BB has no encoding for yet (its encoding drives
-TC/CF/FT legs)."""
 METHODS = ("gollum", "cpg-rbf")
 MARKS = (100, 200)
 WINDOW = 10
@@ -75,13 +74,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=200)
     add_arguments(parser)
     args = parser.parse_args()
-    jobs = [
-        (r, m, s, args.episodes)
-        for r in ROBOTS
-        for m in METHODS
-        for s in range(args.seeds)
-        if not (m == "cpg-rbf" and r in WITHOUT_CPG)
-    ]
+    jobs = [(r, m, s, args.episodes) for r in ROBOTS for m in METHODS for s in range(args.seeds)]
     per_seed: dict[str, dict[str, dict[int, dict[str, float]]]] = {
         r: {m: {} for m in METHODS} for r in ROBOTS
     }

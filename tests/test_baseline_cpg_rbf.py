@@ -90,3 +90,15 @@ def test_the_encoding_follows_the_body_a_trot_on_the_amputated_hexapod():
     np.testing.assert_allclose(lf - lf.mean(), rh - rh.mean(), atol=1e-9)  # a diagonal pair
     assert not np.allclose(lf - lf.mean(), lh - lh.mean(), atol=1e-3)  # the other pair is late
     np.testing.assert_allclose(lh - lh.mean(), rf - rf.mean(), atol=1e-9)
+
+
+def test_a_body_without_leg_groups_gets_the_direct_encoding():
+    import gymnasium as gym
+
+    from gollum.baselines.cpg_rbf_pibb import train
+
+    env = gym.make("gollum/HalfCheetah-v0").unwrapped
+    out = train(env, 9, seed=0)
+    controller = out["controller"]
+    assert controller.weights.shape == (6, 20)  # one row per joint
+    assert controller.step().shape == (6,) and len(out["speeds"]) == 9

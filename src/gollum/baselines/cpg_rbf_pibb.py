@@ -34,6 +34,7 @@ import numpy as np
 from gollum.envs import make_env
 from gollum.envs.morf import constants as K
 from gollum.learning.evaluate import EVALUATION_STEPS, Evaluation, Evaluations, segment_ends
+from gollum.network.output import OutputSpec
 from gollum.rewards import reward
 from gollum.runs import RECORDS, append_record
 
@@ -72,11 +73,15 @@ class CpgRbf:
         gait: two groups of legs in anti-phase, the indirect encoding (MORF's
             tripods; a four-legged body's diagonal pairs, a trot); the
             targets are those of the groups' legs, in MORF's leg order.
+        spec: a body's output spec instead (a body whose legs are not
+            MORF's): the direct encoding, one row of W per joint,
+            q = q₀ + W k, n × 20 parameters.
     """
 
     period: int = 30
     weights: np.ndarray | None = None
     gait: tuple[tuple[str, ...], tuple[str, ...]] = K.TRIPODS
+    spec: OutputSpec | None = None
 
     def __post_init__(self) -> None:
         self.phi = 2 * np.pi / self.period
@@ -84,12 +89,15 @@ class CpgRbf:
         cycle = limit_cycle(self.phi)
         idx = np.linspace(0, len(cycle), N_KERNELS, endpoint=False).astype(int)
         self.centres = cycle[idx]
-        if self.weights is None:
-            self.weights = np.zeros((3, N_KERNELS))
-        legs = [leg for leg in K.LEGS if leg in self.gait[0] + self.gait[1]]
-        spec = K.output_spec(tuple(f"{leg}_{j}" for leg in legs for j in K.JOINT_TYPES))
+        if self.spec is not None:  # direct encoding
+            spec, self.delayed = self.spec, []
+        else:
+            legs = [leg for leg in K.LEGS if leg in self.gait[0] + self.gait[1]]
+            spec = K.output_spec(tuple(f"{leg}_{j}" for leg in legs for j in K.JOINT_TYPES))
+            self.delayed = [leg in self.gait[1] for leg in legs]
         self.offsets, self.lower, self.upper = spec.offsets, spec.lower, spec.upper
-        self.delayed = [leg in self.gait[1] for leg in legs]
+        if self.weights is None:
+            self.weights = initial_weights(self.spec)
         self.reset()
 
     def reset(self) -> None:
@@ -113,8 +121,10 @@ class CpgRbf:
         self._advance()
         k, kd = self.kernels(self.o), self.kernels(self.history[0])
         assert self.weights is not None
-        now, late = self.weights @ k, self.weights @ kd  # per joint type
+        now, late = self.weights @ k, self.weights @ kd  # per joint type (or joint)
         q = self.offsets.copy()
+        if self.spec is not None:
+            q += now
         for i, delayed in enumerate(self.delayed):
             q[3 * i : 3 * i + 3] += late if delayed else now
         self.activity = np.concatenate([k, kd])
@@ -165,9 +175,10 @@ class PIBB:
         return p
 
 
-def initial_weights() -> np.ndarray:
-    """Zero offsets from the standing posture (the posture is in ``offsets``)."""
-    return np.zeros((3, N_KERNELS))
+def initial_weights(spec: OutputSpec | None = None) -> np.ndarray:
+    """Zero offsets from the standing posture (the posture is in ``offsets``):
+    3 × 20 (indirect encoding) or, given a body's spec, joints × 20 (direct)."""
+    return np.zeros((3 if spec is None else spec.n_joints, N_KERNELS))
 
 
 def rollout(env, controller: CpgRbf, steps: int, reward_name: str = "speed") -> tuple[float, float]:  # noqa: ANN001
@@ -195,12 +206,17 @@ def train(  # noqa: ANN001
     (no simulation reset, as GOLLUM); returns per-episode speeds (cm/s) and
     the final controller. ``period`` is the CPG cycle in steps (default:
     ``steps``, one cycle per rollout). The encoding follows the env's
-    ``gait`` (MORF's tripods by default)."""
+    ``gait`` (MORF's tripods, the amputated MORF's trot), or is direct (one
+    row of W per joint of its ``output_spec``) for a body without one."""
     rng = np.random.default_rng(seed)
     env.reset(seed=seed)
-    gait = getattr(env.unwrapped, "gait", K.TRIPODS)
-    controller = CpgRbf(period=period or steps, weights=initial_weights(), gait=gait)
-    pibb = PIBB(initial_weights(), sigma0, h=h)
+    body = env.unwrapped
+    gait = getattr(body, "gait", None)
+    spec = None if gait else body.output_spec  # no leg groups: the direct encoding
+    controller = CpgRbf(
+        period=period or steps, weights=initial_weights(spec), gait=gait or K.TRIPODS, spec=spec
+    )
+    pibb = PIBB(initial_weights(spec), sigma0, h=h)
     speeds: list[float] = []
     while len(speeds) < episodes:
         noises = pibb.ask(rng)[: episodes - len(speeds)]
