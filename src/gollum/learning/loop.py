@@ -69,8 +69,9 @@ class RunConfig:
         learner: the learner's constants.
         network: the network's fixed hyper-parameters.
         seed: seed of the env reset and of the exploration noise.
-        env_id: a registered Gymnasium env exposing ``set_condition``,
-            ``get_state`` and ``set_state_from`` (``gollum/MORF-v0``).
+        env_id: a registered Gymnasium env meeting the contract of
+            docs/robots.md (``gollum/MORF-v0``, ``gollum/MORF-amputated-v0``,
+            ``gollum/Ant-v0``, ``gollum/HalfCheetah-v0``, or one's own).
         record_activity: keep every step's layer signals (FB, I', I, C, B,
             PM, M) in ``activity/episode_NNNNN.npz`` for activity figures.
         evaluation_steps: control steps of each frozen evaluation at the end
