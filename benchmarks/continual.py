@@ -46,8 +46,8 @@ from gollum.experiments import continual as cl
 from gollum.experiments.backends import add_arguments, unordered
 from gollum.experiments.presets import default_config
 from gollum.learning.evaluate import Evaluations, distinct_conditions
-from gollum.learning.loop import RunConfig, learn, resume
-from gollum.runs import CHECKPOINT, NETWORK, Records
+from gollum.learning.loop import finish
+from gollum.runs import NETWORK, Records
 
 EXPERIMENTS = ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains")
 ABLATION_OF = {
@@ -70,16 +70,6 @@ METRICS = (
 )
 
 
-def _gollum_run(config: RunConfig, directory: Path) -> None:
-    """Learn ``config`` in ``directory``: reuse it if done, resume if started."""
-    if (directory / NETWORK).exists():
-        return
-    if (directory / CHECKPOINT).exists():
-        resume(directory, progress=False)
-    else:
-        learn(config, directory, progress=False)
-
-
 Job = tuple[str, str, int, int | None, str, float | None]
 
 
@@ -93,11 +83,11 @@ def one_job(job: Job) -> tuple[str, str, int, float]:
         if not (directory / "evaluation.json").exists():
             fine_tune(config.schedule, config.learner.reward, seed, directory)
     elif condition is None:
-        _gollum_run(config, directory)
+        finish(config, directory, progress=False)
     else:
         c = distinct_conditions(config.schedule)[condition]
         schedule = cl.isolated_schedule(config.schedule, c)
-        _gollum_run(replace(config, schedule=schedule), directory)
+        finish(replace(config, schedule=schedule), directory, progress=False)
     return experiment, variant, seed, time.perf_counter() - t0
 
 
@@ -154,8 +144,7 @@ def metrics(
     transfers = []
     for c in conditions[1:]:
         e_ref, r_ref = iso[c]
-        length = (lambda s: s.end - s.start)(cl.segments(schedule)[cl.first_segment(schedule, c)])
-        auc_ref = float(r_ref.column("learn/reward")[:length].mean())
+        auc_ref = cl.first_segment_auc(r_ref, cl.isolated_schedule(schedule, c), c)
         auc = auc_ref if records is None else cl.first_segment_auc(records, schedule, c)
         transfers.append(cl.forward_transfer(auc, auc_ref, e_ref.results[-1][0].reward))
     out["forward_transfer"] = float(np.nanmean(transfers)) if transfers else float("nan")
@@ -212,15 +201,7 @@ def summary(root: Path, seeds: int, scale: float | None = None) -> dict[str, Any
 
 def table(result: dict[str, Any]) -> str:
     """The summary as a text table."""
-    keys = (
-        "average_performance",
-        "forgetting",
-        "forward_transfer",
-        "selection_accuracy",
-        "recovery",
-        "growths",
-        "false_growths",
-    )
+    keys = tuple(k for k in METRICS if k != "reuses")
     lines = [f"{'experiment':<19}{'variant':<17}" + "".join(f"{k[:12]:>13}" for k in keys)]
     for experiment in EXPERIMENTS:
         for variant, row in result.get(experiment, {}).items():

@@ -19,9 +19,9 @@ import numpy as np
 from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
 from gollum.experiments.summary import summarise
-from gollum.learning.loop import RunConfig, learn, resume
+from gollum.learning.loop import RunConfig, finish
 from gollum.logs import NO_LOGS, Logs
-from gollum.runs import CHECKPOINT, NETWORK, Records, read_config
+from gollum.runs import NETWORK, Records, read_config
 from gollum.viz.plots import learning_curves
 from gollum.viz.report import write_report
 
@@ -47,10 +47,7 @@ def run_one(
         return directory
     log = logs.open(directory)
     try:
-        if (directory / CHECKPOINT).exists():
-            resume(directory, progress=progress, on_record=log)
-        else:
-            learn(config, directory, progress=progress, on_record=log)
+        finish(config, directory, progress, log)
     finally:
         log.close()
     write_report(directory)

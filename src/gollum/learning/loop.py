@@ -416,6 +416,24 @@ def learn(
         run.close()
 
 
+def finish(
+    config: RunConfig,
+    directory: str | Path,
+    progress: bool = True,
+    on_record: Callable[[dict[str, Any]], None] | None = None,
+) -> None:
+    """Bring the run in ``directory`` to its end: nothing if it is finished
+    (``network.npz``), :func:`resume` if it has a checkpoint, else
+    :func:`learn` ``config`` from scratch (a sweep given again after a stop)."""
+    directory = Path(directory)
+    if (directory / NETWORK).exists():
+        return
+    if (directory / CHECKPOINT).exists():
+        resume(directory, progress, on_record)
+    else:
+        learn(config, directory, progress, on_record)
+
+
 def resume(
     directory: str | Path,
     progress: bool = True,
