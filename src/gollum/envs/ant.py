@@ -21,6 +21,7 @@ import numpy as np
 from gymnasium import spaces
 
 from gollum.envs.conditions import Condition
+from gollum.envs.physics import pd_track, physics_state, restore_physics
 from gollum.network.output import OutputSpec
 
 KP, KD = 2.0, 0.1
@@ -54,7 +55,7 @@ class AntEnv(gym.Env):
         joints = [int(j) for j in m.actuator_trnid[:, 0]]
         names = tuple(m.joint(j).name for j in joints)
         self._qadr = np.array([m.jnt_qposadr[j] for j in joints])
-        self._dadr = np.array([m.jnt_dofadr[j] for j in joints])
+        self._joints = (self._qadr, np.array([m.jnt_dofadr[j] for j in joints]))
         low, high = m.jnt_range[joints].T
         posture = np.array(
             [POSTURE[n.split("_")[0]] * np.sign(high[i]) for i, n in enumerate(names)]
@@ -83,18 +84,13 @@ class AntEnv(gym.Env):
         self._check(condition, False)
 
     # ------------------------------------------------------------ state
-    SPEC = mujoco.mjtState.mjSTATE_INTEGRATION | mujoco.mjtState.mjSTATE_WARMSTART
-
     def get_state(self) -> dict[str, Any]:
         """Physics and pose, to continue bit for bit."""
-        physics = np.empty(mujoco.mj_stateSize(self.model, self.SPEC))
-        mujoco.mj_getState(self.model, self.data, physics, self.SPEC)
-        return {"physics": physics, "pose": np.array(self._pose)}
+        return {"physics": physics_state(self.model, self.data), "pose": np.array(self._pose)}
 
     def set_state_from(self, state: dict[str, Any]) -> None:
         """Inverse of :meth:`get_state`."""
-        mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.SPEC)
-        mujoco.mj_forward(self.model, self.data)
+        restore_physics(self.model, self.data, state["physics"])
         self._pose = tuple(float(v) for v in state["pose"])
 
     # ------------------------------------------------------------ gym API
@@ -116,18 +112,13 @@ class AntEnv(gym.Env):
         spec = self.output_spec
         target = np.clip(target, spec.lower, spec.upper)
         x0, y0, psi0 = self._pose
-        power = np.zeros(8)
-        for _ in range(self._skip):
-            q, dq = self.data.qpos[self._qadr], self.data.qvel[self._dadr]
-            self.data.ctrl[:] = np.clip(KP * (target - q) - KD * dq, -1.0, 1.0)
-            mujoco.mj_step(self.model, self.data)
-            power += np.abs(self.data.actuator_force * self.data.qvel[self._dadr])
+        power = pd_track(self.model, self.data, target, self._joints, (KP, KD), self._skip)
         self._pose = x1, y1, psi1 = self._ground_pose()
         forward = ((x1 - x0) * np.cos(psi0) + (y1 - y0) * np.sin(psi0)) / self.dt
         fell, outside = self._events(x1, y1, psi1)
         info = {
             "velocity": float(forward),
-            "power": power / self._skip,
+            "power": power,
             "fell": fell,
             "carried_back": outside,
             "reward_terms": {"progress": float(forward)},

@@ -18,9 +18,12 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
+from gollum.envs.physics import pd_track, physics_state, restore_physics
 from gollum.network.output import OutputSpec
 
 KP, KD = 3.0, 0.1
+JOINTS = np.arange(3, 9)
+"""qpos and dof addresses of the six leg joints (after rootx, rootz, rooty)."""
 FLIP = 1.2
 """Torso pitch (rad) past which the cheetah counts as fallen."""
 
@@ -62,32 +65,22 @@ class HalfCheetahEnv(gym.Env):
             raise ValueError(f"action must be 6 finite joint targets, got shape {target.shape}")
         d, x0 = self.data, float(self.data.qpos[0])
         target = np.clip(target, self.output_spec.lower, self.output_spec.upper)
-        power = np.zeros(6)
-        for _ in range(self._skip):
-            d.ctrl[:] = np.clip(KP * (target - d.qpos[3:9]) - KD * d.qvel[3:9], -1.0, 1.0)
-            mujoco.mj_step(self.model, d)
-            power += np.abs(d.actuator_force * d.qvel[3:9])
+        power = pd_track(self.model, d, target, (JOINTS, JOINTS), (KP, KD), self._skip)
         forward = (float(d.qpos[0]) - x0) / self.dt
         fell = bool(abs(d.qpos[2]) > FLIP)
         if fell:
             d.qpos[1:3], d.qvel[:] = 0.0, 0.0
             mujoco.mj_forward(self.model, d)
-        info = {"velocity": forward, "power": power / self._skip, "fell": fell}
+        info = {"velocity": forward, "power": power, "fell": fell}
         return self._observe(), forward, False, False, info
-
-    SPEC = mujoco.mjtState.mjSTATE_INTEGRATION | mujoco.mjtState.mjSTATE_WARMSTART
 
     def get_state(self) -> dict[str, Any]:
         """The physics state with the solver's warm start, to continue bit for bit."""
-        physics = np.empty(mujoco.mj_stateSize(self.model, self.SPEC))
-        mujoco.mj_getState(self.model, self.data, physics, self.SPEC)
-        return {"physics": physics}
+        return {"physics": physics_state(self.model, self.data)}
 
     def set_state_from(self, state: dict[str, Any]) -> None:
         """Inverse of :meth:`get_state`."""
-        mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.SPEC)
-        mujoco.mj_forward(self.model, self.data)
-        mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.SPEC)
+        restore_physics(self.model, self.data, state["physics"])
 
     def render(self) -> Any:  # noqa: ANN401
         """The cheetah's own renderer."""

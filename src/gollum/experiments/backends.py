@@ -47,6 +47,23 @@ def unordered(
     return start_all(fn, jobs, workers, backend, address).unordered()
 
 
+def connect(workers: int, address: str | None) -> Any:  # noqa: ANN401 - the ray module
+    """Ray, started here with ``workers`` CPUs or joined at ``address`` (once
+    per process; a clear error without the ``ray`` extra)."""
+    try:
+        import ray
+    except ImportError:
+        raise RuntimeError(
+            "--backend ray needs the ray extra: pip install 'gollum-locomotion[ray]'"
+        ) from None
+    if not ray.is_initialized():
+        if address:
+            ray.init(address=address, log_to_driver=False)
+        else:
+            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+    return ray
+
+
 class _Local:
     """The process pool."""
 
@@ -89,18 +106,7 @@ class _Ray:
     def __init__(
         self, fn: Callable[[Any], Any], jobs: list[Any], workers: int, address: str | None
     ) -> None:
-        try:
-            import ray
-        except ImportError:
-            raise RuntimeError(
-                "--backend ray needs the ray extra: pip install 'gollum-locomotion[ray]'"
-            ) from None
-        self.ray = ray
-        if not ray.is_initialized():
-            if address:
-                ray.init(address=address, log_to_driver=False)
-            else:
-                ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+        self.ray = ray = connect(workers, address)
         task = ray.remote(num_cpus=1)(fn)
         self.refs = [task.remote(job) for job in jobs]
 

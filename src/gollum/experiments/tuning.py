@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.experiments.backends import unordered
+from gollum.experiments.backends import connect, unordered
 from gollum.experiments.compare import METHODS, WINDOW, Job, announce, progress, run_job
 
 GRIDS: dict[str, dict[str | tuple[str, ...], tuple[Any, ...]]] = {
@@ -127,14 +127,8 @@ def on_ray_tune(
     ``take`` at once, so the JSON is written as on the pool."""
     import tempfile
 
-    import ray
+    connect(workers, address)
     from ray import tune as ray_tune
-
-    if not ray.is_initialized():
-        if address:
-            ray.init(address=address, log_to_driver=False)
-        else:
-            ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
 
     def trainable(config: dict[str, Any]) -> None:
         m, s, v, settings = _tuning_job(config["job"])

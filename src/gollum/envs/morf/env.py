@@ -17,6 +17,7 @@ from gollum.envs.ground import Ground, apply_ground
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.model import START_HEIGHT
 from gollum.envs.morf.servo import electrical_power
+from gollum.envs.physics import physics_state, restore_physics
 from gollum.envs.terrains import get_terrain
 
 MODEL_PATH = Path(__file__).parent / "assets" / "morf.xml"
@@ -189,7 +190,7 @@ class MorfEnv(MujocoEnv):
         self._lower, self._upper = m.actuator_ctrlrange.T.copy()
         self._frozen: dict[str, float] = {}
         self._hold = np.full(len(K.JOINTS), np.nan)  # frozen angle per joint, NaN if free
-        self._faults = np.zeros(len(K.JOINTS), dtype=bool)  # frozen or lost, per joint
+        self._sync_hold()  # the sensed fault and command inputs
         self._links = {leg: _lower_links(m, leg) for leg in K.LEGS}
         self._intact = _link_properties(m)
         self._ground: Ground = apply_ground(m, get_terrain(terrain), slope_deg)
@@ -267,13 +268,17 @@ class MorfEnv(MujocoEnv):
         self._sync_hold()
 
     def _sync_hold(self) -> None:
-        """Per-joint frozen angles (NaN = free), derived from ``_frozen``."""
+        """Per-joint frozen angles (NaN = free), derived from ``_frozen``, and
+        the condition's inputs the robot senses (computed once per condition,
+        not per step): its faults (frozen or lost) and its command."""
         self._hold[:] = np.nan
         for j, q in self._frozen.items():
             self._hold[K.JOINTS.index(j)] = q
-        self._faults = ~np.isnan(self._hold)
+        faults = ~np.isnan(self._hold)
         for leg in self._condition.legs_lost:
-            self._faults[[K.JOINTS.index(f"{leg}_{t}") for t in K.JOINT_TYPES]] = True
+            faults[[K.JOINTS.index(f"{leg}_{t}") for t in K.JOINT_TYPES]] = True
+        command = (np.array(COMMANDS) == self._condition.command).astype(float)
+        self._sensed = (faults.astype(float), command if self._commands else command[:0])
 
     def _new_renderer(self) -> None:
         """A renderer that has uploaded the current ground texture and relief."""
@@ -283,15 +288,11 @@ class MorfEnv(MujocoEnv):
         )
 
     # ----------------------------------------------------------- checkpoints
-    STATE_SPEC = mujoco.mjtState.mjSTATE_INTEGRATION | mujoco.mjtState.mjSTATE_WARMSTART
-
     def get_state(self) -> dict[str, Any]:
         """Everything needed to continue bit for bit: physics, condition,
         frozen angles (arrays and JSON-able values only)."""
-        physics = np.empty(mujoco.mj_stateSize(self.model, self.STATE_SPEC))
-        mujoco.mj_getState(self.model, self.data, physics, self.STATE_SPEC)
         return {
-            "physics": physics,
+            "physics": physics_state(self.model, self.data),
             "pose": np.array(self._pose),
             "condition": self._condition.to_dict(),
             "frozen_at": dict(self._frozen),
@@ -307,9 +308,7 @@ class MorfEnv(MujocoEnv):
         for j, q in self._frozen.items():
             self.model.eq_data[self._eq[j], 0] = q
         self._sync_hold()
-        mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.STATE_SPEC)
-        mujoco.mj_forward(self.model, self.data)
-        mujoco.mj_setState(self.model, self.data, np.asarray(state["physics"]), self.STATE_SPEC)
+        restore_physics(self.model, self.data, state["physics"])
         s, y, h, psi = (float(v) for v in state["pose"])
         self._pose = (s, y, h, psi)
 
@@ -409,9 +408,8 @@ class MorfEnv(MujocoEnv):
         pitch = np.arcsin(np.clip(self.data.xmat[self._trunk, 6], -1.0, 1.0))
         s, y, _, _ = self._pose
         hue_mean, hue_std = self._ground.camera.features(s, y)
-        fb = np.concatenate([[pitch], self._faults.astype(float), [hue_mean, hue_std]])
-        if self._commands:
-            fb = np.concatenate([fb, np.array(COMMANDS) == self._condition.command])
+        faults, command = self._sensed
+        fb = np.concatenate([[pitch], faults, [hue_mean, hue_std], command])
         return np.concatenate([fb, self.joint_state()]) if self._joint_states else fb
 
     def joint_state(self) -> np.ndarray:
@@ -449,12 +447,11 @@ class MorfEnv(MujocoEnv):
 def _progress(command: str, forward: float, yaw_rate: float) -> float:
     """Progress along ``command`` (m/s): ± forward speed, or ± yaw rate times
     :data:`TURN_RADIUS` for a turn (left = counter-clockwise = positive)."""
-    return {
-        "forward": forward,
-        "backward": -forward,
-        "left": yaw_rate * TURN_RADIUS,
-        "right": -yaw_rate * TURN_RADIUS,
-    }[command]
+    if command == "forward":
+        return forward
+    if command == "backward":
+        return -forward
+    return (yaw_rate if command == "left" else -yaw_rate) * TURN_RADIUS
 
 
 def _lower_links(model: Any, leg: str) -> tuple[list[int], list[int]]:

@@ -1,0 +1,48 @@
+"""MuJoCo pieces the robot envs share: an exact state, PD tracking of targets."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import mujoco
+import numpy as np
+
+STATE = mujoco.mjtState.mjSTATE_INTEGRATION | mujoco.mjtState.mjSTATE_WARMSTART
+"""What a checkpoint keeps: the integration state and the solver's warm start."""
+
+
+def physics_state(model: Any, data: Any) -> np.ndarray:  # noqa: ANN401 - MjModel, MjData
+    """The state from which the simulation continues bit for bit."""
+    physics = np.empty(mujoco.mj_stateSize(model, STATE))
+    mujoco.mj_getState(model, data, physics, STATE)
+    return physics
+
+
+def restore_physics(model: Any, data: Any, physics: np.ndarray) -> None:  # noqa: ANN401
+    """Inverse of :func:`physics_state` (set, recompute the derived
+    quantities, set again: the forward pass rewrites the warm start)."""
+    mujoco.mj_setState(model, data, np.asarray(physics), STATE)
+    mujoco.mj_forward(model, data)
+    mujoco.mj_setState(model, data, np.asarray(physics), STATE)
+
+
+def pd_track(
+    model: Any,  # noqa: ANN401 - MjModel
+    data: Any,  # noqa: ANN401 - MjData
+    target: np.ndarray,
+    joints: tuple[np.ndarray, np.ndarray],
+    gains: tuple[float, float],
+    substeps: int,
+) -> np.ndarray:
+    """Track joint ``target`` s with torque motors for ``substeps`` physics
+    steps: command = clip(kp (q* − q) − kd q̇, ±1) on every step (motors in
+    the order of ``joints``' qpos and dof addresses). Returns the mean
+    mechanical power |τ q̇| per motor (W)."""
+    qadr, dadr = joints
+    kp, kd = gains
+    power = np.zeros(len(target))
+    for _ in range(substeps):
+        data.ctrl[:] = np.clip(kp * (target - data.qpos[qadr]) - kd * data.qvel[dadr], -1.0, 1.0)
+        mujoco.mj_step(model, data)
+        power += np.abs(data.actuator_force * data.qvel[dadr])
+    return power / substeps
