@@ -26,6 +26,7 @@ library has it.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -193,6 +194,24 @@ def rollout(env, controller: CpgRbf, steps: int, reward_name: str = "speed") -> 
     return float(np.mean(rewards)), float(np.mean(speeds))
 
 
+def run_pibb(
+    pibb: PIBB,
+    rng: np.random.Generator,
+    episodes: int,
+    episode: Callable[[int, np.ndarray], float],
+) -> None:
+    """PI^BB over ``episodes`` rollouts back to back: rollout ``e`` runs with
+    θ + ε (``episode(e, θ + ε)`` returns its fitness); θ is updated after each
+    complete iteration of ``pibb.rollouts`` (a cut-short last one is not)."""
+    done = 0
+    while done < episodes:
+        noises = pibb.ask(rng)[: episodes - done]
+        fitness = [episode(done + i, pibb.theta + eps) for i, eps in enumerate(noises)]
+        done += len(noises)
+        if len(noises) == pibb.rollouts:
+            pibb.tell(noises, np.array(fitness))
+
+
 def train(  # noqa: ANN001
     env,
     episodes: int,
@@ -218,15 +237,14 @@ def train(  # noqa: ANN001
     )
     pibb = PIBB(initial_weights(spec), sigma0, h=h)
     speeds: list[float] = []
-    while len(speeds) < episodes:
-        noises = pibb.ask(rng)[: episodes - len(speeds)]
-        fitness = []
-        for eps in noises:
-            controller.weights = pibb.theta + eps
-            fitness.append(rollout(env, controller, steps)[0])
-            speeds.append(100.0 * fitness[-1])
-        if len(noises) == pibb.rollouts:
-            pibb.tell(noises, np.array(fitness))
+
+    def episode(_: int, theta: np.ndarray) -> float:
+        controller.weights = theta
+        fitness = rollout(env, controller, steps)[0]
+        speeds.append(100.0 * fitness)
+        return fitness
+
+    run_pibb(pibb, rng, episodes, episode)
     controller.weights = pibb.theta
     return {"speeds": speeds, "controller": controller, "pibb": pibb}
 
@@ -248,39 +266,32 @@ def fine_tune(  # noqa: ANN001
     controller = CpgRbf(period=steps, weights=initial_weights())
     pibb = PIBB(initial_weights())
     evaluations = Evaluations.empty(schedule)
-    ends, episode = set(segment_ends(schedule)), 0
-    while episode < schedule.episodes:
-        noises, fitness = pibb.ask(rng), []
-        for eps in noises:
-            condition = schedule.at(episode)
-            if condition != env.condition:
-                env.set_condition(condition)
-            controller.weights = pibb.theta + eps
-            r, v = rollout(env, controller, steps, reward_name)
-            fitness.append(r)
-            record = {
-                "episode": episode,
-                "condition": condition.label,
-                "learn/reward": r,
-                "learn/speed_cm_s": 100.0 * v,
-                "growth/active": 0,
-                "growth/event": "none",
-            }
-            append_record(directory, record)
-            episode += 1
-            if episode in ends:
-                evaluations.episodes.append(episode)
-                evaluations.results.append(
-                    [
-                        _frozen(pibb.theta, c, reward_name, seed, steps)
-                        for c in evaluations.conditions
-                    ]
-                )
-                evaluations.owners.append([0] * len(evaluations.conditions))
-            if episode >= schedule.episodes:
-                break
-        if len(fitness) == pibb.rollouts:
-            pibb.tell(noises, np.array(fitness))
+    ends = set(segment_ends(schedule))
+
+    def episode(e: int, theta: np.ndarray) -> float:
+        condition = schedule.at(e)
+        if condition != env.condition:
+            env.set_condition(condition)
+        controller.weights = theta
+        r, v = rollout(env, controller, steps, reward_name)
+        record = {
+            "episode": e,
+            "condition": condition.label,
+            "learn/reward": r,
+            "learn/speed_cm_s": 100.0 * v,
+            "growth/active": 0,
+            "growth/event": "none",
+        }
+        append_record(directory, record)
+        if e + 1 in ends:
+            evaluations.episodes.append(e + 1)
+            evaluations.results.append(
+                [_frozen(pibb.theta, c, reward_name, seed, steps) for c in evaluations.conditions]
+            )
+            evaluations.owners.append([0] * len(evaluations.conditions))
+        return r
+
+    run_pibb(pibb, rng, schedule.episodes, episode)
     env.close()
     evaluations.save(directory)
     return evaluations
