@@ -20,7 +20,6 @@ of the simulated physics is re-measured without relearning.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import tempfile
@@ -30,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.config import LearnerConfig
 from gollum.learning.evaluate import frozen
@@ -189,8 +189,7 @@ def main() -> None:
     result["per_seed"] = seeds
     result["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
         figure(result, args.json.with_suffix(".png"))
 
 

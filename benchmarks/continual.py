@@ -30,7 +30,6 @@ and ``seeds``; ``supplementary`` holds the Welch test of ``full`` against
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import time
@@ -41,6 +40,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from gollum.atomic import write_json
 from gollum.baselines.cpg_rbf_pibb import fine_tune
 from gollum.experiments import continual as cl
 from gollum.experiments.backends import add_arguments, unordered
@@ -232,18 +232,11 @@ def main() -> None:
             flush=True,
         )
         if args.json and i % 10 == 0:
-            _write(args.json, summary(args.runs, args.seeds, args.scale))
+            write_json(args.json, summary(args.runs, args.seeds, args.scale), indent=1)
     result = summary(args.runs, args.seeds, args.scale)
     if args.json:
-        _write(args.json, result)
+        write_json(args.json, result, indent=1)
     print(table(result))
-
-
-def _write(path: Path, result: dict[str, Any]) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(result, indent=1) + "\n")
-    tmp.replace(path)
 
 
 if __name__ == "__main__":

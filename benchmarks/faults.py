@@ -18,7 +18,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import tempfile
@@ -26,6 +25,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.envs.conditions import Condition, Schedule
 from gollum.faults import (
     MUTATIONS,
@@ -137,8 +137,7 @@ def main() -> None:
     )
     print(f"silent NaN: {len(nan)} of {len(NAN_PROBES)}; second writer refused: {refused}")
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
 
 
 if __name__ == "__main__":

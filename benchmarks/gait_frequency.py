@@ -12,13 +12,13 @@ seeds). Writes JSON with ``speed_cm_s`` (run → episode → {mean, min, max}).
 from __future__ import annotations
 
 import argparse
-import json
 import os
 from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.experiments.compare import speeds
 from gollum.network import NetworkConfig
 
@@ -71,7 +71,7 @@ def main() -> None:
         print(f"{key:28s} " + " ".join(f"{c:>20s}" for c in cells))
     args.json.parent.mkdir(parents=True, exist_ok=True)
     result = {"speed_cm_s": table, "seeds": args.seeds, "episodes": args.episodes}
-    args.json.write_text(json.dumps(result, indent=2) + "\n")
+    write_json(args.json, result)
 
 
 if __name__ == "__main__":

@@ -25,7 +25,6 @@ Four measurements (JSON keys in brackets):
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import tempfile
@@ -35,6 +34,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from gollum.atomic import write_json
 from gollum.experiments.backends import add_arguments, start_all
 from gollum.experiments.presets import default_config
 from gollum.learning import critics
@@ -145,8 +145,7 @@ def main() -> None:
     result["per_run"] = runs
     result["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
 
 
 if __name__ == "__main__":

@@ -16,7 +16,6 @@ cycle), 0.38 ≈ 15 steps (two cycles per episode).
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import tempfile
@@ -25,6 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.envs.conditions import PRESETS, Schedule
 from gollum.experiments.backends import add_arguments, start_all
 from gollum.learning.loop import RunConfig, run_episode, start
@@ -98,7 +98,7 @@ def main() -> None:
             "per_seed_final_cm_s": [round(float(s[-WINDOW:].mean()), 2) for s in speeds],
             "machine": f"{platform.machine()}, {os.cpu_count()} cores",
         }
-        args.json.write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,6 @@ and K = 256 at most 20× the cost of K = 16.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import time
@@ -18,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.network import GollumNetwork, OutputSpec, gradients
 
 N_FEEDBACK, N_JOINTS = 21, 18
@@ -106,7 +106,7 @@ def main() -> None:
             "python": platform.python_version(),
             "numpy": np.__version__,
         }
-        args.json.write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
 
 
 if __name__ == "__main__":

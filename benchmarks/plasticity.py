@@ -37,6 +37,7 @@ from typing import Any
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.experiments.backends import add_arguments, unordered
 from gollum.experiments.presets import default_config
 from gollum.learning.config import LearnerConfig
@@ -119,8 +120,7 @@ def main() -> None:
     for run in unordered(one_run, jobs, args.workers, args.backend, args.address) if jobs else []:
         runs.append(run)
         if args.json:
-            args.json.parent.mkdir(parents=True, exist_ok=True)
-            args.json.write_text(json.dumps(_summary(runs, args.seeds), indent=2) + "\n")
+            write_json(args.json, _summary(runs, args.seeds))
     result = _summary(runs, args.seeds)
     print(f"{'variant':<28}" + "".join(f"{k:>22}" for k in KEYS))
     for variant in sorted({r["variant"] for r in runs}):

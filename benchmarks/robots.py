@@ -19,7 +19,6 @@ JSON: ``speed_cm_s``: robot → method → {"100": mean, "200": mean}, plus
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import tempfile
@@ -30,6 +29,7 @@ import gymnasium as gym
 import numpy as np
 
 import gollum.envs  # noqa: F401 - registers the robots
+from gollum.atomic import write_json
 from gollum.baselines.cpg_rbf_pibb import train
 from gollum.envs.conditions import Condition, Schedule
 from gollum.experiments.backends import add_arguments, unordered
@@ -95,8 +95,7 @@ def main() -> None:
             print(f"{robot:<16}{method:<10}" + "".join(f"{v:10.2f}" for v in row.values()))
     result["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
 
 
 if __name__ == "__main__":

@@ -9,12 +9,12 @@ flat, ≥ 15× on the height-field terrains, ≥ 5× on gravel.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import time
 from pathlib import Path
 
+from gollum.atomic import write_json
 from gollum.envs.morf.env import MorfEnv
 from gollum.envs.morf.gaits import Tripod
 from gollum.envs.terrains import TERRAINS
@@ -56,7 +56,7 @@ def main() -> None:
             "simulated_seconds": args.seconds,
             "machine": f"{platform.machine()}, {os.cpu_count()} cores",
         }
-        args.json.write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
 
 
 if __name__ == "__main__":

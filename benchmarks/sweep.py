@@ -14,13 +14,13 @@ JSON: ``wall_s`` {``local``, ``ray``}, ``overhead`` (ray ÷ local − 1),
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import platform
 import tempfile
 import time
 from pathlib import Path
 
+from gollum.atomic import write_json
 from gollum.experiments.runner import run_experiment
 from gollum.faults import records_without_times
 
@@ -63,8 +63,7 @@ def main() -> None:
         print(f"{backend:<8}{seconds:10.1f}")
     print(f"overhead {result['overhead']:+.1%}, identical: {identical}")
     if args.json:
-        args.json.parent.mkdir(parents=True, exist_ok=True)
-        args.json.write_text(json.dumps(result, indent=2) + "\n")
+        write_json(args.json, result)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ of one (network files, run checkpoints, records and configs rely on it).
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from collections.abc import Callable
@@ -41,6 +42,11 @@ def write_npz(path: Path, arrays: dict[str, Any], compressed: bool = False) -> P
 def write_text(path: Path, text: str) -> Path:
     """Write ``text`` to ``path`` atomically; return the path."""
     return _replace(path, "w", lambda f: f.write(text))
+
+
+def write_json(path: Path, value: Any, indent: int = 2) -> Path:  # noqa: ANN401 - any JSON value
+    """Atomically write ``value`` as indented JSON with a final newline."""
+    return write_text(path, json.dumps(value, indent=indent) + "\n")
 
 
 def read_npz(path: Path, error: type[ValueError], what: str, advice: str = "") -> dict[str, Any]:

@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from gollum.atomic import write_json
 from gollum.experiments.backends import unordered
 
 METHODS = ("gollum", "cpg-rbf", "ppo", "droq")
@@ -205,8 +206,7 @@ def _write(
     result["seeds_per_method"] = {m: sorted(c) for m, c in curves.items()}
     result["curves"] = {m: {str(s): c[s] for s in sorted(c)} for m, c in curves.items()}
     result["settings"] = {m: settings.get(m, {}) for m in curves}
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=2) + "\n")
+    write_json(out, result)
     figure(arrays, out.with_suffix(".png"))
     return result
 

@@ -9,13 +9,13 @@ directories and the aggregate (``aggregate.json``, ``learning_curve.png``).
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
 from gollum.experiments.summary import summarise
@@ -151,7 +151,7 @@ def aggregate(parent: str | Path) -> dict[str, Any]:
         "subnetworks": _stats([s["subnetworks"] for s in summaries]),
         "runs": [d.name for d in runs],
     }
-    (parent / "aggregate.json").write_text(json.dumps(result, indent=2) + "\n")
+    write_json(parent / "aggregate.json", result)
     changes = records[0].changes()
     learning_curves({"speed": speed}, changes, parent / "learning_curve.png")
     learning_curves({"reward": reward}, changes, parent / "reward_curve.png", ylabel="reward")

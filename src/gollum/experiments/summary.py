@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
+from gollum.atomic import write_json
 from gollum.runs import Records
 
 WINDOW = 10
@@ -56,5 +56,5 @@ def summarise(run_dir: str | Path) -> dict[str, Any]:
             "stalled_steps": int(rec.column("health/stalled_steps").sum()),
             "never_active": int(rec.column("health/never_active")[-1]),
         }
-    Path(run_dir, "summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    write_json(Path(run_dir, "summary.json"), summary)
     return summary

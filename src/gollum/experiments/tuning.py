@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.experiments.backends import connect, unordered
 from gollum.experiments.compare import METHODS, WINDOW, Job, announce, progress, run_job
 
@@ -154,8 +155,7 @@ def on_ray_tune(
 
 def _save(result: dict[str, Any], seeds: tuple[int, ...], out: Path) -> None:
     _score(result, seeds)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(result, indent=2) + "\n")
+    write_json(out, result)
 
 
 def _tuning_job(job: Job) -> tuple[str, int, list[float], dict[str, Any]]:

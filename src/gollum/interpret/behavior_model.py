@@ -10,12 +10,12 @@ signals that select the target skill and the sign says in which direction.
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from gollum.atomic import write_json
 from gollum.network.control import GollumNetwork
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
 
@@ -140,7 +140,7 @@ def explain(net: GollumNetwork, out: Path, feedback_names: tuple[str, ...] | Non
     """Write behavior_model.json / .dot / .png into ``out``; return the model."""
     model = behavior_model(net, feedback_names)
     out.mkdir(parents=True, exist_ok=True)
-    (out / "behavior_model.json").write_text(json.dumps(model, indent=2) + "\n")
+    write_json(out / "behavior_model.json", model)
     (out / "behavior_model.dot").write_text(to_dot(model))
     plot_behavior_model(model, out / "behavior_model.png")
     return model

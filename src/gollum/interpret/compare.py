@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
+from gollum.atomic import write_json
 from gollum.experiments.compare import METHODS, announce, controller_dir, progress, speeds
 from gollum.interpret.controllers import FILES, rollout
 from gollum.interpret.metrics import as_dict, evaluate
@@ -93,7 +94,7 @@ def compare(
         "p_vs_gollum": tests,
     }
     out.mkdir(parents=True, exist_ok=True)
-    (out / "xai_compare.json").write_text(json.dumps(result, indent=2) + "\n")
+    write_json(out / "xai_compare.json", result)
     _figure(table, out / "xai_compare.png")
     return result
 
