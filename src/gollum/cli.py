@@ -203,19 +203,90 @@ def _network(path: str):  # noqa: ANN202
 
 
 def _explain(args: argparse.Namespace) -> int:
+    from gollum.demonstration.run import SUMMARY
     from gollum.envs.morf.env import OBSERVATION_NAMES
     from gollum.interpret.behavior_model import explain
 
     net = _network(args.target)
-    out = (
-        Path(args.out)
-        if args.out
-        else (Path(args.target) if Path(args.target).is_dir() else Path(args.target).parent)
-        / "explain"
-    )
+    target = Path(args.target)
+    out = Path(args.out) if args.out else (target if target.is_dir() else target.parent) / "explain"
     names = OBSERVATION_NAMES if net.n_feedback == len(OBSERVATION_NAMES) else None
-    model = explain(net, out, names)
+    sequence = None
+    if (target / SUMMARY).is_file():  # a run of `gollum imitate`: cues and taught order
+        taught = json.loads((target / SUMMARY).read_text())
+        names, sequence = tuple(taught["context_names"]), taught["sequence"]
+    model = explain(net, out, names, sequence)
     print(f"{len(model['skills'])} skill(s), {len(model['transitions'])} transitions: {out}")
+    return 0
+
+
+def _demo_record(args: argparse.Namespace) -> int:
+    from gollum.demonstration import MOTIONS, load, record, save
+    from gollum.demonstration.run import make_robot
+
+    motion: Any
+    if args.motion in MOTIONS:
+        motion = MOTIONS[args.motion]
+        env_id = args.env or motion.env_id
+    elif Path(args.motion).suffix in (".csv", ".npz"):
+        motion = load(args.motion)
+        env_id = args.env or motion.env_id
+    else:
+        raise ValueError(
+            f"--motion must be one of {', '.join(MOTIONS)} or a .csv/.npz demonstration "
+            f"to replay, got {args.motion!r}"
+        )
+    if not env_id:
+        raise ValueError("say which robot to record with --env")
+    demo = record(make_robot(env_id), motion, args.seed)
+    path = save(demo, args.out)
+    seconds = demo.time[-1] - demo.time[0]
+    print(f"recorded {demo.n_samples} samples ({seconds:.1f} s) of {env_id}: {path}")
+    return 0
+
+
+def _imitate(args: argparse.Namespace) -> int:
+    from gollum.demonstration import ImitationConfig
+    from gollum.demonstration.run import imitate_run
+
+    cfg = ImitationConfig(tolerance=args.tolerance, iterations=args.iterations)
+    info = imitate_run(args.demo, args.out, args.env, not args.no_video, cfg)
+    print(
+        f"{info['subnetworks']} subnetwork(s), {info['iterations']} replay refinement(s), "
+        f"fitted in {info['fit_seconds']:.1f} s ({info['total_seconds']:.1f} s with replays)"
+    )
+    for s in info["segments"]:
+        print(
+            f"  {s['segment']:<14} skill {s['skill']}  RMS {s['rms_rad']:.4f} rad "
+            f"(worst joint {s['worst_joint_rms_rad']:.3f})"
+        )
+    print(f"run: {args.out}")
+    return 0
+
+
+def _ros_sim(args: argparse.Namespace) -> int:
+    from gollum.hardware.sim_node import serve
+
+    stats = Path(args.stats) if args.stats else None
+    out = serve(_condition(args), args.seed, seconds=args.seconds, stats=stats)
+    print(f"served {out['steps']} commands; jitter p99 {out['jitter_ms']['p99']:.2f} ms, "
+          f"latency p99 {out['latency_ms']['p99']:.2f} ms, dropped {out['dropped']}")
+    return 0
+
+
+def _ros_learn(args: argparse.Namespace) -> int:
+    from gollum.hardware.run import ros_learn
+
+    directory = ros_learn(Path(args.out), args.episodes, args.seed, _logs(args))
+    print(f"run: {directory}\nreport: {directory / 'report.html'}")
+    return 0
+
+
+def _ros_run(args: argparse.Namespace) -> int:
+    from gollum.hardware.run import ros_run
+
+    speed = ros_run(_network(args.network), args.seconds)
+    print(f"ran {args.seconds:.1f} s over ROS: {speed:.2f} cm/s")
     return 0
 
 
@@ -523,6 +594,44 @@ def build_parser() -> argparse.ArgumentParser:
     p = cmd("explain", _explain, "behaviour model (JSON, DOT, figure) of a network or run")
     p.add_argument("target", help="network .npz or run directory")
     p.add_argument("--out", help="output directory (default: <run>/explain)")
+
+    p = cmd(
+        "demo-record",
+        _demo_record,
+        "record a demonstration: a robot's joint states while a scripted motion moves it",
+    )
+    p.add_argument(
+        "--motion",
+        required=True,
+        help="morf-showcase, pusher-showcase, or a .csv/.npz demonstration replayed as targets",
+    )
+    p.add_argument("--env", help="the robot (default: the motion's)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", required=True, help="demonstration file (.csv or .npz)")
+
+    p = cmd("imitate", _imitate, "fit GOLLUM to a demonstration, replay it and film it")
+    p.add_argument("demo", help="demonstration file (.csv or .npz)")
+    p.add_argument("--out", required=True, help="run directory")
+    p.add_argument("--env", help="the robot (default: the one the demonstration names)")
+    p.add_argument("--tolerance", type=float, default=0.05, help="RMS target (rad, default 0.05)")
+    p.add_argument("--iterations", type=int, default=20, help="most replay refinements")
+    p.add_argument("--no-video", action="store_true", help="skip the video of the replay")
+
+    p = cmd("ros-sim", _ros_sim, "the simulated MORF as a ROS node (real time, 20 Hz)")
+    condition_args(p)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seconds", type=float, help="stop after this much ROS time (default: never)")
+    p.add_argument("--stats", help="write the control loop's jitter/latency/drops here (JSON)")
+
+    p = cmd("ros-learn", _ros_learn, "learn online on a robot over ROS (MORF's topics)")
+    tensorboard_arg(p)
+    p.add_argument("--out", required=True, help="run directory; given again, the run resumes")
+    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--seed", type=int, default=0)
+
+    p = cmd("ros-run", _ros_run, "drive a robot over ROS with a trained network (no learning)")
+    p.add_argument("network", help="network .npz or run directory")
+    p.add_argument("--seconds", type=float, default=10.0)
 
     p = cmd("merge", _merge, "add skills of another trained network, without training")
     p.add_argument("base")

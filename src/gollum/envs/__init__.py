@@ -1,5 +1,6 @@
 """Simulated robots and conditions. Importing this registers ``gollum/MORF-v0``,
-``gollum/MORF-amputated-v0``, ``gollum/Ant-v0`` and ``gollum/HalfCheetah-v0``."""
+``gollum/MORF-amputated-v0``, ``gollum/Ant-v0``, ``gollum/HalfCheetah-v0`` and the
+arm ``gollum/Pusher-v0``, and MORF over ROS ``gollum/MORF-ros-v0`` (docs/hardware.md)."""
 
 from __future__ import annotations
 
@@ -25,6 +26,8 @@ ENVS = {
     "gollum/MORF-amputated-v0": "gollum.envs.morf.amputated:AmputatedMorfEnv",
     "gollum/Ant-v0": "gollum.envs.ant:AntEnv",
     "gollum/HalfCheetah-v0": "gollum.envs.cheetah:HalfCheetahEnv",
+    "gollum/Pusher-v0": "gollum.envs.pusher:PusherEnv",
+    "gollum/MORF-ros-v0": "gollum.hardware.env:RosMorfEnv",
 }
 """The robots GOLLUM registers (docs/robots.md)."""
 

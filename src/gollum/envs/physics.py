@@ -33,16 +33,19 @@ def pd_track(
     joints: tuple[np.ndarray, np.ndarray],
     gains: tuple[float, float],
     substeps: int,
+    limit: float = 1.0,
 ) -> np.ndarray:
     """Track joint ``target`` s with torque motors for ``substeps`` physics
-    steps: command = clip(kp (q* − q) − kd q̇, ±1) on every step (motors in
+    steps: command = clip(kp (q* − q) − kd q̇, ±limit) on every step (motors in
     the order of ``joints``' qpos and dof addresses). Returns the mean
     mechanical power |τ q̇| per motor (W)."""
     qadr, dadr = joints
     kp, kd = gains
     power = np.zeros(len(target))
     for _ in range(substeps):
-        data.ctrl[:] = np.clip(kp * (target - data.qpos[qadr]) - kd * data.qvel[dadr], -1.0, 1.0)
+        data.ctrl[:] = np.clip(
+            kp * (target - data.qpos[qadr]) - kd * data.qvel[dadr], -limit, limit
+        )
         mujoco.mj_step(model, data)
         power += np.abs(data.actuator_force * data.qvel[dadr])
     return power / substeps

@@ -127,6 +127,9 @@ def plot_behavior_model(model: dict[str, Any], path: Path) -> Path:
     for s in model["skills"]:
         cx, cy = centres[s["id"]] if k > 1 else (0.0, 0.0)
         ax.text(cx, cy, f"skill {s['id']}", ha="center", va="center", fontsize=9)
+    if model.get("sequence"):
+        taught = " → ".join(f"{s['segment']} (skill {s['skill']})" for s in model["sequence"])
+        ax.set_title(f"taught sequence: {taught}", fontsize=8)
     ax.set_aspect("equal")
     ax.axis("off")
     ax.autoscale()
@@ -136,9 +139,18 @@ def plot_behavior_model(model: dict[str, Any], path: Path) -> Path:
     return path
 
 
-def explain(net: GollumNetwork, out: Path, feedback_names: tuple[str, ...] | None = None) -> dict:
-    """Write behavior_model.json / .dot / .png into ``out``; return the model."""
+def explain(
+    net: GollumNetwork,
+    out: Path,
+    feedback_names: tuple[str, ...] | None = None,
+    sequence: list[dict[str, Any]] | None = None,
+) -> dict:
+    """Write behavior_model.json / .dot / .png into ``out``; return the model.
+    ``sequence`` (a taught demonstration's segments and their skills) is kept
+    in the model and written under the figure."""
     model = behavior_model(net, feedback_names)
+    if sequence is not None:
+        model["sequence"] = sequence
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "behavior_model.json", model)
     (out / "behavior_model.dot").write_text(to_dot(model))
