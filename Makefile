@@ -5,7 +5,7 @@ BIN := $(VENV)/bin
 PIP := $(BIN)/pip install -q -c constraints.txt
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test test-fast lint bench clean browser
+.PHONY: demo test test-fast lint bench clean browser ros
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -25,7 +25,16 @@ browser:
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
 	  else echo "note: install Debian's chromium (apt-get install chromium) for the browser test"; fi; }
 
-test: $(STAMP) browser
+# ROS 1 from Debian's packages for the robot bridge (installed when missing, as root)
+ROS_PACKAGES := ros-core python3-rospy python3-sensor-msgs python3-std-msgs python3-nav-msgs
+ros:
+	@{ command -v roscore >/dev/null 2>&1 && [ -d /usr/lib/python3/dist-packages/nav_msgs ]; } || { \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
+	      --no-install-recommends $(ROS_PACKAGES) >/dev/null; \
+	  else echo "note: install ROS 1 from Debian (apt-get install $(ROS_PACKAGES)) for the ROS tests"; fi; }
+
+test: $(STAMP) browser ros
 	$(BIN)/python -m pytest -q
 
 test-fast: $(STAMP)

@@ -92,8 +92,8 @@ def test_droq_actor_loss_uses_the_mean_of_the_critics():
 
 def _replay_actions(model, normalize, steps):
     """Joint targets of SB3's own deterministic predict over a rollout."""
-    from gollum.baselines.wrappers import ProprioceptiveObservation, stance_targets
-    from gollum.envs.morf.env import MorfEnv
+    from gollum.baselines.wrappers import ProprioceptiveObservation
+    from gollum.envs.morf.env import MorfEnv, stance_targets
 
     env = ProprioceptiveObservation(MorfEnv())
     obs, _ = env.reset(seed=0)
@@ -129,3 +129,15 @@ def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(tmp_p
 def test_unknown_baseline_settings_are_refused():
     with pytest.raises(ValueError, match="unknown settings"):
         ppo(episodes=1, learning_rat=1e-3)
+
+
+def test_the_deep_baselines_size_themselves_from_any_robot():
+    from gollum.baselines.deep import droq, ppo
+
+    env = baseline_env(steps=5, env_id="gollum/HalfCheetah-v0")
+    assert env.action_space.shape == (6,)
+    assert env.observation_space.shape == (1 + 12,)  # pitch, 6 angles, 6 velocities
+    obs, _ = env.reset(seed=0)
+    assert obs.shape == (13,)
+    assert len(ppo(4, 0, steps=5, env_id="gollum/Ant-v0", batch_size=10)) == 4
+    assert len(droq(4, 0, steps=5, env_id="gollum/HalfCheetah-v0", utd=1, batch_size=8)) == 4

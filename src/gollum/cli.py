@@ -269,8 +269,10 @@ def _ros_sim(args: argparse.Namespace) -> int:
 
     stats = Path(args.stats) if args.stats else None
     out = serve(_condition(args), args.seed, seconds=args.seconds, stats=stats)
-    print(f"served {out['steps']} commands; jitter p99 {out['jitter_ms']['p99']:.2f} ms, "
-          f"latency p99 {out['latency_ms']['p99']:.2f} ms, dropped {out['dropped']}")
+    print(
+        f"served {out['steps']} commands; jitter p99 {out['jitter_ms']['p99']:.2f} ms, "
+        f"latency p99 {out['latency_ms']['p99']:.2f} ms, dropped {out['dropped']}"
+    )
     return 0
 
 
@@ -372,6 +374,7 @@ def _compare(args: argparse.Namespace) -> int:
         settings=settings,
         backend=args.backend,
         address=args.address,
+        env_id=args.env,
     )
     print(f"{'method':10s} {'episode 100':>22s} {'episode 200':>22s}  (cm/s, mean [min, max])")
     for m, row in result["speed_cm_s"].items():
@@ -546,6 +549,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("compare", _compare, "GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ (flat floor)")
     backend_args(p)
+    env_arg(p)
     p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=200)

@@ -1,4 +1,5 @@
-"""DNN + PPO and DNN + DroQ on MORF, sized to a 6 000-step budget.
+"""DNN + PPO and DNN + DroQ on any robot (default MORF), sized to a 6 000-step
+budget; the networks are sized from the wrapped env's spaces.
 
 Settings and their sources (Stable-Baselines3 documentation; the GOLLUM paper's baseline settings):
 
@@ -13,8 +14,8 @@ DroQ (:mod:`gollum.baselines.droq`): 2 critics [256, 256], Dropout 0.01 +
 LayerNorm, 20 critic updates per env step, one actor/temperature update per
 env step, mean-Q actor loss, Adam 3e-4, batch 256, γ 0.99, τ 0.005; warm-up
 300 random steps (10 episodes; the published 5 000 would eat the budget),
-target entropy −9 (−|A|/2, Walk in the Park), initial temperature 0.1
-(§1.6).
+target entropy −|A|/2 (Walk in the Park; −9 on MORF's 18 joints), initial
+temperature 0.1 (§1.6).
 """
 
 from __future__ import annotations
@@ -62,11 +63,12 @@ DROQ_SETTINGS: dict[str, Any] = {
     "learning_rate": 3e-4,
     "tau": 0.005,
     "gamma": 0.99,
-    "target_entropy": -9.0,
+    "target_entropy": None,
     "ent_coef": "auto_0.1",
     "dropout_rate": 0.01,
 }
-"""DroQ's settings (module docstring); warm-up is 10 episodes."""
+"""DroQ's settings (module docstring); warm-up is 10 episodes;
+``target_entropy`` None is −|A|/2 of the robot's action space."""
 
 
 def _settings(defaults: dict[str, Any], overrides: dict[str, Any]) -> dict[str, Any]:
@@ -76,11 +78,17 @@ def _settings(defaults: dict[str, Any], overrides: dict[str, Any]) -> dict[str, 
     return {**defaults, **overrides}
 
 
+def _target_entropy(value: float | None, env: gym.Env) -> float:
+    """The setting, or −|A|/2 of ``env``'s action space."""
+    return float(value) if value is not None else -float(np.prod(env.action_space.shape or ())) / 2
+
+
 def ppo(
     episodes: int,
     seed: int = 0,
     steps: int = 30,
     save: Path | None = None,
+    env_id: str = "gollum/MORF-v0",
     **overrides: Any,  # noqa: ANN401
 ) -> list[float]:
     """Train DNN + PPO for ``episodes`` × ``steps``; per-episode speeds.
@@ -95,7 +103,7 @@ def ppo(
     torch.set_num_threads(1)  # one core per seed; seeds run in parallel
 
     s = _settings(PPO_SETTINGS, overrides)
-    env = EpisodeSpeeds(baseline_env(steps))
+    env = EpisodeSpeeds(baseline_env(steps, env_id))
     vec = VecNormalize(
         DummyVecEnv([lambda: env]), norm_obs=True, norm_reward=True, gamma=s["gamma"]
     )
@@ -129,6 +137,7 @@ def droq(
     seed: int = 0,
     steps: int = 30,
     save: Path | None = None,
+    env_id: str = "gollum/MORF-v0",
     **overrides: Any,  # noqa: ANN401
 ) -> list[float]:
     """Train DNN + DroQ for ``episodes`` × ``steps``; per-episode speeds.
@@ -143,7 +152,7 @@ def droq(
     torch.set_num_threads(1)
 
     s = _settings(DROQ_SETTINGS, overrides)
-    env = EpisodeSpeeds(baseline_env(steps))
+    env = EpisodeSpeeds(baseline_env(steps, env_id))
     model = DroQ(
         DroQPolicy,
         env,
@@ -154,7 +163,7 @@ def droq(
         learning_rate=s["learning_rate"],
         tau=s["tau"],
         gamma=s["gamma"],
-        target_entropy=s["target_entropy"],
+        target_entropy=_target_entropy(s["target_entropy"], env),
         ent_coef=s["ent_coef"],
         seed=seed,
         device="cpu",

@@ -1,12 +1,14 @@
 """Gymnasium wrappers that give the deep-RL baselines GOLLUM's protocol.
 
-- :class:`StanceActions`: actions a ∈ [−1, 1]^18 are offsets from the same
-  standing posture GOLLUM uses (q = q₀ + a, clipped to the joint limits), as
-  GOLLUM's motor layer M ∈ (−1, 1) is (Stable-Baselines3 documentation: position
-  targets in [−1, 1] around a nominal stance).
-- :class:`ProprioceptiveObservation`: the paper's 21 feedback signals plus
-  joint angles and velocities (18 + 18). A feed-forward DNN needs the joint
-  state to produce a rhythm; GOLLUM's rings make their own.
+- :class:`StanceActions`: actions a ∈ [−1, 1]^N_a are offsets from the same
+  standing posture GOLLUM uses (q = q₀ + a, clipped to the joint limits of
+  the env's ``output_spec``), as GOLLUM's motor layer M ∈ (−1, 1) is
+  (Stable-Baselines3 documentation: position targets in [−1, 1] around a
+  nominal stance).
+- :class:`ProprioceptiveObservation`: the env's feedback signals (21 on MORF)
+  plus its joint angles and velocities (``joint_state()``, 18 + 18 on MORF),
+  where the env has them. A feed-forward DNN needs the joint state to produce
+  a rhythm; GOLLUM's rings make their own.
 - :class:`ContinualEpisodes`: 30-step episodes truncated, but reset() after
   the first does not reset the simulation, so every method walks the same
   uninterrupted 6 000 steps (the paper's protocol).
@@ -19,32 +21,36 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from gollum.envs.morf import constants as K
-from gollum.envs.morf.env import stance_targets
-
 
 class StanceActions(gym.ActionWrapper):
-    """a ∈ [−1, 1]^18 → q = clip(q₀ + a, limits)."""
+    """a ∈ [−1, 1]^N_a → q = clip(q₀ + a, limits) of the env's output spec."""
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
-        self.action_space = gym.spaces.Box(-1.0, 1.0, (len(K.JOINTS),), np.float32)
+        self.spec_out = env.unwrapped.output_spec  # type: ignore[attr-defined]
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (self.spec_out.n_joints,), np.float32)
 
     def action(self, action: np.ndarray) -> np.ndarray:
-        return stance_targets(action)
+        o = self.spec_out
+        return np.clip(o.offsets + np.asarray(action, dtype=float), o.lower, o.upper)
 
 
 class ProprioceptiveObservation(gym.ObservationWrapper):
-    """[FB (21), joint angles (18), joint velocities (18)]."""
+    """[FB, joint angles, joint velocities] (the env's ``joint_state()``;
+    FB alone for an env without one)."""
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
-        n = int(np.prod(env.observation_space.shape or (0,))) + 2 * len(K.JOINTS)
+        base: Any = env.unwrapped
+        self._joints = getattr(base, "joint_state", None)
+        extra = len(self._joints()) if self._joints is not None else 0
+        n = int(np.prod(env.observation_space.shape or (0,))) + extra
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float64)
 
     def observation(self, observation: np.ndarray) -> np.ndarray:
-        base: Any = self.env.unwrapped
-        return np.concatenate([observation, base.joint_state()])
+        if self._joints is None:
+            return np.asarray(observation, dtype=float)
+        return np.concatenate([observation, self._joints()])
 
 
 class ContinualEpisodes(gym.Wrapper):
@@ -70,8 +76,11 @@ class ContinualEpisodes(gym.Wrapper):
         return obs, float(reward), terminated, self._t >= self.steps, info
 
 
-def baseline_env(steps: int = 30, **kwargs: Any) -> gym.Env:  # noqa: ANN401
-    """MORF with the three wrappers (speed reward = the env's reward)."""
-    from gollum.envs.morf.env import MorfEnv
+def baseline_env(steps: int = 30, env_id: str = "gollum/MORF-v0") -> gym.Env:
+    """The robot ``env_id`` on the level floor with the three wrappers
+    (speed reward = the env's reward)."""
+    from gollum.envs import make_env
+    from gollum.envs.conditions import Condition
 
-    return ContinualEpisodes(ProprioceptiveObservation(StanceActions(MorfEnv(**kwargs))), steps)
+    env = make_env(env_id, Condition())
+    return ContinualEpisodes(ProprioceptiveObservation(StanceActions(env)), steps)

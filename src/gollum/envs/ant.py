@@ -21,7 +21,7 @@ import numpy as np
 from gymnasium import spaces
 
 from gollum.envs.conditions import Condition
-from gollum.envs.physics import pd_track, physics_state, restore_physics
+from gollum.envs.physics import joint_state, pd_track, physics_state, restore_physics
 from gollum.network.output import OutputSpec
 
 KP, KD = 2.0, 0.1
@@ -124,6 +124,10 @@ class AntEnv(gym.Env):
             "reward_terms": {"progress": float(forward)},
         }
         return self._observe(), float(forward), False, False, info
+
+    def joint_state(self) -> np.ndarray:
+        """Joint angles and velocities (× 0.1), for the DNN baselines."""
+        return joint_state(self.data, self._joints)
 
     def render(self) -> Any:  # noqa: ANN401
         """The Ant's own renderer."""

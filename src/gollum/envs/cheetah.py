@@ -18,7 +18,7 @@ import mujoco
 import numpy as np
 from gymnasium import spaces
 
-from gollum.envs.physics import pd_track, physics_state, restore_physics
+from gollum.envs.physics import joint_state, pd_track, physics_state, restore_physics
 from gollum.network.output import OutputSpec
 
 KP, KD = 3.0, 0.1
@@ -81,6 +81,10 @@ class HalfCheetahEnv(gym.Env):
     def set_state_from(self, state: dict[str, Any]) -> None:
         """Inverse of :meth:`get_state`."""
         restore_physics(self.model, self.data, state["physics"])
+
+    def joint_state(self) -> np.ndarray:
+        """Joint angles and velocities (× 0.1), for the DNN baselines."""
+        return joint_state(self.data, (JOINTS, JOINTS))
 
     def render(self) -> Any:  # noqa: ANN401
         """The cheetah's own renderer."""

@@ -1,4 +1,5 @@
-"""MuJoCo pieces the robot envs share: an exact state, PD tracking of targets."""
+"""MuJoCo pieces the robot envs share: an exact state, PD tracking of targets,
+the joint state a DNN baseline reads."""
 
 from __future__ import annotations
 
@@ -49,3 +50,16 @@ def pd_track(
         mujoco.mj_step(model, data)
         power += np.abs(data.actuator_force * data.qvel[dadr])
     return power / substeps
+
+
+VELOCITY_SCALE, VELOCITY_BOUND = 0.1, 10.0
+"""Joint velocities are read × 0.1 and clipped to ±10 (MORF's joint state)."""
+
+
+def joint_state(data: Any, joints: tuple[np.ndarray, np.ndarray]) -> np.ndarray:  # noqa: ANN401
+    """Angles (clipped to ±π) and scaled velocities of ``joints`` (qpos and
+    dof addresses): the proprioception of the DNN baselines."""
+    qadr, dadr = joints
+    q = np.clip(data.qpos[qadr], -np.pi, np.pi)
+    dq = np.clip(VELOCITY_SCALE * data.qvel[dadr], -VELOCITY_BOUND, VELOCITY_BOUND)
+    return np.concatenate([q, dq])

@@ -19,7 +19,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from gollum.envs.physics import pd_track, physics_state, restore_physics
+from gollum.envs.physics import joint_state, pd_track, physics_state, restore_physics
 from gollum.network.output import OutputSpec
 
 KP, KD, LIMIT = 20.0, 4.0, 2.0
@@ -103,6 +103,10 @@ class PusherEnv(gym.Env):
             "reward_terms": {"progress": float(progress)},
         }
         return self._observe(), float(progress), False, False, info
+
+    def joint_state(self) -> np.ndarray:
+        """Joint angles and velocities (× 0.1), for the DNN baselines."""
+        return joint_state(self.data, self._joints)
 
     def render(self) -> Any:  # noqa: ANN401
         """The Pusher's own renderer."""

@@ -64,8 +64,9 @@ def speeds(
     save: Path | None = None,
     settings: dict[str, Any] | None = None,
     network: Any = None,  # noqa: ANN401 - a NetworkConfig, imported lazily
+    env_id: str = "gollum/MORF-v0",
 ) -> list[float]:
-    """Per-episode forward speed (cm/s) of one training run.
+    """Per-episode forward speed (cm/s) of one training run on ``env_id``.
 
     ``settings`` override the method's defaults (GOLLUM: LearnerConfig
     fields; CPG-RBF: ``sigma0``, ``h``; PPO/DroQ: their settings dicts).
@@ -86,6 +87,7 @@ def speeds(
             LearnerConfig(**settings),
             network or NetworkConfig(),
             seed=seed,
+            env_id=env_id,
         )
         with tempfile.TemporaryDirectory() as tmp:
             run = start(config, tmp)
@@ -96,9 +98,10 @@ def speeds(
             return v
     if method == "cpg-rbf":
         from gollum.baselines.cpg_rbf_pibb import train
-        from gollum.envs.morf.env import MorfEnv
+        from gollum.envs import make_env
+        from gollum.envs.conditions import Condition
 
-        out = train(MorfEnv(), episodes, seed, **settings)
+        out = train(make_env(env_id, Condition()), episodes, seed, **settings)
         if save is not None:
             save.mkdir(parents=True, exist_ok=True)
             c = out["controller"]
@@ -107,20 +110,21 @@ def speeds(
     if method == "ppo":
         from gollum.baselines.deep import ppo
 
-        return ppo(episodes, seed, save=save, **settings)
+        return ppo(episodes, seed, save=save, env_id=env_id, **settings)
     if method == "droq":
         from gollum.baselines.deep import droq
 
-        return droq(episodes, seed, save=save, **settings)
+        return droq(episodes, seed, save=save, env_id=env_id, **settings)
     raise ValueError(f"unknown method {method!r}; choose from {list(METHODS)}")
 
 
-Job = tuple[str, int, int, "Path | None", dict[str, Any]]
+Job = tuple[str, int, int, "Path | None", dict[str, Any], str]
+"""(method, seed, episodes, where to save the controller, settings, env id)."""
 
 
 def run_job(args: Job) -> tuple[str, int, list[float]]:
-    method, seed, episodes, save, settings = args
-    return method, seed, speeds(method, seed, episodes, save, settings)
+    method, seed, episodes, save, settings, env_id = args
+    return method, seed, speeds(method, seed, episodes, save, settings, env_id=env_id)
 
 
 def controller_dir(root: Path, method: str, seed: int) -> Path:
@@ -138,8 +142,10 @@ def run_comparison(
     settings: dict[str, dict[str, Any]] | None = None,
     backend: str = "local",
     address: str | None = None,
+    env_id: str = "gollum/MORF-v0",
 ) -> dict[str, Any]:
-    """Run every (method, seed); write ``out`` (JSON) and a figure beside it.
+    """Run every (method, seed) on the robot ``env_id``; write ``out`` (JSON)
+    and a figure beside it.
 
     ``seeds`` is a count (0…n−1) or a list; ``controllers`` (default: the
     folder ``<out stem>_controllers`` beside ``out``) receives every trained
@@ -157,7 +163,7 @@ def run_comparison(
     root = controllers or out.with_name(out.stem + "_controllers")
     slowest_first = sorted(methods, key=lambda m: -METHODS.index(m))
     jobs: list[Job] = [
-        (m, s, episodes, controller_dir(root, m, s), settings.get(m, {}))
+        (m, s, episodes, controller_dir(root, m, s), settings.get(m, {}), env_id)
         for m in slowest_first
         for s in seed_list
     ]

@@ -90,7 +90,7 @@ def tune(
         ]
         for t in entry["trials"]:
             jobs += [
-                (m, s, episodes, None, t["settings"])
+                (m, s, episodes, None, t["settings"], "gollum/MORF-v0")
                 for s in seeds
                 if str(s) not in t["last_speeds"]
             ]

@@ -1,0 +1,244 @@
+"""``gollum/MORF-ros-v0``: MORF over ROS topics, the same env contract as the
+simulated robots (docs/robots.md), so the learner, records, checkpoints and
+``gollum resume`` work unchanged (docs/hardware.md).
+
+One step: publish the joint targets (``sensor_msgs/JointState`` positions by
+name, stamped with the joint states they answer), then wait for the robot's
+next joint states — the first stamped at least 0.8 of a period after the
+ones answered, so the loop runs at ``rate_hz`` on the robot's ROS clock
+whatever rate the robot publishes at, and a command leaves right after the
+sensor reading it answers (the sensor-to-command latency is the network's
+compute, not a wait for a tick). A sensor that sends nothing for
+``stale_periods`` periods holds the last targets (re-sent every period),
+pauses the step — and so learning — and says so on stderr until it is back.
+"""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+import weakref
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from gollum.envs.conditions import Condition
+from gollum.envs.morf import constants as K
+from gollum.envs.morf.env import CONTROL_HZ, OBSERVATION_NAMES
+from gollum.envs.morf.servo import electrical_power
+from gollum.hardware.ros import Topics, init_node, messages, rospy, stamp_seconds
+
+FALL_PITCH = 1.2
+"""|pitch| or |roll| (rad) past which the robot counts as fallen (cos 0.36)."""
+FIRST_SENSORS_S = 10.0
+"""How long :meth:`RosMorfEnv.reset` waits for the robot's first messages."""
+
+
+class RosMorfEnv(gym.Env):
+    """MORF over ROS (joint targets in, the env contract out).
+
+    Action ``Box(18)``: joint targets (rad, MORF's action order). Observation
+    as :class:`gollum.envs.morf.env.MorfEnv` (21 values: pitch from the IMU,
+    18 dysfunction flags — 0, the robot reports none over ROS —, the terrain's
+    hue mean and sd). Info: ``velocity`` (odometry, m/s), ``power`` (the
+    servo model's electrical power from the measured torque and velocity,
+    W), ``joint_position``, ``fell``, ``stale_s`` (seconds spent holding).
+
+    Args:
+        topics: the robot's topics (default: ``Topics.from_params()``).
+        rate_hz: control rate (20, the paper's).
+        stale_periods: periods without a sensor message before holding.
+        **condition: only the level floor walking forward: over ROS the
+            condition is wherever the robot stands.
+    """
+
+    metadata = {"render_modes": [], "render_fps": CONTROL_HZ}
+    live: weakref.WeakSet[RosMorfEnv] = weakref.WeakSet()
+    """The robot envs of this process (to leave each standing on exit)."""
+
+    def __init__(
+        self,
+        topics: Topics | None = None,
+        rate_hz: float = CONTROL_HZ,
+        stale_periods: int = 3,
+        **condition: Any,  # noqa: ANN401
+    ) -> None:
+        if {k: v for k, v in condition.items() if k != "commands"} or condition.get("commands"):
+            raise ValueError("gollum/MORF-ros-v0 takes no condition: the robot is where it is")
+        init_node("gollum")
+        self._ros, self._msg = rospy(), messages()
+        self.topics = topics or Topics.from_params()
+        self.period = 1.0 / rate_hz
+        self.stale_after = stale_periods * self.period
+        self.output_spec = K.output_spec()
+        self.dt = self.period
+        n = len(OBSERVATION_NAMES)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (n,), dtype=np.float64)
+        self.observation_structure = {name: i for i, name in enumerate(OBSERVATION_NAMES)}
+        spec = self.output_spec
+        self.action_space = spaces.Box(spec.lower, spec.upper, dtype=np.float64)
+        self._fresh = threading.Condition()
+        self._latest: dict[str, Any] = {}
+        self._answered = -np.inf
+        self._last_targets = spec.offsets.copy()
+        self.stale_s = 0.0
+        m = self._msg
+        self._pub = self._ros.Publisher(
+            self.topics.targets, m["JointState"], queue_size=1, tcp_nodelay=True
+        )
+        for key, topic, cls in (
+            ("joint_states", self.topics.joint_states, m["JointState"]),
+            ("imu", self.topics.imu, m["Imu"]),
+            ("odometry", self.topics.odometry, m["Odometry"]),
+            ("terrain", self.topics.terrain, m["Float64MultiArray"]),
+        ):
+            self._ros.Subscriber(topic, cls, self._store, key, queue_size=1, tcp_nodelay=True)
+        RosMorfEnv.live.add(self)
+
+    # ------------------------------------------------------------ ROS side
+    def _store(self, msg: Any, key: str) -> None:  # noqa: ANN401
+        with self._fresh:
+            self._latest[key] = (msg, time.monotonic())
+            self._fresh.notify_all()
+
+    def publish(self, targets: np.ndarray, stamp: Any = None) -> None:  # noqa: ANN401
+        """Send joint targets (by name), stamped with ``stamp`` (default now)."""
+        msg = self._msg["JointState"]()
+        msg.header.stamp = stamp or self._ros.Time.now()
+        msg.name = list(self.output_spec.names)
+        msg.position = [float(v) for v in targets]
+        self._pub.publish(msg)
+
+    def stand(self) -> None:
+        """Send the standing posture (a few times: a lost message must not
+        leave the robot mid-stride)."""
+        for _ in range(3):
+            self.publish(self.output_spec.offsets)
+            time.sleep(self.period)
+
+    def _wait(self, after: float, deadline: float) -> bool:
+        """Wait until joint states stamped after ``after`` arrived (True) or
+        until ``deadline`` (monotonic s) passed (False)."""
+        with self._fresh:
+            while True:
+                js = self._latest.get("joint_states")
+                if js is not None and stamp_seconds(js[0]) >= after:
+                    return True
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._fresh.wait(left)
+
+    def _next_sensors(self) -> None:
+        """Block until the robot's next joint states; hold while stale."""
+        after = self._answered + 0.8 * self.period
+        if self._wait(after, time.monotonic() + self.stale_after):
+            return
+        held = time.monotonic()
+        print(
+            f"gollum: no joint states on {self.topics.joint_states} for "
+            f"{self.stale_after:.2f} s: holding the last targets, learning paused",
+            file=sys.stderr,
+        )
+        while not self._wait(after, time.monotonic() + self.period):
+            self.publish(self._last_targets)
+        self.stale_s += time.monotonic() - held
+        print(f"gollum: {self.topics.joint_states} is back: learning resumes", file=sys.stderr)
+
+    # ------------------------------------------------------------ gym API
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Wait for the robot's first messages on every topic."""
+        super().reset(seed=seed)
+        deadline = time.monotonic() + FIRST_SENSORS_S
+        with self._fresh:
+            while len(self._latest) < 4 and time.monotonic() < deadline:
+                self._fresh.wait(deadline - time.monotonic())
+            missing = {"joint_states", "imu", "odometry", "terrain"} - set(self._latest)
+        if missing:
+            names = ", ".join(getattr(self.topics, k) for k in sorted(missing))
+            raise RuntimeError(
+                f"no messages on {names} within {FIRST_SENSORS_S:.0f} s: is the robot "
+                "(or `gollum ros-sim`) running, and ROS_MASTER_URI set?"
+            )
+        self._answered = stamp_seconds(self._latest["joint_states"][0])
+        return self._observe(), {}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Send the targets, wait for the answer; progress, power, events."""
+        spec = self.output_spec
+        target = np.asarray(action, dtype=float)
+        if target.shape != (spec.n_joints,) or not np.isfinite(target).all():
+            raise ValueError(
+                f"action must be {spec.n_joints} finite joint targets, got shape {target.shape}"
+            )
+        self._last_targets = np.clip(target, spec.lower, spec.upper)
+        self.publish(self._last_targets, self._latest["joint_states"][0].header.stamp)
+        self._next_sensors()
+        js = self._latest["joint_states"][0]
+        self._answered = stamp_seconds(js)
+        obs = self._observe()
+        odometry = self._latest["odometry"][0]
+        velocity = float(odometry.twist.twist.linear.x)
+        q, dq, torque = self._joint_arrays(js)
+        roll = self._roll()
+        info = {
+            "velocity": velocity,
+            "power": np.maximum(electrical_power(torque, dq), 0.0),
+            "joint_position": q,
+            "fell": bool(abs(obs[0]) > FALL_PITCH or abs(roll) > FALL_PITCH),
+            "stale_s": self.stale_s,
+            "reward_terms": {"progress": velocity},
+        }
+        return obs, velocity, False, False, info
+
+    def close(self) -> None:
+        """Leave the robot standing."""
+        self.stand()
+
+    # ------------------------------------------------------------ state
+    def get_state(self) -> dict[str, Any]:
+        """Nothing: a robot is not put back; a resumed run continues from
+        wherever it stands."""
+        return {}
+
+    def set_state_from(self, state: dict[str, Any]) -> None:
+        """Nothing to restore (:meth:`get_state`)."""
+
+    @property
+    def condition(self) -> Condition:
+        """Always the level floor: over ROS, the condition is the robot's."""
+        return Condition()
+
+    # ------------------------------------------------------------ helpers
+    def _joint_arrays(self, js: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # noqa: ANN401
+        """Angle, velocity and torque in the action order (by name)."""
+        index = {n: i for i, n in enumerate(js.name)}
+        try:
+            order = [index[n] for n in self.output_spec.names]
+        except KeyError as e:
+            raise RuntimeError(f"{self.topics.joint_states} lacks joint {e}") from None
+
+        def pick(values: Any) -> np.ndarray:  # noqa: ANN401
+            v = np.asarray(values, dtype=float)
+            return v[order] if v.size else np.zeros(len(order))
+
+        return pick(js.position), pick(js.velocity), pick(js.effort)
+
+    def _quaternion(self) -> tuple[float, float, float, float]:
+        o = self._latest["imu"][0].orientation
+        return float(o.w), float(o.x), float(o.y), float(o.z)
+
+    def _roll(self) -> float:
+        w, x, y, z = self._quaternion()
+        return float(np.arctan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)))
+
+    def _observe(self) -> np.ndarray:
+        w, x, y, z = self._quaternion()
+        pitch = float(np.arcsin(np.clip(2 * (x * z - w * y), -1.0, 1.0)))  # as MorfEnv's
+        hue = list(self._latest["terrain"][0].data)[:2] or [0.0, 0.0]
+        return np.array([pitch, *np.zeros(len(K.JOINTS)), *hue])

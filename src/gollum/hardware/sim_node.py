@@ -1,0 +1,157 @@
+"""``gollum ros-sim``: the simulated MORF as a ROS node, serving the topics a
+real MORF serves (:class:`gollum.hardware.ros.Topics`), in real time at 20 Hz
+(``rospy.Rate`` on the ROS clock), so the whole chain — robot, ROS, GOLLUM —
+runs on one machine.
+
+Every period the node steps the MuJoCo env with the latest joint targets it
+received (the standing posture until the first), then publishes joint
+states, IMU, odometry and terrain features stamped with the same time. It
+keeps what the loop looked like from the robot's side: the interval between
+commands (jitter), the time from a sensor stamp to the command answering it
+(latency), the sensor messages no command answered (dropped) and the last
+targets it was sent, written as JSON when it stops (``--stats``).
+"""
+
+from __future__ import annotations
+
+import signal
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gollum.atomic import write_json
+from gollum.envs.conditions import Condition
+from gollum.envs.morf import constants as K
+from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
+from gollum.hardware.ros import Topics, init_node, messages, rospy, stamp_seconds
+
+
+class LoopStats:
+    """The control loop seen from the robot: the stamp of every sensor
+    reading it published, and for each command its arrival (monotonic s),
+    its latency (arrival − the stamp of the reading it answers, ROS s) and
+    that stamp. Commands that answer no reading (the standing posture sent
+    on exit) are not part of the loop."""
+
+    def __init__(self) -> None:
+        self.published: list[float] = []
+        self.commands: list[tuple[float, float, float]] = []
+
+    def summary(self, period: float) -> dict[str, Any]:
+        """p50/p95/p99 of |interval − period| between the commands answering two
+        consecutive readings, and of the latency (ms); readings between the
+        first and the last answered one that no command answered; steps."""
+        readings = {s: i for i, s in enumerate(self.published)}
+        first: dict[int, tuple[float, float]] = {}
+        for arrival, lag, stamp in self.commands:
+            if stamp in readings:
+                first.setdefault(readings[stamp], (arrival, lag))
+        order = sorted(first)
+        intervals = [
+            first[b][0] - first[a][0] for a, b in zip(order, order[1:], strict=False) if b == a + 1
+        ]
+        jitter = 1000 * np.abs(np.array(intervals or [period]) - period)
+        latency = 1000 * np.array([first[i][1] for i in order] or [0.0])
+        dropped = (order[-1] - order[0] + 1 - len(order)) if order else 0
+        return {
+            "jitter_ms": _percentiles(jitter),
+            "latency_ms": _percentiles(latency),
+            "dropped": dropped,
+            "steps": len(order),
+        }
+
+
+def _percentiles(values: np.ndarray) -> dict[str, float]:
+    return {f"p{q}": float(np.percentile(values, q)) for q in (50, 95, 99)}
+
+
+def serve(
+    condition: Condition = Condition(),  # noqa: B008 - a frozen dataclass
+    seed: int = 0,
+    topics: Topics | None = None,
+    seconds: float | None = None,
+    stats: Path | None = None,
+) -> dict[str, Any]:
+    """Run the simulated MORF node until shut down (Ctrl-C or SIGTERM) or
+    ``seconds`` of ROS time; return (and write to ``stats``) the loop
+    statistics."""
+    signal.signal(signal.SIGTERM, _interrupt)
+    init_node("morf_sim")
+    ros, m = rospy(), messages()
+    topics = topics or Topics.from_params()
+    env = MorfEnv(**condition.to_dict())
+    env.reset(seed=seed)
+    names = list(K.JOINTS)
+    target: dict[str, np.ndarray] = {"q": K.standing_pose()}
+    record = LoopStats()
+
+    def on_targets(msg: Any) -> None:  # noqa: ANN401
+        index = {n: i for i, n in enumerate(msg.name)}
+        if set(index) >= set(names):
+            target["q"] = np.array([msg.position[index[n]] for n in names])
+        now = ros.get_rostime().to_sec()
+        stamp = stamp_seconds(msg)
+        record.commands.append((time.monotonic(), now - stamp, round(stamp, 6)))
+
+    pubs = {
+        "joint_states": ros.Publisher(
+            topics.joint_states, m["JointState"], queue_size=1, tcp_nodelay=True
+        ),
+        "imu": ros.Publisher(topics.imu, m["Imu"], queue_size=1, tcp_nodelay=True),
+        "odometry": ros.Publisher(topics.odometry, m["Odometry"], queue_size=1, tcp_nodelay=True),
+        "terrain": ros.Publisher(
+            topics.terrain, m["Float64MultiArray"], queue_size=1, tcp_nodelay=True
+        ),
+    }
+    ros.Subscriber(topics.targets, m["JointState"], on_targets, queue_size=1, tcp_nodelay=True)
+    rate = ros.Rate(CONTROL_HZ)
+    start = ros.get_rostime().to_sec()
+    try:
+        while not ros.is_shutdown():
+            obs, _, _, _, info = env.step(target["q"])
+            stamp = ros.get_rostime()
+            _publish(pubs, m, env, obs, info, stamp, names)
+            record.published.append(round(stamp.to_sec(), 6))
+            if seconds is not None and stamp.to_sec() - start >= seconds:
+                break
+            rate.sleep()
+    except (KeyboardInterrupt, ros.ROSInterruptException):
+        pass
+    finally:
+        env.close()
+    out = record.summary(1.0 / CONTROL_HZ) | {"last_targets": target["q"].tolist()}
+    if stats is not None:
+        write_json(stats, out)
+    return out
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def _publish(pubs, m, env, obs, info, stamp, names) -> None:  # noqa: ANN001
+    """Joint states, IMU, odometry and terrain of one step, one stamp."""
+    js = m["JointState"]()
+    js.header.stamp = stamp
+    js.name = names
+    js.position = info["joint_position"].tolist()
+    js.velocity = info["joint_velocity"].tolist()
+    js.effort = info["joint_torque"].tolist()
+    imu = m["Imu"]()
+    imu.header.stamp = stamp
+    w, x, y, z = env.data.body("trunk").xquat
+    imu.orientation.w, imu.orientation.x, imu.orientation.y, imu.orientation.z = w, x, y, z
+    odom = m["Odometry"]()
+    odom.header.stamp = stamp
+    s, lateral, heading = info["ground_pose"]
+    odom.pose.pose.position.x, odom.pose.pose.position.y = float(s), float(lateral)
+    odom.pose.pose.orientation.w = float(np.cos(heading / 2))
+    odom.pose.pose.orientation.z = float(np.sin(heading / 2))
+    odom.twist.twist.linear.x = float(info["velocity"])
+    terrain = m["Float64MultiArray"]()
+    terrain.data = [float(obs[-2]), float(obs[-1])]
+    # joint states last: the robot env wakes on them, the others must be there
+    for key, msg in (("imu", imu), ("odometry", odom), ("terrain", terrain), ("joint_states", js)):
+        pubs[key].publish(msg)

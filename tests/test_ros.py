@@ -1,0 +1,191 @@
+"""The ROS bridge end to end: a real roscore on the loopback address, the
+simulated MORF node and GOLLUM learning over ROS, in separate processes."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import time
+import xmlrpc.client
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from gollum.envs.morf import constants as K
+from gollum.hardware.sim_node import LoopStats
+from gollum.runs import Records
+
+GOLLUM = [sys.executable, "-m", "gollum.cli"]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def ros(tmp_path_factory):
+    """A roscore of its own on 127.0.0.1, and the environment that reaches it."""
+    port = _free_port()
+    home = tmp_path_factory.mktemp("ros")
+    env = dict(
+        os.environ,
+        ROS_MASTER_URI=f"http://127.0.0.1:{port}",
+        ROS_IP="127.0.0.1",
+        ROS_HOME=str(home),
+        ROS_LOG_DIR=str(home / "log"),
+    )
+    core = subprocess.Popen(
+        ["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT
+    )
+    master = xmlrpc.client.ServerProxy(env["ROS_MASTER_URI"])
+    for _ in range(100):
+        try:
+            master.getSystemState("/test")
+            break
+        except OSError:
+            time.sleep(0.1)
+    else:
+        core.kill()
+        pytest.fail("roscore did not come up within 10 s")
+    yield env
+    core.send_signal(signal.SIGINT)
+    core.wait(timeout=20)
+
+
+def _sim(ros, stats: Path) -> subprocess.Popen:
+    return subprocess.Popen(
+        [*GOLLUM, "ros-sim", "--stats", str(stats)],
+        env=ros,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+
+
+def _stop(sim: subprocess.Popen, stats: Path) -> dict:
+    sim.send_signal(signal.SIGTERM)
+    sim.wait(timeout=30)
+    return json.loads(stats.read_text())
+
+
+def _gollum(ros, *args: str, timeout: float = 300) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [*GOLLUM, *args], env=ros, capture_output=True, text=True, timeout=timeout
+    )
+
+
+def test_gollum_learns_over_ros_and_resumes_after_a_kill(ros, tmp_path):
+    stats = tmp_path / "stats.json"
+    sim = _sim(ros, stats)
+    try:
+        done = _gollum(ros, "ros-learn", "--episodes", "30", "--out", str(tmp_path / "run"))
+        assert done.returncode == 0, done.stderr
+        speeds = Records.load(tmp_path / "run").column("learn/speed_cm_s")
+        assert len(speeds) == 30
+        assert np.mean(speeds[-10:]) > np.mean(speeds[:10])  # it learns
+        assert (tmp_path / "run" / "network.npz").exists()
+
+        run = tmp_path / "killed"
+        learner = subprocess.Popen(
+            [*GOLLUM, "ros-learn", "--episodes", "10", "--out", str(run)],
+            env=ros,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if (run / "records.csv").exists() and len(Records.load(run).column("episode")) >= 4:
+                break
+            time.sleep(0.2)
+        learner.kill()
+        learner.wait()
+        again = _gollum(ros, "resume", str(run))
+        assert again.returncode == 0, again.stderr
+        assert list(Records.load(run).column("episode")) == list(range(10))
+    finally:
+        out = _stop(sim, stats)
+    assert out["steps"] > 30 * 30  # every step a command (drops: benchmarks/ros_loop.py)
+
+
+def test_ctrl_c_leaves_the_robot_standing(ros, tmp_path):
+    stats = tmp_path / "stats.json"
+    sim = _sim(ros, stats)
+    run = tmp_path / "run"
+    learner = subprocess.Popen(
+        [*GOLLUM, "ros-learn", "--episodes", "100", "--out", str(run)],
+        env=ros,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60
+    while not (run / "records.csv").exists() and time.monotonic() < deadline:
+        time.sleep(0.2)
+    learner.send_signal(signal.SIGINT)
+    _, err = learner.communicate(timeout=30)
+    out = _stop(sim, stats)
+    assert learner.returncode == 130, err
+    assert "interrupted" in err
+    np.testing.assert_allclose(out["last_targets"], K.standing_pose())
+
+
+def test_a_stale_sensor_holds_the_targets_and_says_so(ros, tmp_path):
+    stats = tmp_path / "stats.json"
+    sim = _sim(ros, stats)
+    try:
+        net = tmp_path / "net.npz"
+        from gollum.network import GollumNetwork, save
+
+        save(GollumNetwork(21, K.output_spec()), net)
+        runner = subprocess.Popen(
+            [*GOLLUM, "ros-run", str(net), "--seconds", "3"],
+            env=ros,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        time.sleep(2.0)  # reset, then about a second of running
+        sim.send_signal(signal.SIGSTOP)  # the robot goes silent for 0.6 s
+        time.sleep(0.6)
+        sim.send_signal(signal.SIGCONT)
+        out, err = runner.communicate(timeout=60)
+    finally:
+        sim.send_signal(signal.SIGCONT)
+        _stop(sim, stats)
+    assert runner.returncode == 0, err
+    assert "holding the last targets, learning paused" in err
+    assert "is back: learning resumes" in err
+    assert "ran 3.0 s over ROS" in out
+
+
+def test_no_robot_is_one_clear_line(ros, tmp_path):
+    net = tmp_path / "net.npz"
+    from gollum.network import GollumNetwork, save
+
+    save(GollumNetwork(21, K.output_spec()), net)
+    done = _gollum(ros, "ros-run", str(net), "--seconds", "1", timeout=60)
+    assert done.returncode == 2
+    assert "no messages on /morf/imu" in done.stderr and "ros-sim" in done.stderr
+
+
+def test_loop_statistics():
+    stats = LoopStats()
+    stats.published = [1.0, 1.05, 1.1, 1.15, 1.2, 1.25]
+    stats.commands = [
+        (0.0, 0.001, 1.0),
+        (0.05, 0.002, 1.05),
+        (0.151, 0.001, 1.15),  # 1.1 was never answered: dropped
+        (0.2, 0.003, 1.2),
+        (0.9, 0.0, 9.9),  # answers no reading (the standing posture on exit)
+    ]
+    out = stats.summary(0.05)
+    assert out["steps"] == 4 and out["dropped"] == 1  # 1.25 after the end: not a drop
+    assert out["jitter_ms"]["p50"] == pytest.approx(0.5, abs=0.01)  # 50 ms and 49 ms
+    assert out["latency_ms"]["p50"] == pytest.approx(1.5)
