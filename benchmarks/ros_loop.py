@@ -25,12 +25,9 @@ import json
 import os
 import platform
 import signal
-import socket
 import subprocess
 import sys
 import tempfile
-import time
-import xmlrpc.client
 from dataclasses import replace
 from pathlib import Path
 
@@ -38,37 +35,13 @@ import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs.conditions import Condition, Schedule
+from gollum.hardware.ros import local_core
 from gollum.hardware.run import ENV_ID
 from gollum.learning.loop import RunConfig, learn
 from gollum.runs import Records
 
 WINDOW = 10
 MARK = 30
-
-
-def ros_environment(home: Path) -> dict[str, str]:
-    """A roscore's environment on a free loopback port."""
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    return dict(
-        os.environ,
-        ROS_MASTER_URI=f"http://127.0.0.1:{port}",
-        ROS_IP="127.0.0.1",
-        ROS_HOME=str(home),
-        ROS_LOG_DIR=str(home / "log"),
-    )
-
-
-def wait_for_master(uri: str) -> None:
-    master = xmlrpc.client.ServerProxy(uri)
-    for _ in range(200):
-        try:
-            master.getSystemState("/bench")
-            return
-        except OSError:
-            time.sleep(0.1)
-    raise RuntimeError("roscore did not come up within 20 s")
 
 
 def mean_at(speeds: np.ndarray, episode: int) -> float:
@@ -84,13 +57,7 @@ def main() -> None:
     gollum = [sys.executable, "-m", "gollum.cli"]
     with tempfile.TemporaryDirectory() as tmp:
         tmp_path = Path(tmp)
-        env = ros_environment(tmp_path / "ros")
-        port = env["ROS_MASTER_URI"].rsplit(":", 1)[1]
-        core = subprocess.Popen(
-            ["roscore", "-p", port], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT
-        )
-        try:
-            wait_for_master(env["ROS_MASTER_URI"])
+        with local_core(tmp_path / "ros") as env:
             stats = tmp_path / "stats.json"
             sim = subprocess.Popen(
                 [*gollum, "ros-sim", "--stats", str(stats)],
@@ -99,30 +66,15 @@ def main() -> None:
                 stderr=subprocess.DEVNULL,
             )
             run = tmp_path / "ros-run"
-            done = subprocess.run(
-                [
-                    *gollum,
-                    "ros-learn",
-                    "--episodes",
-                    str(args.episodes),
-                    "--seed",
-                    str(args.seed),
-                    "--out",
-                    str(run),
-                ],
-                env=env,
-                capture_output=True,
-                text=True,
-            )
+            command = [*gollum, "ros-learn", "--episodes", str(args.episodes)]
+            command += ["--seed", str(args.seed), "--out", str(run)]
+            done = subprocess.run(command, env=env, capture_output=True, text=True)
             sim.send_signal(signal.SIGTERM)
             sim.wait(timeout=30)
             if done.returncode:
                 raise RuntimeError(f"ros-learn failed: {done.stderr.strip()[-500:]}")
             loop = json.loads(stats.read_text())
             over_ros = Records.load(run).column("learn/speed_cm_s")
-        finally:
-            core.send_signal(signal.SIGINT)
-            core.wait(timeout=30)
         config = RunConfig.from_json(json.loads((run / "config.json").read_text()))
         local = replace(config, env_id="gollum/MORF-v0")
         learn(local, tmp_path / "in-process", progress=False)

@@ -44,3 +44,22 @@ def test_the_half_cheetah_learns_from_the_command_line_and_resumes_exactly(tmp_p
     split.close()
     resume(tmp_path / "split", progress=False)
     assert records_without_times(run) == records_without_times(tmp_path / "split")
+
+
+def test_video_sim_and_compare_take_any_robot(tmp_path, capsys):
+    from gollum.cli import main
+
+    run = tmp_path / "ant"
+    assert main(["learn", "--env", "gollum/Ant-v0", "--episodes", "2", "--out", str(run)]) == 0
+    assert main(["video", str(run), "--seconds", "0.5", "--activity"]) == 0
+    assert (run / "video.mp4").stat().st_size > 0
+    net = str(run / "network.npz")
+    assert main(["sim", "--env", "gollum/Ant-v0", "--policy", net, "--seconds", "0.5"]) == 0
+    assert main(["sim", "--env", "gollum/Ant-v0", "--seconds", "0.5"]) == 2
+    assert "the tripod policy drives MORF's 18 joints" in capsys.readouterr().err
+    out = tmp_path / "compare.json"
+    argv = ["compare", "--env", "gollum/HalfCheetah-v0", "--methods", "gollum,cpg-rbf"]
+    assert main([*argv, "--seeds", "1", "--episodes", "3", "--out", str(out)]) == 0
+    import json
+
+    assert set(json.loads(out.read_text())["speed_cm_s"]) == {"gollum", "cpg-rbf"}

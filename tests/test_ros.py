@@ -4,69 +4,36 @@ simulated MORF node and GOLLUM learning over ROS, in separate processes."""
 from __future__ import annotations
 
 import json
-import os
 import signal
-import socket
 import subprocess
 import sys
 import time
-import xmlrpc.client
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from gollum.envs.morf import constants as K
+from gollum.hardware.ros import local_core
 from gollum.hardware.sim_node import LoopStats
 from gollum.runs import Records
 
 GOLLUM = [sys.executable, "-m", "gollum.cli"]
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
 @pytest.fixture(scope="module")
 def ros(tmp_path_factory):
     """A roscore of its own on 127.0.0.1, and the environment that reaches it."""
-    port = _free_port()
-    home = tmp_path_factory.mktemp("ros")
-    env = dict(
-        os.environ,
-        ROS_MASTER_URI=f"http://127.0.0.1:{port}",
-        ROS_IP="127.0.0.1",
-        ROS_HOME=str(home),
-        ROS_LOG_DIR=str(home / "log"),
-    )
-    core = subprocess.Popen(
-        ["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT
-    )
-    master = xmlrpc.client.ServerProxy(env["ROS_MASTER_URI"])
-    for _ in range(100):
-        try:
-            master.getSystemState("/test")
-            break
-        except OSError:
-            time.sleep(0.1)
-    else:
-        core.kill()
-        pytest.fail("roscore did not come up within 10 s")
-    yield env
-    core.send_signal(signal.SIGINT)
-    core.wait(timeout=20)
+    with local_core(tmp_path_factory.mktemp("ros")) as env:
+        yield env
+
+
+def _spawn(ros, *args: str, **pipes) -> subprocess.Popen:  # noqa: ANN003
+    return subprocess.Popen([*GOLLUM, *args], env=ros, text=True, **pipes)
 
 
 def _sim(ros, stats: Path) -> subprocess.Popen:
-    return subprocess.Popen(
-        [*GOLLUM, "ros-sim", "--stats", str(stats)],
-        env=ros,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-    )
+    return _spawn(ros, "ros-sim", "--stats", str(stats), stdout=subprocess.DEVNULL)
 
 
 def _stop(sim: subprocess.Popen, stats: Path) -> dict:
@@ -93,9 +60,13 @@ def test_gollum_learns_over_ros_and_resumes_after_a_kill(ros, tmp_path):
         assert (tmp_path / "run" / "network.npz").exists()
 
         run = tmp_path / "killed"
-        learner = subprocess.Popen(
-            [*GOLLUM, "ros-learn", "--episodes", "10", "--out", str(run)],
-            env=ros,
+        learner = _spawn(
+            ros,
+            "ros-learn",
+            "--episodes",
+            "10",
+            "--out",
+            str(run),
             stdout=subprocess.DEVNULL,
             stderr=subprocess.DEVNULL,
         )
@@ -118,12 +89,15 @@ def test_ctrl_c_leaves_the_robot_standing(ros, tmp_path):
     stats = tmp_path / "stats.json"
     sim = _sim(ros, stats)
     run = tmp_path / "run"
-    learner = subprocess.Popen(
-        [*GOLLUM, "ros-learn", "--episodes", "100", "--out", str(run)],
-        env=ros,
+    learner = _spawn(
+        ros,
+        "ros-learn",
+        "--episodes",
+        "100",
+        "--out",
+        str(run),
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
-        text=True,
     )
     deadline = time.monotonic() + 60
     while not (run / "records.csv").exists() and time.monotonic() < deadline:
@@ -144,14 +118,17 @@ def test_a_stale_sensor_holds_the_targets_and_says_so(ros, tmp_path):
         from gollum.network import GollumNetwork, save
 
         save(GollumNetwork(21, K.output_spec()), net)
-        runner = subprocess.Popen(
-            [*GOLLUM, "ros-run", str(net), "--seconds", "3"],
-            env=ros,
+        runner = _spawn(
+            ros,
+            "ros-run",
+            str(net),
+            "--seconds",
+            "3",
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,
-            text=True,
         )
-        time.sleep(2.0)  # reset, then about a second of running
+        first = runner.stderr.readline()  # after its reset: it is driving now
+        time.sleep(0.5)
         sim.send_signal(signal.SIGSTOP)  # the robot goes silent for 0.6 s
         time.sleep(0.6)
         sim.send_signal(signal.SIGCONT)
@@ -160,6 +137,7 @@ def test_a_stale_sensor_holds_the_targets_and_says_so(ros, tmp_path):
         sim.send_signal(signal.SIGCONT)
         _stop(sim, stats)
     assert runner.returncode == 0, err
+    assert "driving the robot for 3 s" in first
     assert "holding the last targets, learning paused" in err
     assert "is back: learning resumes" in err
     assert "ran 3.0 s over ROS" in out

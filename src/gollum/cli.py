@@ -69,7 +69,8 @@ def _sim(args: argparse.Namespace) -> int:
 
     condition = _condition(args)
     video = Path(args.video) if args.video else None
-    result = simulate(condition, args.policy, args.seconds, video, (args.width, args.height))
+    size = (args.width, args.height)
+    result = simulate(condition, args.policy, args.seconds, video, size, args.env)
     print(f"{condition.label}: {result.speed_cm_s:.1f} cm/s over {result.seconds:g} s")
     if result.video:
         print(f"video: {result.video}")
@@ -657,12 +658,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=200, help="training budget of missing ones")
     p.add_argument("--out", default="runs/interpret")
 
-    p = cmd("sim", _sim, "drive the MORF robot with a fixed policy, optionally filmed")
+    p = cmd("sim", _sim, "drive a robot with a fixed policy or a network, optionally filmed")
+    env_arg(p)
     condition_args(p)
     p.add_argument(
         "--policy",
         default="tripod",
-        help="tripod, stand, or a saved network .npz (default: tripod)",
+        help="tripod (MORF's scripted gait), stand, or a saved network .npz (default: tripod)",
     )
     p.add_argument("--seconds", type=float, default=5.0, help="duration (default: 5)")
     p.add_argument("--video", help="write a .gif or .mp4 from the tracking camera")

@@ -1,4 +1,6 @@
-"""``gollum sim``: drive the MORF env with a fixed policy, optionally filmed."""
+"""``gollum sim`` and ``gollum video``: drive a robot with a fixed policy or a
+run's trained network, optionally filmed; any robot of the env contract
+(docs/robots.md) that renders ``rgb_array``."""
 
 from __future__ import annotations
 
@@ -6,15 +8,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
 import gollum.envs  # noqa: F401 - registers the robots
+from gollum.envs import make_env
 from gollum.envs.conditions import Condition
-from gollum.envs.morf import constants as K
-from gollum.envs.morf.env import COMMAND_NAMES, OBSERVATION_NAMES, MorfEnv
-from gollum.envs.morf.gaits import Tripod
 from gollum.viz.video import Policy, record_policy, write_video
+
+MORF = "gollum/MORF-v0"
 
 
 @dataclass(frozen=True)
@@ -31,37 +32,47 @@ class SimResult:
         return 100.0 * self.progress_m / self.seconds
 
 
-def make_policy(name: str) -> tuple[Policy, int | None]:
-    """``tripod``, ``stand``, or the path of a saved GOLLUM network (run as
-    is); with the number of feedback signals the policy reads (None: any)."""
-    if name == "tripod":
-        gait = Tripod()
-        return (lambda obs, t: gait(t)), None
+FIXED = ("stand", "tripod")
+"""The policies that are no network."""
+
+
+def fixed_policy(name: str, env: Any) -> Policy:  # noqa: ANN401 - a robot env
+    """``stand`` (the robot's standing posture) or ``tripod`` (MORF's
+    scripted gait, on a body with MORF's 18 joints)."""
     if name == "stand":
-        return (lambda obs, t: K.standing_pose()), None
-    from gollum.network import load
+        posture = env.output_spec.offsets.copy()
+        return lambda obs, t: posture
+    if name != "tripod":
+        raise ValueError(f"unknown policy {name!r}: {', '.join(FIXED)} or a network .npz")
+    from gollum.envs.morf.gaits import Tripod
 
-    net = load(name)
-    net.reset()
-    return (lambda obs, t: net.step(obs)), net.n_feedback
+    if env.output_spec.n_joints != 18:
+        raise ValueError("the tripod policy drives MORF's 18 joints; give a network instead")
+    gait = Tripod()
+    return lambda obs, t: gait(t)
 
 
-def _env(
-    condition: Condition, n_feedback: int | None, env_id: str = "gollum/MORF-v0", **render: Any
-) -> MorfEnv:
-    """The robot ``env_id`` on ``condition``, with the command inputs if the
-    policy reads them."""
-    plain = len(OBSERVATION_NAMES)
-    commands = n_feedback == plain + len(COMMAND_NAMES)
-    if n_feedback not in (None, plain) and not commands:
+def robot(env_id: str, condition: Condition, n_feedback: int | None, **render: Any) -> Any:  # noqa: ANN401
+    """The robot ``env_id`` on ``condition``, with the command inputs if a
+    network reading ``n_feedback`` signals needs them (a clear error if it
+    reads neither count)."""
+    env = make_env(env_id, condition, False, **render)
+    plain = env.observation_space.shape[0]
+    if n_feedback in (None, plain):
+        return env
+    env.close()
+    commanded = make_env(env_id, condition, True, **render)
+    if commanded.observation_space.shape[0] != n_feedback:
         raise ValueError(
-            f"the network reads {n_feedback} feedback signals; MORF gives {plain} "
-            f"(or {plain + len(COMMAND_NAMES)} with its command inputs)"
+            f"the network reads {n_feedback} feedback signals; {env_id} gives {plain} "
+            f"(or {commanded.observation_space.shape[0]} with its command inputs)"
         )
-    env = gym.make(env_id, **condition.to_dict(), commands=commands, **render).unwrapped
-    if not isinstance(env, MorfEnv):
-        raise ValueError(f"gollum sim and video drive MORF robots; {env_id} is not one")
-    return env
+    return commanded
+
+
+def _render_options(size: tuple[int, int]) -> dict[str, Any]:
+    """Offscreen rendering at ``size`` (MORF and the Gymnasium adapters)."""
+    return {"render_mode": "rgb_array", "width": size[0], "height": size[1]}
 
 
 MAX_FRAME = 4096
@@ -82,31 +93,32 @@ def simulate(
     seconds: float = 5.0,
     video: Path | None = None,
     size: tuple[int, int] = (480, 360),
-    env_id: str = "gollum/MORF-v0",
+    env_id: str = MORF,
 ) -> SimResult:
     """Run ``policy`` on ``condition`` for ``seconds`` on the robot
     ``env_id``; film it if ``video``."""
     if seconds <= 0:
         raise ValueError(f"seconds must be positive, got {seconds}")
     check_frame_size(size)
-    act, n_feedback = make_policy(policy)
-    env = _env(
-        condition,
-        n_feedback,
-        env_id,
-        render_mode="rgb_array" if video else None,
-        width=size[0],
-        height=size[1],
-    )
+    from gollum.network import load
+
+    net = None if policy in FIXED else load(policy)
+    render = _render_options(size) if video else {}
+    env = robot(env_id, condition, net.n_feedback if net else None, **render)
     obs, _ = env.reset(seed=0)
+    if net is None:
+        act = fixed_policy(policy, env)
+    else:
+        net.reset(obs)
+        act = lambda o, t: net.step(o)  # noqa: E731
     if video:
-        frames, progress = record_policy(env, act, seconds)
-        write_video(frames, video)
+        frames, progress = record_policy(env, act, seconds, obs)
+        write_video(frames, video, fps=round(1 / env.dt))
     else:
         progress = 0.0
-        for i in range(int(seconds * 20)):
-            obs, reward, *_ = env.step(act(obs, i * env.dt))
-            progress += reward * env.dt
+        for i in range(int(seconds / env.dt)):
+            obs, _, _, _, info = env.step(act(obs, i * env.dt))
+            progress += info["velocity"] * env.dt
     env.close()
     return SimResult(seconds, float(np.asarray(progress)), video)
 
@@ -114,8 +126,8 @@ def simulate(
 def film_run(
     run_dir: Path, seconds: float = 5.0, out: Path | None = None, activity: bool = False
 ) -> Path:
-    """Film a run's trained network (no learning) on the run's last condition;
-    with ``activity``, its C and B activity scrolls beside the robot."""
+    """Film a run's trained network (no learning) on the run's last condition
+    and robot; with ``activity``, its C and B activity scrolls beside it."""
     from gollum.learning.loop import RunConfig
     from gollum.runs import read_config
 
@@ -132,9 +144,9 @@ def film_run(
     from gollum.viz.video import record_with_activity
 
     net = load(network)
-    env = _env(condition, net.n_feedback, config.env_id, render_mode="rgb_array")
+    env = robot(config.env_id, condition, net.n_feedback, **_render_options((480, 360)))
     obs, _ = env.reset(seed=0)
     net.reset(obs)
-    write_video(record_with_activity(env, net, seconds), out)
+    write_video(record_with_activity(env, net, seconds, obs), out, fps=round(1 / env.dt))
     env.close()
     return out

@@ -42,10 +42,11 @@ def register_envs() -> None:
 register_envs()
 
 
-def make_env(env_id: str, condition: Condition, commands: bool = False) -> Any:
+def make_env(env_id: str, condition: Condition, commands: bool = False, **options: Any) -> Any:  # noqa: ANN401
     """The unwrapped env ``env_id`` set to ``condition`` (never reset by a
     time limit: GOLLUM's protocol); ``commands`` adds the command inputs to
-    its observation (a schedule that commands other directions needs them).
+    its observation (a schedule that commands other directions needs them);
+    ``options`` go to its constructor as they are (``render_mode``, …).
 
     Only the condition's fields that differ from the level floor walking
     forward are passed, so a robot without conditions takes none; one that
@@ -56,7 +57,7 @@ def make_env(env_id: str, condition: Condition, commands: bool = False) -> Any:
     kwargs = {k: v for k, v in condition.to_dict().items() if v != level[k]}
     kwargs.update({"commands": True} if commands else {})
     try:
-        return gym.make(env_id, **kwargs).unwrapped
+        return gym.make(env_id, **kwargs, **options).unwrapped
     except TypeError as e:
         if not kwargs or "argument" not in str(e):
             raise

@@ -45,10 +45,16 @@ class AntEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
 
-    def __init__(self, render_mode: str | None = None, **condition: Any) -> None:  # noqa: ANN401
+    def __init__(
+        self,
+        render_mode: str | None = None,
+        width: int = 480,
+        height: int = 480,
+        **condition: Any,  # noqa: ANN401
+    ) -> None:
         self._condition = Condition(**{k: v for k, v in condition.items() if k != "commands"})
         self._check(self._condition, bool(condition.get("commands")))
-        ant: Any = gym.make("Ant-v5", render_mode=render_mode).unwrapped
+        ant: Any = gym.make("Ant-v5", render_mode=render_mode, width=width, height=height).unwrapped
         self.ant = ant
         m = self.model = ant.model
         self.data = ant.data

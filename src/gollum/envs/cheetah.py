@@ -38,8 +38,10 @@ class HalfCheetahEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
 
-    def __init__(self, render_mode: str | None = None) -> None:
-        sim: Any = gym.make("HalfCheetah-v5", render_mode=render_mode).unwrapped
+    def __init__(self, render_mode: str | None = None, width: int = 480, height: int = 480) -> None:
+        sim: Any = gym.make(
+            "HalfCheetah-v5", render_mode=render_mode, width=width, height=height
+        ).unwrapped
         self.sim, self.model, self.data = sim, sim.model, sim.data
         low, high = self.model.jnt_range[3:9].T
         names = tuple(self.model.joint(j).name for j in range(3, 9))

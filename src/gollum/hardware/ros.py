@@ -11,8 +11,17 @@ not importable otherwise.
 
 from __future__ import annotations
 
+import os
+import signal
+import socket
+import subprocess
 import sys
+import time
+import xmlrpc.client
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, fields
+from pathlib import Path
 from types import ModuleType
 from typing import Any
 
@@ -97,3 +106,38 @@ def init_node(name: str) -> None:
 def stamp_seconds(msg: Any) -> float:  # noqa: ANN401 - any stamped ROS message
     """A stamped message's time (s, ROS clock)."""
     return float(msg.header.stamp.to_sec())
+
+
+@contextmanager
+def local_core(home: Path, timeout: float = 20.0) -> Iterator[dict[str, str]]:
+    """A roscore of its own on a free port of 127.0.0.1 (logs in ``home``),
+    for tests and benchmarks: yields the environment (``ROS_MASTER_URI``,
+    ``ROS_IP``, ``ROS_HOME``) that reaches it; stopped on leaving."""
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    env = dict(
+        os.environ,
+        ROS_MASTER_URI=f"http://127.0.0.1:{port}",
+        ROS_IP="127.0.0.1",
+        ROS_HOME=str(home),
+        ROS_LOG_DIR=str(home / "log"),
+    )
+    core = subprocess.Popen(
+        ["roscore", "-p", str(port)], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT
+    )
+    try:
+        master = xmlrpc.client.ServerProxy(env["ROS_MASTER_URI"])
+        deadline = time.monotonic() + timeout
+        while True:
+            try:
+                master.getSystemState("/gollum")
+                break
+            except OSError:
+                if time.monotonic() > deadline:
+                    raise RuntimeError(f"roscore did not come up within {timeout:.0f} s") from None
+                time.sleep(0.1)
+        yield env
+    finally:
+        core.send_signal(signal.SIGINT)
+        core.wait(timeout=30)

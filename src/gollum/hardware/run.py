@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -44,6 +45,7 @@ def ros_run(net: GollumNetwork, seconds: float) -> float:
     with standing_on_exit():
         obs, _ = env.reset()
         net.reset(obs)
+        print(f"gollum: driving the robot for {seconds:g} s", file=sys.stderr, flush=True)
         speeds = []
         for _ in range(int(seconds / env.dt)):
             obs, _, _, _, info = env.step(net.step(obs))

@@ -9,7 +9,8 @@ from typing import Any
 import imageio.v2 as imageio
 import numpy as np
 
-from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
+CONTROL_HZ = 20
+"""Frames per second of a video: one per control step."""
 
 Policy = Callable[[np.ndarray, float], np.ndarray]
 """(observation, time in s) → joint targets."""
@@ -30,16 +31,20 @@ def write_video(frames: list[Any], path: str | Path, fps: int = CONTROL_HZ) -> P
     return path
 
 
-def record_policy(env: MorfEnv, policy: Policy, seconds: float) -> tuple[list[np.ndarray], float]:
-    """Run ``policy`` from the env's current state; return frames and the
-    forward progress (m). ``env`` must have ``render_mode="rgb_array"``."""
+def record_policy(
+    env: Any,  # noqa: ANN401 - any robot env made with render_mode="rgb_array"
+    policy: Policy,
+    seconds: float,
+    obs: np.ndarray,
+) -> tuple[list[np.ndarray], float]:
+    """Run ``policy`` from the env's current state and observation ``obs``;
+    return frames and the progress (m)."""
     if env.render_mode != "rgb_array":
         raise ValueError("record_policy needs an env made with render_mode='rgb_array'")
-    obs = env._observe()
     frames, progress = [env.render().copy()], 0.0
-    for i in range(int(seconds * CONTROL_HZ)):
-        obs, reward, _, _, _ = env.step(policy(obs, i * env.dt))
-        progress += reward * env.dt
+    for i in range(int(seconds / env.dt)):
+        obs, _, _, _, info = env.step(policy(obs, i * env.dt))
+        progress += info["velocity"] * env.dt
         frames.append(env.render().copy())
     return frames, progress
 
@@ -53,6 +58,7 @@ def terrain_gallery(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from gollum.envs.morf.env import MorfEnv
     from gollum.envs.morf.gaits import Tripod
     from gollum.envs.terrains import TERRAINS
 
@@ -60,8 +66,8 @@ def terrain_gallery(
     fig, axes = plt.subplots(2, 3, figsize=(12, 6.4))
     for ax, name in zip(axes.ravel(), TERRAINS, strict=True):
         env = MorfEnv(name, render_mode="rgb_array", width=size[0], height=size[1])
-        env.reset(seed=0)
-        frames, _ = record_policy(env, lambda obs, t: gait(t), seconds)
+        obs, _ = env.reset(seed=0)
+        frames, _ = record_policy(env, lambda obs, t: gait(t), seconds, obs)
         env.close()
         ax.imshow(frames[-1])
         ax.set_title(name)
@@ -82,15 +88,21 @@ def activity_strip(history: np.ndarray, height: int, width: int) -> np.ndarray:
     return rgb[ys][:, xs]
 
 
-def record_with_activity(env: MorfEnv, net: Any, seconds: float, window: int = 40) -> list[Any]:  # noqa: ANN401
+def record_with_activity(
+    env: Any,  # noqa: ANN401 - any robot env made with render_mode="rgb_array"
+    net: Any,  # noqa: ANN401 - a GollumNetwork
+    seconds: float,
+    obs: np.ndarray,
+    window: int = 40,
+) -> list[Any]:
     """Frames of the robot beside the network's C and B activity (scrolling
-    over the last ``window`` steps; C above B, one row per neuron)."""
+    over the last ``window`` steps; C above B, one row per neuron), from the
+    env's current state and observation ``obs``."""
     if env.render_mode != "rgb_array":
         raise ValueError("record_with_activity needs render_mode='rgb_array'")
-    obs = env._observe()
     history: list[np.ndarray] = [np.zeros(2 * net.n_neurons)] * window
     frames = []
-    for _ in range(int(seconds * CONTROL_HZ)):
+    for _ in range(int(seconds / env.dt)):
         obs = env.step(net.step(obs))[0]
         history = history[1:] + [np.concatenate([net.C, net.B])]
         robot = env.render()
