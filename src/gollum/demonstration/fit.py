@@ -5,10 +5,14 @@ learning). The core neural control structure remains unchanged.").
 
 The network is the locomotion network; only what learns differs:
 
-1. **Timing.** The ring's period (steps per cycle, set by τ) is matched to
-   the demonstration's period (the first peak of its autocorrelation) by
-   bisection on τ, and the ring is started so that a cycle begins where the
-   demonstration's context first changes.
+1. **Timing.** The demonstration's period (autocorrelation, refined on the
+   difference between q(t) and q(t + m P) within one part); τ matched to it
+   on a network of two rings (their branches change the period), in the
+   middle of the τ range where the ring locks to that period
+   (:func:`match_tau`); the ring's phase (the lead: steps run before the
+   first sample) chosen so that its cycles each fit the demonstration best,
+   among those starting a cycle near the first change of context
+   (:func:`align`).
 2. **Primary learning, supervised.** Given the bases, the motor layer is
    linear in W_M before its tanh (Eq. mn: M = tanh(g ⊙ W_Mᵀ PM/ΣPM)), so
    W_M is the ridge least-squares fit of u = artanh(q* − q₀)/g on the
@@ -22,15 +26,18 @@ The network is the locomotion network; only what learns differs:
    owns) and V_δ (W_Vd) bounds it (max(tolerance, 3 sd)); its templates O,
    O_δ (W_O, W_Od) hold the context it was taught under. A skill holds a
    window when its error on it is within V + V_δ and the window's context
-   within O ± O_δ. The best holder is reused; a window no skill holds grows
-   a new subnetwork copied from the skill that fits it best (direct
-   transfer), which is then fitted to it. The selection I' is trained on the
-   templates (:func:`gollum.network.fit_selection`), so the context input
-   switches skills at replay.
+   within O ± O_δ. The best holder is reused; after ``patience`` windows in
+   a row that no skill holds, a new subnetwork grows, copied from the skill
+   that fits best (direct transfer), and is fitted to them. The selection
+   I' is trained on the templates (:func:`gollum.network.fit_selection`),
+   and each change of context reaches the network a quarter period before
+   the ring's switching cycle (:func:`cues`), so the context input switches
+   skills on time at replay.
 4. **Replay.** The fitted network drives the robot; the error between the
-   demonstrated and the replayed joint angles is added to the targets and
-   W_M refitted (iterative learning control, the replay loop of the paper's
-   primary learning) until every segment is within the tolerance.
+   demonstrated and the replayed joint angles (advanced by the servo lag) is
+   added to the commanded targets and W_M refitted (iterative learning
+   control, the replay loop of the paper's primary learning) until every
+   segment is within the tolerance.
 """
 
 from __future__ import annotations
@@ -67,7 +74,7 @@ class ImitationConfig:
         patience: windows in a row that no skill holds before one grows
             (as the locomotion learner's growth_patience).
         cue_lead: how early the network is given the context, as a share of
-            the period (:func:`ahead`; 0: when the motion changes).
+            the period (:func:`cues`; 0: at the switching cycle start).
     """
 
     tolerance: float = 0.05
@@ -166,32 +173,32 @@ def _difference(x: np.ndarray, ctx: np.ndarray, lag: float) -> float:
     return float(d[same].mean()) if same.any() else float("inf")
 
 
-def probe(
-    tau: float, rings: int, n_feedback: int = 1, spec: OutputSpec | None = None
-) -> GollumNetwork:
+def probe(tau: float, rings: int) -> GollumNetwork:
     """A network of ``rings`` subnetworks whose I' prefers none, so ring 0
     runs. Its timing is the timing of a network of that many rings: once
     there are two, every first neuron is a branch, and a transition out of a
     branch is triggered by the selection signal I instead of the basis,
     which changes the period (about 21 instead of 20 steps at τ = 0.21)."""
-    net = GollumNetwork(n_feedback, spec or OutputSpec.uniform(1), NetworkConfig(tau=tau))
+    net = GollumNetwork(1, OutputSpec.uniform(1), NetworkConfig(tau=tau))
     for _ in range(rings - 1):
         net.grow(0)
     return net
 
 
-def cycle_starts(tau: float, steps: int, rings: int) -> np.ndarray:
-    """Steps at which ring 0's first neuron becomes the strongest basis, from
-    the reset (itself at a cycle start), in a network of ``rings``."""
+def ring_run(tau: float, rings: int, steps: int) -> tuple[np.ndarray, np.ndarray]:
+    """Ring 0 of a :func:`probe` run from its reset (itself at a cycle
+    start): its four normalised bases at each step, and the steps at which
+    its first neuron becomes the strongest basis (the cycle starts)."""
     net = probe(tau, rings)
     net.reset()
-    lead, starts = [], []
-    for t in range(steps):
+    bases, lead = [], []
+    for _ in range(steps):
         net.step(np.zeros(1))
+        b = net.B[:NEURONS_PER_SUBNETWORK]
+        bases.append(b / max(b.sum(), 1e-9))
         lead.append(int(np.argmax(net.B)))
-        if t and lead[-1] == 0 and lead[-2] != 0:
-            starts.append(t)
-    return np.array(starts)
+    first = np.array(lead) == 0
+    return np.array(bases), np.flatnonzero(first[1:] & ~first[:-1]) + 1
 
 
 def _period_guess(tau: float) -> float:
@@ -201,7 +208,7 @@ def _period_guess(tau: float) -> float:
 
 def ring_period(tau: float, rings: int, cycles: int = 8) -> float:
     """Mean steps per ring cycle at ``tau`` (after two settling cycles)."""
-    starts = cycle_starts(tau, int((cycles + 3) * 1.3 * _period_guess(tau)), rings)
+    starts = ring_run(tau, rings, int((cycles + 3) * 1.3 * _period_guess(tau)))[1]
     return float((starts[-1] - starts[2]) / (len(starts) - 3))
 
 
@@ -365,16 +372,7 @@ def align(
     ring must switch) only leads that start a cycle within an eighth of a
     period of it are tried."""
     n, most = len(u), int(np.ceil(period)) + 1
-    net = probe(tau, rings)
-    net.reset()
-    bases, lead_basis = [], []
-    for _ in range(most + n):
-        net.step(np.zeros(1))
-        b = net.B[:NEURONS_PER_SUBNETWORK]
-        bases.append(b / max(b.sum(), 1e-9))
-        lead_basis.append(int(np.argmax(net.B)))
-    first = np.array(lead_basis) == 0
-    starts = np.flatnonzero(first[1:] & ~first[:-1]) + 1
+    bases, starts = ring_run(tau, rings, most + n)
     best = None
     for lead in range(most):
         s = starts - lead
@@ -382,7 +380,7 @@ def align(
         if anchor is not None and np.min(np.abs(s - anchor), initial=n) > period / 8:
             continue
         windows = list(zip(s[:-1].tolist(), s[1:].tolist(), strict=True))
-        r = np.array(bases[lead : lead + n])
+        r = bases[lead : lead + n]
         cost = sum(_residual(r[a:b], u[a:b]) for a, b in windows)
         if windows and (best is None or cost < best[0]):
             best = (cost, lead, windows, r)
