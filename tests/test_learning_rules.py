@@ -9,7 +9,7 @@ from gollum.learning.learner import GollumLearner
 from gollum.learning.pgpe import PGPE, Sample
 from gollum.network import GollumNetwork, OutputSpec
 from gollum.network.examples import LEVEL, two_skill_network
-from gollum.rewards import complete_steps, inverse_cot_reward, returns
+from gollum.rewards import complete_steps, returns, reward, reward_terms
 
 
 def rule(**kw) -> PGPE:
@@ -76,8 +76,11 @@ def test_returns_match_hand_computation():
     )
     assert complete_steps(30, "mean_to_end", 14, 5) == 25
     assert complete_steps(30, "horizon", 14, 5) == 16
-    info = {"velocity": 0.1, "power": np.full(18, 1.0)}
-    assert inverse_cot_reward(info) == pytest.approx(4.7 * 9.81 * 0.1 / 18)
+    info = {"reward_terms": reward_terms(4.7, 0.1, np.full(18, 1.0))}
+    assert reward("cot", info) == pytest.approx(4.7 * 9.81 * 0.1 / 18)
+    assert reward("speed", info) == 0.1
+    with pytest.raises(ValueError, match="no reward term 'inverse_cot'"):
+        reward("cot", {"reward_terms": {"progress": 0.1}})
 
 
 def test_advantages_match_hand_computation():

@@ -3,6 +3,9 @@
 import re
 from pathlib import Path
 
+import numpy as np
+import pytest
+
 from gollum.faults import records_without_times
 from gollum.learning import resume, start
 from gollum.learning.loop import advance
@@ -63,3 +66,25 @@ def test_video_sim_and_compare_take_any_robot(tmp_path, capsys):
     import json
 
     assert set(json.loads(out.read_text())["speed_cm_s"]) == {"gollum", "cpg-rbf"}
+
+
+def test_every_robot_reports_its_reward_terms_with_its_own_mass():
+    import gymnasium as gym
+
+    from gollum.rewards import GRAVITY, reward
+
+    robots = ("MORF", "MORF-amputated", "Ant", "HalfCheetah", "Pusher")
+    for env_id in (f"gollum/{r}-v0" for r in robots):
+        env = gym.make(env_id).unwrapped
+        env.reset(seed=0)
+        info = env.step(env.output_spec.offsets + 0.1)[4]
+        terms = info["reward_terms"]
+        power = float(np.sum(info["power"]))
+        assert terms["inverse_cot"] == pytest.approx(env.mass * GRAVITY * terms["progress"] / power)
+        assert reward("speed", info) == terms["progress"] == info["velocity"]
+        if not env_id.startswith("gollum/MORF"):  # the body's mass, from its model
+            assert 0 < env.mass <= float(env.model.body_mass.sum())
+    intact = gym.make("gollum/MORF-v0").unwrapped.mass
+    assert intact == 4.7  # the paper's
+    assert gym.make("gollum/MORF-v0", legs_lost=("LM",)).unwrapped.mass < intact
+    assert gym.make("gollum/MORF-amputated-v0").unwrapped.mass < intact

@@ -34,7 +34,7 @@ def test_commands_change_the_direction_the_reward_pays_for():
             turn = {"left": 1, "right": -1}.get(c, 0) * i["yaw_rate"] * 0.24
             straight = {"forward": 1, "backward": -1}.get(c, 0) * i["forward"]
             assert i["velocity"] == pytest.approx(straight + turn)
-            assert i["velocity"] == pytest.approx(sum(i["reward_terms"].values()))
+            assert i["velocity"] == i["reward_terms"]["progress"]
         by_command[c] = np.mean([i["velocity"] for i in infos])
     # the tripod walks forward: paid walking forward, penalised walking backward
     assert by_command["forward"] > 0.02 > -0.02 > by_command["backward"]

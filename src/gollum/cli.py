@@ -499,7 +499,12 @@ def build_parser() -> argparse.ArgumentParser:
     tensorboard_arg(p)
     env_arg(p)
     condition_args(p)
-    p.add_argument("--reward", choices=("speed", "cot"), default="speed")
+    p.add_argument(
+        "--reward",
+        choices=("speed", "cot"),
+        default="speed",
+        help="speed (progress, m/s) or cot (inverse cost of transport) (default: speed)",
+    )
     p.add_argument("--episodes", type=int, default=200)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--runs", default="runs", help="parent of the run directory")

@@ -1,11 +1,15 @@
 """Rewards and returns (paper §Experiments).
 
-Both rewards are computed from the env's ``info`` only (odometry velocity and
-per-motor electrical power), never from hidden simulator state.
+The env computes the reward terms of each step in ``info["reward_terms"]``
+(as Gymnasium's ant_v5 does), from its odometry and its motors, never from
+hidden simulator state; a reward is a small spec that picks one term and
+says how its return is formed (:data:`REWARDS`):
 
-- speed: r = v, the forward speed along the heading (m/s);
-- inverse cost of transport: r = m g v / Σ_u P_u (m = 4.7 kg), with the
-  electrical power P_u of each motor.
+- ``speed``: r = v, the progress along the commanded direction (m/s), the
+  term ``progress``;
+- ``cot``: the inverse cost of transport r = m g v / Σ_u P_u (m the robot's
+  mass, P_u the electrical power of motor u), the term ``inverse_cot``
+  (:func:`inverse_cot`); its return adds the episode's minimum (paper).
 
 Returns over an episode of T steps:
 
@@ -18,36 +22,61 @@ Returns over an episode of T steps:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
 
 GRAVITY = 9.81
-ROBOT_MASS = 4.7
 RewardName = Literal["speed", "cot"]
 ReturnMode = Literal["horizon", "mean_to_end"]
 
 
-def speed_reward(info: dict[str, Any]) -> float:
-    """r = v (m/s)."""
-    return float(info["velocity"])
-
-
-def inverse_cot_reward(info: dict[str, Any], mass: float = ROBOT_MASS) -> float:
+def inverse_cot(mass: float, velocity: float, power: np.ndarray) -> float:
     """r = m g v / Σ P_u (dimensionless); 0 when no power is drawn."""
-    power = float(np.sum(info["power"]))
-    return mass * GRAVITY * float(info["velocity"]) / power if power > 1e-6 else 0.0
+    total = float(np.sum(power))
+    return mass * GRAVITY * float(velocity) / total if total > 1e-6 else 0.0
 
 
-REWARDS = {"speed": speed_reward, "cot": inverse_cot_reward}
+def reward_terms(mass: float, velocity: float, power: np.ndarray) -> dict[str, float]:
+    """The terms every robot env of GOLLUM reports: ``progress`` (m/s) and
+    ``inverse_cot`` (of a robot of ``mass`` kg)."""
+    return {"progress": float(velocity), "inverse_cot": inverse_cot(mass, velocity, power)}
+
+
+@dataclass(frozen=True)
+class Reward:
+    """A reward: the term of ``info["reward_terms"]`` it is, and whether its
+    return adds the minimum over the horizon (paper, cost of transport)."""
+
+    term: str
+    with_min: bool = False
+
+
+REWARDS: dict[str, Reward] = {
+    "speed": Reward("progress"),
+    "cot": Reward("inverse_cot", with_min=True),
+}
+
+
+def reward_spec(name: str) -> Reward:
+    """The reward called ``name`` (a clear error for an unknown one)."""
+    try:
+        return REWARDS[name]
+    except KeyError:
+        raise ValueError(f"unknown reward {name!r}; choose one of {sorted(REWARDS)}") from None
 
 
 def reward(name: RewardName, info: dict[str, Any]) -> float:
-    """The reward called ``name`` of one step."""
+    """The reward called ``name`` of one step (its term in ``info``)."""
+    term = reward_spec(name).term
     try:
-        return REWARDS[name](info)
+        return float(info["reward_terms"][term])
     except KeyError:
-        raise ValueError(f"unknown reward {name!r}; choose one of {sorted(REWARDS)}") from None
+        raise ValueError(
+            f"the robot's step info has no reward term {term!r} in info['reward_terms'] "
+            "(the env contract: docs/robots.md)"
+        ) from None
 
 
 def returns(

@@ -23,6 +23,7 @@ from gymnasium import spaces
 from gollum.envs.conditions import Condition
 from gollum.envs.physics import joint_state, pd_track, physics_state, restore_physics
 from gollum.network.output import OutputSpec
+from gollum.rewards import reward_terms
 
 KP, KD = 2.0, 0.1
 """PD gains in motor-command units per rad and per rad/s (command ±1 = ±150 N·m)."""
@@ -67,6 +68,8 @@ class AntEnv(gym.Env):
             [POSTURE[n.split("_")[0]] * np.sign(high[i]) for i, n in enumerate(names)]
         )
         self.output_spec = OutputSpec(names, np.full(8, 0.5), posture, low, high)
+        self.mass = float(m.body_subtreemass[1])
+        """The body's mass (kg, from the model), for the cost of transport."""
         self.action_space = spaces.Box(low.astype(np.float32), high.astype(np.float32))
         self.observation_space = spaces.Box(-np.pi, np.pi, (2,), dtype=np.float64)
         self.observation_structure = {"pitch": 0, "roll": 1}
@@ -127,7 +130,7 @@ class AntEnv(gym.Env):
             "power": power,
             "fell": fell,
             "carried_back": outside,
-            "reward_terms": {"progress": float(forward)},
+            "reward_terms": reward_terms(self.mass, float(forward), power),
         }
         return self._observe(), float(forward), False, False, info
 

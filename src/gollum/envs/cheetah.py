@@ -20,6 +20,7 @@ from gymnasium import spaces
 
 from gollum.envs.physics import joint_state, pd_track, physics_state, restore_physics
 from gollum.network.output import OutputSpec
+from gollum.rewards import reward_terms
 
 KP, KD = 3.0, 0.1
 JOINTS = np.arange(3, 9)
@@ -46,6 +47,8 @@ class HalfCheetahEnv(gym.Env):
         low, high = self.model.jnt_range[3:9].T
         names = tuple(self.model.joint(j).name for j in range(3, 9))
         self.output_spec = OutputSpec(names, np.ones(6), np.zeros(6), low, high)
+        self.mass = float(self.model.body_subtreemass[1])
+        """The body's mass (kg, from the model), for the cost of transport."""
         self.action_space = spaces.Box(low, high, dtype=np.float64)
         self.observation_space = spaces.Box(-np.pi, np.pi, (1,), dtype=np.float64)
         self.observation_structure = {"pitch": 0}
@@ -73,7 +76,12 @@ class HalfCheetahEnv(gym.Env):
         if fell:
             d.qpos[1:3], d.qvel[:] = 0.0, 0.0
             mujoco.mj_forward(self.model, d)
-        info = {"velocity": forward, "power": power, "fell": fell}
+        info = {
+            "velocity": forward,
+            "power": power,
+            "fell": fell,
+            "reward_terms": reward_terms(self.mass, forward, power),
+        }
         return self._observe(), forward, False, False, info
 
     def get_state(self) -> dict[str, Any]:

@@ -21,6 +21,7 @@ from gymnasium import spaces
 
 from gollum.envs.physics import joint_state, pd_track, physics_state, restore_physics
 from gollum.network.output import OutputSpec
+from gollum.rewards import reward_terms
 
 KP, KD, LIMIT = 20.0, 4.0, 2.0
 """PD gains (N·m per rad and per rad/s) and the motors' torque range (N·m)."""
@@ -50,6 +51,8 @@ class PusherEnv(gym.Env):
         self._joints = (qadr, np.array([m.jnt_dofadr[j] for j in joints]))
         low, high = m.jnt_range[joints].T
         self.output_spec = OutputSpec(names, np.ones(N_JOINTS), POSTURE, low, high)
+        self.mass = float(m.body_subtreemass[m.body("r_shoulder_pan_link").id])
+        """The body's mass (kg, from the model), for the cost of transport."""
         self.action_space = spaces.Box(low, high, dtype=np.float64)
         self.observation_space = spaces.Box(-np.inf, np.inf, (3,), dtype=np.float64)
         self.observation_structure = {"tip_minus_object": slice(0, 3)}
@@ -100,7 +103,7 @@ class PusherEnv(gym.Env):
             "velocity": float(progress),
             "power": power,
             "joint_position": self.data.qpos[self._joints[0]].copy(),
-            "reward_terms": {"progress": float(progress)},
+            "reward_terms": reward_terms(self.mass, float(progress), power),
         }
         return self._observe(), float(progress), False, False, info
 

@@ -30,6 +30,7 @@ from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import CONTROL_HZ, OBSERVATION_NAMES
 from gollum.envs.morf.servo import electrical_power
 from gollum.hardware.ros import Topics, init_node, messages, rospy, stamp_seconds
+from gollum.rewards import reward_terms
 
 FALL_PITCH = 1.2
 """|pitch| or |roll| (rad) past which the robot counts as fallen (cos 0.36)."""
@@ -49,7 +50,8 @@ class RosMorfEnv(gym.Env):
 
     Args:
         topics: the robot's topics (default: ``Topics.from_params()``).
-        rate_hz: control rate (20, the paper's).
+        rate_hz: control rate (default: the ROS parameter ``/gollum/rate_hz``,
+            else the paper's 20 Hz).
         stale_periods: periods without a sensor message before holding.
         **condition: only the level floor walking forward: over ROS the
             condition is wherever the robot stands.
@@ -62,7 +64,7 @@ class RosMorfEnv(gym.Env):
     def __init__(
         self,
         topics: Topics | None = None,
-        rate_hz: float = CONTROL_HZ,
+        rate_hz: float | None = None,
         stale_periods: int = 3,
         **condition: Any,  # noqa: ANN401
     ) -> None:
@@ -71,7 +73,10 @@ class RosMorfEnv(gym.Env):
         init_node("gollum")
         self._ros, self._msg = rospy(), messages()
         self.topics = topics or Topics.from_params()
-        self.period = 1.0 / rate_hz
+        rate = rate_hz or float(self._ros.get_param("/gollum/rate_hz", CONTROL_HZ))
+        if not rate > 0:
+            raise ValueError(f"the control rate must be positive, got {rate} Hz")
+        self.period = 1.0 / rate
         self.stale_after = stale_periods * self.period
         self.output_spec = K.output_spec()
         self.dt = self.period
@@ -186,13 +191,14 @@ class RosMorfEnv(gym.Env):
         velocity = float(odometry.twist.twist.linear.x)
         q, dq, torque = self._joint_arrays(js)
         roll = self._roll()
+        power = np.maximum(electrical_power(torque, dq), 0.0)
         info = {
             "velocity": velocity,
-            "power": np.maximum(electrical_power(torque, dq), 0.0),
+            "power": power,
             "joint_position": q,
             "fell": bool(abs(obs[0]) > FALL_PITCH or abs(roll) > FALL_PITCH),
             "stale_s": self.stale_s,
-            "reward_terms": {"progress": velocity},
+            "reward_terms": reward_terms(K.PAPER_MASS, velocity, power),
         }
         return obs, velocity, False, False, info
 

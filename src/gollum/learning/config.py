@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 from typing import Any
 
-from gollum.rewards import ReturnMode, RewardName
+from gollum.rewards import REWARDS, ReturnMode, RewardName
 
 PAPER_GROWTH: dict[str, Any] = {"growth": "paper", "growth_patience": 1}
 """The growth constants of the paper (and of configs from before the novelty rule)."""
@@ -129,8 +129,10 @@ class LearnerConfig:
             raise ValueError("LearnerConfig.horizon must be below steps_per_episode")
         if self.return_mode not in ("horizon", "mean_to_end"):
             raise ValueError(f"LearnerConfig.return_mode unknown: {self.return_mode!r}")
-        if self.reward not in ("speed", "cot"):
-            raise ValueError(f"LearnerConfig.reward must be 'speed' or 'cot', got {self.reward!r}")
+        if self.reward not in REWARDS:
+            raise ValueError(
+                f"LearnerConfig.reward must be one of {sorted(REWARDS)}, got {self.reward!r}"
+            )
         if self.growth not in ("paper", "novelty"):
             raise ValueError(
                 f"LearnerConfig.growth must be 'paper' or 'novelty', got {self.growth!r}"

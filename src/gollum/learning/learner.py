@@ -38,7 +38,7 @@ from gollum.learning.replay import Episode, Replay
 from gollum.network import gradients
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
-from gollum.rewards import complete_steps, returns
+from gollum.rewards import complete_steps, returns, reward_spec
 
 
 class GollumLearner:
@@ -184,7 +184,7 @@ class GollumLearner:
     def _returns(self, e: Episode) -> np.ndarray:
         c = self.config
         t = complete_steps(len(e.r), c.return_mode, c.horizon, c.cut)
-        with_min = c.reward == "cot"
+        with_min = reward_spec(c.reward).with_min
         return returns(e.r, c.return_mode, c.horizon, with_min)[:t]
 
     def _advantages(

@@ -47,6 +47,9 @@ TIBIA_MASS = 0.121 + 0.008 + 0.0027  # tibia + pipe + tip
 PAYLOAD_MASS = 0.687
 """Tracking camera (T265), onboard computer (NUC) and battery: the paper's
 ≈ 4.7 kg total less the 4.013 kg of the simulation scene."""
+PAPER_MASS = 4.7
+"""The robot's mass (kg) in the paper's cost of transport ("≈ 4.7 kg";
+the sum of this module's masses is 4.6999 kg)."""
 TOTAL_MASS = (
     TRUNK_MASS
     + COM_CHANGER_MASS

@@ -19,6 +19,7 @@ from gollum.envs.morf.model import START_HEIGHT
 from gollum.envs.morf.servo import electrical_power
 from gollum.envs.physics import physics_state, restore_physics
 from gollum.envs.terrains import get_terrain
+from gollum.rewards import reward_terms
 
 MODEL_PATH = Path(__file__).parent / "assets" / "morf.xml"
 CONTROL_HZ = 20
@@ -103,9 +104,9 @@ class MorfEnv(MujocoEnv):
     of the step, in the ground plane, per second: (Δs cos ψ + Δy sin ψ) / dt
     (a robot that turns earns no negative reward for it); backward: minus
     that; left / right: ± the yaw rate times :data:`TURN_RADIUS`.
-    ``info["reward_terms"]`` holds the terms (they add up to the reward); the
-    cost of transport is computed from ``info["power"]`` by
-    :mod:`gollum.rewards`.
+    ``info["reward_terms"]`` holds ``progress`` (the reward) and
+    ``inverse_cot`` (m g v / Σ P with :attr:`mass`), which
+    :mod:`gollum.rewards` picks from.
 
     ## Info
     ``pose`` (world x, y, z, yaw), ``ground_pose`` (s along the slope, y
@@ -298,6 +299,17 @@ class MorfEnv(MujocoEnv):
             "frozen_at": dict(self._frozen),
         }
 
+    @property
+    def mass(self) -> float:
+        """The robot's mass (kg) for the cost of transport: the paper's 4.7 kg
+        less the lower links of the legs lost."""
+        lost = sum(
+            float(self._intact["body_mass"][bodies].sum())
+            for leg, (bodies, _) in self._links.items()
+            if leg in self._condition.legs_lost
+        )
+        return K.PAPER_MASS - lost
+
     def set_state_from(self, state: dict[str, Any]) -> None:
         """Inverse of :meth:`get_state`."""
         c = self._condition = Condition.from_dict(state["condition"])
@@ -384,13 +396,14 @@ class MorfEnv(MujocoEnv):
         observation = self._observe()
         forward = ((s1 - s0) * np.cos(psi0) + (y1 - y0) * np.sin(psi0)) / self.dt
         yaw_rate = float(np.angle(np.exp(1j * (psi1 - psi0)))) / self.dt
-        terms = {"progress": _progress(self._condition.command, float(forward), yaw_rate)}
+        progress = _progress(self._condition.command, float(forward), yaw_rate)
+        terms = reward_terms(self.mass, progress, power)
         info = self._info(power, terms)
         info["forward"], info["yaw_rate"] = float(forward), yaw_rate
         info["fell"], info["carried_back"] = self._events(s1, y1, psi1)
         if self.render_mode == "human":
             self.render()
-        return observation, float(sum(terms.values())), False, False, info
+        return observation, float(terms["progress"]), False, False, info
 
     def _events(self, s: float, y: float, psi: float) -> tuple[bool, bool]:
         up = self.data.xmat[self._trunk, [2, 5, 8]]
