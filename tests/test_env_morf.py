@@ -132,11 +132,14 @@ def test_same_seed_same_trajectory():
     np.testing.assert_array_equal(*runs)
 
 
-def test_reward_terms_add_up_and_info_is_complete():
+def test_reward_terms_and_info_are_complete():
     env = fresh()
     _, infos = walk(env, 1.0)
     for info in infos:
-        assert info["velocity"] == pytest.approx(sum(info["reward_terms"].values()))
+        terms = info["reward_terms"]
+        assert info["velocity"] == terms["progress"]
+        cot = 4.7 * 9.81 * terms["progress"] / info["power"].sum()
+        assert terms["inverse_cot"] == pytest.approx(cot)
         assert info["power"].shape == (18,) and np.all(info["power"] >= 0)
         for key in ("pose", "ground_pose", "joint_torque", "joint_velocity", "terrain", "frozen"):
             assert key in info
