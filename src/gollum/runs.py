@@ -283,8 +283,8 @@ def _decode(v: str) -> Any:  # noqa: ANN401 - a CSV cell: number, list or text
 
 
 # ------------------------------------------------------------ checkpoint
-def write_checkpoint(directory: Path, arrays: dict[str, Any]) -> Path:
-    """``checkpoint.npz``, atomically; refused if any number is not finite."""
+def check_finite(directory: Path, arrays: dict[str, Any]) -> None:
+    """A ``FloatingPointError`` naming the first array holding NaN or Inf."""
     for name, value in arrays.items():
         a = np.asarray(value)
         if a.dtype.kind == "f" and not math.isfinite(float(np.add.reduce(a, axis=None))):
@@ -293,6 +293,11 @@ def write_checkpoint(directory: Path, arrays: dict[str, Any]) -> Path:
                     f"refusing to write {directory / CHECKPOINT}: {name} is not finite "
                     "(the last good checkpoint is kept)"
                 )
+
+
+def write_checkpoint(directory: Path, arrays: dict[str, Any]) -> Path:
+    """``checkpoint.npz``, atomically; refused if any number is not finite."""
+    check_finite(directory, arrays)
     return write_npz(directory / CHECKPOINT, arrays)
 
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 import copy
 import functools
 import json
+import threading
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
@@ -48,6 +49,7 @@ from gollum.runs import (
     RunError,
     RunLock,
     append_record,
+    check_finite,
     keep_records,
     read_checkpoint,
     read_config,
@@ -276,8 +278,9 @@ def run_episode(run: Run) -> dict[str, Any]:
     return record
 
 
-def checkpoint(run: Run) -> Path:
-    """Atomically write the run's whole state to ``checkpoint.npz``."""
+def checkpoint_arrays(run: Run) -> dict[str, np.ndarray]:
+    """The run's whole state as named arrays, copied (a snapshot the run
+    can go on from while it is written)."""
     arrays: dict[str, Any] = {f"net/{k}": v for k, v in network_arrays(run.learner.net).items()}
     arrays.update({f"learner/{k}": v for k, v in run.learner.state_arrays().items()})
     state = run.env.get_state()  # arrays and JSON-able values (docs/robots.md)
@@ -285,7 +288,59 @@ def checkpoint(run: Run) -> Path:
     meta = {k: v for k, v in state.items() if not isinstance(v, np.ndarray)}
     arrays["env/meta"] = np.array(json.dumps(meta))
     arrays["obs"] = run.obs
-    return write_checkpoint(run.directory, arrays)
+    return {k: np.array(v, copy=True) for k, v in arrays.items()}
+
+
+def checkpoint(run: Run) -> Path:
+    """Atomically write the run's whole state to ``checkpoint.npz``."""
+    return write_checkpoint(run.directory, checkpoint_arrays(run))
+
+
+WRITE_DELAY = 0.015
+"""Seconds a checkpoint write waits, so that the next control step (on a
+robot: within a few ms of the sensor reading) does not compete with it for
+the interpreter."""
+
+
+class CheckpointWriter:
+    """Writes each episode's checkpoint from a background thread, one at a
+    time, so the next episode does not wait for the disk (the fsync of an
+    atomic write: 8–15 ms here, a third of a 50 ms control step on a robot).
+
+    The snapshot is taken and checked for non-finite numbers at once (the
+    error is the caller's, as before); only the file is written later.
+    :meth:`join` waits for it and re-raises what the write raised. A kill
+    while it writes leaves the previous checkpoint, and resuming from it
+    drops the records after it (:func:`gollum.runs.keep_records`) and
+    repeats the episode, bit for bit."""
+
+    def __init__(self) -> None:
+        self._thread: threading.Thread | None = None
+        self._error: BaseException | None = None
+
+    def submit(self, run: Run) -> None:
+        """Write ``run``'s checkpoint (after the previous one is written)."""
+        arrays = checkpoint_arrays(run)
+        check_finite(run.directory, arrays)
+        self.join()
+        self._thread = threading.Thread(target=self._write, args=(run.directory, arrays))
+        self._thread.start()
+
+    def _write(self, directory: Path, arrays: dict[str, np.ndarray]) -> None:
+        try:
+            time.sleep(WRITE_DELAY)  # the next control step first
+            write_checkpoint(directory, arrays)
+        except BaseException as e:  # noqa: BLE001 - handed to the caller by join()
+            self._error = e
+
+    def join(self) -> None:
+        """Wait for the write in flight; raise its error, if any."""
+        if self._thread is not None:
+            self._thread.join()
+            self._thread = None
+        error, self._error = self._error, None
+        if error is not None:
+            raise error
 
 
 def reopen(directory: str | Path) -> Run:
@@ -379,11 +434,12 @@ def advance(
     record and a checkpoint after each."""
     total = run.config.schedule.episodes if until is None else until
     bar = _progress(run.config.schedule.episodes, run.episode, progress)
+    writer = CheckpointWriter()
     try:
         while run.episode < total:
             record = run_episode(run)
             append_record(run.directory, record)
-            checkpoint(run)
+            writer.submit(run)
             _evaluate_if_due(run)
             bar.update(1)
             bar.set_postfix(
@@ -394,7 +450,10 @@ def advance(
             if on_record:
                 on_record(record)
     finally:
-        bar.close()
+        try:
+            writer.join()
+        finally:
+            bar.close()
     if run.episode >= run.config.schedule.episodes:
         save(run.learner.net, run.directory / NETWORK)
     return run
