@@ -5,8 +5,10 @@ resetting the simulation (the paper's protocol): the env is reset once at the
 start, the network warms up once, and each episode of ``steps_per_episode``
 control steps ends with the learner's update. Every episode appends one row
 to ``records.csv`` and atomically rewrites ``checkpoint.npz`` (network,
-learner, replay, RNG, env state), so ``resume(run_dir)`` continues a killed
-run and produces the same records as an uninterrupted one. The run directory
+learner, replay, RNG, env state; written from a background thread while the
+next episode runs, :class:`CheckpointWriter`), so ``resume(run_dir)``
+continues a killed run and produces the same records as an uninterrupted
+one. The run directory
 itself (its files, their validation and the lock a run holds while it
 writes) is :mod:`gollum.runs`.
 """
