@@ -32,6 +32,10 @@ def _spawn(ros, *args: str, **pipes) -> subprocess.Popen:  # noqa: ANN003
     return subprocess.Popen([*GOLLUM, *args], env=ros, text=True, **pipes)
 
 
+def _ros_learn(ros, run: Path, episodes: int, **pipes) -> subprocess.Popen:  # noqa: ANN003
+    return _spawn(ros, "ros-learn", "--episodes", str(episodes), "--out", str(run), **pipes)
+
+
 def _sim(ros, stats: Path) -> subprocess.Popen:
     return _spawn(ros, "ros-sim", "--stats", str(stats), stdout=subprocess.DEVNULL)
 
@@ -60,16 +64,7 @@ def test_gollum_learns_over_ros_and_resumes_after_a_kill(ros, tmp_path):
         assert (tmp_path / "run" / "network.npz").exists()
 
         run = tmp_path / "killed"
-        learner = _spawn(
-            ros,
-            "ros-learn",
-            "--episodes",
-            "10",
-            "--out",
-            str(run),
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
+        learner = _ros_learn(ros, run, 10, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline:
             if (run / "records.csv").exists() and len(Records.load(run).column("episode")) >= 4:
@@ -89,16 +84,7 @@ def test_ctrl_c_leaves_the_robot_standing(ros, tmp_path):
     stats = tmp_path / "stats.json"
     sim = _sim(ros, stats)
     run = tmp_path / "run"
-    learner = _spawn(
-        ros,
-        "ros-learn",
-        "--episodes",
-        "100",
-        "--out",
-        str(run),
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-    )
+    learner = _ros_learn(ros, run, 100, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 60
     while not (run / "records.csv").exists() and time.monotonic() < deadline:
         time.sleep(0.2)
