@@ -395,14 +395,20 @@ def _residual(r: np.ndarray, u: np.ndarray) -> float:
     return float(np.sum(np.square(r @ w - u)))
 
 
+def start(net: GollumNetwork, context: np.ndarray, lead: int) -> None:
+    """Reset ``net`` on the first cue and run it ``lead`` steps: the ring's
+    phase at the demonstration's first sample (:func:`align`)."""
+    net.reset(context[0])
+    for _ in range(lead):
+        net.step(context[0])
+
+
 def premotor_rows(
     net: GollumNetwork, context: np.ndarray, lead: int
 ) -> tuple[np.ndarray, np.ndarray]:
     """PM/ΣPM at each sample (T × N) and the selected skill, running ``net``
-    from its reset on ``context`` (after ``lead`` steps of the first one)."""
-    net.reset(context[0])
-    for _ in range(lead):
-        net.step(context[0])
+    on ``context`` from :func:`start`."""
+    start(net, context, lead)
     rows, selected = [], []
     for c in context:
         net.step(c)
@@ -446,7 +452,7 @@ def imitate(
             f"the demonstration's joints {demo.joint_names[:3]}… are not the robot's "
             f"{spec.names[:3]}… ({len(demo.joint_names)} vs {spec.n_joints})"
         )
-    start = time.perf_counter()
+    t0 = time.perf_counter()
     period = demo_period(demo.q, demo.context)
     tau = tau or match_tau(period, 2)
     has_context = demo.context.shape[1] > 0
@@ -481,7 +487,7 @@ def imitate(
         names,
         selected,
         motor_output(rows, net.params.W_M, spec),
-        fit_seconds=time.perf_counter() - start,
+        fit_seconds=time.perf_counter() - t0,
     )
     fit.segments = segment_scores(demo, fit.q_replay, selected)
     if replay is not None:

@@ -8,16 +8,14 @@ from typing import Any
 
 import numpy as np
 
-from gollum.demonstration.fit import Replay
+from gollum.demonstration.fit import Replay, start
 from gollum.demonstration.record import joint_position
 from gollum.network import GollumNetwork
 
 
 def _drive(env: Any, net: GollumNetwork, context: np.ndarray, lead: int, seed: int, frame=None):  # noqa: ANN001, ANN202, ANN401
     env.reset(seed=seed)
-    net.reset(context[0])
-    for _ in range(lead):
-        net.step(context[0])
+    start(net, context, lead)
     q, selected = [], []
     for c in context:
         info = env.step(net.step(c))[4]

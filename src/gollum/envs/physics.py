@@ -53,7 +53,8 @@ def pd_track(
 
 
 VELOCITY_SCALE, VELOCITY_BOUND = 0.1, 10.0
-"""Joint velocities are read × 0.1 and clipped to ±10 (MORF's joint state)."""
+"""Joint velocities are read × 0.1 and clipped to ±10 (every robot's joint
+state, MORF's observation bound)."""
 
 
 def joint_state(data: Any, joints: tuple[np.ndarray, np.ndarray]) -> np.ndarray:  # noqa: ANN401

@@ -331,7 +331,7 @@ class CheckpointWriter:
     def _write(self, directory: Path, arrays: dict[str, np.ndarray]) -> None:
         try:
             time.sleep(WRITE_DELAY)  # the next control step first
-            write_checkpoint(directory, arrays)
+            write_npz(directory / CHECKPOINT, arrays)  # checked by submit()
         except BaseException as e:  # noqa: BLE001 - handed to the caller by join()
             self._error = e
 

@@ -17,7 +17,7 @@ from gollum.envs.ground import Ground, apply_ground
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.model import START_HEIGHT
 from gollum.envs.morf.servo import electrical_power
-from gollum.envs.physics import physics_state, restore_physics
+from gollum.envs.physics import VELOCITY_BOUND, joint_state, physics_state, restore_physics
 from gollum.envs.terrains import get_terrain
 from gollum.rewards import reward_terms
 
@@ -47,8 +47,6 @@ MAX_HEADING = np.pi / 2
 """A robot facing more than 90° away from the slope direction is carried back
 and set facing up the slope again: otherwise a heading-relative reward pays
 for turning round and walking downhill."""
-VELOCITY_BOUND = 10.0
-"""Bound of the scaled joint velocities (0.1 · rad/s) in the observation."""
 FALL_COS = 0.3
 """A robot whose up axis leans more than ≈ 72° from the ground normal fell over."""
 
@@ -247,6 +245,11 @@ class MorfEnv(MujocoEnv):
             for name, values in self._intact.items():
                 rows = bodies if name.startswith("body_") else geoms
                 getattr(m, name)[rows] = values[rows]
+        self.mass = K.PAPER_MASS - sum(
+            float(self._intact["body_mass"][self._links[leg][0]].sum()) for leg in lost
+        )
+        """The robot's mass (kg) for the cost of transport: the paper's 4.7 kg
+        less the lower links of the legs lost."""
         for leg in lost:
             bodies, geoms = self._links[leg]
             m.body_mass[bodies] *= LOST_MASS_FACTOR
@@ -298,17 +301,6 @@ class MorfEnv(MujocoEnv):
             "condition": self._condition.to_dict(),
             "frozen_at": dict(self._frozen),
         }
-
-    @property
-    def mass(self) -> float:
-        """The robot's mass (kg) for the cost of transport: the paper's 4.7 kg
-        less the lower links of the legs lost."""
-        lost = sum(
-            float(self._intact["body_mass"][bodies].sum())
-            for leg, (bodies, _) in self._links.items()
-            if leg in self._condition.legs_lost
-        )
-        return K.PAPER_MASS - lost
 
     def set_state_from(self, state: dict[str, Any]) -> None:
         """Inverse of :meth:`get_state`."""
@@ -429,9 +421,7 @@ class MorfEnv(MujocoEnv):
         """Joint angles (rad, clipped to ±π: the joint limits keep them inside)
         and velocities (rad/s × 0.1, clipped to ±10), 36 values; in range they
         are the raw values, bit for bit."""
-        q = np.clip(self.data.qpos[self._qadr], -np.pi, np.pi)
-        dq = np.clip(0.1 * self.data.qvel[self._dadr], -VELOCITY_BOUND, VELOCITY_BOUND)
-        return np.concatenate([q, dq])
+        return joint_state(self.data, (self._qadr, self._dadr))
 
     def _info(self, power: np.ndarray, terms: dict[str, float]) -> dict[str, Any]:
         d = self.data
