@@ -24,7 +24,7 @@ def test_wrappers_keep_the_continual_protocol():
     again, _ = env.reset()
     np.testing.assert_array_equal(again, obs)  # no simulation reset between episodes
     np.testing.assert_array_equal(env.unwrapped._ground_pose()[:2], pose[:2])
-    q = env.unwrapped.data.ctrl
+    q = env.unwrapped.data.ctrl[: len(K.JOINTS)]  # the servos come first in the model
     env.step(np.zeros(18))
     np.testing.assert_allclose(q, K.standing_pose())
 

@@ -193,9 +193,73 @@ def test_model_mass_and_joints():
     m = env.model
     trunk = m.body("trunk").id
     assert m.body_subtreemass[trunk] == pytest.approx(4.7, abs=0.01)
-    assert [m.actuator(i).name for i in range(m.nu)] == list(K.JOINTS)
+    servos = [m.actuator(j).id for j in K.JOINTS]
+    dampers = [m.actuator(f"{leg}_drag_{a}").id for leg in K.LEGS for a in "xyz"]
+    assert sorted(servos + dampers) == list(range(m.nu))
     lo, hi = K.joint_limits()
-    np.testing.assert_allclose(m.actuator_ctrlrange, np.stack([lo, hi], axis=1), atol=1e-5)
+    np.testing.assert_allclose(m.actuator_ctrlrange[servos], np.stack([lo, hi], axis=1), atol=1e-5)
+    np.testing.assert_array_equal(env.action_space.low, np.float32(m.actuator_ctrlrange[servos, 0]))
+
+
+def _dampers(env: MorfEnv) -> np.ndarray:
+    return np.array([[env.model.actuator(f"{leg}_drag_{a}").id for a in "xyz"] for leg in K.LEGS])
+
+
+@pytest.mark.parametrize("terrain", ["thin_mat", "thick_sponge", "gravel"])
+def test_deformable_layers_resist_only_the_feet_inside_them(terrain):
+    """Resistive force theory: a foot inside the layer meets a force that
+    opposes its motion and grows with its depth, at most k · depth; a foot
+    above the layer meets none."""
+    env = fresh(terrain=terrain)
+    layer = TERRAINS[terrain]
+    dampers, gait, inside, outside = _dampers(env), Tripod(), 0, 0
+    for i in range(60):
+        env.step(gait(i * env.dt))
+        d = env.data
+        force = d.actuator_force[dampers]  # along the ground's axes
+        velocity = d.actuator_velocity[dampers]
+        depth = layer.layer + K.TIP_RADIUS - d.actuator_length[dampers[:, 2]]
+        for f, v, h in zip(force, velocity, depth, strict=True):
+            if h <= 0:
+                outside += 1
+                assert not f.any()
+            else:
+                inside += 1
+                assert f @ v <= 1e-12
+                assert np.linalg.norm(f) <= layer.resistance * h * (1 + 1e-9)
+    assert inside
+    assert outside or terrain == "thick_sponge"  # the tripod never clears 4 cm of foam
+
+
+def test_dampers_stay_off_on_rigid_ground():
+    env = fresh(terrain="rough_paver", slope_deg=10)
+    walk(env, 1.0)
+    assert not env.data.actuator_force[_dampers(env)].any()
+
+
+def test_the_sponge_slows_walking_because_it_resists(monkeypatch):
+    """Without the layer's resistance the feet only sink (MuJoCo's soft
+    contact) and the tripod gait keeps most of its speed."""
+    from dataclasses import replace
+
+    from gollum.envs import terrains
+
+    resisting, _ = walk(fresh(terrain="thick_sponge"), 5.0)
+    sponge = replace(TERRAINS["thick_sponge"], resistance=0.0)
+    monkeypatch.setitem(terrains.TERRAINS, "thick_sponge", sponge)
+    sinking, _ = walk(fresh(terrain="thick_sponge"), 5.0)
+    assert resisting < 0.8 * sinking
+
+
+def test_a_restored_state_repeats_the_walk_on_the_sponge_bit_for_bit():
+    env = fresh(terrain="thick_sponge")
+    walk(env, 1.0)
+    state = env.get_state()
+    walk(env, 1.0)
+    other = fresh()
+    other.set_state_from(state)
+    walk(other, 1.0)
+    np.testing.assert_array_equal(env.data.qpos, other.data.qpos)
 
 
 def test_turning_round_is_carried_back_facing_up():
@@ -210,7 +274,8 @@ def test_calibrated_conditions_stop_the_flat_gait_where_the_robot_stopped(tmp_pa
     """The gait learned on the flat floor (200 episodes, inverse-CoT reward,
     seed 0), frozen: it slides back down 25° (the paper: "beyond the robot
     capability"), still climbs 15°, keeps its reward on the rough paver
-    ("the same gait works") and loses more of it on loose gravel."""
+    ("the same gait works"), loses more of it on loose gravel and nearly all
+    of it in the thick sponge (its feet stuck) and on the thin mat."""
     from gollum.learning.config import LearnerConfig
     from gollum.learning.evaluate import frozen
     from gollum.learning.loop import RunConfig, learn
@@ -226,6 +291,7 @@ def test_calibrated_conditions_stop_the_flat_gait_where_the_robot_stopped(tmp_pa
     assert ratio(Condition(slope_deg=15)) > 0.2
     paver = ratio(Condition("rough_paver"))
     assert ratio(Condition("gravel")) < paver - 0.1 and paver > 0.7
+    assert ratio(Condition("thick_sponge")) < 0.25 and ratio(Condition("thin_mat")) < 0.35
 
 
 def test_import_gollum_registers_the_env_gymnasium_style():
@@ -263,5 +329,6 @@ def test_normalised_actions_and_joint_states_pass_check_env_without_warnings():
     obs, _ = env.reset(seed=0)
     assert obs.shape == (57,) and env.observation_structure["RH_FT_velocity"] == 56
     obs, *_ = env.step(np.zeros(18, dtype=np.float32))  # zero offset: the standing posture
-    np.testing.assert_allclose(env.data.ctrl, K.standing_pose())
+    servos = [env.model.actuator(j).id for j in K.JOINTS]
+    np.testing.assert_allclose(env.data.ctrl[servos], K.standing_pose())
     assert gym.make("gollum/MORF-v0").spec.max_episode_steps == 400

@@ -74,6 +74,10 @@ class Terrain:
         tilted_friction: friction when the terrain is tilted by a slope (the
             paper's slope platform is another surface than its level floor);
             None keeps ``friction``.
+        layer: height of the top of the deformable layer (the foam, the
+            loose stones) above the ground (m); 0 = none.
+        resistance: the layer's resistance to a foot inside it, k of
+            :mod:`gollum.envs.resistance` (N per metre of depth).
         hue: mean hue of the texture (0–1).
         hue_spread: standard deviation of the texture's hue.
         saturation: texture saturation.
@@ -89,6 +93,8 @@ class Terrain:
     relief: Literal["", "paver", "gravel"] = ""
     incline_deg: float = 0.0
     tilted_friction: float | None = None
+    layer: float = 0.0
+    resistance: float = 0.0
     hue: float = 0.5
     hue_spread: float = 0.01
     saturation: float = 0.5
@@ -104,6 +110,20 @@ Measured with that gait (5 seeds, inverse-CoT reward ratio to flat on
 10° / 15° / 25°): friction 1.0 0.69 / 0.49 / 0.21; 0.8 0.65 / 0.42 / 0.04
 (still +0.8 cm/s up 25°); 0.75 0.64 / 0.40 / −0.08 (slides back); 0.6
 0.55 / 0.25 / −0.85. Rubber tips on a painted board, μ 0.75."""
+
+SPONGE_RESISTANCE = 600.0
+MAT_RESISTANCE = 1500.0
+GRAVEL_RESISTANCE = 1500.0
+GRAVEL_DEPTH = 0.015
+"""Resistance k of each deformable layer (N per metre of depth,
+:mod:`gollum.envs.resistance`) and the loose gravel's depth (its stones are
+up to 1.5 cm high). Calibrated with the frozen flat-floor gait (5 seeds,
+inverse-CoT reward ratio to flat; docs/environment.md), k in N/m:
+sponge (4 cm) 50 0.68, 150 0.46, 400 0.18, 600 0.09, 800 0.06; mat 2 cm
+500 0.52, 1500 0.18, 1 cm 1500 0.59, 5000 0.21; gravel (1.5 cm) 200 0.43,
+600 0.33, 1500 0.16. In resistive force theory the coefficient grows with
+the medium's density and grain contact (Li, Zhang & Goldman 2013): the dense
+mat and the gravel resist 2.5× more than the open-cell sponge."""
 
 
 TERRAINS: dict[str, Terrain] = {
@@ -123,9 +143,11 @@ TERRAINS: dict[str, Terrain] = {
             "thin_mat",
             "soft",
             1.0,
-            0.005,
+            0.020,
             (0.02, 1.0),
             (0.5, 0.9, 0.005, 0.5, 2.0),
+            layer=0.020,
+            resistance=MAT_RESISTANCE,
             hue=0.64,
             hue_spread=0.01,
             saturation=0.7,
@@ -138,6 +160,8 @@ TERRAINS: dict[str, Terrain] = {
             0.040,
             (0.03, 1.0),
             (0.7, 0.95, 0.04, 0.5, 2.0),
+            layer=0.040,
+            resistance=SPONGE_RESISTANCE,
             hue=0.15,
             hue_spread=0.015,
             saturation=0.8,
@@ -172,6 +196,8 @@ TERRAINS: dict[str, Terrain] = {
             (0.05, 1.0),
             (0.25, 0.9, 0.006, 0.5, 2.0),
             relief="gravel",
+            layer=GRAVEL_DEPTH,
+            resistance=GRAVEL_RESISTANCE,
             hue=0.3,
             hue_spread=0.06,
             saturation=0.2,

@@ -18,6 +18,7 @@ from gollum.envs.morf import constants as K
 from gollum.envs.morf.model import START_HEIGHT
 from gollum.envs.morf.servo import electrical_power
 from gollum.envs.physics import VELOCITY_BOUND, joint_state, physics_state, restore_physics
+from gollum.envs.resistance import ResistiveLayer
 from gollum.envs.terrains import get_terrain
 from gollum.rewards import reward_terms
 
@@ -186,12 +187,16 @@ class MorfEnv(MujocoEnv):
         self._qadr = np.array([m.joint(j).qposadr[0] for j in K.JOINTS])
         self._dadr = np.array([m.joint(j).dofadr[0] for j in K.JOINTS])
         self._eq = {j: m.equality(f"freeze_{j}").id for j in K.JOINTS}
-        self._lower, self._upper = m.actuator_ctrlrange.T.copy()
+        self._servos = np.array([m.actuator(j).id for j in K.JOINTS])
+        self._lower, self._upper = m.actuator_ctrlrange[self._servos].T.copy()
         self._frozen: dict[str, float] = {}
         self._hold = np.full(len(K.JOINTS), np.nan)  # frozen angle per joint, NaN if free
         self._sync_hold()  # the sensed fault and command inputs
         self._links = {leg: _lower_links(m, leg) for leg in K.LEGS}
         self._intact = _link_properties(m)
+        self._dampers = np.array(
+            [[m.actuator(f"{leg}_drag_{a}").id for a in "xyz"] for leg in K.LEGS]
+        )
         self._ground: Ground = apply_ground(m, get_terrain(terrain), slope_deg)
         self._apply_legs()
         self._new_renderer()
@@ -201,6 +206,8 @@ class MorfEnv(MujocoEnv):
                 f"{j}_velocity" for j in K.JOINTS
             )
         self.observation_structure = {name: i for i, name in enumerate(names)}
+        bounds = np.float32(self._lower), np.float32(self._upper)
+        self.action_space = spaces.Box(*bounds, dtype=np.float32)  # the servos, not the dampers
         if normalized_actions:
             self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
 
@@ -228,6 +235,8 @@ class MorfEnv(MujocoEnv):
             )
         if condition.legs_lost != old.legs_lost:
             self._apply_legs()
+        elif ground_changed:
+            self._new_layer()
         if ground_changed or condition.legs_lost != old.legs_lost:
             self._new_renderer()
         if ground_changed or condition.command != old.command:
@@ -256,6 +265,18 @@ class MorfEnv(MujocoEnv):
             m.body_inertia[bodies] *= LOST_MASS_FACTOR
             m.geom_contype[geoms] = m.geom_conaffinity[geoms] = 0
             m.geom_rgba[geoms, 3] = 0.0
+        self._new_layer()
+
+    def _new_layer(self) -> None:
+        """The ground's deformable layer acting on the standing legs' feet
+        (None on ground without one); every foot damper off otherwise."""
+        terrain, lost = self._ground.terrain, self._condition.legs_lost
+        self.data.ctrl[self._dampers.ravel()] = 0.0
+        self._layer = None
+        if terrain.resistance:
+            feet = [i for i, leg in enumerate(K.LEGS) if leg not in lost]
+            top = terrain.layer + K.TIP_RADIUS
+            self._layer = ResistiveLayer(self._dampers[feet], top, terrain.resistance)
 
     def _apply_dysfunction(self) -> None:
         """Freeze newly frozen joints at their angle now; repair the others."""
@@ -340,7 +361,7 @@ class MorfEnv(MujocoEnv):
         self._pose = self._ground_pose()
 
     def _settle(self, seconds: float = 0.5) -> None:
-        self.data.ctrl[:] = K.standing_pose()
+        self.data.ctrl[self._servos] = K.standing_pose()
         mujoco.mj_step(self.model, self.data, nstep=int(seconds / self.model.opt.timestep))
         self._pose = self._ground_pose()
 
@@ -378,10 +399,15 @@ class MorfEnv(MujocoEnv):
         ctrl[frozen] = self._hold[frozen]  # the protected motors hold their angles
         s0, y0, _, psi0 = self._pose
         power = np.zeros(len(K.JOINTS))
-        self.data.ctrl[:] = ctrl
+        self.data.ctrl[self._servos] = ctrl
         for _ in range(self.frame_skip):
-            mujoco.mj_step(self.model, self.data)
-            p = electrical_power(self.data.actuator_force, self.data.actuator_velocity)
+            if self._layer is None:
+                mujoco.mj_step(self.model, self.data)
+            else:
+                self._layer.step(self.model, self.data)
+            p = electrical_power(
+                self.data.actuator_force[self._servos], self.data.actuator_velocity[self._servos]
+            )
             power += np.maximum(p, 0.0)
         power /= self.frame_skip
         self._pose = s1, y1, _, psi1 = self._ground_pose()
@@ -434,7 +460,7 @@ class MorfEnv(MujocoEnv):
             "pose": np.array([*d.body("trunk").xpos, yaw]),
             "ground_pose": np.array([s, y, psi]),
             "velocity": terms["progress"],
-            "joint_torque": d.actuator_force.copy(),
+            "joint_torque": d.actuator_force[self._servos],
             "joint_velocity": d.qvel[self._dadr].copy(),
             "joint_position": d.qpos[self._qadr].copy(),
             "power": power,

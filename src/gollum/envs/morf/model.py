@@ -16,6 +16,11 @@ decoded from the authors' CoppeliaSim scene) and
   damping 0.851 (back-EMF), armature 0.01, frictionloss 0.02.
 - Motor dysfunction: one disabled joint-equality per joint, switched on at
   run time to freeze that joint at its angle (over-torque protection lock).
+- Deformable ground: three damper actuators per foot (a site at the tip's
+  centre against a site at the ground's origin, along the ground's axes)
+  carry the resistance of a foam or gravel layer to a foot inside it
+  (:mod:`gollum.envs.resistance`); their controls are 0 on every other
+  ground, so they add no force there.
 - Physics: dt 5 ms (10 sub-steps per 20 Hz control step), implicitfast,
   elliptic cones, impratio 10 (MuJoCo documentation, solver options); solver tolerance 1e-6
   (not 1e-8: ≈ 7 % faster, same gait speed to 0.1 cm/s).
@@ -34,6 +39,8 @@ from gollum.envs.morf import servo
 from gollum.envs.terrains import ARENA_X, ARENA_Y, grid_shape
 
 TIMESTEP = 0.005
+DRAG_LIMIT = 1e5
+"""Largest damping coefficient (N·s/m) a foot's damper takes."""
 START_HEIGHT = 0.105
 """Trunk height above the ground at spawn (m); it settles to ≈ 0.09 m."""
 
@@ -73,6 +80,7 @@ def _leg(leg: str) -> str:
                 fromto="0 0 0 {_v(*cap_end)}" rgba=".9 .45 .1 1"/>
           <geom class="robot" name="{leg}_tip" type="sphere" size="{K.TIP_RADIUS:.5f}"
                 pos="{_v(*tip)}" rgba=".1 .1 .1 1"/>
+          <site name="{leg}_foot" pos="{_v(*tip)}"/>
         </body>
       </body>
     </body>"""
@@ -130,6 +138,7 @@ def _ground() -> tuple[str, str]:
     <geom name="ground_soft" type="plane" size="{size}" pos="{pos}" material="ground" class="ground"/>
     <geom name="ground_hfield" type="hfield" hfield="relief" pos="{pos}" material="ground" class="ground"/>
     <geom name="outer" type="plane" size="0 0 0.05" pos="0 0 -0.02" class="ground" rgba=".45 .45 .45 1"/>
+    <site name="ground_origin"/>
   </body>"""
     return assets, body
 
@@ -145,6 +154,12 @@ def build_xml() -> str:
     actuators = "".join(
         f'<position name="{j}" joint="{j}" class="xm430" ctrlrange="{_v(lo, hi)}"/>'
         for j, lo, hi in zip(K.JOINTS, lower, upper, strict=True)
+    )
+    dampers = "".join(
+        f'<damper name="{leg}_drag_{axis}" site="{leg}_foot" refsite="ground_origin" kv="1"'
+        f' gear="{gear}" ctrlrange="0 {DRAG_LIMIT:g}"/>'
+        for leg in K.LEGS
+        for axis, gear in zip("xyz", ("1 0 0 0 0 0", "0 1 0 0 0 0", "0 0 1 0 0 0"), strict=True)
     )
     freezes = "".join(
         f'<joint name="freeze_{j}" joint1="{j}" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/>'
@@ -169,6 +184,6 @@ def build_xml() -> str:
   <worldbody>
     <light name="sun" directional="true" pos="0 0 3" dir="0.3 0.3 -1" diffuse=".8 .8 .8"/>{ground}{_robot()}
   </worldbody>
-  <actuator>{actuators}</actuator>
+  <actuator>{actuators}{dampers}</actuator>
   <equality>{freezes}</equality>
 </mujoco>"""

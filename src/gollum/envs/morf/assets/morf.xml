@@ -21,6 +21,7 @@
     <geom name="ground_soft" type="plane" size="1.4 0.7 0.05" pos="0.8 0 0" material="ground" class="ground"/>
     <geom name="ground_hfield" type="hfield" hfield="relief" pos="0.8 0 0" material="ground" class="ground"/>
     <geom name="outer" type="plane" size="0 0 0.05" pos="0 0 -0.02" class="ground" rgba=".45 .45 .45 1"/>
+    <site name="ground_origin"/>
   </body>
   <body name="trunk" pos="0 0 0.105">
     <freejoint name="root"/>
@@ -54,6 +55,7 @@
                 fromto="0 0 0 -0.00152 0.0244 -0.08904" rgba=".9 .45 .1 1"/>
           <geom class="robot" name="LF_tip" type="sphere" size="0.00935"
                 pos="-0.0019 0.0305 -0.1113" rgba=".1 .1 .1 1"/>
+          <site name="LF_foot" pos="-0.0019 0.0305 -0.1113"/>
         </body>
       </body>
     </body>
@@ -76,6 +78,7 @@
                 fromto="0 0 0 -0.00152 0.0244 -0.08904" rgba=".9 .45 .1 1"/>
           <geom class="robot" name="LM_tip" type="sphere" size="0.00935"
                 pos="-0.0019 0.0305 -0.1113" rgba=".1 .1 .1 1"/>
+          <site name="LM_foot" pos="-0.0019 0.0305 -0.1113"/>
         </body>
       </body>
     </body>
@@ -98,6 +101,7 @@
                 fromto="0 0 0 -0.00152 0.0244 -0.08904" rgba=".9 .45 .1 1"/>
           <geom class="robot" name="LH_tip" type="sphere" size="0.00935"
                 pos="-0.0019 0.0305 -0.1113" rgba=".1 .1 .1 1"/>
+          <site name="LH_foot" pos="-0.0019 0.0305 -0.1113"/>
         </body>
       </body>
     </body>
@@ -120,6 +124,7 @@
                 fromto="0 0 0 -0.00152 -0.0244 -0.08904" rgba=".9 .45 .1 1"/>
           <geom class="robot" name="RF_tip" type="sphere" size="0.00935"
                 pos="-0.0019 -0.0305 -0.1113" rgba=".1 .1 .1 1"/>
+          <site name="RF_foot" pos="-0.0019 -0.0305 -0.1113"/>
         </body>
       </body>
     </body>
@@ -142,6 +147,7 @@
                 fromto="0 0 0 -0.00152 -0.0244 -0.08904" rgba=".9 .45 .1 1"/>
           <geom class="robot" name="RM_tip" type="sphere" size="0.00935"
                 pos="-0.0019 -0.0305 -0.1113" rgba=".1 .1 .1 1"/>
+          <site name="RM_foot" pos="-0.0019 -0.0305 -0.1113"/>
         </body>
       </body>
     </body>
@@ -164,11 +170,12 @@
                 fromto="0 0 0 -0.00152 -0.0244 -0.08904" rgba=".9 .45 .1 1"/>
           <geom class="robot" name="RH_tip" type="sphere" size="0.00935"
                 pos="-0.0019 -0.0305 -0.1113" rgba=".1 .1 .1 1"/>
+          <site name="RH_foot" pos="-0.0019 -0.0305 -0.1113"/>
         </body>
       </body>
     </body>
   </body>
   </worldbody>
-  <actuator><position name="LF_TC" joint="LF_TC" class="xm430" ctrlrange="-1.91986 0.383972"/><position name="LF_CF" joint="LF_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="LF_FT" joint="LF_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="LM_TC" joint="LM_TC" class="xm430" ctrlrange="-0.383972 0.383972"/><position name="LM_CF" joint="LM_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="LM_FT" joint="LM_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="LH_TC" joint="LH_TC" class="xm430" ctrlrange="-0.383972 1.91986"/><position name="LH_CF" joint="LH_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="LH_FT" joint="LH_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="RF_TC" joint="RF_TC" class="xm430" ctrlrange="-1.91986 0.383972"/><position name="RF_CF" joint="RF_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="RF_FT" joint="RF_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="RM_TC" joint="RM_TC" class="xm430" ctrlrange="-0.383972 0.383972"/><position name="RM_CF" joint="RM_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="RM_FT" joint="RM_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="RH_TC" joint="RH_TC" class="xm430" ctrlrange="-0.383972 1.91986"/><position name="RH_CF" joint="RH_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="RH_FT" joint="RH_FT" class="xm430" ctrlrange="-3.05433 0"/></actuator>
+  <actuator><position name="LF_TC" joint="LF_TC" class="xm430" ctrlrange="-1.91986 0.383972"/><position name="LF_CF" joint="LF_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="LF_FT" joint="LF_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="LM_TC" joint="LM_TC" class="xm430" ctrlrange="-0.383972 0.383972"/><position name="LM_CF" joint="LM_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="LM_FT" joint="LM_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="LH_TC" joint="LH_TC" class="xm430" ctrlrange="-0.383972 1.91986"/><position name="LH_CF" joint="LH_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="LH_FT" joint="LH_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="RF_TC" joint="RF_TC" class="xm430" ctrlrange="-1.91986 0.383972"/><position name="RF_CF" joint="RF_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="RF_FT" joint="RF_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="RM_TC" joint="RM_TC" class="xm430" ctrlrange="-0.383972 0.383972"/><position name="RM_CF" joint="RM_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="RM_FT" joint="RM_FT" class="xm430" ctrlrange="-3.05433 0"/><position name="RH_TC" joint="RH_TC" class="xm430" ctrlrange="-0.383972 1.91986"/><position name="RH_CF" joint="RH_CF" class="xm430" ctrlrange="-3.1067 0.209428"/><position name="RH_FT" joint="RH_FT" class="xm430" ctrlrange="-3.05433 0"/><damper name="LF_drag_x" site="LF_foot" refsite="ground_origin" kv="1" gear="1 0 0 0 0 0" ctrlrange="0 100000"/><damper name="LF_drag_y" site="LF_foot" refsite="ground_origin" kv="1" gear="0 1 0 0 0 0" ctrlrange="0 100000"/><damper name="LF_drag_z" site="LF_foot" refsite="ground_origin" kv="1" gear="0 0 1 0 0 0" ctrlrange="0 100000"/><damper name="LM_drag_x" site="LM_foot" refsite="ground_origin" kv="1" gear="1 0 0 0 0 0" ctrlrange="0 100000"/><damper name="LM_drag_y" site="LM_foot" refsite="ground_origin" kv="1" gear="0 1 0 0 0 0" ctrlrange="0 100000"/><damper name="LM_drag_z" site="LM_foot" refsite="ground_origin" kv="1" gear="0 0 1 0 0 0" ctrlrange="0 100000"/><damper name="LH_drag_x" site="LH_foot" refsite="ground_origin" kv="1" gear="1 0 0 0 0 0" ctrlrange="0 100000"/><damper name="LH_drag_y" site="LH_foot" refsite="ground_origin" kv="1" gear="0 1 0 0 0 0" ctrlrange="0 100000"/><damper name="LH_drag_z" site="LH_foot" refsite="ground_origin" kv="1" gear="0 0 1 0 0 0" ctrlrange="0 100000"/><damper name="RF_drag_x" site="RF_foot" refsite="ground_origin" kv="1" gear="1 0 0 0 0 0" ctrlrange="0 100000"/><damper name="RF_drag_y" site="RF_foot" refsite="ground_origin" kv="1" gear="0 1 0 0 0 0" ctrlrange="0 100000"/><damper name="RF_drag_z" site="RF_foot" refsite="ground_origin" kv="1" gear="0 0 1 0 0 0" ctrlrange="0 100000"/><damper name="RM_drag_x" site="RM_foot" refsite="ground_origin" kv="1" gear="1 0 0 0 0 0" ctrlrange="0 100000"/><damper name="RM_drag_y" site="RM_foot" refsite="ground_origin" kv="1" gear="0 1 0 0 0 0" ctrlrange="0 100000"/><damper name="RM_drag_z" site="RM_foot" refsite="ground_origin" kv="1" gear="0 0 1 0 0 0" ctrlrange="0 100000"/><damper name="RH_drag_x" site="RH_foot" refsite="ground_origin" kv="1" gear="1 0 0 0 0 0" ctrlrange="0 100000"/><damper name="RH_drag_y" site="RH_foot" refsite="ground_origin" kv="1" gear="0 1 0 0 0 0" ctrlrange="0 100000"/><damper name="RH_drag_z" site="RH_foot" refsite="ground_origin" kv="1" gear="0 0 1 0 0 0" ctrlrange="0 100000"/></actuator>
   <equality><joint name="freeze_LF_TC" joint1="LF_TC" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_LF_CF" joint1="LF_CF" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_LF_FT" joint1="LF_FT" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_LM_TC" joint1="LM_TC" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_LM_CF" joint1="LM_CF" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_LM_FT" joint1="LM_FT" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_LH_TC" joint1="LH_TC" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_LH_CF" joint1="LH_CF" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_LH_FT" joint1="LH_FT" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RF_TC" joint1="RF_TC" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RF_CF" joint1="RF_CF" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RF_FT" joint1="RF_FT" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RM_TC" joint1="RM_TC" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RM_CF" joint1="RM_CF" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RM_FT" joint1="RM_FT" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RH_TC" joint1="RH_TC" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RH_CF" joint1="RH_CF" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/><joint name="freeze_RH_FT" joint1="RH_FT" polycoef="0 0 0 0 0" active="false" solref="0.01 1"/></equality>
 </mujoco>
