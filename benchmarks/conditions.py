@@ -14,12 +14,16 @@ The target bands are the paper's observations on the physical robot
 reward fell from ≈ 2.0 to nearly 0, the feet stuck in the thick sponge, the
 same gait worked on the rough paver (≈ 2.0), and 25° was beyond the robot
 (it slid backwards). ``--networks DIR`` keeps the flat networks, so a change
-of the simulated physics is re-measured without relearning.
+of the simulated physics is re-measured without relearning; ``--only KEY ...``
+re-measures those conditions and keeps the others from the ``--json`` file
+(after a change to some terrains only; the flat floor must be unchanged:
+checked by its frozen reward, bit for bit).
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import tempfile
@@ -87,13 +91,14 @@ def flat_network(seed: int, networks: Path) -> Path:
     return path
 
 
-def one_seed(args: tuple[int, Path, bool]) -> dict[str, Any]:
-    """Frozen transfer (and optionally learning) on every condition."""
-    seed, networks, after = args
+def one_seed(args: tuple[int, Path, bool, list[str]]) -> dict[str, Any]:
+    """Frozen transfer (and optionally learning) on the conditions ``keys``."""
+    seed, networks, after, keys = args
     net = load(flat_network(seed, networks))
     base = frozen(net, Condition(), "cot", steps=STEPS, seed=seed)
     out: dict[str, Any] = {"seed": seed, "flat_reward": base.reward, "flat_speed": base.speed_cm_s}
-    for key, c in CONDITIONS.items():
+    for key in keys:
+        c = CONDITIONS[key]
         e = frozen(net, c, "cot", steps=STEPS, seed=seed)
         out[key] = {
             "reward": e.reward,
@@ -116,6 +121,18 @@ def learned_on(net: Any, condition: Condition, seed: int) -> float:  # noqa: ANN
         finally:
             run.close()
         return frozen(run.learner.net, condition, "cot", steps=STEPS, seed=seed).reward
+
+
+def merged(kept: list[dict[str, Any]], new: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per-seed results: ``kept`` with ``new``'s conditions replaced. Refuses
+    when the flat floor's frozen reward moved (then nothing kept is valid)."""
+    if [k["seed"] for k in kept] != [n["seed"] for n in new]:
+        raise SystemExit("--only: the --json file holds other seeds; rerun every condition")
+    for k, n in zip(kept, new, strict=True):
+        if k["flat_reward"] != n["flat_reward"]:
+            seed = n["seed"]
+            raise SystemExit(f"--only: seed {seed}'s flat reward moved; rerun every condition")
+    return [{**k, **n} for k, n in zip(kept, new, strict=True)]
 
 
 def figure(result: dict[str, Any], path: Path) -> Path:
@@ -158,9 +175,18 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--networks", type=Path, default=Path("runs/conditions_networks"))
     parser.add_argument("--after", action="store_true", help="also learn 150 episodes on each")
+    parser.add_argument(
+        "--only", nargs="+", choices=list(CONDITIONS), help="re-measure these; keep the rest"
+    )
     args = parser.parse_args()
+    if args.only and not (args.json and args.json.exists()):
+        parser.error("--only needs the --json file whose other conditions it keeps")
+    keys = args.only or list(CONDITIONS)
     with Pool(args.workers) as pool:
-        seeds = pool.map(one_seed, [(s, args.networks, args.after) for s in range(args.seeds)])
+        jobs = [(s, args.networks, args.after, keys) for s in range(args.seeds)]
+        seeds = pool.map(one_seed, jobs)
+    if args.only:
+        seeds = merged(json.loads(args.json.read_text())["per_seed"], seeds)
     result: dict[str, Any] = {"transfer_ratio": {}, "speed_ratio": {}, "bands": {}, "inside": {}}
     print(f"{'condition':<16} {'reward ratio':>13} {'band':>14} {'speed ratio':>12}")
     for key in CONDITIONS:
