@@ -20,7 +20,9 @@ Every run evaluates its frozen controller at each segment end on every
 condition (5 s each); metrics: :mod:`gollum.experiments.continual`. Runs are
 kept under ``--runs`` (default ``runs/continual``): a rerun resumes the
 unfinished ones and reuses the finished, so results land as they finish
-(``--json`` is rewritten after every run).
+(``--json`` is rewritten after every ten runs). ``--experiments NAME ...``
+runs only those and keeps the others' results from the ``--json`` file
+(after a change that affects some sequences only).
 
 JSON: experiment → variant → {metric: mean over seeds}, with ``per_seed``
 and ``seeds``; ``supplementary`` holds the Welch test of ``full`` against
@@ -30,6 +32,7 @@ and ``seeds``; ``supplementary`` holds the Welch test of ``full`` against
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
 import time
@@ -97,7 +100,9 @@ def run_dir(root: Path, experiment: str, variant: str, seed: int, condition: int
     return root / experiment / variant / leaf
 
 
-def jobs(seeds: int, root: Path, scale: float | None) -> list[Job]:
+def jobs(
+    seeds: int, root: Path, scale: float | None, experiments: tuple[str, ...] = EXPERIMENTS
+) -> list[Job]:
     """Every run of the sweep; ``full`` and ``no-neurogenesis`` first (the
     goals), then the references, then the rest."""
     out = []
@@ -107,9 +112,10 @@ def jobs(seeds: int, root: Path, scale: float | None) -> list[Job]:
         "isolated",
         "no-supplementary",
         "naive-init",
+        "paper-growth",
         "cpg-rbf",
     ):
-        for experiment in EXPERIMENTS:
+        for experiment in experiments:
             n = len(distinct_conditions(default_config(experiment).schedule))
             for seed in range(seeds):
                 for c in range(n) if variant == "isolated" else [None]:
@@ -160,13 +166,21 @@ def _mean(values: list[float]) -> float | None:
     return float(np.mean(v)) if v else None
 
 
-def summary(root: Path, seeds: int, scale: float | None = None) -> dict[str, Any]:
-    """Everything finished so far, aggregated over seeds."""
+def summary(
+    root: Path,
+    seeds: int,
+    scale: float | None = None,
+    experiments: tuple[str, ...] = EXPERIMENTS,
+    kept: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Everything finished so far, aggregated over seeds; the other
+    experiments' blocks come from ``kept`` (an earlier summary)."""
     out: dict[str, Any] = {
         "seeds": seeds,
         "machine": f"{platform.machine()}, {os.cpu_count()} cores",
     }
-    for experiment in EXPERIMENTS:
+    out |= {e: b for e, b in (kept or {}).items() if e in EXPERIMENTS and e not in experiments}
+    for experiment in experiments:
         block: dict[str, Any] = {}
         for variant in VARIANTS:
             per_seed = [
@@ -220,8 +234,19 @@ def main() -> None:
     add_arguments(parser)
     parser.add_argument("--scale", type=float, help="every segment this many times as long")
     parser.add_argument("--summary-only", action="store_true", help="only aggregate the runs kept")
+    parser.add_argument(
+        "--experiments",
+        nargs="+",
+        choices=EXPERIMENTS,
+        default=list(EXPERIMENTS),
+        help="run these; the others' results are kept from the --json file",
+    )
     args = parser.parse_args()
-    todo = [] if args.summary_only else jobs(args.seeds, args.runs, args.scale)
+    experiments = tuple(args.experiments)
+    kept = None
+    if args.json and args.json.exists() and experiments != EXPERIMENTS:
+        kept = json.loads(args.json.read_text())
+    todo = [] if args.summary_only else jobs(args.seeds, args.runs, args.scale, experiments)
     t0 = time.perf_counter()
     finished = unordered(one_job, todo, args.workers, args.backend, args.address) if todo else []
     for i, (experiment, variant, seed, seconds) in enumerate(finished, 1):
@@ -232,8 +257,9 @@ def main() -> None:
             flush=True,
         )
         if args.json and i % 10 == 0:
-            write_json(args.json, summary(args.runs, args.seeds, args.scale), indent=1)
-    result = summary(args.runs, args.seeds, args.scale)
+            result = summary(args.runs, args.seeds, args.scale, experiments, kept)
+            write_json(args.json, result, indent=1)
+    result = summary(args.runs, args.seeds, args.scale, experiments, kept)
     if args.json:
         write_json(args.json, result, indent=1)
     print(table(result))
