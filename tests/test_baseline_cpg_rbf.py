@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from gollum.baselines.cpg_rbf_pibb import PIBB, CpgRbf, train
+from gollum.baselines.cpg_rbf_pibb import PIBB, CpgRbf, for_body, train
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import MorfEnv
 
 
 def test_cpg_cycle_is_one_episode_and_kernels_tile_it():
-    c = CpgRbf(period=30)
+    c = for_body(MorfEnv(), period=30)
     lead = []
     for _ in range(90):
         c.step()
@@ -23,7 +23,7 @@ def test_cpg_cycle_is_one_episode_and_kernels_tile_it():
 
 
 def test_tripod_delay_and_standing_posture():
-    c = CpgRbf(weights=np.zeros((3, 20)))
+    c = for_body(MorfEnv(), 30, np.zeros((3, 20)))  # the indirect tripod encoding
     np.testing.assert_allclose(c.step(), K.standing_pose())
     c.weights = np.zeros((3, 20))
     c.weights[0, 0] = 0.3  # TC bump on kernel 0
@@ -83,13 +83,18 @@ def test_the_encoding_follows_the_body_a_trot_on_the_amputated_hexapod():
     from gollum.envs.morf.amputated import AmputatedMorfEnv
 
     rng = np.random.default_rng(0)
-    cpg = CpgRbf(weights=rng.normal(0, 0.02, (3, 20)), gait=AmputatedMorfEnv.gait)  # unclipped
+    cpg = for_body(AmputatedMorfEnv(), 30, rng.normal(0, 0.02, (3, 20)))  # unclipped
     q = np.array([cpg.step() for _ in range(30)])
     assert q.shape == (30, 12)  # LF, LH, RF, RH × TC, CF, FT
     lf, lh, rf, rh = (q[:, 3 * i] for i in range(4))
     np.testing.assert_allclose(lf - lf.mean(), rh - rh.mean(), atol=1e-9)  # a diagonal pair
     assert not np.allclose(lf - lf.mean(), lh - lh.mean(), atol=1e-3)  # the other pair is late
     np.testing.assert_allclose(lh - lh.mean(), rf - rf.mean(), atol=1e-9)
+
+
+def test_leg_groups_must_cover_the_bodys_legs():
+    with pytest.raises(ValueError, match="leave out the legs"):
+        CpgRbf(K.output_spec(), gait=(("LF",), ("RF",)))
 
 
 def test_a_body_without_leg_groups_gets_the_direct_encoding():

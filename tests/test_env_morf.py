@@ -173,8 +173,11 @@ def test_condition_change_keeps_joint_state():
 
 
 def test_bad_conditions_are_clear_errors():
+    with pytest.raises(ValueError, match="unknown joint 'XX9'"):
+        MorfEnv(frozen=("XX9",))
     with pytest.raises(ValueError, match="unknown joint"):
-        Condition(frozen=("XX9",))
+        fresh().set_condition(Condition(frozen=("LF_XX",)))
+    assert MorfEnv(frozen=("RF2",)).condition.frozen == ("RF_CF",)  # the paper's name
     with pytest.raises(ValueError, match="terrain 'lava' unknown"):
         Condition("lava")
     with pytest.raises(ValueError, match="slope_deg"):

@@ -59,7 +59,7 @@ def test_video_sim_and_compare_take_any_robot(tmp_path, capsys):
     net = str(run / "network.npz")
     assert main(["sim", "--env", "gollum/Ant-v0", "--policy", net, "--seconds", "0.5"]) == 0
     assert main(["sim", "--env", "gollum/Ant-v0", "--seconds", "0.5"]) == 2
-    assert "the tripod policy drives MORF's 18 joints" in capsys.readouterr().err
+    assert "gollum/Ant-v0 has no scripted gait" in capsys.readouterr().err
     out = tmp_path / "compare.json"
     argv = ["compare", "--env", "gollum/HalfCheetah-v0", "--methods", "gollum,cpg-rbf"]
     assert main([*argv, "--seeds", "1", "--episodes", "3", "--out", str(out)]) == 0

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from gollum.envs.morf import constants as K
+from gollum.envs.morf.ros_sim import LoopStats
 from gollum.hardware.ros import local_core
-from gollum.hardware.sim_node import LoopStats
 from gollum.runs import Records
 
 GOLLUM = [sys.executable, "-m", "gollum.cli"]

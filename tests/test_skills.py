@@ -9,6 +9,7 @@ import pytest
 
 from gollum.envs import make_env
 from gollum.envs.conditions import COMMANDS, Condition, Schedule
+from gollum.envs.morf.env import MorfEnv
 from gollum.envs.morf.gaits import Tripod
 from gollum.learning import Evaluations, RunConfig, learn
 
@@ -103,7 +104,7 @@ def test_bad_commands_and_legs_are_clear_errors():
     with pytest.raises(ValueError, match="command"):
         Condition(command="up")
     with pytest.raises(ValueError, match="unknown leg"):
-        Condition(legs_lost=("LX",))
+        MorfEnv(legs_lost=("LX",))
     assert Condition(legs_lost=("RM", "LM")).legs_lost == ("LM", "RM")
     assert Condition(legs_lost=("LM",), command="left").label == "flat LM lost left"
 

@@ -10,6 +10,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from gollum.envs import DEFAULT_ROBOT
+
 
 def _overrides(pairs: list[str]) -> dict[str, Any]:
     """``key=value`` pairs (values parsed as JSON when possible)."""
@@ -203,15 +205,37 @@ def _network(path: str):  # noqa: ANN202
     return load(p / "network.npz" if p.is_dir() else p)
 
 
+def _observation_names(target: Path, n: int) -> tuple[str, ...] | None:
+    """The names of the ``n`` inputs the network reads: its run's env's
+    observation parts (``observation_structure``; the default robot for a
+    bare network file), with or without the command inputs; None if neither fits."""
+    from gollum.envs import make_env
+    from gollum.envs.conditions import Condition
+    from gollum.learning.loop import RunConfig
+    from gollum.runs import read_config
+
+    config = target / "config.json"
+    env_id = read_config(config)["env_id"] if config.is_file() else RunConfig.env_id
+    for commands in (False, True):
+        try:
+            env = make_env(env_id, Condition(), commands)
+        except ValueError:  # a robot without command inputs
+            continue
+        structure: dict[str, Any] = getattr(env, "observation_structure", {})
+        env.close()
+        if len(structure) == n and all(isinstance(i, int) for i in structure.values()):
+            return tuple(sorted(structure, key=lambda name: structure[name]))
+    return None
+
+
 def _explain(args: argparse.Namespace) -> int:
     from gollum.demonstration.run import SUMMARY
-    from gollum.envs.morf.env import OBSERVATION_NAMES
     from gollum.interpret.behavior_model import explain
 
     net = _network(args.target)
     target = Path(args.target)
     out = Path(args.out) if args.out else (target if target.is_dir() else target.parent) / "explain"
-    names = OBSERVATION_NAMES if net.n_feedback == len(OBSERVATION_NAMES) else None
+    names = _observation_names(target, net.n_feedback)
     sequence = None
     if (target / SUMMARY).is_file():  # a run of `gollum imitate`: cues and taught order
         taught = json.loads((target / SUMMARY).read_text())
@@ -266,7 +290,7 @@ def _imitate(args: argparse.Namespace) -> int:
 
 
 def _ros_sim(args: argparse.Namespace) -> int:
-    from gollum.hardware.sim_node import serve
+    from gollum.envs.morf.ros_sim import serve
 
     stats = Path(args.stats) if args.stats else None
     out = serve(_condition(args), args.seed, seconds=args.seconds, stats=stats)
@@ -334,6 +358,8 @@ def _interpret(args: argparse.Namespace) -> int:
         raise ValueError("give a network, a run directory or a controller folder, or --compare")
     from gollum.interpret.controllers import FILES, rollout
     from gollum.interpret.metrics import as_dict, evaluate
+    from gollum.learning.loop import RunConfig
+    from gollum.runs import read_config
 
     p = Path(args.target)
     if p.is_file():
@@ -345,7 +371,10 @@ def _interpret(args: argparse.Namespace) -> int:
         if not found:
             raise FileNotFoundError(f"{p} holds none of {sorted(FILES.values())}")
         method, folder = found[0], p
-    metrics = {k: float(v) for k, v in as_dict(evaluate(rollout(method, folder))).items()}
+    config = folder / "config.json"
+    env_id = args.env or (read_config(config)["env_id"] if config.is_file() else RunConfig.env_id)
+    trace = evaluate(rollout(method, folder, env_id))
+    metrics = {k: float(v) for k, v in as_dict(trace).items()}
     print(_metrics_table({method: metrics}, str(p)))
     return 0
 
@@ -462,7 +491,7 @@ def build_parser() -> argparse.ArgumentParser:
     def env_arg(p: argparse.ArgumentParser) -> None:
         p.add_argument(
             "--env",
-            default="gollum/MORF-v0",
+            default=DEFAULT_ROBOT,
             help="the robot: gollum/MORF-v0 (default), gollum/MORF-amputated-v0, or any "
             "registered env meeting the contract of docs/robots.md",
         )
@@ -662,14 +691,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=200, help="training budget of missing ones")
     p.add_argument("--out", default="runs/interpret")
+    p.add_argument("--env", help="the robot (default: the run's, else gollum/MORF-v0)")
 
     p = cmd("sim", _sim, "drive a robot with a fixed policy or a network, optionally filmed")
     env_arg(p)
     condition_args(p)
     p.add_argument(
         "--policy",
-        default="tripod",
-        help="tripod (MORF's scripted gait), stand, or a saved network .npz (default: tripod)",
+        default="gait",
+        help="gait (the robot's scripted gait: MORF's tripod), stand, or a saved network .npz"
+        " (default: gait)",
     )
     p.add_argument("--seconds", type=float, default=5.0, help="duration (default: 5)")
     p.add_argument("--video", help="write a .gif or .mp4 from the tracking camera")

@@ -7,13 +7,14 @@ from pathlib import Path
 
 import numpy as np
 
+from gollum.envs import make_env
 from gollum.envs.conditions import Condition, Schedule
-from gollum.envs.morf.env import MorfEnv
 from gollum.experiments.runner import stamp
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig, learn
 from gollum.network import load
 from gollum.network.examples import pitch_schedule, two_skill_network
+from gollum.runs import read_config
 from gollum.viz.activity import plot_activity, record
 from gollum.viz.report import write_report
 
@@ -54,9 +55,10 @@ def network_demo(out: Path) -> Path:
 
 
 def trained_activity(run_dir: Path, steps: int = 80) -> Path:
-    """Neural activity of the run's trained network walking on the flat floor."""
+    """Neural activity of the run's trained network walking on the level
+    floor (its robot's)."""
     net = load(run_dir / "network.npz")
-    env = MorfEnv()
+    env = make_env(RunConfig.from_json(read_config(run_dir)).env_id, Condition())
     obs, _ = env.reset(seed=0)
     net.reset(obs)
     rows = []

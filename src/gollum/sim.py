@@ -11,11 +11,9 @@ from typing import Any
 import numpy as np
 
 import gollum.envs  # noqa: F401 - registers the robots
-from gollum.envs import make_env
+from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.envs.conditions import Condition
 from gollum.viz.video import Policy, record_policy, write_video
-
-MORF = "gollum/MORF-v0"
 
 
 @dataclass(frozen=True)
@@ -32,23 +30,22 @@ class SimResult:
         return 100.0 * self.progress_m / self.seconds
 
 
-FIXED = ("stand", "tripod")
+FIXED = ("stand", "gait")
 """The policies that are no network."""
 
 
 def fixed_policy(name: str, env: Any) -> Policy:  # noqa: ANN401 - a robot env
-    """``stand`` (the robot's standing posture) or ``tripod`` (MORF's
-    scripted gait, on a body with MORF's 18 joints)."""
+    """``stand`` (the robot's standing posture) or ``gait`` (the env's
+    scripted gait, where it has one: MORF's tripod, the amputated MORF's trot)."""
     if name == "stand":
         posture = env.output_spec.offsets.copy()
         return lambda obs, t: posture
-    if name != "tripod":
+    if name != "gait":
         raise ValueError(f"unknown policy {name!r}: {', '.join(FIXED)} or a network .npz")
-    from gollum.envs.morf.gaits import Tripod
-
-    if env.output_spec.n_joints != 18:
-        raise ValueError("the tripod policy drives MORF's 18 joints; give a network instead")
-    gait = Tripod()
+    if not hasattr(env, "scripted_gait"):
+        name = getattr(env.spec, "id", type(env).__name__)
+        raise ValueError(f"{name} has no scripted gait; give --policy stand or a network")
+    gait = env.scripted_gait()
     return lambda obs, t: gait(t)
 
 
@@ -89,11 +86,11 @@ def check_frame_size(size: tuple[int, int]) -> None:
 
 def simulate(
     condition: Condition,
-    policy: str = "tripod",
+    policy: str = "gait",
     seconds: float = 5.0,
     video: Path | None = None,
     size: tuple[int, int] = (480, 360),
-    env_id: str = MORF,
+    env_id: str = DEFAULT_ROBOT,
 ) -> SimResult:
     """Run ``policy`` on ``condition`` for ``seconds`` on the robot
     ``env_id``; film it if ``video``."""

@@ -29,11 +29,11 @@ from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from gollum.envs import make_env
-from gollum.envs.morf import constants as K
+from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.learning.evaluate import EVALUATION_STEPS, Evaluation, Evaluations, segment_ends
 from gollum.network.output import OutputSpec
 from gollum.rewards import reward
@@ -69,20 +69,21 @@ class CpgRbf:
     """The CPG-RBF controller (see the module docstring).
 
     Attributes:
+        spec: the body's output spec (joints, standing posture, limits).
         period: steps per gait cycle (30 = one episode at 20 Hz).
-        weights: W, 3 × 20 (TC, CF, FT rows).
-        gait: two groups of legs in anti-phase, the indirect encoding (MORF's
-            tripods; a four-legged body's diagonal pairs, a trot); the
-            targets are those of the groups' legs, in MORF's leg order.
-        spec: a body's output spec instead (a body whose legs are not
-            MORF's): the direct encoding, one row of W per joint,
-            q = q₀ + W k, n × 20 parameters.
+        weights: W, one row per joint type (indirect encoding: MORF's TC,
+            CF, FT) or per joint (direct encoding).
+        gait: two groups of legs in anti-phase, the indirect encoding
+            (MORF's tripods; a four-legged body's diagonal pairs, a trot):
+            joints named ``LEG_TYPE`` (the env contract, docs/robots.md)
+            share their type's row, the second group half a cycle late. None:
+            the direct encoding, q = q₀ + W k, one row per joint.
     """
 
+    spec: OutputSpec
     period: int = 30
     weights: np.ndarray | None = None
-    gait: tuple[tuple[str, ...], tuple[str, ...]] = K.TRIPODS
-    spec: OutputSpec | None = None
+    gait: tuple[tuple[str, ...], tuple[str, ...]] | None = None
 
     def __post_init__(self) -> None:
         self.phi = 2 * np.pi / self.period
@@ -90,15 +91,10 @@ class CpgRbf:
         cycle = limit_cycle(self.phi)
         idx = np.linspace(0, len(cycle), N_KERNELS, endpoint=False).astype(int)
         self.centres = cycle[idx]
-        if self.spec is not None:  # direct encoding
-            spec, self.delayed = self.spec, []
-        else:
-            legs = [leg for leg in K.LEGS if leg in self.gait[0] + self.gait[1]]
-            spec = K.output_spec(tuple(f"{leg}_{j}" for leg in legs for j in K.JOINT_TYPES))
-            self.delayed = [leg in self.gait[1] for leg in legs]
-        self.offsets, self.lower, self.upper = spec.offsets, spec.lower, spec.upper
+        self.types, self.delayed = encoding(self.spec, self.gait)
+        self.offsets, self.lower, self.upper = self.spec.offsets, self.spec.lower, self.spec.upper
         if self.weights is None:
-            self.weights = initial_weights(self.spec)
+            self.weights = initial_weights(self.spec, self.gait)
         self.reset()
 
     def reset(self) -> None:
@@ -123,11 +119,7 @@ class CpgRbf:
         k, kd = self.kernels(self.o), self.kernels(self.history[0])
         assert self.weights is not None
         now, late = self.weights @ k, self.weights @ kd  # per joint type (or joint)
-        q = self.offsets.copy()
-        if self.spec is not None:
-            q += now
-        for i, delayed in enumerate(self.delayed):
-            q[3 * i : 3 * i + 3] += late if delayed else now
+        q = self.offsets + np.where(self.delayed, late[self.types], now[self.types])
         self.activity = np.concatenate([k, kd])
         return np.clip(q, self.lower, self.upper)
 
@@ -176,10 +168,33 @@ class PIBB:
         return p
 
 
-def initial_weights(spec: OutputSpec | None = None) -> np.ndarray:
+Gait = tuple[tuple[str, ...], tuple[str, ...]]
+
+
+def encoding(spec: OutputSpec, gait: Gait | None) -> tuple[np.ndarray, np.ndarray]:
+    """(row of W per joint, whether it takes the delayed kernels): the
+    joint's type (``LEG_TYPE`` names, types in order of first appearance) and
+    its leg's group under ``gait``; each joint its own row without one."""
+    if gait is None:
+        return np.arange(spec.n_joints), np.zeros(spec.n_joints, dtype=bool)
+    legs, types = zip(*(name.split("_", 1) for name in spec.names), strict=True)
+    unknown = set(legs) - set(gait[0] + gait[1])
+    if unknown:
+        raise ValueError(f"the gait's groups {gait} leave out the legs {sorted(unknown)}")
+    order = list(dict.fromkeys(types))
+    return np.array([order.index(t) for t in types]), np.array([leg in gait[1] for leg in legs])
+
+
+def initial_weights(spec: OutputSpec, gait: Gait | None = None) -> np.ndarray:
     """Zero offsets from the standing posture (the posture is in ``offsets``):
-    3 × 20 (indirect encoding) or, given a body's spec, joints × 20 (direct)."""
-    return np.zeros((3 if spec is None else spec.n_joints, N_KERNELS))
+    one row of 20 per joint type (indirect encoding) or per joint (direct)."""
+    return np.zeros((int(encoding(spec, gait)[0].max()) + 1, N_KERNELS))
+
+
+def for_body(body: Any, period: int, weights: np.ndarray | None = None) -> CpgRbf:  # noqa: ANN401
+    """The controller for a robot env: its output spec, and the indirect
+    encoding of its ``gait`` where it has leg groups (the direct one otherwise)."""
+    return CpgRbf(body.output_spec, period, weights, getattr(body, "gait", None))
 
 
 def rollout(env, controller: CpgRbf, steps: int, reward_name: str = "speed") -> tuple[float, float]:  # noqa: ANN001
@@ -229,13 +244,8 @@ def train(  # noqa: ANN001
     row of W per joint of its ``output_spec``) for a body without one."""
     rng = np.random.default_rng(seed)
     env.reset(seed=seed)
-    body = env.unwrapped
-    gait = getattr(body, "gait", None)
-    spec = None if gait else body.output_spec  # no leg groups: the direct encoding
-    controller = CpgRbf(
-        period=period or steps, weights=initial_weights(spec), gait=gait or K.TRIPODS, spec=spec
-    )
-    pibb = PIBB(initial_weights(spec), sigma0, h=h)
+    controller = for_body(env.unwrapped, period or steps)
+    pibb = PIBB(initial_weights(controller.spec, controller.gait), sigma0, h=h)
     speeds: list[float] = []
 
     def episode(_: int, theta: np.ndarray) -> float:
@@ -261,10 +271,10 @@ def fine_tune(  # noqa: ANN001
     directory.mkdir(parents=True, exist_ok=True)
     (directory / RECORDS).unlink(missing_ok=True)
     rng = np.random.default_rng(seed)
-    env = make_env("gollum/MORF-v0", schedule.at(0))
+    env = make_env(DEFAULT_ROBOT, schedule.at(0))
     env.reset(seed=seed)
-    controller = CpgRbf(period=steps, weights=initial_weights())
-    pibb = PIBB(initial_weights())
+    controller = for_body(env, steps)
+    pibb = PIBB(initial_weights(controller.spec, controller.gait))
     evaluations = Evaluations.empty(schedule)
     ends = set(segment_ends(schedule))
 
@@ -299,12 +309,10 @@ def fine_tune(  # noqa: ANN001
 
 def _frozen(theta: np.ndarray, condition, reward_name: str, seed: int, period: int) -> Evaluation:  # noqa: ANN001
     """The CPG-RBF with weights θ on ``condition``, learning off."""
-    env = make_env("gollum/MORF-v0", condition)
+    env = make_env(DEFAULT_ROBOT, condition)
     try:
         env.reset(seed=seed)
-        r, v = rollout(
-            env, CpgRbf(period=period, weights=theta.copy()), EVALUATION_STEPS, reward_name
-        )
+        r, v = rollout(env, for_body(env, period, theta.copy()), EVALUATION_STEPS, reward_name)
     finally:
         env.close()
     return Evaluation(r, 100.0 * v, (1.0,))

@@ -27,6 +27,7 @@ import gymnasium as gym
 import numpy as np
 
 from gollum.baselines.wrappers import baseline_env
+from gollum.envs import DEFAULT_ROBOT
 
 
 class EpisodeSpeeds(gym.Wrapper):
@@ -88,7 +89,7 @@ def ppo(
     seed: int = 0,
     steps: int = 30,
     save: Path | None = None,
-    env_id: str = "gollum/MORF-v0",
+    env_id: str = DEFAULT_ROBOT,
     **overrides: Any,  # noqa: ANN401
 ) -> list[float]:
     """Train DNN + PPO for ``episodes`` × ``steps``; per-episode speeds.
@@ -137,7 +138,7 @@ def droq(
     seed: int = 0,
     steps: int = 30,
     save: Path | None = None,
-    env_id: str = "gollum/MORF-v0",
+    env_id: str = DEFAULT_ROBOT,
     **overrides: Any,  # noqa: ANN401
 ) -> list[float]:
     """Train DNN + DroQ for ``episodes`` × ``steps``; per-episode speeds.

@@ -21,6 +21,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from gollum.envs import DEFAULT_ROBOT
+
 
 class StanceActions(gym.ActionWrapper):
     """a ∈ [−1, 1]^N_a → q = clip(q₀ + a, limits) of the env's output spec."""
@@ -76,7 +78,7 @@ class ContinualEpisodes(gym.Wrapper):
         return obs, float(reward), terminated, self._t >= self.steps, info
 
 
-def baseline_env(steps: int = 30, env_id: str = "gollum/MORF-v0") -> gym.Env:
+def baseline_env(steps: int = 30, env_id: str = DEFAULT_ROBOT) -> gym.Env:
     """The robot ``env_id`` on the level floor with the three wrappers
     (speed reward = the env's reward)."""
     from gollum.envs import make_env

@@ -21,13 +21,15 @@ MAX_EPISODE_STEPS = 400
 runs the unwrapped env, never reset, as the paper's protocol)."""
 
 
+DEFAULT_ROBOT = "gollum/MORF-v0"
+"""The paper's hexapod: the robot of every default (runs, comparisons, CLI)."""
 ENVS = {
-    "gollum/MORF-v0": "gollum.envs.morf.env:MorfEnv",
+    DEFAULT_ROBOT: "gollum.envs.morf.env:MorfEnv",
     "gollum/MORF-amputated-v0": "gollum.envs.morf.amputated:AmputatedMorfEnv",
     "gollum/Ant-v0": "gollum.envs.ant:AntEnv",
     "gollum/HalfCheetah-v0": "gollum.envs.cheetah:HalfCheetahEnv",
     "gollum/Pusher-v0": "gollum.envs.pusher:PusherEnv",
-    "gollum/MORF-ros-v0": "gollum.hardware.env:RosMorfEnv",
+    "gollum/MORF-ros-v0": "gollum.envs.morf.ros:RosMorfEnv",
 }
 """The robots GOLLUM registers (docs/robots.md)."""
 

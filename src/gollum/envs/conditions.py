@@ -16,29 +16,18 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from gollum.envs.morf.constants import JOINTS, LEGS, PAPER_NAMES
 from gollum.envs.terrains import TERRAINS
-
-
-def joint_name(name: str) -> str:
-    """Accept ``RF_CF`` or the paper's ``RF2``; return the joint name."""
-    if name in JOINTS:
-        return name
-    if name in PAPER_NAMES:
-        return PAPER_NAMES[name]
-    raise ValueError(f"unknown joint {name!r}; use e.g. 'RF_CF' or the paper's 'RF2'")
-
 
 COMMANDS = ("forward", "backward", "left", "right")
 """Commanded directions: walk forward or backward along the heading, or turn
 on the spot to the left (counter-clockwise seen from above) or right."""
 
 
-def leg_name(name: str) -> str:
-    """Accept a leg name (``LM``); return it, or say which names exist."""
-    if name not in LEGS:
-        raise ValueError(f"unknown leg {name!r}; choose from {list(LEGS)}")
-    return name
+def _names(values: tuple[str, ...], field_name: str) -> tuple[str, ...]:
+    """Distinct names, sorted; which names a robot has is its env's to check."""
+    if any(not isinstance(v, str) or not v for v in values):
+        raise ValueError(f"Condition.{field_name} holds names (non-empty strings), got {values!r}")
+    return tuple(sorted(set(values)))
 
 
 @dataclass(frozen=True)
@@ -48,10 +37,13 @@ class Condition:
     Attributes:
         terrain: one of :data:`gollum.envs.terrains.TERRAINS`.
         slope_deg: platform slope (deg), rising in the walking direction.
-        frozen: joints with a motor dysfunction (frozen at their angle).
+        frozen: joints with a motor dysfunction (frozen at their angle), by
+            the robot's joint names (the env checks them: MORF also takes
+            the paper's names, ``RF2`` = ``RF_CF``).
         legs_lost: legs amputated (the paper's supplementary robot lost its
             middle legs, ``("LM", "RM")``): their lower links leave the
             ground and their mass is gone; their motors still take commands.
+            Names, sets and labels are sorted.
         command: the commanded direction, one of :data:`COMMANDS`; the
             reward is the progress along it.
     """
@@ -73,9 +65,8 @@ class Condition:
             raise ValueError(
                 f"Condition.command {self.command!r} unknown; choose one of {COMMANDS}"
             )
-        object.__setattr__(self, "frozen", tuple(sorted({joint_name(j) for j in self.frozen})))
-        legs = {leg_name(leg) for leg in self.legs_lost}
-        object.__setattr__(self, "legs_lost", tuple(leg for leg in LEGS if leg in legs))
+        object.__setattr__(self, "frozen", _names(tuple(self.frozen), "frozen"))
+        object.__setattr__(self, "legs_lost", _names(tuple(self.legs_lost), "legs_lost"))
 
     @property
     def label(self) -> str:

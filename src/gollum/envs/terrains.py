@@ -8,16 +8,21 @@ it is what renders) and read back by the ground camera of
 | name            | physics (MuJoCo)                                        | colour            |
 |-----------------|---------------------------------------------------------|-------------------|
 | flat            | rigid plane, friction 1.0                               | light blue-grey   |
-| thin_mat        | soft half-space 5 mm above a rigid plane (≈2 mm sink)   | blue              |
+| thin_mat        | soft half-space 20 mm above a rigid plane (≈2 mm sink), | blue              |
+|                 | a resistive layer, k 1500 N/m                           |                   |
 | thick_sponge    | soft half-space 40 mm above a rigid plane (≈38 mm sink, | yellow            |
-|                 | feet sink and stick: friction 2; tripod gait −13 %)     |                   |
+|                 | friction 2); a resistive layer, k 600 N/m: feet stuck   |                   |
 | rough_paver     | height field: 20×10 cm stones ±3 mm, 8 mm joints 3 mm   | red-brown stones  |
 | inclined_paver  | the paver tilted 15° up the walking direction, friction | grey-orange       |
 |                 | 0.6 (calibrated, see below)                             |                   |
 | gravel          | height field of random 1–3 cm stones, loose: friction   | mottled green-grey|
-|                 | 0.2 and a soft contact (≈ 1–2 cm sink; calibrated)      |                   |
+|                 | 0.2, a soft contact (≈ 1–2 cm sink) and a resistive     |                   |
+|                 | 1.5 cm layer, k 1500 N/m (calibrated)                   |                   |
 
-Soft ground is a soft plane with priority over a rigid one: MuJoCo gives a
+Deformable ground resists a foot inside it (:mod:`gollum.envs.resistance`,
+resistive force theory): MuJoCo's soft contact alone only lets the feet
+sink, and they walk on what lies under the layer. Soft ground is a soft
+plane with priority over a rigid one: MuJoCo gives a
 contact the parameters of the geom with the higher ``priority``, and the
 sink depth is set by the contact's solref (time constant, damping ratio)
 and solimp (impedance, width) — MuJoCo documentation, "Contact parameters".
@@ -34,10 +39,10 @@ friction 0.6: ratio 0.34 vs 0.65 at 10° and 0.9). The paper's robot found
 the gait kept 0.80 of its reward (a lower friction alone changes nothing:
 the stones' relief grips the feet); loose stones — friction 0.2 and a soft
 contact that lets the feet sink between them — give 0.43 with impedance
-(0.25, 0.9, 0.006) at ≈ 14× real time, and 0.11 with (0.3, 0.9, 0.02), but
-the deeper sink makes MuJoCo generate ≈ 116 contacts instead of 7 and runs
-at 5.8× real time, below the 10× floor of this project's simulator
-((0.2, 0.9, 0.008): 0.36 at 9.9×).
+(0.25, 0.9, 0.006) at ≈ 14× real time (deeper sinks: 0.11 with (0.3, 0.9,
+0.02), but ≈ 116 contacts instead of 7 and 5.8× real time). The resistance
+of the loose layer to the feet inside it (k 1500 N/m over 1.5 cm) takes it
+to 0.16 at the same contact count.
 """
 
 from __future__ import annotations

@@ -20,6 +20,7 @@ import numpy as np
 from scipy import stats
 
 from gollum.atomic import write_json
+from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import unordered
 
 METHODS = ("gollum", "cpg-rbf", "ppo", "droq")
@@ -64,7 +65,7 @@ def speeds(
     save: Path | None = None,
     settings: dict[str, Any] | None = None,
     network: Any = None,  # noqa: ANN401 - a NetworkConfig, imported lazily
-    env_id: str = "gollum/MORF-v0",
+    env_id: str = DEFAULT_ROBOT,
 ) -> list[float]:
     """Per-episode forward speed (cm/s) of one training run on ``env_id``.
 
@@ -142,7 +143,7 @@ def run_comparison(
     settings: dict[str, dict[str, Any]] | None = None,
     backend: str = "local",
     address: str | None = None,
-    env_id: str = "gollum/MORF-v0",
+    env_id: str = DEFAULT_ROBOT,
 ) -> dict[str, Any]:
     """Run every (method, seed) on the robot ``env_id``; write ``out`` (JSON)
     and a figure beside it.

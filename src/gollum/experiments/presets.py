@@ -25,6 +25,7 @@ from __future__ import annotations
 from dataclasses import replace
 from typing import Any
 
+from gollum.envs import DEFAULT_ROBOT
 from gollum.envs.conditions import PRESETS, Schedule
 from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.loop import RunConfig
@@ -51,7 +52,7 @@ def default_config(
     network: NetworkConfig | None = None,
     record_activity: bool = False,
     scale: float | None = None,
-    env_id: str = "gollum/MORF-v0",
+    env_id: str = DEFAULT_ROBOT,
 ) -> RunConfig:
     """The run configuration of ``experiment`` under ``ablation``.
 

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 
 from gollum.atomic import write_json
+from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import connect, unordered
 from gollum.experiments.compare import METHODS, WINDOW, Job, announce, progress, run_job
 
@@ -90,7 +91,7 @@ def tune(
         ]
         for t in entry["trials"]:
             jobs += [
-                (m, s, episodes, None, t["settings"], "gollum/MORF-v0")
+                (m, s, episodes, None, t["settings"], DEFAULT_ROBOT)
                 for s in seeds
                 if str(s) not in t["last_speeds"]
             ]

@@ -57,7 +57,7 @@ def ros_run(net: GollumNetwork, seconds: float) -> float:
 def standing_on_exit() -> Iterator[None]:
     """However the block ends (done, an error, Ctrl-C), every robot env of
     this process sends the standing posture."""
-    from gollum.hardware.env import RosMorfEnv
+    from gollum.envs.morf.ros import RosMorfEnv
 
     try:
         yield

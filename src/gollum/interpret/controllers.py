@@ -12,9 +12,10 @@ Every controller of ``gollum compare`` is saved in a folder
   mean, clipped; DroQ: tanh of the mean) is mapped to joint targets as in
   training (standing posture + action, clipped to the limits).
 
-A rollout ``rollout(index)`` walks 120 control steps on the flat floor
-without learning, after ``7 · index`` warm-up steps (so the test rollout,
-index 1, starts at another phase of the gait).
+A rollout ``rollout(index)`` walks 120 control steps on the level floor of
+the robot ``env_id`` (MORF by default; any robot of ``gollum compare
+--env``) without learning, after ``7 · index`` warm-up steps (so the test
+rollout, index 1, starts at another phase of the gait).
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from typing import Any
 
 import numpy as np
 
+from gollum.envs import DEFAULT_ROBOT
 from gollum.interpret.metrics import Trace, trace
 
 STEPS = 120
@@ -54,9 +56,18 @@ def _walk(make: Callable[[], tuple[Any, Step]], index: int, steps: int) -> Trace
     return trace(rows)
 
 
-def gollum_rollout(net_path: str | Path, steps: int = STEPS) -> Rollout:
+def _robot(env_id: str) -> Any:  # noqa: ANN401 - a robot env
+    """The robot on its level floor."""
+    from gollum.envs import make_env
+    from gollum.envs.conditions import Condition
+
+    return make_env(env_id, Condition())
+
+
+def gollum_rollout(
+    net_path: str | Path, steps: int = STEPS, env_id: str = DEFAULT_ROBOT
+) -> Rollout:
     """Rollouts of a saved GOLLUM network."""
-    from gollum.envs.morf.env import MorfEnv
     from gollum.network import load
 
     def make() -> tuple[Any, Step]:
@@ -67,24 +78,26 @@ def gollum_rollout(net_path: str | Path, steps: int = STEPS) -> Rollout:
             s = net.signals
             return np.concatenate([s["C"], s["B"], s["PM"]]), s["B"], q
 
-        return MorfEnv(), step
+        return _robot(env_id), step
 
     return lambda index: _walk(make, index, steps)
 
 
-def cpg_rbf_rollout(weights: np.ndarray, period: int = 30, steps: int = STEPS) -> Rollout:
-    """Rollouts of a CPG-RBF controller with ``weights`` (3 × 20)."""
-    from gollum.baselines.cpg_rbf_pibb import CpgRbf
-    from gollum.envs.morf.env import MorfEnv
+def cpg_rbf_rollout(
+    weights: np.ndarray, period: int = 30, steps: int = STEPS, env_id: str = DEFAULT_ROBOT
+) -> Rollout:
+    """Rollouts of a CPG-RBF controller with ``weights`` (MORF: 3 × 20)."""
+    from gollum.baselines.cpg_rbf_pibb import for_body
 
     def make() -> tuple[Any, Step]:
-        c = CpgRbf(period=period, weights=np.array(weights, dtype=float))
+        env = _robot(env_id)
+        c = for_body(env, period, np.array(weights, dtype=float))
 
         def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             q = c.step(obs)
             return np.concatenate([c.o, c.activity]), c.activity, q
 
-        return MorfEnv(), step
+        return env, step
 
     return lambda index: _walk(make, index, steps)
 
@@ -101,16 +114,20 @@ def _layers(sequential: Any, x: Any) -> tuple[Any, list[np.ndarray]]:  # noqa: A
     return x, hidden
 
 
-def dnn_rollout(folder: str | Path, method: str, steps: int = STEPS) -> Rollout:
+def dnn_rollout(
+    folder: str | Path, method: str, steps: int = STEPS, env_id: str = DEFAULT_ROBOT
+) -> Rollout:
     """Rollouts of a saved DNN + PPO or DNN + DroQ policy."""
     import torch
 
-    from gollum.baselines.wrappers import ProprioceptiveObservation
-    from gollum.envs.morf.env import MorfEnv, stance_targets
+    from gollum.baselines.wrappers import ProprioceptiveObservation, StanceActions
 
     policy, normalize = _load_dnn(Path(folder), method)
 
     def make() -> tuple[Any, Step]:
+        env = ProprioceptiveObservation(_robot(env_id))
+        stance_targets = StanceActions(env).action
+
         def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             x = torch.as_tensor(normalize(obs), dtype=torch.float32)[None]
             with torch.no_grad():
@@ -123,7 +140,7 @@ def dnn_rollout(folder: str | Path, method: str, steps: int = STEPS) -> Rollout:
             return np.concatenate(hidden), hidden[-1], stance_targets(a)
 
         # the policy sees the training observation; the env takes joint targets
-        return ProprioceptiveObservation(MorfEnv()), step
+        return env, step
 
     return lambda index: _walk(make, index, steps)
 
@@ -144,8 +161,9 @@ def _load_dnn(folder: Path, method: str) -> tuple[Any, Callable[[np.ndarray], np
     return DroQ.load(folder / "droq.zip", device="cpu").policy, lambda obs: obs
 
 
-def rollout(method: str, folder: str | Path) -> Rollout:
-    """The rollout of the controller saved in ``folder`` by ``gollum compare``."""
+def rollout(method: str, folder: str | Path, env_id: str = DEFAULT_ROBOT) -> Rollout:
+    """The rollout of the controller saved in ``folder`` by ``gollum compare``
+    (on the robot ``env_id``)."""
     folder = Path(folder)
     if method not in FILES:
         raise ValueError(f"unknown method {method!r}; choose from {list(FILES)}")
@@ -153,8 +171,9 @@ def rollout(method: str, folder: str | Path) -> Rollout:
     if not path.exists():
         raise FileNotFoundError(f"no {FILES[method]} in {folder} (write it with gollum compare)")
     if method == "gollum":
-        return gollum_rollout(path)
+        return gollum_rollout(path, env_id=env_id)
     if method == "cpg-rbf":
         with np.load(path) as f:
-            return cpg_rbf_rollout(f["weights"], int(f["period"]) if "period" in f else 30)
-    return dnn_rollout(folder, method)
+            period = int(f["period"]) if "period" in f else 30
+            return cpg_rbf_rollout(f["weights"], period, env_id=env_id)
+    return dnn_rollout(folder, method, env_id=env_id)

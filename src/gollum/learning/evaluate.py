@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from gollum.atomic import write_text
-from gollum.envs import make_env
+from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.envs.conditions import Condition, Schedule
 from gollum.network.control import GollumNetwork
 from gollum.rewards import RewardName, reward
@@ -49,7 +49,7 @@ def frozen(
     network: GollumNetwork,
     condition: Condition,
     reward_name: RewardName,
-    env_id: str = "gollum/MORF-v0",
+    env_id: str = DEFAULT_ROBOT,
     steps: int = EVALUATION_STEPS,
     seed: int = 0,
     commands: bool = False,

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from gollum.atomic import write_npz
-from gollum.envs import make_env
+from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.evaluate import (
@@ -86,7 +86,7 @@ class RunConfig:
     learner: LearnerConfig = field(default_factory=LearnerConfig)
     network: NetworkConfig = field(default_factory=NetworkConfig)
     seed: int = 0
-    env_id: str = "gollum/MORF-v0"
+    env_id: str = DEFAULT_ROBOT
     record_activity: bool = False
     evaluation_steps: int = EVALUATION_STEPS
 

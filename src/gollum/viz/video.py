@@ -9,6 +9,8 @@ from typing import Any
 import imageio.v2 as imageio
 import numpy as np
 
+from gollum.envs import DEFAULT_ROBOT
+
 CONTROL_HZ = 20
 """Frames per second of a video: one per control step."""
 
@@ -52,22 +54,25 @@ def record_policy(
 def terrain_gallery(
     path: str | Path, seconds: float = 1.0, size: tuple[int, int] = (320, 240)
 ) -> Path:
-    """One still per terrain (the tripod gait after ``seconds``), as a PNG grid."""
+    """One still per terrain (MORF's scripted tripod gait after ``seconds``),
+    as a PNG grid."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from gollum.envs.morf.env import MorfEnv
-    from gollum.envs.morf.gaits import Tripod
+    from gollum.envs import make_env
+    from gollum.envs.conditions import Condition
     from gollum.envs.terrains import TERRAINS
+    from gollum.sim import fixed_policy
 
-    gait = Tripod()
     fig, axes = plt.subplots(2, 3, figsize=(12, 6.4))
     for ax, name in zip(axes.ravel(), TERRAINS, strict=True):
-        env = MorfEnv(name, render_mode="rgb_array", width=size[0], height=size[1])
+        env = make_env(
+            DEFAULT_ROBOT, Condition(name), render_mode="rgb_array", width=size[0], height=size[1]
+        )
         obs, _ = env.reset(seed=0)
-        frames, _ = record_policy(env, lambda obs, t: gait(t), seconds, obs)
+        frames, _ = record_policy(env, fixed_policy("gait", env), seconds, obs)
         env.close()
         ax.imshow(frames[-1])
         ax.set_title(name)

@@ -4,6 +4,7 @@ to 12 joints")."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import replace
 from typing import Any
 
@@ -13,6 +14,7 @@ from gymnasium import spaces
 from gollum.envs.conditions import Condition
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import MorfEnv
+from gollum.envs.morf.gaits import Tripod
 
 REMOVED = ("LM", "RM")
 KEPT = tuple(j for j in K.JOINTS if j.split("_")[0] not in REMOVED)
@@ -51,6 +53,11 @@ class AmputatedMorfEnv(MorfEnv):
     def output_spec(self):  # noqa: ANN201 - a gollum.network.OutputSpec
         """The 12 kept joints' spec."""
         return K.output_spec(KEPT)
+
+    def scripted_gait(self) -> Callable[[float], np.ndarray]:
+        """The 1 Hz trot of :attr:`gait`, on the 12 kept joints."""
+        trot = Tripod(groups=self.gait)
+        return lambda t: trot(t)[self._kept]
 
     def set_condition(self, condition: Condition) -> None:
         """As MORF's, the middle legs staying lost."""

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +17,7 @@ from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
 from gollum.envs.conditions import COMMANDS, Condition
 from gollum.envs.ground import Ground, apply_ground
 from gollum.envs.morf import constants as K
+from gollum.envs.morf.gaits import Tripod
 from gollum.envs.morf.model import START_HEIGHT
 from gollum.envs.morf.servo import electrical_power
 from gollum.envs.physics import VELOCITY_BOUND, joint_state, physics_state, restore_physics
@@ -162,7 +165,9 @@ class MorfEnv(MujocoEnv):
         joint_states: bool = False,
         normalized_actions: bool = False,
     ) -> None:
-        self._condition = Condition(terrain, slope_deg, tuple(frozen), tuple(legs_lost), command)
+        self._condition = resolve(
+            Condition(terrain, slope_deg, tuple(frozen), tuple(legs_lost), command)
+        )
         self._commands = commands
         self._joint_states, self._normalized = joint_states, normalized_actions
         n = len(K.JOINTS)
@@ -217,6 +222,11 @@ class MorfEnv(MujocoEnv):
         (the env contract, docs/robots.md)."""
         return K.output_spec()
 
+    def scripted_gait(self) -> Callable[[float], np.ndarray]:
+        """A fixed gait, time (s) → action (the env contract's optional
+        scripted gait, ``gollum sim --policy gait``): the 1 Hz tripod."""
+        return Tripod()
+
     # ------------------------------------------------------------- conditions
     @property
     def condition(self) -> Condition:
@@ -227,7 +237,7 @@ class MorfEnv(MujocoEnv):
         """Change terrain, slope, dysfunction, lost legs and command now,
         without a reset."""
         old = self._condition
-        self._condition = condition
+        self._condition = condition = resolve(condition)
         ground_changed = (condition.terrain, condition.slope_deg) != (old.terrain, old.slope_deg)
         if ground_changed:
             self._ground = apply_ground(
@@ -471,6 +481,20 @@ class MorfEnv(MujocoEnv):
             "command": self._condition.command,
             "reward_terms": terms,
         }
+
+
+def resolve(condition: Condition) -> Condition:
+    """``condition`` with MORF's joint names (the paper's ``RF2`` is ``RF_CF``);
+    a ValueError naming the known joints or legs for any other name."""
+    for leg in condition.legs_lost:
+        if leg not in K.LEGS:
+            raise ValueError(f"unknown leg {leg!r}; choose from {list(K.LEGS)}")
+    frozen = []
+    for name in condition.frozen:
+        if name not in K.JOINTS and name not in K.PAPER_NAMES:
+            raise ValueError(f"unknown joint {name!r}; use e.g. 'RF_CF' or the paper's 'RF2'")
+        frozen.append(K.PAPER_NAMES.get(name, name))
+    return replace(condition, frozen=tuple(frozen))
 
 
 def _progress(command: str, forward: float, yaw_rate: float) -> float:
