@@ -14,7 +14,8 @@ import argparse
 from pathlib import Path
 
 from gollum.experiments.backends import add_arguments
-from gollum.experiments.compare import METHODS, run_comparison
+from gollum.experiments.compare import run_comparison
+from gollum.experiments.methods import METHODS
 from gollum.experiments.tuning import chosen_settings
 
 

@@ -34,7 +34,7 @@ def one(args: tuple[str, int, int, int]) -> tuple[str, int, int, list[float]]:
     if method == "cpg-rbf":
         return method, cycle, seed, speeds(method, seed, episodes, settings={"period": cycle})
     network = NetworkConfig(tau=CYCLES[cycle])
-    return method, cycle, seed, speeds(method, seed, episodes, network=network)
+    return method, cycle, seed, speeds(method, seed, episodes, settings={"network": network})
 
 
 def main() -> None:

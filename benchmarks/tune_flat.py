@@ -11,7 +11,7 @@ import argparse
 from pathlib import Path
 
 from gollum.experiments.backends import add_arguments
-from gollum.experiments.compare import METHODS
+from gollum.experiments.methods import METHODS
 from gollum.experiments.tuning import TUNING_SEEDS, table, tune
 
 

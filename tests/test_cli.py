@@ -227,10 +227,15 @@ def test_recorded_activity_of_a_stretch_of_episodes(tmp_path):
 
 
 def test_a_changed_grid_keeps_the_runs_it_still_holds_and_drops_the_rest(tmp_path, monkeypatch):
-    from gollum.experiments import tuning
+    from dataclasses import replace
+
+    from gollum.experiments import methods, tuning
+
+    def grid(g):
+        monkeypatch.setitem(methods.METHODS, "cpg-rbf", replace(methods.CPG_RBF, grid=g))
 
     out = tmp_path / "tune.json"
-    monkeypatch.setitem(tuning.GRIDS, "cpg-rbf", {("sigma0", "h"): ((0.02, 10.0), (0.04, 20.0))})
+    grid({("sigma0", "h"): ((0.02, 10.0), (0.04, 20.0))})
     first = tuning.tune(("cpg-rbf",), (3,), episodes=8, workers=1, out=out)["methods"]["cpg-rbf"]
     assert [t["settings"] for t in first["trials"]] == [
         {"sigma0": 0.02, "h": 10.0},
@@ -239,7 +244,7 @@ def test_a_changed_grid_keeps_the_runs_it_still_holds_and_drops_the_rest(tmp_pat
     stored = json.loads(out.read_text())
     stored["methods"]["cpg-rbf"]["trials"][1]["last_speeds"] = {"3": 123.0}  # marks a kept run
     out.write_text(json.dumps(stored))
-    monkeypatch.setitem(tuning.GRIDS, "cpg-rbf", {"sigma0": (0.04, 0.03), "h": (20.0,)})
+    grid({"sigma0": (0.04, 0.03), "h": (20.0,)})
     second = tuning.tune(("cpg-rbf",), (3,), episodes=8, workers=1, out=out)["methods"]["cpg-rbf"]
     assert [t["settings"] for t in second["trials"]] == [
         {"sigma0": 0.04, "h": 20.0},

@@ -335,3 +335,28 @@ def test_normalised_actions_and_joint_states_pass_check_env_without_warnings():
     servos = [env.model.actuator(j).id for j in K.JOINTS]
     np.testing.assert_allclose(env.data.ctrl[servos], K.standing_pose())
     assert gym.make("gollum/MORF-v0").spec.max_episode_steps == 400
+
+
+def test_servo_profiles_datasheet_and_the_papers_simulator():
+    """paper-sim: at most 4.8 N·m and 1.8 rad/s (the authors' scene); the
+    datasheet's XM430 swings a leg more than twice as fast."""
+
+    def fastest(env):
+        q0 = K.standing_pose()
+        target = q0 + np.where(np.arange(18) % 3 == 0, 0.6, 0.0)  # every TC 0.6 rad forward
+        speed, torque = 0.0, 0.0
+        for i in range(20):
+            info = env.step(target if i < 10 else q0)[4]
+            speed = max(speed, float(np.abs(env.data.qvel[6:]).max()))
+            torque = max(torque, float(np.abs(info["joint_torque"]).max()))
+        return speed, torque
+
+    paper = gym.make("gollum/MORF-papersim-v0").unwrapped
+    paper.reset(seed=0)
+    assert paper.servo.name == "paper-sim"
+    speed, torque = fastest(paper)
+    assert speed < 1.8 * 1.1 and torque == pytest.approx(4.8)
+    speed, torque = fastest(fresh())
+    assert speed > 2 * 1.8 and torque == pytest.approx(4.1)
+    with pytest.raises(ValueError, match="unknown servo profile 'ideal'"):
+        MorfEnv(servo="ideal")

@@ -356,20 +356,22 @@ def _interpret(args: argparse.Namespace) -> int:
         return 0
     if not args.target:
         raise ValueError("give a network, a run directory or a controller folder, or --compare")
-    from gollum.interpret.controllers import FILES, rollout
+    from gollum.experiments.methods import GOLLUM, METHODS
+    from gollum.interpret.controllers import rollout
     from gollum.interpret.metrics import as_dict, evaluate
     from gollum.learning.loop import RunConfig
     from gollum.runs import read_config
 
     p = Path(args.target)
     if p.is_file():
-        method, folder = "gollum", p.parent
-        if p.name != FILES["gollum"]:
-            raise ValueError(f"{p}: expected a {FILES['gollum']} or a folder")
+        method, folder = GOLLUM.name, p.parent
+        if p.name != GOLLUM.controller:
+            raise ValueError(f"{p}: expected a {GOLLUM.controller} or a folder")
     else:
-        found = [m for m, f in FILES.items() if (p / f).exists()]
+        found = [m.name for m in METHODS.values() if (p / m.controller).exists()]
         if not found:
-            raise FileNotFoundError(f"{p} holds none of {sorted(FILES.values())}")
+            files = sorted(m.controller for m in METHODS.values())
+            raise FileNotFoundError(f"{p} holds none of {files}")
         method, folder = found[0], p
     config = folder / "config.json"
     env_id = args.env or (read_config(config)["env_id"] if config.is_file() else RunConfig.env_id)
@@ -457,7 +459,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--debug", action="store_true", help="show the Python traceback of an error"
     )
     from gollum import __version__
+    from gollum.experiments.methods import METHODS
 
+    all_methods = ",".join(METHODS)
     parser.add_argument("--version", action="version", version=f"gollum {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -585,7 +589,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = cmd("compare", _compare, "GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ (flat floor)")
     backend_args(p)
     env_arg(p)
-    p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
+    p.add_argument("--methods", default=all_methods)
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=200)
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
@@ -596,7 +600,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("tune", _tune, "the same small grid search for every method (flat floor)")
     backend_args(p)
-    p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
+    p.add_argument("--methods", default=all_methods)
     p.add_argument("--seeds", default="100,101", help="tuning seeds (not the comparison's 0…n−1)")
     p.add_argument("--episodes", type=int, default=200)
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
@@ -687,7 +691,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("target", nargs="?", help="network.npz, run dir, or a gollum compare folder")
     p.add_argument("--compare", action="store_true")
     p.add_argument("--controllers", help="gollum compare's controllers (default: OUT/controllers)")
-    p.add_argument("--methods", default="gollum,cpg-rbf,ppo,droq")
+    p.add_argument("--methods", default=all_methods)
     p.add_argument("--seeds", type=int, default=5)
     p.add_argument("--episodes", type=int, default=200, help="training budget of missing ones")
     p.add_argument("--out", default="runs/interpret")

@@ -1,5 +1,6 @@
 """Simulated robots and conditions. Importing this registers ``gollum/MORF-v0``,
-``gollum/MORF-amputated-v0``, ``gollum/Ant-v0``, ``gollum/HalfCheetah-v0`` and the
+``gollum/MORF-amputated-v0``, MORF with the paper's simulated servos
+``gollum/MORF-papersim-v0``, ``gollum/Ant-v0``, ``gollum/HalfCheetah-v0`` and the
 arm ``gollum/Pusher-v0``, and MORF over ROS ``gollum/MORF-ros-v0`` (docs/hardware.md)."""
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ DEFAULT_ROBOT = "gollum/MORF-v0"
 ENVS = {
     DEFAULT_ROBOT: "gollum.envs.morf.env:MorfEnv",
     "gollum/MORF-amputated-v0": "gollum.envs.morf.amputated:AmputatedMorfEnv",
+    "gollum/MORF-papersim-v0": "gollum.envs.morf.env:PaperSimMorfEnv",
     "gollum/Ant-v0": "gollum.envs.ant:AntEnv",
     "gollum/HalfCheetah-v0": "gollum.envs.cheetah:HalfCheetahEnv",
     "gollum/Pusher-v0": "gollum.envs.pusher:PusherEnv",

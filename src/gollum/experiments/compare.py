@@ -11,7 +11,6 @@ GOLLUM.
 from __future__ import annotations
 
 import json
-import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
@@ -22,20 +21,17 @@ from scipy import stats
 from gollum.atomic import write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import unordered
+from gollum.experiments.methods import METHODS, method
 
-METHODS = ("gollum", "cpg-rbf", "ppo", "droq")
 MARKS = (100, 200)
 WINDOW = 10
-CPU_MINUTES = {"gollum": 0.1, "cpg-rbf": 0.1, "ppo": 2.0, "droq": 20.0}
-"""Rough CPU minutes of one 200-episode run per method on this project's
-2-core machine (DroQ's 20 critic updates per step: 17–30, docs/baselines.md)."""
 
 
 def announce(methods: list[str], episodes: int, workers: int) -> None:
     """Before long work: the expected CPU time and wall time, on stderr."""
     import sys
 
-    minutes = sum(CPU_MINUTES.get(m, 1.0) for m in methods) * episodes / 200
+    minutes = sum(method(m).cpu_minutes for m in methods) * episodes / 200
     if minutes >= 5:
         print(
             f"{len(methods)} runs, about {minutes:.0f} CPU minutes "
@@ -59,64 +55,23 @@ def progress(results: Iterator[Any], total: int, label: Callable[[Any], str]) ->
 
 
 def speeds(
-    method: str,
+    name: str,
     seed: int,
     episodes: int,
     save: Path | None = None,
     settings: dict[str, Any] | None = None,
-    network: Any = None,  # noqa: ANN401 - a NetworkConfig, imported lazily
     env_id: str = DEFAULT_ROBOT,
 ) -> list[float]:
-    """Per-episode forward speed (cm/s) of one training run on ``env_id``.
+    """Per-episode forward speed (cm/s) of one training run of the method
+    ``name`` on ``env_id`` (:mod:`gollum.experiments.methods`).
 
     ``settings`` override the method's defaults (GOLLUM: LearnerConfig
-    fields; CPG-RBF: ``sigma0``, ``h``; PPO/DroQ: their settings dicts).
-    ``save`` is a folder that receives the trained controller
-    (:func:`gollum.interpret.controllers.rollout` reads it back).
-    ``network`` is GOLLUM's NetworkConfig (default: the paper's, τ 0.18).
+    fields and ``network``, a NetworkConfig; CPG-RBF: ``sigma0``, ``h``;
+    PPO/DroQ: their settings dicts). ``save`` is a folder that receives the
+    trained controller (:func:`gollum.interpret.controllers.rollout` reads
+    it back).
     """
-    settings = dict(settings or {})
-    if method == "gollum":
-        from gollum.envs.conditions import Condition, Schedule
-        from gollum.learning.config import LearnerConfig
-        from gollum.learning.loop import RunConfig, run_episode, start
-        from gollum.network import NetworkConfig
-        from gollum.network import save as save_network
-
-        config = RunConfig(
-            Schedule.constant(Condition(), episodes),
-            LearnerConfig(**settings),
-            network or NetworkConfig(),
-            seed=seed,
-            env_id=env_id,
-        )
-        with tempfile.TemporaryDirectory() as tmp:
-            run = start(config, tmp)
-            v = [run_episode(run)["learn/speed_cm_s"] for _ in range(episodes)]
-            if save is not None:
-                save.mkdir(parents=True, exist_ok=True)
-                save_network(run.learner.net, save / "network.npz")
-            return v
-    if method == "cpg-rbf":
-        from gollum.baselines.cpg_rbf_pibb import train
-        from gollum.envs import make_env
-        from gollum.envs.conditions import Condition
-
-        out = train(make_env(env_id, Condition()), episodes, seed, **settings)
-        if save is not None:
-            save.mkdir(parents=True, exist_ok=True)
-            c = out["controller"]
-            np.savez(save / "cpg_rbf.npz", weights=c.weights, period=c.period)
-        return list(out["speeds"])
-    if method == "ppo":
-        from gollum.baselines.deep import ppo
-
-        return ppo(episodes, seed, save=save, env_id=env_id, **settings)
-    if method == "droq":
-        from gollum.baselines.deep import droq
-
-        return droq(episodes, seed, save=save, env_id=env_id, **settings)
-    raise ValueError(f"unknown method {method!r}; choose from {list(METHODS)}")
+    return method(name).train(seed, episodes, save, dict(settings or {}), env_id)
 
 
 Job = tuple[str, int, int, "Path | None", dict[str, Any], str]
@@ -124,8 +79,8 @@ Job = tuple[str, int, int, "Path | None", dict[str, Any], str]
 
 
 def run_job(args: Job) -> tuple[str, int, list[float]]:
-    method, seed, episodes, save, settings, env_id = args
-    return method, seed, speeds(method, seed, episodes, save, settings, env_id=env_id)
+    name, seed, episodes, save, settings, env_id = args
+    return name, seed, speeds(name, seed, episodes, save, settings, env_id)
 
 
 def controller_dir(root: Path, method: str, seed: int) -> Path:
@@ -158,11 +113,10 @@ def run_comparison(
     """
     settings = settings or {}
     for m in methods:
-        if m not in METHODS:
-            raise ValueError(f"unknown method {m!r}; choose from {list(METHODS)}")
+        method(m)  # a clear error for an unknown one
     seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
     root = controllers or out.with_name(out.stem + "_controllers")
-    slowest_first = sorted(methods, key=lambda m: -METHODS.index(m))
+    slowest_first = sorted(methods, key=lambda m: -list(METHODS).index(m))
     jobs: list[Job] = [
         (m, s, episodes, controller_dir(root, m, s), settings.get(m, {}), env_id)
         for m in slowest_first
@@ -207,7 +161,7 @@ def _write(
     settings: dict[str, dict[str, Any]],
 ) -> dict[str, Any]:
     """Summarise the finished (method, seed) runs and write JSON and figure."""
-    curves = dict(sorted(curves.items(), key=lambda kv: METHODS.index(kv[0])))  # fixed colours
+    curves = dict(sorted(curves.items(), key=lambda kv: list(METHODS).index(kv[0])))  # colours
     arrays = {m: np.array([c[s] for s in sorted(c)]) for m, c in curves.items() if c}
     result = summarise(arrays, min(len(a) for a in arrays.values()), episodes)
     result["seeds_per_method"] = {m: sorted(c) for m, c in curves.items()}

@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from gollum.experiments.methods import METHODS
 from gollum.experiments.runner import seed_dirs
 from gollum.experiments.summary import segments
 from gollum.runs import Records, read_config
@@ -182,9 +183,6 @@ def ablation_figures(runs: dict, images: Path) -> list[Path]:
     return out
 
 
-PAPER_COMPARE = {"gollum": "≈ 10", "cpg-rbf": "≈ 5", "ppo": "≈ 2", "droq": "≈ 2"}
-
-
 def _section(path: Path, out: list[str], title: str, intro: str, columns: list[str]) -> Any:  # noqa: ANN401
     """Start a section on the JSON at ``path``; its content, or None if absent."""
     if not path.exists():
@@ -208,7 +206,7 @@ def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
     )
     if d is None:
         return
-    for m, row in d["speed_cm_s"].items():  # compare writes them in METHODS order
+    for m, row in d["speed_cm_s"].items():  # compare writes them in the registry's order
         cells = [
             f"{row[k]['mean']:.2f} [{row[k]['min']:.1f}, {row[k]['max']:.1f}]" if k in row else "—"
             for k in ("100", "200")
@@ -218,7 +216,7 @@ def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
         chosen = ", ".join(f"{k} {v:g}" for k, v in d.get("settings", {}).get(m, {}).items())
         out.append(
             f"| {m} | {chosen or 'default'} | {n} | {cells[0]} | {cells[1]} | "
-            f"{'' if p is None else f'{p:.3g}'} | {PAPER_COMPARE.get(m, '')} |"
+            f"{'' if p is None else f'{p:.3g}'} | {METHODS[m].paper if m in METHODS else ''} |"
         )
 
 

@@ -1,7 +1,8 @@
 """Fair tuning: the same small grid-search budget for every method.
 
 The paper tuned each method by grid search. Here every method gets the same
-number of trials (:data:`GRIDS`: two settings × two values, its published or
+number of trials (each method's ``grid``, :mod:`gollum.experiments.methods`:
+two settings × two values, its published or
 default value and a larger one, the default trial included) on the same
 tuning seeds — distinct from the comparison's seeds 0…n−1 — at the comparison's
 budget. A trial's score is the mean forward speed of its last 10 episodes,
@@ -26,37 +27,21 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import connect, unordered
-from gollum.experiments.compare import METHODS, WINDOW, Job, announce, progress, run_job
+from gollum.experiments.compare import WINDOW, Job, announce, progress, run_job
+from gollum.experiments.methods import method
 
-GRIDS: dict[str, dict[str | tuple[str, ...], tuple[Any, ...]]] = {
-    # LearnerConfig: σ₀ (its upper bound moves with it: σ starts at the bound)
-    # and step scale, this project's defaults and larger; the smaller σ₀ 0.03
-    # (authors') and 0.05 (former default) were measured worse (docs/learning.md)
-    "gollum": {
-        ("primary_sigma", "primary_sigma_max"): ((0.08, 0.08), (0.12, 0.12)),
-        "step_scale": (6e-5, 1.2e-4),
-    },
-    # PI^BB: the published σ₀ 0.02 and temperature h 10, and twice each
-    "cpg-rbf": {"sigma0": (0.02, 0.04), "h": (10.0, 20.0)},
-    # PPO: learning rate and initial log-std (module gollum.baselines.deep)
-    "ppo": {"learning_rate": (3e-4, 1e-3), "log_std_init": (-1.0, -0.5)},
-    # DroQ: learning rate and target entropy (−|A|/2 and −|A|)
-    "droq": {"learning_rate": (3e-4, 1e-3), "target_entropy": (-9.0, -18.0)},
-}
 TUNING_SEEDS = (100, 101)
 
 
-def trials(method: str) -> list[dict[str, Any]]:
-    """The grid of ``method`` as a list of settings (the default first).
+def trials(name: str) -> list[dict[str, Any]]:
+    """The grid of the method ``name`` as a list of settings (the default first).
 
     A grid axis named by a tuple sets those settings together (one value
     tuple per point).
     """
-    if method not in GRIDS:
-        raise ValueError(f"unknown method {method!r}; choose from {list(METHODS)}")
     axes = [
         [dict(zip(k, v, strict=True)) if isinstance(k, tuple) else {k: v} for v in values]
-        for k, values in GRIDS[method].items()
+        for k, values in method(name).grid.items()
     ]
     return [{k: v for part in point for k, v in part.items()} for point in itertools.product(*axes)]
 

@@ -20,26 +20,26 @@ import numpy as np
 from scipy import stats
 
 from gollum.atomic import write_json
-from gollum.experiments.compare import METHODS, announce, controller_dir, progress, speeds
-from gollum.interpret.controllers import FILES, rollout
+from gollum.experiments.compare import announce, controller_dir, progress, speeds
+from gollum.experiments.methods import METHODS, method
+from gollum.interpret.controllers import rollout
 from gollum.interpret.metrics import as_dict, evaluate
 
 FIELDS = ("sparsity", "tree_depth", "tree_nodes", "fidelity_mse", "fidelity_r2")
-NAMES = {"gollum": "GOLLUM", "cpg-rbf": "CPG-RBF", "ppo": "DNN+PPO", "droq": "DNN+DroQ"}
 
 
-def ensure_controller(method: str, seed: int, episodes: int, root: Path) -> Path:
-    """The folder of (method, seed) under ``root``, trained first if missing."""
-    folder = controller_dir(root, method, seed)
-    if not (folder / FILES[method]).exists():
-        print(f"training {method} seed {seed} ({episodes} episodes)", flush=True)
-        speeds(method, seed, episodes, save=folder)
+def ensure_controller(name: str, seed: int, episodes: int, root: Path) -> Path:
+    """The folder of (method ``name``, seed) under ``root``, trained first if missing."""
+    folder = controller_dir(root, name, seed)
+    if not (folder / METHODS[name].controller).exists():
+        print(f"training {name} seed {seed} ({episodes} episodes)", flush=True)
+        speeds(name, seed, episodes, save=folder)
     return folder
 
 
-def _metrics(method: str, seed: int, episodes: int, root: Path) -> dict[str, float]:
+def _metrics(name: str, seed: int, episodes: int, root: Path) -> dict[str, float]:
     """The XAI metrics of one controller (trained first if missing)."""
-    return as_dict(evaluate(rollout(method, ensure_controller(method, seed, episodes, root))))
+    return as_dict(evaluate(rollout(name, ensure_controller(name, seed, episodes, root))))
 
 
 def compare(
@@ -47,7 +47,7 @@ def compare(
     episodes: int,
     out: Path,
     controllers: Path | None = None,
-    methods: tuple[str, ...] = METHODS,
+    methods: tuple[str, ...] = tuple(METHODS),
 ) -> dict:
     """Metrics per method over seeds 0…n−1, t-tests GOLLUM vs each; JSON + figure.
 
@@ -55,29 +55,31 @@ def compare(
     episodes that are not in ``methods`` are kept with their controllers.
     """
     for m in methods:
-        if m not in METHODS:
-            raise ValueError(f"unknown method {m!r}; choose from {list(METHODS)}")
+        method(m)  # a clear error for an unknown one
     root = controllers or out / "controllers"
     kept, sources = _previous(out / "xai_compare.json", seeds, episodes, methods)
-    if "gollum" not in methods and NAMES["gollum"] not in kept:
+    if "gollum" not in methods and METHODS["gollum"].display not in kept:
         raise ValueError("the comparison is against GOLLUM: include 'gollum' in methods")
     jobs = [(m, s) for m in methods for s in range(seeds)]
-    missing = [m for m, s in jobs if not (controller_dir(root, m, s) / FILES[m]).exists()]
+    missing = [
+        m for m, s in jobs if not (controller_dir(root, m, s) / METHODS[m].controller).exists()
+    ]
     announce(missing, episodes, 1)  # missing controllers are trained here, one at a time
     results = progress(
         ((m, s, _metrics(m, s, episodes, root)) for m, s in jobs),
         len(jobs),
         lambda r: (
-            f"{NAMES[r[0]]} seed {r[1]}: " + ", ".join(f"{k} {v:.4g}" for k, v in r[2].items())
+            f"{METHODS[r[0]].display} seed {r[1]}: "
+            + ", ".join(f"{k} {v:.4g}" for k, v in r[2].items())
         ),
     )
     measured: dict = {}
     for m, _, metrics in results:
-        measured.setdefault(NAMES[m], {f: [] for f in FIELDS})
+        measured.setdefault(METHODS[m].display, {f: [] for f in FIELDS})
         for f in FIELDS:
-            measured[NAMES[m]][f].append(metrics[f])
-        sources[NAMES[m]] = str(root)
-    order = [NAMES[m] for m in METHODS]
+            measured[METHODS[m].display][f].append(metrics[f])
+        sources[METHODS[m].display] = str(root)
+    order = [m.display for m in METHODS.values()]
     both = {**kept, **measured}
     table = {n: both[n] for n in order if n in both}
     tests: dict[str, dict[str, float]] = {}
@@ -108,7 +110,7 @@ def _previous(
     old = json.loads(path.read_text())
     if old.get("seeds") != seeds or old.get("episodes") != episodes:
         return {}, {}
-    rerun = {NAMES[m] for m in methods}
+    rerun = {METHODS[m].display for m in methods}
     folders = old.get("controllers", {})
     kept = {n: v for n, v in old["metrics"].items() if n not in rerun}
     return kept, {n: folders[n] if isinstance(folders, dict) else folders for n in kept}

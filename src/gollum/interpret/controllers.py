@@ -31,12 +31,6 @@ from gollum.interpret.metrics import Trace, trace
 
 STEPS = 120
 OFFSET = 7
-FILES = {
-    "gollum": "network.npz",
-    "cpg-rbf": "cpg_rbf.npz",
-    "ppo": "ppo.zip",
-    "droq": "droq.zip",
-}
 
 Rollout = Callable[[int], Trace]
 Step = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
@@ -161,19 +155,13 @@ def _load_dnn(folder: Path, method: str) -> tuple[Any, Callable[[np.ndarray], np
     return DroQ.load(folder / "droq.zip", device="cpu").policy, lambda obs: obs
 
 
-def rollout(method: str, folder: str | Path, env_id: str = DEFAULT_ROBOT) -> Rollout:
-    """The rollout of the controller saved in ``folder`` by ``gollum compare``
-    (on the robot ``env_id``)."""
-    folder = Path(folder)
-    if method not in FILES:
-        raise ValueError(f"unknown method {method!r}; choose from {list(FILES)}")
-    path = folder / FILES[method]
-    if not path.exists():
-        raise FileNotFoundError(f"no {FILES[method]} in {folder} (write it with gollum compare)")
-    if method == "gollum":
-        return gollum_rollout(path, env_id=env_id)
-    if method == "cpg-rbf":
-        with np.load(path) as f:
-            period = int(f["period"]) if "period" in f else 30
-            return cpg_rbf_rollout(f["weights"], period, env_id=env_id)
-    return dnn_rollout(folder, method, env_id=env_id)
+def rollout(name: str, folder: str | Path, env_id: str = DEFAULT_ROBOT) -> Rollout:
+    """The rollout of the controller of the method ``name`` saved in
+    ``folder`` by ``gollum compare`` (on the robot ``env_id``)."""
+    from gollum.experiments.methods import method
+
+    folder, m = Path(folder), method(name)
+    if not (folder / m.controller).exists():
+        raise FileNotFoundError(f"no {m.controller} in {folder} (write it with gollum compare)")
+    rollout_of: Rollout = m.rollout(folder, env_id)
+    return rollout_of

@@ -19,7 +19,7 @@ from gollum.envs.ground import Ground, apply_ground
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.gaits import Tripod
 from gollum.envs.morf.model import START_HEIGHT
-from gollum.envs.morf.servo import electrical_power
+from gollum.envs.morf.servo import SERVOS
 from gollum.envs.physics import VELOCITY_BOUND, joint_state, physics_state, restore_physics
 from gollum.envs.resistance import ResistiveLayer
 from gollum.envs.terrains import get_terrain
@@ -143,6 +143,11 @@ class MorfEnv(MujocoEnv):
     paper's episodes to an episodic learner, and :meth:`reset` puts the robot
     standing at the start.
 
+    ``servo`` picks the motors' model (:data:`gollum.envs.morf.servo.SERVOS`):
+    ``datasheet`` (the XM430-W350's torque–speed line, the default) or
+    ``paper-sim`` (the paper's simulator: 4.8 N·m, at most 1.8 rad/s;
+    registered as ``gollum/MORF-papersim-v0``).
+
     ## Version history
     - v0: first version (MuJoCo 4.0.1; 5 ms physics, 20 Hz control).
     """
@@ -164,7 +169,10 @@ class MorfEnv(MujocoEnv):
         commands: bool = False,
         joint_states: bool = False,
         normalized_actions: bool = False,
+        servo: str = "datasheet",
     ) -> None:
+        if servo not in SERVOS:
+            raise ValueError(f"unknown servo profile {servo!r}; choose from {list(SERVOS)}")
         self._condition = resolve(
             Condition(terrain, slope_deg, tuple(frozen), tuple(legs_lost), command)
         )
@@ -194,6 +202,10 @@ class MorfEnv(MujocoEnv):
         self._eq = {j: m.equality(f"freeze_{j}").id for j in K.JOINTS}
         self._servos = np.array([m.actuator(j).id for j in K.JOINTS])
         self._lower, self._upper = m.actuator_ctrlrange[self._servos].T.copy()
+        self.servo = SERVOS[servo]
+        """The servo profile (:data:`gollum.envs.morf.servo.SERVOS`)."""
+        if servo != "datasheet":  # the model is built with the datasheet's servos
+            self._apply_servo()
         self._frozen: dict[str, float] = {}
         self._hold = np.full(len(K.JOINTS), np.nan)  # frozen angle per joint, NaN if free
         self._sync_hold()  # the sensed fault and command inputs
@@ -276,6 +288,14 @@ class MorfEnv(MujocoEnv):
             m.geom_contype[geoms] = m.geom_conaffinity[geoms] = 0
             m.geom_rgba[geoms, 3] = 0.0
         self._new_layer()
+
+    def _apply_servo(self) -> None:
+        """The servo profile's torque limit, gains and joint damping."""
+        m, p = self.model, self.servo
+        m.actuator_forcerange[self._servos] = (-p.stall_torque, p.stall_torque)
+        m.actuator_gainprm[self._servos, 0] = p.kp
+        m.actuator_biasprm[self._servos, 1:3] = (-p.kp, -p.kv)
+        m.dof_damping[self._dadr] = p.damping
 
     def _new_layer(self) -> None:
         """The ground's deformable layer acting on the standing legs' feet
@@ -415,7 +435,7 @@ class MorfEnv(MujocoEnv):
                 mujoco.mj_step(self.model, self.data)
             else:
                 self._layer.step(self.model, self.data)
-            p = electrical_power(
+            p = self.servo.power(
                 self.data.actuator_force[self._servos], self.data.actuator_velocity[self._servos]
             )
             power += np.maximum(p, 0.0)
@@ -481,6 +501,15 @@ class MorfEnv(MujocoEnv):
             "command": self._condition.command,
             "reward_terms": terms,
         }
+
+
+class PaperSimMorfEnv(MorfEnv):
+    """``gollum/MORF-papersim-v0``: MORF with the paper's simulated servos
+    (``servo="paper-sim"``), so a comparison or a run picks the profile by
+    its env id."""
+
+    def __init__(self, **kwargs: Any) -> None:  # noqa: ANN401 - MorfEnv's options
+        super().__init__(servo="paper-sim", **kwargs)
 
 
 def resolve(condition: Condition) -> Condition:

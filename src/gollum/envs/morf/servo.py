@@ -9,9 +9,16 @@ datasheet's torque–speed line (MuJoCo documentation: position actuators
 with forcerange, joint damping).
 The P gain 20 N·m/rad corresponds to the Dynamixel default K_P = 800
 (paper: "default P-controller with K_p = 800").
+
+The paper's own simulator drove the joints otherwise: at most 4.8 N·m and
+1.8 rad/s (the authors' CoppeliaSim scene). :data:`SERVOS` holds both
+profiles; ``MorfEnv(servo="paper-sim")`` (``gollum/MORF-papersim-v0``) runs
+the second, with the same electrical power model (the same motors).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -39,3 +46,58 @@ def electrical_power(actuator_force: np.ndarray, velocity: np.ndarray) -> np.nda
 
 _POWER_SCALE = RESISTANCE / K_T**2
 """V·I = (R τ_a / K_t)(τ_a − b ω)/K_t: one constant, fewer array operations."""
+
+
+@dataclass(frozen=True)
+class ServoProfile:
+    """How MORF's 18 joint motors are simulated: a position actuator whose
+    force is clamped to the stall torque, and joint damping, so the torque
+    available falls linearly from the stall torque at rest to zero at the
+    no-load speed (the torque–speed line).
+
+    Attributes:
+        name: its id (``MorfEnv(servo=...)``).
+        stall_torque: the actuator's torque limit (N·m).
+        no_load_speed: the joint speed (rad/s) at which the torque is spent.
+        kp, kv: the position actuator's gains.
+    """
+
+    name: str
+    stall_torque: float
+    no_load_speed: float
+    kp: float
+    kv: float
+
+    @property
+    def damping(self) -> float:
+        """The joints' damping (N·m·s/rad), stall torque ÷ no-load speed."""
+        return self.stall_torque / self.no_load_speed
+
+    def power(self, actuator_force: np.ndarray, velocity: np.ndarray) -> np.ndarray:
+        """The XM430's electrical power (W) delivering the joint torque
+        ``actuator_force`` − damping · ``velocity``: its command torque is
+        that plus its own back-EMF torque (0.851 N·m·s/rad)."""
+        emf = BACK_EMF_DAMPING - self.damping
+        force = actuator_force + emf * velocity if emf else actuator_force
+        return electrical_power(force, velocity)
+
+
+SERVOS: dict[str, ServoProfile] = {
+    p.name: p
+    for p in (
+        ServoProfile("datasheet", STALL_TORQUE, NO_LOAD_SPEED, KP, KV),
+        # The authors' CoppeliaSim scene: max torque 4.8 N·m, the velocity
+        # limit overwritten to 1.8 rad/s, the built-in controller turning the
+        # position error into a velocity command clamp(P e / dt, ±1.8), P 0.1,
+        # dt 1/600 s: 59.9 /s (CoppeliaSim's CJoint::handleDynJointControl).
+        # Here the cap ends the torque–speed line at 1.8 rad/s, and kp gives
+        # the same speed per error at no load (kp e = damping · 59.9 e).
+        ServoProfile("paper-sim", 4.8, 1.8, 59.9 * 4.8 / 1.8, 0.0),
+    )
+}
+"""``datasheet``: the XM430-W350 as its datasheet gives it (the default, the
+model as built); ``paper-sim``: the servos of the paper's simulator. A
+velocity servo that keeps 4.8 N·m up to the cap, as CoppeliaSim's does,
+chatters in MuJoCo at 5 ms steps (its clamped force is integrated
+explicitly: measured ±4.8 N·m alternating every physics step on the tripod
+gait); the torque–speed line is integrated implicitly (joint damping)."""

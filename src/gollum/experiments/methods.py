@@ -1,0 +1,190 @@
+"""The methods compared: one registry, a method one entry.
+
+Each :class:`Method` says how to train it on a robot (returning its speed per
+episode and saving the trained controller in a folder), which file that
+controller is, how to roll the saved controller out for the XAI metrics
+(:mod:`gollum.interpret.controllers`), its display name, the paper's speed
+at episode 200 on the flat floor (Fig. rewardcomparesim), its fair tuning
+grid (:mod:`gollum.experiments.tuning`) and its rough CPU cost.
+
+The comparison (:mod:`gollum.experiments.compare`), the tuning, the XAI
+comparison, ``gollum interpret`` and the results table all read this
+registry; nothing else lists the methods.
+"""
+
+from __future__ import annotations
+
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+Grid = dict[str | tuple[str, ...], tuple[Any, ...]]
+Train = Callable[[int, int, "Path | None", dict[str, Any], str], list[float]]
+"""(seed, episodes, folder to save the controller or None, settings, env id)
+→ speed per episode (cm/s)."""
+
+
+@dataclass(frozen=True)
+class Method:
+    """One method of the comparisons.
+
+    Attributes:
+        name: its id (``gollum compare --methods``).
+        display: its name in figures and tables.
+        controller: the file its trained controller is saved as.
+        train: see :data:`Train`; ``settings`` override its defaults.
+        rollout: (controller folder, env id) → the XAI rollout.
+        grid: the tuning grid, setting → values (a tuple of settings set
+            together), the default first.
+        paper: the paper's flat-floor speed at episode 200.
+        cpu_minutes: rough CPU minutes of a 200-episode run on this
+            project's 2-core machine.
+    """
+
+    name: str
+    display: str
+    controller: str
+    train: Train
+    rollout: Callable[[Path, str], Any]
+    grid: Grid
+    paper: str
+    cpu_minutes: float
+
+
+def _train_gollum(
+    seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
+) -> list[float]:
+    """GOLLUM from scratch; ``settings`` are LearnerConfig fields, plus
+    ``network`` (a NetworkConfig; default the paper's, τ 0.18)."""
+    from gollum.envs.conditions import Condition, Schedule
+    from gollum.learning.config import LearnerConfig
+    from gollum.learning.loop import RunConfig, run_episode, start
+    from gollum.network import NetworkConfig
+    from gollum.network import save as save_network
+
+    settings = dict(settings)
+    network = settings.pop("network", None) or NetworkConfig()
+    schedule = Schedule.constant(Condition(), episodes)
+    config = RunConfig(schedule, LearnerConfig(**settings), network, seed=seed, env_id=env_id)
+    with tempfile.TemporaryDirectory() as tmp:
+        run = start(config, tmp)
+        v = [run_episode(run)["learn/speed_cm_s"] for _ in range(episodes)]
+        if save is not None:
+            save.mkdir(parents=True, exist_ok=True)
+            save_network(run.learner.net, save / GOLLUM.controller)
+        return v
+
+
+def _train_cpg_rbf(
+    seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
+) -> list[float]:
+    """CPG-RBF + PI^BB; ``settings``: ``sigma0``, ``h``, ``period``."""
+    from gollum.baselines.cpg_rbf_pibb import train
+    from gollum.envs import make_env
+    from gollum.envs.conditions import Condition
+
+    out = train(make_env(env_id, Condition()), episodes, seed, **settings)
+    if save is not None:
+        save.mkdir(parents=True, exist_ok=True)
+        c = out["controller"]
+        np.savez(save / CPG_RBF.controller, weights=c.weights, period=c.period)
+    return list(out["speeds"])
+
+
+def _train_deep(algorithm: str) -> Train:
+    def train(
+        seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
+    ) -> list[float]:
+        from gollum.baselines import deep
+
+        run: Callable[..., list[float]] = getattr(deep, algorithm)
+        return run(episodes, seed, save=save, env_id=env_id, **settings)
+
+    train.__doc__ = f"DNN + {algorithm.upper()} (gollum.baselines.deep.{algorithm})."
+    return train
+
+
+def _rollout_gollum(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollout
+    from gollum.interpret.controllers import gollum_rollout
+
+    return gollum_rollout(folder / GOLLUM.controller, env_id=env_id)
+
+
+def _rollout_cpg_rbf(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollout
+    from gollum.interpret.controllers import cpg_rbf_rollout
+
+    with np.load(folder / CPG_RBF.controller) as f:
+        period = int(f["period"]) if "period" in f else 30
+        return cpg_rbf_rollout(f["weights"], period, env_id=env_id)
+
+
+def _rollout_deep(algorithm: str) -> Callable[[Path, str], Any]:
+    def rollout(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollout
+        from gollum.interpret.controllers import dnn_rollout
+
+        return dnn_rollout(folder, algorithm, env_id=env_id)
+
+    return rollout
+
+
+GOLLUM = Method(
+    "gollum",
+    "GOLLUM",
+    "network.npz",
+    _train_gollum,
+    _rollout_gollum,
+    # LearnerConfig: σ₀ (its upper bound moves with it: σ starts at the bound)
+    # and step scale, this project's defaults and larger; the smaller σ₀ 0.03
+    # (authors') and 0.05 (former default) were measured worse (docs/learning.md)
+    {
+        ("primary_sigma", "primary_sigma_max"): ((0.08, 0.08), (0.12, 0.12)),
+        "step_scale": (6e-5, 1.2e-4),
+    },
+    "≈ 10",
+    0.1,
+)
+CPG_RBF = Method(
+    "cpg-rbf",
+    "CPG-RBF",
+    "cpg_rbf.npz",
+    _train_cpg_rbf,
+    _rollout_cpg_rbf,
+    {"sigma0": (0.02, 0.04), "h": (10.0, 20.0)},  # the published σ₀ and h, and twice each
+    "≈ 5",
+    0.1,
+)
+PPO = Method(
+    "ppo",
+    "DNN+PPO",
+    "ppo.zip",
+    _train_deep("ppo"),
+    _rollout_deep("ppo"),
+    {"learning_rate": (3e-4, 1e-3), "log_std_init": (-1.0, -0.5)},
+    "≈ 2",
+    2.0,
+)
+DROQ = Method(
+    "droq",
+    "DNN+DroQ",
+    "droq.zip",
+    _train_deep("droq"),
+    _rollout_deep("droq"),
+    # learning rate, and target entropy −|A|/2 and −|A| (MORF: |A| = 18)
+    {"learning_rate": (3e-4, 1e-3), "target_entropy": (-9.0, -18.0)},
+    "≈ 2",
+    20.0,  # 20 critic updates per step: 17–30 CPU minutes (docs/baselines.md)
+)
+METHODS: dict[str, Method] = {m.name: m for m in (GOLLUM, CPG_RBF, PPO, DROQ)}
+"""Every method, in the order of tables and figures (fixed colours)."""
+
+
+def method(name: str) -> Method:
+    """The method called ``name``, or a clear error listing them."""
+    try:
+        return METHODS[name]
+    except KeyError:
+        raise ValueError(f"unknown method {name!r}; choose from {list(METHODS)}") from None

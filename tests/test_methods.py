@@ -1,0 +1,37 @@
+"""The method registry: every comparison reads it, a new method is one entry."""
+
+import json
+
+import pytest
+
+from gollum.experiments import methods
+from gollum.experiments.compare import run_comparison
+from gollum.experiments.methods import METHODS, Method, method
+
+
+def test_every_method_has_what_the_comparisons_need():
+    assert list(METHODS) == ["gollum", "cpg-rbf", "ppo", "droq"]
+    for m in METHODS.values():
+        assert m.display and m.controller and m.paper and m.cpu_minutes > 0
+        assert all(len(values) >= 1 for values in m.grid.values())
+    with pytest.raises(ValueError, match="unknown method 'sac'; choose from"):
+        method("sac")
+
+
+def test_a_new_method_is_one_registry_entry(tmp_path, monkeypatch):
+    def train(seed, episodes, save, settings, env_id):
+        save.mkdir(parents=True, exist_ok=True)
+        (save / "constant.txt").write_text(env_id)
+        return [settings.get("speed", 3.0) + seed] * episodes
+
+    toy = Method("constant", "Constant", "constant.txt", train, None, {"speed": (3.0,)}, "—", 0.01)
+    monkeypatch.setitem(METHODS, "constant", toy)
+    out = tmp_path / "compare.json"
+    result = run_comparison(("gollum", "constant"), 2, 3, 1, out, settings={"constant": {}})
+    assert result["speed_cm_s"]["constant"]["3"]["mean"] == pytest.approx(3.5)
+    assert (tmp_path / "compare_controllers" / "constant_seed1" / "constant.txt").exists()
+    assert json.loads(out.read_text())["seeds_per_method"]["constant"] == [0, 1]
+    from gollum.experiments.tuning import trials
+
+    assert trials("constant") == [{"speed": 3.0}]
+    assert methods.method("constant") is toy
