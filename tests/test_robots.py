@@ -88,3 +88,20 @@ def test_every_robot_reports_its_reward_terms_with_its_own_mass():
     assert intact == 4.7  # the paper's
     assert gym.make("gollum/MORF-v0", legs_lost=("LM",)).unwrapped.mass < intact
     assert gym.make("gollum/MORF-amputated-v0").unwrapped.mass < intact
+
+
+def test_explain_and_interpret_read_the_runs_robot(tmp_path, capsys):
+    """A run of the Ant: its behaviour model names the Ant's inputs, and its
+    XAI rollouts walk the Ant (a network of 2 inputs would not fit MORF)."""
+    import json
+
+    from gollum.cli import main
+
+    run = tmp_path / "ant"
+    assert main(["learn", "--env", "gollum/Ant-v0", "--episodes", "2", "--out", str(run)]) == 0
+    assert main(["explain", str(run)]) == 0
+    model = json.loads((run / "explain" / "behavior_model.json").read_text())
+    assert set(model["skills"][0]["template"]) == {"pitch", "roll"}
+    capsys.readouterr()
+    assert main(["interpret", str(run)]) == 0
+    assert "fidelity_r2" in capsys.readouterr().out
