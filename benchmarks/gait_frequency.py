@@ -7,6 +7,8 @@ cycle per 30-step episode). This runs both at about 28, 22 and 15 steps per
 cycle (GOLLUM τ 0.10, 0.18, 0.38), 5 seeds, 200 episodes, and reports the
 speed at episodes 100 and 200 (mean of 10 episodes; mean [min, max] over
 seeds). Writes JSON with ``speed_cm_s`` (run → episode → {mean, min, max}).
+``--env`` runs another robot (e.g. ``gollum/Ant-v0``; the cycles are
+GOLLUM's on MORF, its ring's period does not depend on the body).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from gollum.atomic import write_json
+from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import speeds
 from gollum.network import NetworkConfig
 
@@ -28,13 +31,12 @@ MARKS = (100, 200)
 WINDOW = 10
 
 
-def one(args: tuple[str, int, int, int]) -> tuple[str, int, int, list[float]]:
-    """Per-episode speeds of one (method, cycle, seed)."""
-    method, cycle, seed, episodes = args
-    if method == "cpg-rbf":
-        return method, cycle, seed, speeds(method, seed, episodes, settings={"period": cycle})
-    network = NetworkConfig(tau=CYCLES[cycle])
-    return method, cycle, seed, speeds(method, seed, episodes, settings={"network": network})
+def one(args: tuple[str, int, int, int, str]) -> tuple[str, int, int, list[float]]:
+    """Per-episode speeds of one (method, cycle, seed) on the robot ``env_id``."""
+    method, cycle, seed, episodes, env_id = args
+    ring = {"network": NetworkConfig(tau=CYCLES[cycle])}
+    settings = {"period": cycle} if method == "cpg-rbf" else ring
+    return method, cycle, seed, speeds(method, seed, episodes, settings=settings, env_id=env_id)
 
 
 def main() -> None:
@@ -43,9 +45,10 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--env", default=DEFAULT_ROBOT, help="the robot (default: MORF)")
     args = parser.parse_args()
     jobs = [
-        (m, c, s, args.episodes)
+        (m, c, s, args.episodes, args.env)
         for m in ("gollum", "cpg-rbf")
         for c in CYCLES
         for s in range(args.seeds)
@@ -70,7 +73,7 @@ def main() -> None:
         cells = [f"{v['mean']:6.2f} [{v['min']:.1f}, {v['max']:.1f}]" for v in row.values()]
         print(f"{key:28s} " + " ".join(f"{c:>20s}" for c in cells))
     args.json.parent.mkdir(parents=True, exist_ok=True)
-    result = {"speed_cm_s": table, "seeds": args.seeds, "episodes": args.episodes}
+    result = {"speed_cm_s": table, "seeds": args.seeds, "episodes": args.episodes, "env": args.env}
     write_json(args.json, result)
 
 
