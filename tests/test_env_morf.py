@@ -221,7 +221,7 @@ def test_deformable_layers_resist_only_the_feet_inside_them(terrain):
         d = env.data
         force = d.actuator_force[dampers]  # along the ground's axes
         velocity = d.actuator_velocity[dampers]
-        depth = layer.layer + K.TIP_RADIUS - d.actuator_length[dampers[:, 2]]
+        depth = layer.layer_top + K.TIP_RADIUS - d.actuator_length[dampers[:, 2]]
         for f, v, h in zip(force, velocity, depth, strict=True):
             if h <= 0:
                 outside += 1

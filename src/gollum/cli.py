@@ -205,20 +205,23 @@ def _network(path: str):  # noqa: ANN202
     return load(p / "network.npz" if p.is_dir() else p)
 
 
+def _robot_of(directory: Path) -> str:
+    """The robot of a run directory (its ``config.json``), else the default one."""
+    from gollum.runs import read_config
+
+    config = directory / "config.json"
+    return str(read_config(config)["env_id"]) if config.is_file() else DEFAULT_ROBOT
+
+
 def _observation_names(target: Path, n: int) -> tuple[str, ...] | None:
     """The names of the ``n`` inputs the network reads: its run's env's
     observation parts (``observation_structure``; the default robot for a
     bare network file), with or without the command inputs; None if neither fits."""
     from gollum.envs import make_env
-    from gollum.envs.conditions import Condition
-    from gollum.learning.loop import RunConfig
-    from gollum.runs import read_config
 
-    config = target / "config.json"
-    env_id = read_config(config)["env_id"] if config.is_file() else RunConfig.env_id
     for commands in (False, True):
         try:
-            env = make_env(env_id, Condition(), commands)
+            env = make_env(_robot_of(target), commands=commands)
         except ValueError:  # a robot without command inputs
             continue
         structure: dict[str, Any] = getattr(env, "observation_structure", {})
@@ -359,8 +362,6 @@ def _interpret(args: argparse.Namespace) -> int:
     from gollum.experiments.methods import GOLLUM, METHODS
     from gollum.interpret.controllers import rollout
     from gollum.interpret.metrics import as_dict, evaluate
-    from gollum.learning.loop import RunConfig
-    from gollum.runs import read_config
 
     p = Path(args.target)
     if p.is_file():
@@ -373,9 +374,7 @@ def _interpret(args: argparse.Namespace) -> int:
             files = sorted(m.controller for m in METHODS.values())
             raise FileNotFoundError(f"{p} holds none of {files}")
         method, folder = found[0], p
-    config = folder / "config.json"
-    env_id = args.env or (read_config(config)["env_id"] if config.is_file() else RunConfig.env_id)
-    trace = evaluate(rollout(method, folder, env_id))
+    trace = evaluate(rollout(method, folder, args.env or _robot_of(folder)))
     metrics = {k: float(v) for k, v in as_dict(trace).items()}
     print(_metrics_table({method: metrics}, str(p)))
     return 0
@@ -460,6 +459,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     from gollum import __version__
     from gollum.experiments.methods import METHODS
+    from gollum.rewards import REWARDS
 
     all_methods = ",".join(METHODS)
     parser.add_argument("--version", action="version", version=f"gollum {__version__}")
@@ -534,7 +534,7 @@ def build_parser() -> argparse.ArgumentParser:
     condition_args(p)
     p.add_argument(
         "--reward",
-        choices=("speed", "cot"),
+        choices=list(REWARDS),
         default="speed",
         help="speed (progress, m/s) or cot (inverse cost of transport) (default: speed)",
     )

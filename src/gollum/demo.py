@@ -58,7 +58,7 @@ def trained_activity(run_dir: Path, steps: int = 80) -> Path:
     """Neural activity of the run's trained network walking on the level
     floor (its robot's)."""
     net = load(run_dir / "network.npz")
-    env = make_env(RunConfig.from_json(read_config(run_dir)).env_id, Condition())
+    env = make_env(RunConfig.from_json(read_config(run_dir)).env_id)
     obs, _ = env.reset(seed=0)
     net.reset(obs)
     rows = []

@@ -24,7 +24,6 @@ from typing import Any
 import numpy as np
 
 from gollum.envs import DEFAULT_ROBOT, make_env
-from gollum.envs.conditions import Condition
 from gollum.learning.config import LearnerConfig
 from gollum.learning.evaluate import EVALUATION
 from gollum.learning.learner import GollumLearner
@@ -223,18 +222,14 @@ def _nan_weights() -> None:
     net.step(np.zeros(1))
 
 
-def _robot() -> Any:  # noqa: ANN401 - MORF on the level floor
-    return make_env(DEFAULT_ROBOT, Condition())
-
-
 def _nan_action() -> None:
-    env = _robot()
+    env = make_env(DEFAULT_ROBOT)
     env.reset(seed=0)
     env.step(np.full(env.action_space.shape, np.nan))
 
 
 def _scalar_action() -> None:
-    env = _robot()
+    env = make_env(DEFAULT_ROBOT)
     env.reset(seed=0)
     env.step(np.float64(0.1))
 

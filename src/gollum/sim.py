@@ -110,7 +110,7 @@ def simulate(
         act = lambda o, t: net.step(o)  # noqa: E731
     if video:
         frames, progress = record_policy(env, act, seconds, obs)
-        write_video(frames, video, fps=round(1 / env.dt))
+        write_video(frames, video, env.dt)
     else:
         progress = 0.0
         for i in range(int(seconds / env.dt)):
@@ -144,6 +144,6 @@ def film_run(
     env = robot(config.env_id, condition, net.n_feedback, **_render_options((480, 360)))
     obs, _ = env.reset(seed=0)
     net.reset(obs)
-    write_video(record_with_activity(env, net, seconds, obs), out, fps=round(1 / env.dt))
+    write_video(record_with_activity(env, net, seconds, obs), out, env.dt)
     env.close()
     return out

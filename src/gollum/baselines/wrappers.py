@@ -33,8 +33,7 @@ class StanceActions(gym.ActionWrapper):
         self.action_space = gym.spaces.Box(-1.0, 1.0, (self.spec_out.n_joints,), np.float32)
 
     def action(self, action: np.ndarray) -> np.ndarray:
-        o = self.spec_out
-        return np.clip(o.offsets + np.asarray(action, dtype=float), o.lower, o.upper)
+        return self.spec_out.stance_targets(action)
 
 
 class ProprioceptiveObservation(gym.ObservationWrapper):
@@ -82,7 +81,6 @@ def baseline_env(steps: int = 30, env_id: str = DEFAULT_ROBOT) -> gym.Env:
     """The robot ``env_id`` on the level floor with the three wrappers
     (speed reward = the env's reward)."""
     from gollum.envs import make_env
-    from gollum.envs.conditions import Condition
 
-    env = make_env(env_id, Condition())
+    env = make_env(env_id)
     return ContinualEpisodes(ProprioceptiveObservation(StanceActions(env)), steps)

@@ -43,4 +43,4 @@ def film(
 
     frames: list[Any] = []
     _drive(env, net, context, lead, seed, frames.append)
-    return write_video(frames, path, fps=round(1.0 / env.dt))
+    return write_video(frames, path, env.dt)

@@ -46,10 +46,13 @@ def register_envs() -> None:
 register_envs()
 
 
-def make_env(env_id: str, condition: Condition, commands: bool = False, **options: Any) -> Any:  # noqa: ANN401
-    """The unwrapped env ``env_id`` set to ``condition`` (never reset by a
-    time limit: GOLLUM's protocol); ``commands`` adds the command inputs to
-    its observation (a schedule that commands other directions needs them);
+def make_env(
+    env_id: str, condition: Condition | None = None, commands: bool = False, **options: Any
+) -> Any:  # noqa: ANN401
+    """The unwrapped env ``env_id`` set to ``condition`` (default: the level
+    floor walking forward; never reset by a time limit: GOLLUM's protocol);
+    ``commands`` adds the command inputs to its observation (a schedule that
+    commands other directions needs them);
     ``options`` go to its constructor as they are (``render_mode``, …).
 
     Only the condition's fields that differ from the level floor walking
@@ -58,7 +61,7 @@ def make_env(env_id: str, condition: Condition, commands: bool = False, **option
     from gollum.envs.conditions import Condition
 
     level = Condition().to_dict()
-    kwargs = {k: v for k, v in condition.to_dict().items() if v != level[k]}
+    kwargs = {k: v for k, v in (condition or Condition()).to_dict().items() if v != level[k]}
     kwargs.update({"commands": True} if commands else {})
     try:
         return gym.make(env_id, **kwargs, **options).unwrapped

@@ -79,8 +79,8 @@ class Terrain:
         tilted_friction: friction when the terrain is tilted by a slope (the
             paper's slope platform is another surface than its level floor);
             None keeps ``friction``.
-        layer: height of the top of the deformable layer (the foam, the
-            loose stones) above the ground (m); 0 = none.
+        layer: depth of a height field's loose layer (the stones, m); a
+            soft terrain's layer is its ``thickness`` (:attr:`layer_top`).
         resistance: the layer's resistance to a foot inside it, k of
             :mod:`gollum.envs.resistance` (N per metre of depth).
         hue: mean hue of the texture (0–1).
@@ -104,6 +104,12 @@ class Terrain:
     hue_spread: float = 0.01
     saturation: float = 0.5
     value: float = 0.7
+
+    @property
+    def layer_top(self) -> float:
+        """Height of the deformable layer's top above the ground (m): the
+        soft layer's thickness, or a height field's loose ``layer``."""
+        return self.thickness if self.kind == "soft" else self.layer
 
 
 SLOPE_BOARD_FRICTION = 0.75
@@ -151,7 +157,6 @@ TERRAINS: dict[str, Terrain] = {
             0.020,
             (0.02, 1.0),
             (0.5, 0.9, 0.005, 0.5, 2.0),
-            layer=0.020,
             resistance=MAT_RESISTANCE,
             hue=0.64,
             hue_spread=0.01,
@@ -165,7 +170,6 @@ TERRAINS: dict[str, Terrain] = {
             0.040,
             (0.03, 1.0),
             (0.7, 0.95, 0.04, 0.5, 2.0),
-            layer=0.040,
             resistance=SPONGE_RESISTANCE,
             hue=0.15,
             hue_spread=0.015,

@@ -85,9 +85,8 @@ def _train_cpg_rbf(
     """CPG-RBF + PI^BB; ``settings``: ``sigma0``, ``h``, ``period``."""
     from gollum.baselines.cpg_rbf_pibb import train
     from gollum.envs import make_env
-    from gollum.envs.conditions import Condition
 
-    out = train(make_env(env_id, Condition()), episodes, seed, **settings)
+    out = train(make_env(env_id), episodes, seed, **settings)
     if save is not None:
         save.mkdir(parents=True, exist_ok=True)
         c = out["controller"]

@@ -26,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.envs import DEFAULT_ROBOT
+from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.interpret.metrics import Trace, trace
 
 STEPS = 120
@@ -50,14 +50,6 @@ def _walk(make: Callable[[], tuple[Any, Step]], index: int, steps: int) -> Trace
     return trace(rows)
 
 
-def _robot(env_id: str) -> Any:  # noqa: ANN401 - a robot env
-    """The robot on its level floor."""
-    from gollum.envs import make_env
-    from gollum.envs.conditions import Condition
-
-    return make_env(env_id, Condition())
-
-
 def gollum_rollout(
     net_path: str | Path, steps: int = STEPS, env_id: str = DEFAULT_ROBOT
 ) -> Rollout:
@@ -72,7 +64,7 @@ def gollum_rollout(
             s = net.signals
             return np.concatenate([s["C"], s["B"], s["PM"]]), s["B"], q
 
-        return _robot(env_id), step
+        return make_env(env_id), step
 
     return lambda index: _walk(make, index, steps)
 
@@ -84,7 +76,7 @@ def cpg_rbf_rollout(
     from gollum.baselines.cpg_rbf_pibb import for_body
 
     def make() -> tuple[Any, Step]:
-        env = _robot(env_id)
+        env = make_env(env_id)
         c = for_body(env, period, np.array(weights, dtype=float))
 
         def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -114,13 +106,14 @@ def dnn_rollout(
     """Rollouts of a saved DNN + PPO or DNN + DroQ policy."""
     import torch
 
-    from gollum.baselines.wrappers import ProprioceptiveObservation, StanceActions
+    from gollum.baselines.wrappers import ProprioceptiveObservation
 
     policy, normalize = _load_dnn(Path(folder), method)
 
     def make() -> tuple[Any, Step]:
-        env = ProprioceptiveObservation(_robot(env_id))
-        stance_targets = StanceActions(env).action
+        robot = make_env(env_id)
+        stance_targets = robot.output_spec.stance_targets
+        env = ProprioceptiveObservation(robot)
 
         def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             x = torch.as_tensor(normalize(obs), dtype=torch.float32)[None]

@@ -54,6 +54,11 @@ class OutputSpec:
         """N_a, the number of motor outputs."""
         return len(self.names)
 
+    def stance_targets(self, action: np.ndarray) -> np.ndarray:
+        """Joint targets q = clip(q₀ + a, limits) of offsets ``a`` from the
+        standing posture (a normalised action in [−1, 1]^N_a)."""
+        return np.clip(self.offsets + np.asarray(action, dtype=float), self.lower, self.upper)
+
     @classmethod
     def uniform(
         cls, n_joints: int, gain: float = 1.0, offset: float = 0.0, limit: float = 1.5

@@ -11,16 +11,14 @@ import numpy as np
 
 from gollum.envs import DEFAULT_ROBOT
 
-CONTROL_HZ = 20
-"""Frames per second of a video: one per control step."""
-
 Policy = Callable[[np.ndarray, float], np.ndarray]
 """(observation, time in s) → joint targets."""
 
 
-def write_video(frames: list[Any], path: str | Path, fps: int = CONTROL_HZ) -> Path:
-    """Write RGB frames as ``.gif`` or ``.mp4`` (chosen by the suffix)."""
-    path = Path(path)
+def write_video(frames: list[Any], path: str | Path, dt: float) -> Path:
+    """Write RGB frames, one every ``dt`` seconds (a robot's control step),
+    as ``.gif`` or ``.mp4`` (chosen by the suffix)."""
+    path, fps = Path(path), round(1.0 / dt)
     if not frames:
         raise ValueError("no frames to write")
     path.parent.mkdir(parents=True, exist_ok=True)

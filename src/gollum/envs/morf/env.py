@@ -55,13 +55,8 @@ FALL_COS = 0.3
 """A robot whose up axis leans more than ≈ 72° from the ground normal fell over."""
 
 
-_Q0 = K.standing_pose()
-_LOWER, _UPPER = K.joint_limits()
-
-
-def stance_targets(action: np.ndarray) -> np.ndarray:
-    """Joint targets q = clip(q₀ + a, limits) of a normalised action a ∈ [−1, 1]^18."""
-    return np.clip(_Q0 + np.asarray(action, dtype=float), _LOWER, _UPPER)
+stance_targets = K.output_spec().stance_targets
+"""Joint targets q = clip(q₀ + a, limits) of a normalised action a ∈ [−1, 1]^18."""
 
 
 class MorfEnv(MujocoEnv):
@@ -200,7 +195,9 @@ class MorfEnv(MujocoEnv):
         self._qadr = np.array([m.joint(j).qposadr[0] for j in K.JOINTS])
         self._dadr = np.array([m.joint(j).dofadr[0] for j in K.JOINTS])
         self._eq = {j: m.equality(f"freeze_{j}").id for j in K.JOINTS}
-        self._servos = np.array([m.actuator(j).id for j in K.JOINTS])
+        if [m.actuator(j).id for j in K.JOINTS] != list(range(n)):
+            raise RuntimeError(f"{MODEL_PATH}: its first actuators must be the 18 servos")
+        self._servos = slice(0, n)  # a view of the servos' rows, each physics step
         self._lower, self._upper = m.actuator_ctrlrange[self._servos].T.copy()
         self.servo = SERVOS[servo]
         """The servo profile (:data:`gollum.envs.morf.servo.SERVOS`)."""
@@ -305,7 +302,7 @@ class MorfEnv(MujocoEnv):
         self._layer = None
         if terrain.resistance:
             feet = [i for i, leg in enumerate(K.LEGS) if leg not in lost]
-            top = terrain.layer + K.TIP_RADIUS
+            top = terrain.layer_top + K.TIP_RADIUS
             self._layer = ResistiveLayer(self._dampers[feet], top, terrain.resistance)
 
     def _apply_dysfunction(self) -> None:
@@ -490,7 +487,7 @@ class MorfEnv(MujocoEnv):
             "pose": np.array([*d.body("trunk").xpos, yaw]),
             "ground_pose": np.array([s, y, psi]),
             "velocity": terms["progress"],
-            "joint_torque": d.actuator_force[self._servos],
+            "joint_torque": d.actuator_force[self._servos].copy(),
             "joint_velocity": d.qvel[self._dadr].copy(),
             "joint_position": d.qpos[self._qadr].copy(),
             "power": power,
