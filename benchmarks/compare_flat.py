@@ -1,7 +1,9 @@
 """GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ on the flat floor.
 
 Writes ``benchmarks/results/compare_flat.json`` (keys ``speed_cm_s``: method
-→ episode → {mean, min, max}; ``seeds``; ``p_vs_gollum``) and a PNG beside it.
+→ episode → {mean, min, max}; ``power_w`` and ``cot``: method → value at the
+last mark; ``seeds``; ``p_vs_gollum``) and a PNG beside it. ``--env
+gollum/MORF-papersim-v0`` runs under the authors' servo profile.
 DroQ at 20 updates per step costs ≈ 15–18 CPU minutes per seed. Every
 trained controller is kept in ``<json stem>_controllers/`` (for ``gollum
 interpret --compare --controllers``); ``--settings`` runs each method with
@@ -13,8 +15,9 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import add_arguments
-from gollum.experiments.compare import run_comparison
+from gollum.experiments.compare import run_comparison, table
 from gollum.experiments.methods import METHODS
 from gollum.experiments.tuning import chosen_settings
 
@@ -25,6 +28,7 @@ def main() -> None:
     parser.add_argument("--methods", default=",".join(METHODS))
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--env", default=DEFAULT_ROBOT, help="the robot (and servo profile)")
     add_arguments(parser)
     parser.add_argument("--settings", type=Path, help="tune_flat.py JSON: use the chosen settings")
     args = parser.parse_args()
@@ -38,12 +42,9 @@ def main() -> None:
         settings=settings,
         backend=args.backend,
         address=args.address,
+        env_id=args.env,
     )
-    print(f"{'method':10s} " + " ".join(f"{'ep ' + k:>22s}" for k in ("100", "200")))
-    for m, row in result["speed_cm_s"].items():
-        cells = [f"{v['mean']:6.2f} [{v['min']:.1f}, {v['max']:.1f}]" for v in row.values()]
-        print(f"{m:10s} " + " ".join(f"{c:>22s}" for c in cells))
-    print("p vs GOLLUM:", result["p_vs_gollum"])
+    print(table(result))
 
 
 if __name__ == "__main__":

@@ -22,7 +22,7 @@ import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs import DEFAULT_ROBOT
-from gollum.experiments.compare import speeds
+from gollum.experiments.compare import train
 from gollum.network import NetworkConfig
 
 CYCLES = {28: 0.10, 22: 0.18, 15: 0.38}
@@ -36,7 +36,8 @@ def one(args: tuple[str, int, int, int, str]) -> tuple[str, int, int, list[float
     method, cycle, seed, episodes, env_id = args
     ring = {"network": NetworkConfig(tau=CYCLES[cycle])}
     settings = {"period": cycle} if method == "cpg-rbf" else ring
-    return method, cycle, seed, speeds(method, seed, episodes, settings=settings, env_id=env_id)
+    run = train(method, seed, episodes, settings=settings, env_id=env_id)
+    return method, cycle, seed, run.speed_cm_s
 
 
 def main() -> None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import add_arguments
 from gollum.experiments.methods import METHODS
 from gollum.experiments.tuning import TUNING_SEEDS, table, tune
@@ -21,6 +22,7 @@ def main() -> None:
     parser.add_argument("--methods", default=",".join(METHODS))
     parser.add_argument("--seeds", default=",".join(map(str, TUNING_SEEDS)))
     parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument("--env", default=DEFAULT_ROBOT, help="the robot (and servo profile)")
     add_arguments(parser)
     args = parser.parse_args()
     seeds = tuple(int(s) for s in args.seeds.split(","))
@@ -34,6 +36,7 @@ def main() -> None:
                 args.json,
                 args.backend,
                 args.address,
+                args.env,
             )
         )
     )

@@ -111,8 +111,9 @@ def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(tmp_p
     activity) acts exactly as stable-baselines3's predict, within the limits."""
     from gollum.interpret.controllers import _load_dnn, rollout
 
-    assert len(ppo(episodes=10, seed=0, save=tmp_path / "ppo")) == 10
-    assert len(droq(episodes=2, seed=0, save=tmp_path / "droq", utd=1)) == 2
+    speeds, powers = ppo(episodes=10, seed=0, save=tmp_path / "ppo")
+    assert len(speeds) == len(powers) == 10 and min(powers) > 0  # W, every motor's
+    assert [len(x) for x in droq(episodes=2, seed=0, save=tmp_path / "droq", utd=1)] == [2, 2]
     lo, hi = K.joint_limits()
     for method, width in (("ppo", 64), ("droq", 256)):
         trace = rollout(method, tmp_path / method)(0)
@@ -139,5 +140,5 @@ def test_the_deep_baselines_size_themselves_from_any_robot():
     assert env.observation_space.shape == (1 + 12,)  # pitch, 6 angles, 6 velocities
     obs, _ = env.reset(seed=0)
     assert obs.shape == (13,)
-    assert len(ppo(4, 0, steps=5, env_id="gollum/Ant-v0", batch_size=10)) == 4
-    assert len(droq(4, 0, steps=5, env_id="gollum/HalfCheetah-v0", utd=1, batch_size=8)) == 4
+    assert len(ppo(4, 0, steps=5, env_id="gollum/Ant-v0", batch_size=10)[0]) == 4
+    assert len(droq(4, 0, steps=5, env_id="gollum/HalfCheetah-v0", utd=1, batch_size=8)[1]) == 4

@@ -5,8 +5,10 @@ import json
 import pytest
 
 from gollum.experiments import methods
-from gollum.experiments.compare import run_comparison
-from gollum.experiments.methods import METHODS, Method, method
+from gollum.envs import DEFAULT_ROBOT, make_env
+from gollum.experiments.compare import run_comparison, table
+from gollum.experiments.methods import METHODS, Episodes, Method, method
+from gollum.rewards import GRAVITY
 
 
 def test_every_method_has_what_the_comparisons_need():
@@ -22,13 +24,20 @@ def test_a_new_method_is_one_registry_entry(tmp_path, monkeypatch):
     def train(seed, episodes, save, settings, env_id):
         save.mkdir(parents=True, exist_ok=True)
         (save / "constant.txt").write_text(env_id)
-        return [settings.get("speed", 3.0) + seed] * episodes
+        power = 10.0 * (1 + seed)  # seed 0: 10 W, seed 1: 20 W
+        return Episodes([settings.get("speed", 3.0) + seed] * episodes, [power] * episodes)
 
     toy = Method("constant", "Constant", "constant.txt", train, None, {"speed": (3.0,)}, "—", 0.01)
     monkeypatch.setitem(METHODS, "constant", toy)
     out = tmp_path / "compare.json"
     result = run_comparison(("gollum", "constant"), 2, 3, 1, out, settings={"constant": {}})
     assert result["speed_cm_s"]["constant"]["3"]["mean"] == pytest.approx(3.5)
+    # energy at the last mark: P̄ = 15 W, CoT = P̄ / (m g v̄), v̄ = 3.5 cm/s
+    assert result["power_w"]["constant"] == pytest.approx(15.0)
+    mass = make_env(DEFAULT_ROBOT).unwrapped.mass
+    assert result["cot"]["constant"] == pytest.approx(15.0 / (mass * GRAVITY * 0.035))
+    assert result["power_w"]["gollum"] > 0 and result["mass_kg"] == pytest.approx(mass)
+    assert "15.0" in table(result).splitlines()[-1]
     assert (tmp_path / "compare_controllers" / "constant_seed1" / "constant.txt").exists()
     assert json.loads(out.read_text())["seeds_per_method"]["constant"] == [0, 1]
     from gollum.experiments.tuning import trials

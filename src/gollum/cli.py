@@ -390,7 +390,7 @@ def _metrics_table(rows: dict[str, dict[str, float]], note: str) -> str:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    from gollum.experiments.compare import run_comparison
+    from gollum.experiments.compare import run_comparison, table
     from gollum.experiments.tuning import chosen_settings
 
     settings = chosen_settings(Path(args.settings)) if args.settings else None
@@ -407,13 +407,7 @@ def _compare(args: argparse.Namespace) -> int:
         address=args.address,
         env_id=args.env,
     )
-    print(f"{'method':10s} {'episode 100':>22s} {'episode 200':>22s}  (cm/s, mean [min, max])")
-    for m, row in result["speed_cm_s"].items():
-        cells = [
-            f"{row[k]['mean']:.2f} [{row[k]['min']:.1f}, {row[k]['max']:.1f}]" if k in row else "—"
-            for k in ("100", "200")
-        ]
-        print(f"{m:10s} {cells[0]:>22s} {cells[1]:>22s}")
+    print(table(result))
     print(f"written: {args.out} and {Path(args.out).with_suffix('.png')}")
     return 0
 
@@ -430,6 +424,7 @@ def _tune(args: argparse.Namespace) -> int:
         Path(args.out),
         args.backend,
         args.address,
+        args.env,
     )
     print(table(result))
     print(f"written: {args.out}")
@@ -600,6 +595,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("tune", _tune, "the same small grid search for every method (flat floor)")
     backend_args(p)
+    env_arg(p)
     p.add_argument("--methods", default=all_methods)
     p.add_argument("--seeds", default="100,101", help="tuning seeds (not the comparison's 0…n−1)")
     p.add_argument("--episodes", type=int, default=200)

@@ -38,6 +38,12 @@ def inverse_cot(mass: float, velocity: float, power: np.ndarray) -> float:
     return mass * GRAVITY * float(velocity) / total if total > 1e-6 else 0.0
 
 
+def cost_of_transport(mass: float, velocity: float, power: float) -> float | None:
+    """CoT = P / (m g v) (dimensionless) of a robot of ``mass`` kg drawing
+    ``power`` W at ``velocity`` m/s; None when it does not move forward."""
+    return float(power) / (mass * GRAVITY * float(velocity)) if velocity > 1e-6 else None
+
+
 def reward_terms(mass: float, velocity: float, power: np.ndarray) -> dict[str, float]:
     """The terms every robot env of GOLLUM reports: ``progress`` (m/s) and
     ``inverse_cot`` (of a robot of ``mass`` kg)."""

@@ -197,16 +197,20 @@ def for_body(body: Any, period: int, weights: np.ndarray | None = None) -> CpgRb
     return CpgRbf(body.output_spec, period, weights, getattr(body, "gait", None))
 
 
-def rollout(env, controller: CpgRbf, steps: int, reward_name: str = "speed") -> tuple[float, float]:  # noqa: ANN001
+def rollout(  # noqa: ANN001
+    env, controller: CpgRbf, steps: int, reward_name: str = "speed"
+) -> tuple[float, float, float]:
     """``steps`` control steps of ``controller`` on ``env`` (no reset): the
-    mean reward and the mean progress (m/s)."""
-    rewards, speeds = [], []
+    mean reward, the mean progress (m/s) and the mean power drawn (W, all
+    motors)."""
+    rewards, speeds, powers = [], [], []
     obs = None
     for _ in range(steps):
         obs, _, _, _, info = env.step(controller.step(obs))
         rewards.append(reward(reward_name, info))  # type: ignore[arg-type]
         speeds.append(info["velocity"])
-    return float(np.mean(rewards)), float(np.mean(speeds))
+        powers.append(float(np.sum(info["power"])))
+    return float(np.mean(rewards)), float(np.mean(speeds)), float(np.mean(powers))
 
 
 def run_pibb(
@@ -238,7 +242,7 @@ def train(  # noqa: ANN001
 ) -> dict:
     """Learn with PI^BB on ``env`` for ``episodes`` rollouts back to back
     (no simulation reset, as GOLLUM); returns per-episode speeds (cm/s) and
-    the final controller. ``period`` is the CPG cycle in steps (default:
+    powers (W) and the final controller. ``period`` is the CPG cycle in steps (default:
     ``steps``, one cycle per rollout). The encoding follows the env's
     ``gait`` (MORF's tripods, the amputated MORF's trot), or is direct (one
     row of W per joint of its ``output_spec``) for a body without one."""
@@ -247,16 +251,18 @@ def train(  # noqa: ANN001
     controller = for_body(env.unwrapped, period or steps)
     pibb = PIBB(initial_weights(controller.spec, controller.gait), sigma0, h=h)
     speeds: list[float] = []
+    powers: list[float] = []
 
     def episode(_: int, theta: np.ndarray) -> float:
         controller.weights = theta
-        fitness = rollout(env, controller, steps)[0]
+        fitness, _v, power = rollout(env, controller, steps)
         speeds.append(100.0 * fitness)
+        powers.append(power)
         return fitness
 
     run_pibb(pibb, rng, episodes, episode)
     controller.weights = pibb.theta
-    return {"speeds": speeds, "controller": controller, "pibb": pibb}
+    return {"speeds": speeds, "powers": powers, "controller": controller, "pibb": pibb}
 
 
 def fine_tune(  # noqa: ANN001
@@ -283,7 +289,7 @@ def fine_tune(  # noqa: ANN001
         if condition != env.condition:
             env.set_condition(condition)
         controller.weights = theta
-        r, v = rollout(env, controller, steps, reward_name)
+        r, v, _ = rollout(env, controller, steps, reward_name)
         record = {
             "episode": e,
             "condition": condition.label,
@@ -312,7 +318,7 @@ def _frozen(theta: np.ndarray, condition, reward_name: str, seed: int, period: i
     env = make_env(DEFAULT_ROBOT, condition)
     try:
         env.reset(seed=seed)
-        r, v = rollout(env, for_body(env, period, theta.copy()), EVALUATION_STEPS, reward_name)
+        r, v, _ = rollout(env, for_body(env, period, theta.copy()), EVALUATION_STEPS, reward_name)
     finally:
         env.close()
     return Evaluation(r, 100.0 * v, (1.0,))

@@ -30,21 +30,30 @@ from gollum.baselines.wrappers import baseline_env
 from gollum.envs import DEFAULT_ROBOT
 
 
-class EpisodeSpeeds(gym.Wrapper):
-    """Keeps the mean forward speed (cm/s) of every 30-step episode."""
+class EpisodeMeter(gym.Wrapper):
+    """Keeps the mean forward speed (cm/s) and the mean power drawn (W, all
+    motors) of every 30-step episode."""
 
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
         self.speeds: list[float] = []
+        self.powers: list[float] = []
         self._v: list[float] = []
+        self._p: list[float] = []
 
     def step(self, action: np.ndarray) -> Any:  # noqa: ANN401
         out = self.env.step(action)
         self._v.append(out[4]["velocity"])
+        self._p.append(float(np.sum(out[4]["power"])))
         if out[3]:
             self.speeds.append(100.0 * float(np.mean(self._v)))
-            self._v = []
+            self.powers.append(float(np.mean(self._p)))
+            self._v, self._p = [], []
         return out
+
+    def episodes(self, n: int) -> tuple[list[float], list[float]]:
+        """The first ``n`` episodes' speeds (cm/s) and powers (W)."""
+        return self.speeds[:n], self.powers[:n]
 
 
 PPO_SETTINGS: dict[str, Any] = {
@@ -91,8 +100,9 @@ def ppo(
     save: Path | None = None,
     env_id: str = DEFAULT_ROBOT,
     **overrides: Any,  # noqa: ANN401
-) -> list[float]:
-    """Train DNN + PPO for ``episodes`` × ``steps``; per-episode speeds.
+) -> tuple[list[float], list[float]]:
+    """Train DNN + PPO for ``episodes`` × ``steps``; per-episode speeds
+    (cm/s) and powers (W).
 
     ``overrides`` replace entries of :data:`PPO_SETTINGS`; ``save`` is a
     folder that receives ``ppo.zip`` and the normalisation ``vecnormalize.pkl``.
@@ -104,7 +114,7 @@ def ppo(
     torch.set_num_threads(1)  # one core per seed; seeds run in parallel
 
     s = _settings(PPO_SETTINGS, overrides)
-    env = EpisodeSpeeds(baseline_env(steps, env_id))
+    env = EpisodeMeter(baseline_env(steps, env_id))
     vec = VecNormalize(
         DummyVecEnv([lambda: env]), norm_obs=True, norm_reward=True, gamma=s["gamma"]
     )
@@ -130,7 +140,7 @@ def ppo(
         save.mkdir(parents=True, exist_ok=True)
         model.save(save / "ppo.zip")
         vec.save(str(save / "vecnormalize.pkl"))
-    return env.speeds[:episodes]
+    return env.episodes(episodes)
 
 
 def droq(
@@ -140,8 +150,9 @@ def droq(
     save: Path | None = None,
     env_id: str = DEFAULT_ROBOT,
     **overrides: Any,  # noqa: ANN401
-) -> list[float]:
-    """Train DNN + DroQ for ``episodes`` × ``steps``; per-episode speeds.
+) -> tuple[list[float], list[float]]:
+    """Train DNN + DroQ for ``episodes`` × ``steps``; per-episode speeds
+    (cm/s) and powers (W).
 
     ``overrides`` replace entries of :data:`DROQ_SETTINGS`; ``save`` is a
     folder that receives ``droq.zip``.
@@ -153,7 +164,7 @@ def droq(
     torch.set_num_threads(1)
 
     s = _settings(DROQ_SETTINGS, overrides)
-    env = EpisodeSpeeds(baseline_env(steps, env_id))
+    env = EpisodeMeter(baseline_env(steps, env_id))
     model = DroQ(
         DroQPolicy,
         env,
@@ -175,4 +186,4 @@ def droq(
     if save is not None:
         save.mkdir(parents=True, exist_ok=True)
         model.save(save / "droq.zip")
-    return env.speeds[:episodes]
+    return env.episodes(episodes)

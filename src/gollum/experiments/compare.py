@@ -5,7 +5,11 @@ same continual protocol (no simulation reset). Each (method, seed) is one job
 in a process pool. Reported: speed per episode (cm/s, one episode ≈ one gait
 cycle of the baselines' CPG) with min–max bands over seeds, and a table at
 episodes 100 and 200 (mean of the 10 episodes before) with t-tests against
-GOLLUM.
+GOLLUM; beside the speed, the energy at the last mark: the mean electrical
+power of all motors (W) and the cost of transport CoT = P̄ / (m g v̄) (P̄, v̄
+the means over seeds and the 10 episodes; m the robot's mass), the
+dimensionless energy per weight and distance of Tucker (1975), "The energetic
+cost of moving about", American Scientist 63(4).
 """
 
 from __future__ import annotations
@@ -19,9 +23,10 @@ import numpy as np
 from scipy import stats
 
 from gollum.atomic import write_json
-from gollum.envs import DEFAULT_ROBOT
+from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.experiments.backends import unordered
-from gollum.experiments.methods import METHODS, method
+from gollum.experiments.methods import METHODS, Episodes, method
+from gollum.rewards import cost_of_transport
 
 MARKS = (100, 200)
 WINDOW = 10
@@ -54,16 +59,16 @@ def progress(results: Iterator[Any], total: int, label: Callable[[Any], str]) ->
             yield r
 
 
-def speeds(
+def train(
     name: str,
     seed: int,
     episodes: int,
     save: Path | None = None,
     settings: dict[str, Any] | None = None,
     env_id: str = DEFAULT_ROBOT,
-) -> list[float]:
-    """Per-episode forward speed (cm/s) of one training run of the method
-    ``name`` on ``env_id`` (:mod:`gollum.experiments.methods`).
+) -> Episodes:
+    """Per-episode forward speed (cm/s) and power (W) of one training run of
+    the method ``name`` on ``env_id`` (:mod:`gollum.experiments.methods`).
 
     ``settings`` override the method's defaults (GOLLUM: LearnerConfig
     fields and ``network``, a NetworkConfig; CPG-RBF: ``sigma0``, ``h``;
@@ -78,9 +83,9 @@ Job = tuple[str, int, int, "Path | None", dict[str, Any], str]
 """(method, seed, episodes, where to save the controller, settings, env id)."""
 
 
-def run_job(args: Job) -> tuple[str, int, list[float]]:
+def run_job(args: Job) -> tuple[str, int, Episodes]:
     name, seed, episodes, save, settings, env_id = args
-    return name, seed, speeds(name, seed, episodes, save, settings, env_id)
+    return name, seed, train(name, seed, episodes, save, settings, env_id)
 
 
 def controller_dir(root: Path, method: str, seed: int) -> Path:
@@ -122,54 +127,91 @@ def run_comparison(
         for m in slowest_first
         for s in seed_list
     ]
-    curves, kept = _previous(out, episodes, methods)
+    runs, kept = _previous(out, episodes, methods)
     settings = {**kept, **settings}
+    mass = float(make_env(env_id).unwrapped.mass)
     result: dict[str, Any] = {}
     announce([j[0] for j in jobs], episodes, workers)
     done = unordered(run_job, jobs, workers, backend, address)
-    for m, s, v in progress(
+    for m, s, e in progress(
         done,
         len(jobs),
-        lambda r: f"done: {r[0]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
+        lambda r: f"done: {r[0]} seed {r[1]}: {np.mean(r[2].speed_cm_s[-WINDOW:]):.2f} cm/s",
     ):
-        curves[m][s] = v
-        result = _write(curves, episodes, out, settings)  # partial results survive a stop
+        runs[m][s] = e
+        result = _write(runs, episodes, out, settings, mass)  # partial results survive a stop
     return result
+
+
+Runs = dict[str, dict[int, Episodes]]
+"""method → seed → its run."""
 
 
 def _previous(
     out: Path, episodes: int, methods: tuple[str, ...]
-) -> tuple[dict[str, dict[int, list[float]]], dict[str, dict[str, Any]]]:
-    """Curves and settings of ``out``'s methods not rerun now (same budget),
-    plus empty rows for those that are."""
-    curves: dict[str, dict[int, list[float]]] = {m: {} for m in methods}
+) -> tuple[Runs, dict[str, dict[str, Any]]]:
+    """Runs and settings of ``out``'s methods not rerun now (same budget),
+    plus empty rows for those that are (a run written before power was
+    recorded keeps an empty power curve)."""
+    runs: Runs = {m: {} for m in methods}
     kept: dict[str, dict[str, Any]] = {}
     if out.exists():
         old = json.loads(out.read_text())
         if old.get("episodes") == episodes and "curves" in old:
+            power = old.get("power_curves", {})
             for m, per_seed in old["curves"].items():
                 if m not in methods:
-                    curves[m] = {int(s): v for s, v in per_seed.items()}
+                    runs[m] = {
+                        int(s): Episodes(v, power.get(m, {}).get(s, []))
+                        for s, v in per_seed.items()
+                    }
                     kept[m] = old.get("settings", {}).get(m, {})
-    return curves, kept
+    return runs, kept
 
 
 def _write(
-    curves: dict[str, dict[int, list[float]]],
+    runs: Runs,
     episodes: int,
     out: Path,
     settings: dict[str, dict[str, Any]],
+    mass: float,
 ) -> dict[str, Any]:
     """Summarise the finished (method, seed) runs and write JSON and figure."""
-    curves = dict(sorted(curves.items(), key=lambda kv: list(METHODS).index(kv[0])))  # colours
-    arrays = {m: np.array([c[s] for s in sorted(c)]) for m, c in curves.items() if c}
-    result = summarise(arrays, min(len(a) for a in arrays.values()), episodes)
-    result["seeds_per_method"] = {m: sorted(c) for m, c in curves.items()}
-    result["curves"] = {m: {str(s): c[s] for s in sorted(c)} for m, c in curves.items()}
-    result["settings"] = {m: settings.get(m, {}) for m in curves}
+    runs = dict(sorted(runs.items(), key=lambda kv: list(METHODS).index(kv[0])))  # colours
+    speed = {m: np.array([r[s].speed_cm_s for s in sorted(r)]) for m, r in runs.items() if r}
+    power = {
+        m: np.array([r[s].power_w for s in sorted(r)])
+        for m, r in runs.items()
+        if r and all(e.power_w for e in r.values())
+    }
+    result = summarise(speed, min(len(a) for a in speed.values()), episodes)
+    result.update(energy(speed, power, mass, episodes))
+    result["seeds_per_method"] = {m: sorted(r) for m, r in runs.items()}
+    result["curves"] = {m: {str(s): r[s].speed_cm_s for s in sorted(r)} for m, r in runs.items()}
+    result["power_curves"] = {
+        m: {str(s): r[s].power_w for s in sorted(r)} for m, r in runs.items() if m in power
+    }
+    result["settings"] = {m: settings.get(m, {}) for m in runs}
     write_json(out, result)
-    figure(arrays, out.with_suffix(".png"))
+    figure(speed, power, mass, episodes, out.with_suffix(".png"))
     return result
+
+
+def _last_window(a: np.ndarray, episodes: int) -> np.ndarray:
+    """Each seed's mean over the 10 episodes before the last mark."""
+    mark = marks(episodes)[-1]
+    return a[:, mark - WINDOW : mark].mean(axis=1)
+
+
+def energy(
+    speed: dict[str, np.ndarray], power: dict[str, np.ndarray], mass: float, episodes: int
+) -> dict[str, Any]:
+    """``power_w`` (method → P̄, W) and ``cot`` (method → P̄ / (m g v̄), None
+    for a method that does not walk forward) at the last mark, and ``mass_kg``."""
+    p = {m: float(_last_window(a, episodes).mean()) for m, a in power.items()}
+    v = {m: float(_last_window(speed[m], episodes).mean()) / 100.0 for m in power}
+    cot = {m: cost_of_transport(mass, v[m], p[m]) for m in power}
+    return {"power_w": p, "cot": cot, "mass_kg": mass}
 
 
 def marks(episodes: int) -> list[int]:
@@ -209,8 +251,42 @@ def summarise(arrays: dict[str, np.ndarray], seeds: int, episodes: int) -> dict[
     }
 
 
-def figure(arrays: dict[str, np.ndarray], path: Path) -> Path:
-    """Speed per episode vs episodes, min–max bands over seeds."""
-    from gollum.viz.plots import learning_curves
+def table(result: dict[str, Any]) -> str:
+    """The comparison as text: speed at the marks (mean [min, max] over
+    seeds), t-test p against GOLLUM at the last, power and CoT there."""
+    keys = [str(k) for k in marks(result["episodes"])]
+    head = " ".join(f"{'ep ' + k + ' (cm/s)':>22s}" for k in keys)
+    lines = [f"{'method':10s} {head} {'p':>8s} {'power (W)':>9s} {'CoT':>6s}"]
+    for m, row in result["speed_cm_s"].items():
+        cells = [f"{row[k]['mean']:.2f} [{row[k]['min']:.1f}, {row[k]['max']:.1f}]" for k in keys]
+        p = result["p_vs_gollum"].get(m, {}).get(keys[-1])
+        power, cot = result.get("power_w", {}).get(m), result.get("cot", {}).get(m)
+        lines.append(
+            f"{m:10s} "
+            + " ".join(f"{c:>22s}" for c in cells)
+            + f" {'—' if p is None else f'{p:.2g}':>8s}"
+            + f" {'—' if power is None else f'{power:.1f}':>9s}"
+            + f" {'—' if cot is None else f'{cot:.2f}':>6s}"
+        )
+    return "\n".join(lines)
 
-    return learning_curves(dict(arrays), [], path, ylabel="speed per gait cycle (cm/s)")
+
+def figure(
+    speed: dict[str, np.ndarray],
+    power: dict[str, np.ndarray],
+    mass: float,
+    episodes: int,
+    path: Path,
+) -> Path:
+    """Speed per episode vs episodes (min–max bands over seeds), and each
+    seed's speed against its cost of transport at the last mark (seeds that
+    walk forward)."""
+    from gollum.viz.plots import comparison_figure
+
+    scatter = {}
+    for m, a in power.items():
+        v, p = _last_window(speed[m], episodes), _last_window(a, episodes)
+        cot = [cost_of_transport(mass, vi / 100.0, pi) for vi, pi in zip(v, p, strict=True)]
+        forward = np.array([c is not None for c in cot], dtype=bool)
+        scatter[m] = (v[forward], np.array([c for c in cot if c is not None]))
+    return comparison_figure(speed, scatter, path)

@@ -1,11 +1,12 @@
 """The methods compared: one registry, a method one entry.
 
-Each :class:`Method` says how to train it on a robot (returning its speed per
-episode and saving the trained controller in a folder), which file that
-controller is, how to roll the saved controller out for the XAI metrics
-(:mod:`gollum.interpret.controllers`), its display name, the paper's speed
-at episode 200 on the flat floor (Fig. rewardcomparesim), its fair tuning
-grid (:mod:`gollum.experiments.tuning`) and its rough CPU cost.
+Each :class:`Method` says how to train it on a robot (returning its speed
+and power per episode, :class:`Episodes`, and saving the trained controller
+in a folder), which file that controller is, how to roll the saved
+controller out for the XAI metrics (:mod:`gollum.interpret.controllers`),
+its display name, the paper's speed at episode 200 on the flat floor (Fig.
+rewardcomparesim), its fair tuning grid (:mod:`gollum.experiments.tuning`)
+and its rough CPU cost.
 
 The comparison (:mod:`gollum.experiments.compare`), the tuning, the XAI
 comparison, ``gollum interpret`` and the results table all read this
@@ -23,9 +24,20 @@ from typing import Any
 import numpy as np
 
 Grid = dict[str | tuple[str, ...], tuple[Any, ...]]
-Train = Callable[[int, int, "Path | None", dict[str, Any], str], list[float]]
+
+
+@dataclass(frozen=True)
+class Episodes:
+    """One training run, per episode: the mean forward speed (cm/s) and the
+    mean power drawn by all motors (W, the env's ``info["power"]``)."""
+
+    speed_cm_s: list[float]
+    power_w: list[float]
+
+
+Train = Callable[[int, int, "Path | None", dict[str, Any], str], Episodes]
 """(seed, episodes, folder to save the controller or None, settings, env id)
-→ speed per episode (cm/s)."""
+→ its :class:`Episodes`."""
 
 
 @dataclass(frozen=True)
@@ -57,7 +69,7 @@ class Method:
 
 def _train_gollum(
     seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
-) -> list[float]:
+) -> Episodes:
     """GOLLUM from scratch; ``settings`` are LearnerConfig fields, plus
     ``network`` (a NetworkConfig; default the paper's, τ 0.18)."""
     from gollum.envs.conditions import Condition, Schedule
@@ -72,16 +84,18 @@ def _train_gollum(
     config = RunConfig(schedule, LearnerConfig(**settings), network, seed=seed, env_id=env_id)
     with tempfile.TemporaryDirectory() as tmp:
         run = start(config, tmp)
-        v = [run_episode(run)["learn/speed_cm_s"] for _ in range(episodes)]
+        records = [run_episode(run) for _ in range(episodes)]
         if save is not None:
             save.mkdir(parents=True, exist_ok=True)
             save_network(run.learner.net, save / GOLLUM.controller)
-        return v
+        return Episodes(
+            [r["learn/speed_cm_s"] for r in records], [r["learn/power_w"] for r in records]
+        )
 
 
 def _train_cpg_rbf(
     seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
-) -> list[float]:
+) -> Episodes:
     """CPG-RBF + PI^BB; ``settings``: ``sigma0``, ``h``, ``period``."""
     from gollum.baselines.cpg_rbf_pibb import train
     from gollum.envs import make_env
@@ -91,17 +105,17 @@ def _train_cpg_rbf(
         save.mkdir(parents=True, exist_ok=True)
         c = out["controller"]
         np.savez(save / CPG_RBF.controller, weights=c.weights, period=c.period)
-    return list(out["speeds"])
+    return Episodes(list(out["speeds"]), list(out["powers"]))
 
 
 def _train_deep(algorithm: str) -> Train:
     def train(
         seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
-    ) -> list[float]:
+    ) -> Episodes:
         from gollum.baselines import deep
 
-        run: Callable[..., list[float]] = getattr(deep, algorithm)
-        return run(episodes, seed, save=save, env_id=env_id, **settings)
+        run: Callable[..., tuple[list[float], list[float]]] = getattr(deep, algorithm)
+        return Episodes(*run(episodes, seed, save=save, env_id=env_id, **settings))
 
     train.__doc__ = f"DNN + {algorithm.upper()} (gollum.baselines.deep.{algorithm})."
     return train

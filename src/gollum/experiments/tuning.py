@@ -7,7 +7,9 @@ default value and a larger one, the default trial included) on the same
 tuning seeds — distinct from the comparison's seeds 0…n−1 — at the comparison's
 budget. A trial's score is the mean forward speed of its last 10 episodes,
 averaged over the tuning seeds; the best trial's settings are ``chosen``
-and ``gollum compare --settings`` runs with them.
+and ``gollum compare --settings`` runs with them. Each trial also keeps the
+mean power of those episodes (W), shown beside the score. ``env_id`` picks
+the robot and with it the servo profile (``gollum/MORF-papersim-v0``).
 
 Every finished (method, trial, seed) is written at once and skipped when the
 same command runs again, so a stopped search resumes where it was. On
@@ -28,7 +30,7 @@ from gollum.atomic import write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import connect, unordered
 from gollum.experiments.compare import WINDOW, Job, announce, progress, run_job
-from gollum.experiments.methods import method
+from gollum.experiments.methods import Episodes, method
 
 TUNING_SEEDS = (100, 101)
 
@@ -46,12 +48,12 @@ def trials(name: str) -> list[dict[str, Any]]:
     return [{k: v for part in point for k, v in part.items()} for point in itertools.product(*axes)]
 
 
-def _load(out: Path, episodes: int) -> dict[str, Any]:
+def _load(out: Path, episodes: int, env_id: str) -> dict[str, Any]:
     if out.exists():
         old = json.loads(out.read_text())
-        if old.get("episodes") == episodes:
+        if old.get("episodes") == episodes and old.get("env_id", DEFAULT_ROBOT) == env_id:
             return old
-    return {"episodes": episodes, "window": WINDOW, "methods": {}}
+    return {"episodes": episodes, "window": WINDOW, "env_id": env_id, "methods": {}}
 
 
 def tune(
@@ -62,10 +64,12 @@ def tune(
     out: Path = Path("runs/tune_flat.json"),
     backend: str = "local",
     address: str | None = None,
+    env_id: str = DEFAULT_ROBOT,
 ) -> dict[str, Any]:
-    """Run the grid of every method on ``seeds``; write ``out`` after each run
-    (on the local pool or Ray: :mod:`gollum.experiments.backends`)."""
-    result = _load(out, episodes)
+    """Run the grid of every method on ``seeds`` on the robot ``env_id``;
+    write ``out`` after each run (on the local pool or Ray:
+    :mod:`gollum.experiments.backends`)."""
+    result = _load(out, episodes, env_id)
     jobs: list[Job] = []
     for m in methods:
         entry = result["methods"].setdefault(m, {"trials": []})
@@ -76,16 +80,17 @@ def tune(
         ]
         for t in entry["trials"]:
             jobs += [
-                (m, s, episodes, None, t["settings"], DEFAULT_ROBOT)
+                (m, s, episodes, None, t["settings"], env_id)
                 for s in seeds
                 if str(s) not in t["last_speeds"]
             ]
     announce([j[0] for j in jobs], episodes, workers)
 
-    def take(done: tuple[str, int, list[float], dict[str, Any]]) -> None:
-        m, s, v, settings = done
+    def take(done: Done) -> None:
+        m, s, e, settings = done
         trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
-        trial["last_speeds"][str(s)] = float(np.mean(v[-WINDOW:]))
+        trial["last_speeds"][str(s)] = float(np.mean(e.speed_cm_s[-WINDOW:]))
+        trial.setdefault("last_power_w", {})[str(s)] = float(np.mean(e.power_w[-WINDOW:]))
         _save(result, seeds, out)
 
     if backend == "ray" and jobs:
@@ -95,7 +100,9 @@ def tune(
         for done in progress(
             finished,
             len(jobs),
-            lambda r: f"done: {r[0]} {r[3]} seed {r[1]}: {np.mean(r[2][-WINDOW:]):.2f} cm/s",
+            lambda r: (
+                f"done: {r[0]} {r[3]} seed {r[1]}: {np.mean(r[2].speed_cm_s[-WINDOW:]):.2f} cm/s"
+            ),
         ):
             take(done)
     _save(result, seeds, out)
@@ -106,7 +113,7 @@ def on_ray_tune(
     jobs: list[Job],
     workers: int,
     address: str | None,
-    take: Callable[[tuple[str, int, list[float], dict[str, Any]]], None],
+    take: Callable[[Done], None],
 ) -> None:
     """The grid on Ray Tune: one trial per (method, settings, seed), a grid
     search over them (``tune.grid_search``), ``workers`` at a time (a local
@@ -118,14 +125,23 @@ def on_ray_tune(
     from ray import tune as ray_tune
 
     def trainable(config: dict[str, Any]) -> None:
-        m, s, v, settings = _tuning_job(config["job"])
-        ray_tune.report({"method": m, "seed": s, "speeds": v, "settings": settings})
+        m, s, e, settings = _tuning_job(config["job"])
+        ray_tune.report(
+            {
+                "method": m,
+                "seed": s,
+                "speeds": e.speed_cm_s,
+                "powers": e.power_w,
+                "settings": settings,
+            }
+        )
 
     class Stream(ray_tune.Callback):
         def on_trial_result(
             self, iteration: int, trials: Any, trial: Any, result: Any, **info: Any
         ) -> None:  # noqa: ANN401
-            take((result["method"], result["seed"], result["speeds"], result["settings"]))
+            e = Episodes(result["speeds"], result["powers"])
+            take((result["method"], result["seed"], e, result["settings"]))
 
     with tempfile.TemporaryDirectory() as storage:
         tuner = ray_tune.Tuner(
@@ -144,9 +160,13 @@ def _save(result: dict[str, Any], seeds: tuple[int, ...], out: Path) -> None:
     write_json(out, result)
 
 
-def _tuning_job(job: Job) -> tuple[str, int, list[float], dict[str, Any]]:
-    m, s, v = run_job(job)
-    return m, s, v, job[4]
+Done = tuple[str, int, Episodes, dict[str, Any]]
+"""A finished tuning run: method, seed, its episodes, its settings."""
+
+
+def _tuning_job(job: Job) -> Done:
+    m, s, e = run_job(job)
+    return m, s, e, job[4]
 
 
 def _score(result: dict[str, Any], seeds: tuple[int, ...]) -> None:
@@ -154,7 +174,10 @@ def _score(result: dict[str, Any], seeds: tuple[int, ...]) -> None:
     for entry in result["methods"].values():
         for t in entry["trials"]:
             done = [t["last_speeds"][str(s)] for s in seeds if str(s) in t["last_speeds"]]
+            power = [t.get("last_power_w", {}).get(str(s)) for s in seeds]
             t["score"] = float(np.mean(done)) if done else None
+            known = [p for p in power if p is not None]
+            t["power_w"] = float(np.mean(known)) if known else None
             t["complete"] = len(done) == len(seeds)
         scored = [t for t in entry["trials"] if t["complete"]]
         entry["complete"] = len(scored) == len(entry["trials"])
@@ -171,9 +194,10 @@ def table(result: dict[str, Any]) -> str:
     """The trials of every method as text, the chosen one marked."""
     rows = [(m, e, t) for m, e in result["methods"].items() for t in e["trials"]]
     width = max([len(json.dumps(t["settings"])) for _, _, t in rows] + [8])
-    lines = [f"{'method':8s} {'settings':{width}s} {'score (cm/s)':>12s}"]
+    lines = [f"{'method':8s} {'settings':{width}s} {'score (cm/s)':>12s} {'power (W)':>9s}"]
     for m, entry, t in rows:
         mark = " <- chosen" if t["settings"] == entry.get("chosen") else ""
         score = "-" if t.get("score") is None else f"{t['score']:.2f}"
-        lines.append(f"{m:8s} {json.dumps(t['settings']):{width}s} {score:>12s}{mark}")
+        power = "-" if t.get("power_w") is None else f"{t['power_w']:.1f}"
+        lines.append(f"{m:8s} {json.dumps(t['settings']):{width}s} {score:>12s} {power:>9s}{mark}")
     return "\n".join(lines)

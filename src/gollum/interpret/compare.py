@@ -20,7 +20,7 @@ import numpy as np
 from scipy import stats
 
 from gollum.atomic import write_json
-from gollum.experiments.compare import announce, controller_dir, progress, speeds
+from gollum.experiments.compare import announce, controller_dir, progress, train
 from gollum.experiments.methods import METHODS, method
 from gollum.interpret.controllers import rollout
 from gollum.interpret.metrics import as_dict, evaluate
@@ -33,7 +33,7 @@ def ensure_controller(name: str, seed: int, episodes: int, root: Path) -> Path:
     folder = controller_dir(root, name, seed)
     if not (folder / METHODS[name].controller).exists():
         print(f"training {name} seed {seed} ({episodes} episodes)", flush=True)
-        speeds(name, seed, episodes, save=folder)
+        train(name, seed, episodes, save=folder)
     return folder
 
 

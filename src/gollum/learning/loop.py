@@ -252,7 +252,7 @@ def run_episode(run: Run) -> dict[str, Any]:
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
     learner.begin_episode(run.obs)
-    speeds, falls, carries, activity = [], 0, 0, []
+    speeds, powers, falls, carries, activity = [], [], 0, 0, []
     for _ in range(cfg.steps_per_episode):
         q = learner.act(run.obs)
         if run.config.record_activity:
@@ -260,6 +260,7 @@ def run_episode(run: Run) -> dict[str, Any]:
         run.obs, _, _, _, info = run.env.step(q)
         learner.reward(reward(cfg.reward, info))
         speeds.append(info["velocity"])
+        powers.append(float(np.sum(info["power"])))
         falls += info.get("fell", False)
         carries += info.get("carried_back", False)
     record = {
@@ -269,6 +270,7 @@ def run_episode(run: Run) -> dict[str, Any]:
         "slope_deg": condition.slope_deg,
         "frozen": "+".join(condition.frozen),
         "learn/speed_cm_s": 100.0 * float(np.mean(speeds)),
+        "learn/power_w": float(np.mean(powers)),
     }
     if activity:
         arrays = {k: np.array([a[k] for a in activity]) for k in activity[0]}

@@ -53,6 +53,13 @@ def learning_curves(
 ) -> Path:
     """Mean and min–max band over seeds (rows) per method, smoothed."""
     fig, ax = plt.subplots(figsize=(9, 4))
+    _curves(ax, curves, changes, ylabel, smooth)
+    return save_figure(fig, path)
+
+
+def _curves(  # noqa: ANN001
+    ax, curves: dict[str, np.ndarray], changes: list[tuple[int, str]], ylabel: str, smooth: int
+) -> None:
     for name, runs in curves.items():
         runs = np.atleast_2d(runs)
         kernel = np.ones(smooth) / smooth
@@ -66,6 +73,26 @@ def learning_curves(
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)  # condition labels sit above the axes
+
+
+def comparison_figure(
+    speeds: dict[str, np.ndarray], energy: dict[str, tuple[np.ndarray, np.ndarray]], path: Path
+) -> Path:
+    """Left: speed per episode, min–max bands over seeds (rows). Right: each
+    seed's speed against its cost of transport at the end (one colour per
+    method, as on the left; the mean a large marker)."""
+    fig, (ax, ax_cot) = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": (2.2, 1)})
+    _curves(ax, speeds, [], "speed per gait cycle (cm/s)", 10)
+    for i, (name, (v, cot)) in enumerate(energy.items()):
+        colour = f"C{list(speeds).index(name) if name in speeds else i}"
+        ax_cot.scatter(cot, v, color=colour, alpha=0.5, s=18)
+        if len(cot):
+            ax_cot.scatter([np.mean(cot)], [np.mean(v)], color=colour, s=90, edgecolor="k")
+    ax_cot.set_xscale("log")
+    ax_cot.set_xlabel("cost of transport P / (m g v), last 10 episodes")
+    ax_cot.set_ylabel("speed (cm/s)")
+    ax_cot.grid(alpha=0.3, which="both")
+    ax_cot.set_title("faster is up, cheaper is left", fontsize=9)
     return save_figure(fig, path)
 
 
