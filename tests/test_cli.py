@@ -154,7 +154,12 @@ def test_explain_merge_retime_interpret(tmp_path, demo_dir):
     from gollum.network import load
 
     merged, fast = load(tmp_path / "m.npz"), load(tmp_path / "r.npz")
-    assert merged.n_subnetworks == 2 and fast.tau == 0.25
+    assert merged.n_subnetworks == 2 and list(fast.taus) == [0.25, 0.25]
+    one = str(tmp_path / "one.npz")
+    assert (
+        main(["retime", str(tmp_path / "m.npz"), "--tau", "0.3", "--skill", "1", "--out", one]) == 0
+    )
+    assert list(load(one).taus) == [merged.taus[0], 0.3]
     assert main(["interpret", net]) == 0
     assert main(["merge", net, net, "--skills", "5", "--out", str(tmp_path / "x.npz")]) == 2
 

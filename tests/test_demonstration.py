@@ -21,9 +21,10 @@ from gollum.demonstration import (
     record,
     save,
 )
-from gollum.demonstration.fit import demo_period, match_tau, ring_period
+from gollum.demonstration.fit import demo_period, match_tau
 from gollum.demonstration.motions import MORF_WAVE, WALK
 from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, fit_selection
+from gollum.network.timing import ring_period
 
 SPEC = OutputSpec.uniform(3, gain=1.0, limit=1.5)
 

@@ -8,14 +8,14 @@ from hypothesis import strategies as st
 
 from gollum.learning import critics
 from gollum.learning.config import LearnerConfig
-from gollum.learning.health import ring_period
 from gollum.learning.learner import GollumLearner
 from gollum.learning.synthetic import FROZEN_PRIMARY, supplementary_task_reward
 from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, fit_selection
+from gollum.network.timing import ring_period
 
 F = 6
 TEMPLATES = 0.3 * np.eye(F)
-PERIOD = ring_period(NetworkConfig())
+PERIOD = ring_period(NetworkConfig().tau, 1)
 
 
 def chain(sources: list[int], joints: int = 3, seed: int = 0) -> GollumNetwork:

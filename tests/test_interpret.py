@@ -12,7 +12,11 @@ from gollum.network.examples import LEVEL, SLOPE, two_skill_network
 
 
 def test_behavior_model_names_the_triggering_feedback(tmp_path):
-    model = explain(two_skill_network(), tmp_path, ("pitch",))
+    net = two_skill_network()
+    net.set_taus(np.array([0.18, 0.4]))
+    model = explain(net, tmp_path, ("pitch",))
+    slow, fast = model["skills"]
+    assert (slow["tau"], fast["tau"]) == (0.18, 0.4) and slow["cycle_steps"] > fast["cycle_steps"]
     switches = [t for t in model["transitions"] if t["from_skill"] != t["to_skill"]]
     assert {(t["from"], t["to"]) for t in switches} == {(0, 5), (4, 1)}
     up = next(t for t in switches if t["to_skill"] == 1)

@@ -106,6 +106,7 @@ def test_advantages_match_hand_computation():
         np.zeros((4, 1)),
         np.zeros((4, 4)),
         np.zeros(4, dtype=int),
+        np.zeros(1),
     )
     (a,) = learner._advantages([e])  # V = 0 initially, so R − V = R
     r = returns(e.r, "mean_to_end")  # [1, 1, 1.5, 3]
@@ -167,3 +168,33 @@ def test_learns_a_synthetic_target():
             learner.reward(-np.sum((net.signals_M - target) ** 2))
         curve.append(learner.end_episode()["learn/reward"])
     assert np.mean(curve[-20:]) > 0.25 * np.mean(curve[:20])  # error at least 4× smaller
+
+
+def test_tau_is_learned_toward_better_rhythms_within_bounds_and_only_where_active():
+    """Learned frequency: with a reward that pays for a faster rhythm, the
+    active skill's τ climbs to tau_max and stops there, σ_τ stays within its
+    bounds, and the inactive skill keeps its τ exactly."""
+    net = two_skill_network()
+    cfg = LearnerConfig(neurogenesis=False, tau_sigma=0.05, tau_lr=1.0, tau_max=0.4)
+    learner = GollumLearner(net, cfg, seed=0)
+    net.reset(np.array([LEVEL]))
+    fb, explored, learned = np.array([LEVEL]), [], []
+    for _ in range(150):
+        learner.begin_episode(fb)
+        explored.append(net.taus)  # τ' of this episode
+        for _ in range(cfg.steps_per_episode):
+            learner.act(fb)
+            learner.reward(float(explored[-1][0]))  # faster is better
+        learner.end_episode()
+        learned.append(net.taus)  # τ after the update
+    assert learned[-1][0] == pytest.approx(0.4), "climbs to tau_max"
+    assert all(0.18 <= t[0] <= 0.4 for t in learned[50:]) and max(t[0] for t in explored) <= 0.4
+    assert all(t[1] == 0.18 for t in learned), "the inactive skill keeps its τ"
+    assert cfg.tau_sigma_min <= learner.sigma_tau.min() <= learner.sigma_tau.max() <= 0.05
+
+
+def test_tau_fixed_by_default_draws_nothing_and_changes_nothing():
+    net = two_skill_network()
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=1)
+    run_episodes(learner, np.array([LEVEL]), 5, np.random.default_rng(0))
+    np.testing.assert_array_equal(net.taus, [0.18, 0.18])

@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from gollum.experiments import methods
 from gollum.envs import DEFAULT_ROBOT, make_env
+from gollum.experiments import methods
 from gollum.experiments.compare import run_comparison, table
 from gollum.experiments.methods import METHODS, Episodes, Method, method
 from gollum.rewards import GRAVITY

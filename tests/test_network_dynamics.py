@@ -50,6 +50,28 @@ def test_period_shortens_as_tau_grows():
     assert periods[0] > periods[1] > periods[2]
 
 
+def test_each_skill_walks_at_its_own_tau():
+    """τ per subnetwork: skill 1 retimed to 0.4 cycles faster than skill 0
+    at 0.18 in the same network, and a whole-network retime sets both."""
+    from gollum.interpret.modify import retime
+
+    net = retime(two_skill_network(), 0.4, skill=1)
+    np.testing.assert_array_equal(net.taus, [0.18, 0.4])
+    periods = []
+    for fb in (LEVEL, SLOPE):
+        net.reset(np.array([fb]))
+        lead = run(net, 300, np.array([fb]))["C"].argmax(axis=1)[100:]
+        first = 0 if fb == LEVEL else 4
+        assert set(lead // 4) == {first // 4}, "the selected skill's ring cycles"
+        periods.append(np.diff(onsets(lead, first)).mean())
+    assert periods[0] > 1.3 * periods[1]  # ≈ 22 vs ≈ 15 steps
+    np.testing.assert_array_equal(retime(net, 0.25).taus, [0.25, 0.25])
+    with pytest.raises(ValueError, match="skill 2 not in the network"):
+        retime(net, 0.3, skill=2)
+    with pytest.raises(ValueError, match="taus must be 2 values in"):
+        net.set_taus(np.array([0.2, 1.2]))
+
+
 @pytest.mark.parametrize("inhibition", ["paper", "code"])
 def test_bases_triangular_and_overlap_only_neighbours(inhibition):
     b = run(single(inhibition=inhibition), 400)["B"][100:]

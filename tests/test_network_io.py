@@ -24,6 +24,16 @@ def test_save_load_gives_identical_trajectory(tmp_path, smoothing):
     np.testing.assert_array_equal(trajectory(net, fb[37:]), trajectory(clone, fb[37:]))
 
 
+def test_each_skills_tau_is_saved_and_old_files_walk_at_the_configs(tmp_path):
+    net = two_skill_network()
+    net.set_taus(np.array([0.18, 0.31]))
+    np.testing.assert_array_equal(load(save(net, tmp_path / "net.npz")).taus, [0.18, 0.31])
+    with np.load(tmp_path / "net.npz") as f:
+        older = {k: f[k] for k in f.files if k != "param/tau"}  # a file from before τ per skill
+    np.savez(tmp_path / "old.npz", **older)
+    np.testing.assert_array_equal(load(tmp_path / "old.npz").taus, [0.18, 0.18])
+
+
 def test_deterministic():
     fb = pitch_schedule(150, 30, 90)
     runs = []

@@ -47,6 +47,7 @@ def episode_on(net: GollumNetwork, fb_value: float, steps: int = 30) -> Episode:
         np.zeros((n, na)),
         np.zeros((n, n)),
         np.array(sel),
+        np.zeros(net.n_subnetworks),
     )
 
 

@@ -245,6 +245,8 @@ def _explain(args: argparse.Namespace) -> int:
         names, sequence = tuple(taught["context_names"]), taught["sequence"]
     model = explain(net, out, names, sequence)
     print(f"{len(model['skills'])} skill(s), {len(model['transitions'])} transitions: {out}")
+    for s in model["skills"]:
+        print(f"  skill {s['id']}: τ {s['tau']:.3f}, {s['cycle_steps']:.1f} steps per cycle")
     return 0
 
 
@@ -334,8 +336,9 @@ def _retime(args: argparse.Namespace) -> int:
     from gollum.interpret.modify import retime
     from gollum.network import save
 
-    path = save(retime(_network(args.target), args.tau), args.out)
-    print(f"retimed network (tau={args.tau}): {path}")
+    path = save(retime(_network(args.target), args.tau, args.skill), args.out)
+    which = "every skill" if args.skill is None else f"skill {args.skill}"
+    print(f"retimed network ({which} at tau={args.tau}): {path}")
     return 0
 
 
@@ -681,6 +684,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = cmd("retime", _retime, "change the walking frequency (tau) of a network")
     p.add_argument("target")
     p.add_argument("--tau", type=float, required=True)
+    p.add_argument("--skill", type=int, help="retime only this skill (default: every skill)")
     p.add_argument("--out", required=True)
 
     p = cmd("interpret", _interpret, "XAI metrics of a controller, or --compare all methods")

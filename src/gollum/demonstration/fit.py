@@ -51,6 +51,7 @@ import numpy as np
 from gollum.demonstration.demonstration import Demonstration
 from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, fit_selection
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
+from gollum.network.timing import ring_period, ring_run
 
 TAU_RANGE = (0.02, 0.9)
 """The τ searched for the demonstration's period (about 14 to 110 steps)."""
@@ -173,45 +174,6 @@ def _difference(x: np.ndarray, ctx: np.ndarray, lag: float) -> float:
     return float(d[same].mean()) if same.any() else float("inf")
 
 
-def probe(tau: float, rings: int) -> GollumNetwork:
-    """A network of ``rings`` subnetworks whose I' prefers none, so ring 0
-    runs. Its timing is the timing of a network of that many rings: once
-    there are two, every first neuron is a branch, and a transition out of a
-    branch is triggered by the selection signal I instead of the basis,
-    which changes the period (about 21 instead of 20 steps at τ = 0.21)."""
-    net = GollumNetwork(1, OutputSpec.uniform(1), NetworkConfig(tau=tau))
-    for _ in range(rings - 1):
-        net.grow(0)
-    return net
-
-
-def ring_run(tau: float, rings: int, steps: int) -> tuple[np.ndarray, np.ndarray]:
-    """Ring 0 of a :func:`probe` run from its reset (itself at a cycle
-    start): its four normalised bases at each step, and the steps at which
-    its first neuron becomes the strongest basis (the cycle starts)."""
-    net = probe(tau, rings)
-    net.reset()
-    bases, lead = [], []
-    for _ in range(steps):
-        net.step(np.zeros(1))
-        b = net.B[:NEURONS_PER_SUBNETWORK]
-        bases.append(b / max(b.sum(), 1e-9))
-        lead.append(int(np.argmax(net.B)))
-    first = np.array(lead) == 0
-    return np.array(bases), np.flatnonzero(first[1:] & ~first[:-1]) + 1
-
-
-def _period_guess(tau: float) -> float:
-    """Steps per cycle ≈ 9.3 + 2.16/τ (a fit of this ring's periods, τ 0.04–0.5)."""
-    return 9.3 + 2.16 / tau
-
-
-def ring_period(tau: float, rings: int, cycles: int = 8) -> float:
-    """Mean steps per ring cycle at ``tau`` (after two settling cycles)."""
-    starts = ring_run(tau, rings, int((cycles + 3) * 1.3 * _period_guess(tau)))[1]
-    return float((starts[-1] - starts[2]) / (len(starts) - 3))
-
-
 def match_tau(period: float, rings: int) -> float:
     """The τ whose ring period is nearest ``period`` steps in a network of
     ``rings`` (one, or two and more: :func:`probe`).
@@ -222,7 +184,7 @@ def match_tau(period: float, rings: int) -> float:
     period falls as τ rises; bracketed around period ≈ 9.3 + 2.16/τ, a fit
     of this ring's periods) finds the nearest period, two more bisections
     the edges of the τ range that gives it, and its middle is returned."""
-    guess = 2.16 / max(period - 9.3, 1e-3)  # the inverse of _period_guess
+    guess = 2.16 / max(period - 9.3, 1e-3)  # the inverse of cycle_steps
     lo, hi = max(TAU_RANGE[0], 0.7 * guess), min(TAU_RANGE[1], 1.4 * guess)
     while lo > TAU_RANGE[0] and ring_period(lo, rings) < period:
         lo = max(TAU_RANGE[0], 0.7 * lo)

@@ -150,13 +150,10 @@ GOLLUM = Method(
     "network.npz",
     _train_gollum,
     _rollout_gollum,
-    # LearnerConfig: σ₀ (its upper bound moves with it: σ starts at the bound)
-    # and step scale, this project's defaults and larger; the smaller σ₀ 0.03
-    # (authors') and 0.05 (former default) were measured worse (docs/learning.md)
-    {
-        ("primary_sigma", "primary_sigma_max"): ((0.08, 0.08), (0.12, 0.12)),
-        "step_scale": (6e-5, 1.2e-4),
-    },
+    # LearnerConfig: its walking frequency fixed (the paper's τ 0.18) or
+    # learned (σ_τ 0.06, docs/learning.md), and its step scale, this
+    # project's default and twice it
+    {"tau_sigma": (0.0, 0.06), "step_scale": (6e-5, 1.2e-4)},
     "≈ 10",
     0.1,
 )

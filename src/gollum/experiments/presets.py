@@ -17,7 +17,9 @@ Ablations (paper): ``no-neurogenesis`` (one subnetwork forever),
 copy the first one instead of the previously active one); ``paper-growth``
 is the paper's growth rule (value AND observation mismatch, at once, always
 copying the previously active skill) in place of this project's
-(docs/learning.md).
+(docs/learning.md); ``learned-tau`` (beyond the paper) lets every skill
+learn its own walking frequency (τ explored with σ_τ = 0.06, within
+0.08–0.5; the default keeps the paper's fixed τ).
 """
 
 from __future__ import annotations
@@ -40,6 +42,7 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "no-supplementary": {"supplementary": False},
     "naive-init": {"transfer": "first"},
     "paper-growth": {**PAPER_GROWTH, "transfer": "previous"},
+    "learned-tau": {"tau_sigma": 0.06},
 }
 
 

@@ -6,6 +6,9 @@ Read from κ (which transitions exist) and I' (what triggers them): a
 transition C_k → C_i out of a branch fires when I'_i is high, and
 I'_i = σ(W_Ip[i]·FB + b_Ip[i]), so the largest |W_Ip[i, j]| name the feedback
 signals that select the target skill and the sign says in which direction.
+Each skill also reports its rhythm: its τ and the control steps of one gait
+cycle at that τ (:func:`gollum.network.timing.ring_period`; at 20 Hz, 22
+steps is 0.9 Hz).
 """
 
 from __future__ import annotations
@@ -18,20 +21,25 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.network.control import GollumNetwork
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
+from gollum.network.timing import ring_period
 
 
 def behavior_model(
     net: GollumNetwork, feedback_names: tuple[str, ...] | None = None, top: int = 3
 ) -> dict[str, Any]:
-    """Skills (with templates), internal transitions and skill transitions."""
+    """Skills (with templates and rhythm), internal transitions and skill
+    transitions."""
     names = feedback_names or tuple(f"fb{i}" for i in range(net.n_feedback))
     k = net.n_subnetworks
     templates = net.params.W_O.reshape(k, NEURONS_PER_SUBNETWORK, -1).mean(axis=1)
+    taus = net.taus
     skills = [
         {
             "id": s,
             "states": list(range(s * NEURONS_PER_SUBNETWORK, (s + 1) * NEURONS_PER_SUBNETWORK)),
             "template": {n: round(float(v), 4) for n, v in zip(names, templates[s], strict=True)},
+            "tau": round(float(taus[s]), 4),
+            "cycle_steps": round(ring_period(float(taus[s]), min(k, 2)), 1),
         }
         for s in range(k)
     ]
@@ -126,7 +134,8 @@ def plot_behavior_model(model: dict[str, Any], path: Path) -> Path:
         ax.text(x, y, f"C{i}", ha="center", va="center", fontsize=7, color="w")
     for s in model["skills"]:
         cx, cy = centres[s["id"]] if k > 1 else (0.0, 0.0)
-        ax.text(cx, cy, f"skill {s['id']}", ha="center", va="center", fontsize=9)
+        rhythm = f"τ {s['tau']:.2f}, {s['cycle_steps']:.0f} steps/cycle"
+        ax.text(cx, cy, f"skill {s['id']}\n{rhythm}", ha="center", va="center", fontsize=8)
     if model.get("sequence"):
         taught = " → ".join(f"{s['segment']} (skill {s['skill']})" for s in model["sequence"])
         ax.set_title(f"taught sequence: {taught}", fontsize=8)

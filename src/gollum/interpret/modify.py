@@ -5,12 +5,11 @@
   supplementary links among them — each ring linked with every other like a
   growth (:meth:`gollum.network.structure.Structure.grow`); I' is refitted
   on all templates so each skill is selected by its own conditions.
-- :func:`retime`: change τ, hence the walking frequency.
+- :func:`retime`: change τ, hence the walking frequency, of every skill or
+  of one.
 """
 
 from __future__ import annotations
-
-from dataclasses import replace
 
 import numpy as np
 
@@ -52,12 +51,22 @@ def merge(
     return merged
 
 
-def retime(net: GollumNetwork, tau: float) -> GollumNetwork:
-    """A copy of ``net`` walking at propagation speed ``tau``."""
-    return GollumNetwork(
+def retime(net: GollumNetwork, tau: float, skill: int | None = None) -> GollumNetwork:
+    """A copy of ``net`` whose subnetworks (or only ``skill``) walk at
+    propagation speed ``tau``."""
+    out = GollumNetwork(
         net.n_feedback,
         net.output,
-        replace(net.config, tau=tau),
+        net.config,
         Structure(net.structure.kappa.copy()),
         net.params.copy(),
     )
+    if skill is None:
+        out.retime(tau)
+        return out
+    if not 0 <= skill < net.n_subnetworks:
+        raise ValueError(f"skill {skill} not in the network (0..{net.n_subnetworks - 1})")
+    taus = out.taus
+    taus[skill] = tau
+    out.set_taus(taus)
+    return out

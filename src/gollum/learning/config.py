@@ -70,6 +70,19 @@ class LearnerConfig:
             blank: a gait walking the wrong way is a worse start than standing).
         reset_each_episode: reset (warm up) the network at each episode start.
         max_subnetworks: growth stops here.
+        tau_sigma: σ of each subnetwork's τ exploration, hence of its walking
+            frequency (beyond the paper; 0: τ fixed, the paper's). Learned by
+            the rule of Eq. (rpg) with |∇| = 1 on the steps the subnetwork
+            owns (:meth:`GollumLearner._learn_tau`); σ starts here (its upper
+            bound).
+        tau_sigma_min: lower bound of that σ.
+        tau_lr: lr of τ; effective step η = lr · tau_sigma², each clipped to
+            ±tau_sigma / 2.
+        tau_min: the slowest τ (0.08: a 35-step, 0.56 Hz gait cycle at 20 Hz).
+        tau_max: the fastest τ (0.5: a 13-step, 1.5 Hz cycle, where a joint
+            swinging ±0.5 rad peaks at 2π·0.5·1.5 ≈ 4.7 rad/s, the XM430's
+            no-load speed of 4.8 rad/s (ROBOTIS e-Manual, XM430-W350):
+            faster than that its servos do not follow).
     """
 
     steps_per_episode: int = 30
@@ -105,6 +118,11 @@ class LearnerConfig:
     transfer: str = "helpful"
     reset_each_episode: bool = False
     max_subnetworks: int = 64
+    tau_sigma: float = 0.0
+    tau_sigma_min: float = 0.005
+    tau_lr: float = 0.1
+    tau_min: float = 0.08
+    tau_max: float = 0.5
 
     def __post_init__(self) -> None:
         positive = (
@@ -123,6 +141,13 @@ class LearnerConfig:
                     f"LearnerConfig.{prefix}_sigma must satisfy 0 < min <= sigma <= max, "
                     f"got {lo}, {s0}, {hi}"
                 )
+        if self.tau_sigma < 0 or (self.tau_sigma and not 0 < self.tau_sigma_min <= self.tau_sigma):
+            raise ValueError(
+                "LearnerConfig.tau_sigma must be 0 (τ fixed) or >= tau_sigma_min > 0, "
+                f"got {self.tau_sigma}, {self.tau_sigma_min}"
+            )
+        if not (0 < self.tau_min < self.tau_max < 1 and self.tau_lr > 0):
+            raise ValueError("LearnerConfig needs 0 < tau_min < tau_max < 1 and tau_lr > 0")
         if not 0 <= self.cut < self.steps_per_episode:
             raise ValueError("LearnerConfig.cut must be in [0, steps_per_episode)")
         if self.return_mode == "horizon" and self.horizon >= self.steps_per_episode:

@@ -4,7 +4,8 @@ Two numbers per episode, recorded as ``health/stalled_steps`` and
 ``health/never_active``:
 
 - a *stalled step* is a control step on which the leading C neuron (argmax C)
-  has led for more than one whole ring period, i.e. the ring did not advance
+  has led for more than one whole ring period (of the slowest subnetwork,
+  :func:`gollum.network.timing.cycle_steps`), i.e. the ring did not advance
   for a full gait cycle (a healthy ring changes its leading neuron every
   quarter period);
 - *never active* counts the grown subnetworks whose neurons have never led
@@ -18,28 +19,13 @@ entered.
 
 from __future__ import annotations
 
-from functools import lru_cache
 from typing import Any
 
 import numpy as np
 
-from gollum.network.control import GollumNetwork, NetworkConfig
-from gollum.network.output import OutputSpec
+from gollum.network.control import GollumNetwork
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
-
-
-@lru_cache(maxsize=16)
-def ring_period(config: NetworkConfig) -> float:
-    """Control steps of one cycle of a single ring under ``config``."""
-    net = GollumNetwork(1, OutputSpec.uniform(1), config)
-    net.reset()
-    leads = []
-    for _ in range(400):
-        net.step(np.zeros(1))
-        leads.append(int(np.argmax(net.C)))
-    first = np.array(leads) == 0
-    starts = np.flatnonzero(first[1:] & ~first[:-1])
-    return float(np.diff(starts).mean())
+from gollum.network.timing import cycle_steps
 
 
 class RingHealth:
@@ -53,7 +39,7 @@ class RingHealth:
 
     def update(self, leads: list[int]) -> dict[str, Any]:
         """Account one episode's leading neurons; return its record fields."""
-        period = ring_period(self.net.config)
+        period = cycle_steps(float(self.net.taus.min()))
         stalled = 0
         for lead in leads:
             self.dwell = self.dwell + 1 if lead == self.lead else 1

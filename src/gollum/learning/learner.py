@@ -12,10 +12,15 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
    replay is cleared, as in the authors' code) or fits the critics and
    applies both PGPE rules on the replay, and returns the episode's record.
 
+With ``LearnerConfig.tau_sigma`` > 0 each subnetwork's τ (its walking
+frequency) is explored the same way, one draw per episode, and learned by
+the same rule (:meth:`GollumLearner._learn_tau`), within
+[``tau_min``, ``tau_max``].
+
 Every update is restricted, step by step, to the subnetwork the I layer
 selected at that step (:meth:`gollum.learning.replay.Episode.own`): a skill
 learns only from its own steps, so inactive skills' W_M, σ_M, W_PM columns,
-critics and templates never change.
+critics, templates and τ never change.
 
 Ring health (:mod:`gollum.learning.health`) is recorded per episode.
 """
@@ -38,6 +43,7 @@ from gollum.learning.replay import Episode, Replay
 from gollum.network import gradients
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
+from gollum.network.structure import NEURONS_PER_SUBNETWORK
 from gollum.rewards import complete_steps, returns, reward_spec
 
 
@@ -86,20 +92,40 @@ class GollumLearner:
             c.supplementary_sigma_min,
             c.supplementary_sigma_max,
         )
+        self.theta_tau = network.taus[:, None]
+        self.sigma_tau = np.full_like(self.theta_tau, c.tau_sigma)
+        self.timing = PGPE(
+            c.tau_lr,
+            c.tau_sigma**2,
+            c.tau_sigma**2,
+            c.tau_sigma / 2,
+            c.tau_sigma_min,
+            c.tau_sigma,
+        )
         self.episode = 0
         self.pending = 0  # consecutive episodes that asked for growth so far
         self.health = RingHealth(network)
         self._trace: dict[str, list[Any]] | None = None
         self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
+        self._eps_tau = np.zeros(network.n_subnetworks)  # τ' − τ of this episode
 
     # ------------------------------------------------------------ episode
     def _cross(self) -> np.ndarray:
         return ~self.net.structure.same_subnetwork()
 
     def begin_episode(self, fb: np.ndarray | None = None) -> None:
-        """Explore: θ' = θ + ε with one draw ε ~ N(0, σ²) for the episode."""
+        """Explore: θ' = θ + ε with one draw ε ~ N(0, σ²) for the episode
+        (and τ' = τ + ε_τ within its bounds, when τ is learned)."""
         if self.config.reset_each_episode:
             self.net.reset(fb)
+        self._eps_tau = np.zeros(self.net.n_subnetworks)
+        if self.config.tau_sigma:
+            c = self.config
+            tau = np.clip(
+                self.theta_tau + self.timing.explore(self.sigma_tau, self.rng), c.tau_min, c.tau_max
+            )
+            self._eps_tau = (tau - self.theta_tau)[:, 0]
+            self.net.set_taus(tau[:, 0])
         eps_m = self.primary.explore(self.sigma_M, self.rng)
         eps_pm = self.supplementary.explore(self.sigma_PM, self.rng) * self._cross()
         if not self.config.supplementary:
@@ -148,12 +174,15 @@ class GollumLearner:
             W_M=self.net.params.W_M.copy(),
             eps_PM=eps_pm,
             selected=np.array(tr["S"], dtype=int),
+            eps_tau=self._eps_tau.copy(),
         )
         health = self.health.update(tr["lead"])
         self._trace = None
         self.replay.add(episode)
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
+        if self.config.tau_sigma:
+            self.net.set_taus(self.theta_tau[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
         asked = decide(self.net, episode, self._returns(episode), active, self.config)
         decision = self._patient(asked)
@@ -207,14 +236,17 @@ class GollumLearner:
         """:meth:`_learn`, undone with a clear error if any weight it changes
         came out NaN or infinite (nothing non-finite is ever kept)."""
         p = self.net.params
-        keep = [self.theta_M, self.sigma_M, self.theta_PM, self.sigma_PM]
+        names = ("theta_M", "sigma_M", "theta_PM", "sigma_PM", "theta_tau", "sigma_tau")
+        keep = {k: getattr(self, k) for k in names}
         critics_before = {k: getattr(p, k).copy() for k in ("W_V", "W_Vd", "W_O", "W_Od")}
         self._learn(newest)
-        changed = [self.theta_M, self.sigma_M, self.theta_PM, self.sigma_PM]
-        changed += [getattr(p, k) for k in critics_before]
+        changed = [getattr(self, k) for k in names] + [getattr(p, k) for k in critics_before]
         if all(np.isfinite(a).all() for a in changed):
+            if self.config.tau_sigma:
+                self.net.set_taus(self.theta_tau[:, 0])
             return
-        self.theta_M, self.sigma_M, self.theta_PM, self.sigma_PM = keep
+        for k, v in keep.items():
+            setattr(self, k, v)
         for k, v in critics_before.items():
             getattr(p, k)[:] = v
         p.W_M[:], p.W_PM[:] = self.theta_M, self.theta_PM
@@ -273,6 +305,30 @@ class GollumLearner:
             )
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
+        if c.tau_sigma:
+            self._learn_tau(samples, advantages, owns, active_rows)
+
+    def _learn_tau(
+        self,
+        samples: list[Episode],
+        advantages: list[np.ndarray],
+        owns: list[np.ndarray],
+        active_rows: np.ndarray,
+    ) -> None:
+        """Each subnetwork's τ by Eq. (rpg)/(rpg_sigma) with |∇| replaced by
+        its share of the steps it owns, θ = τ, ε = τ' − τ: a skill whose
+        faster (slower) episodes beat its value walks faster (slower). Only
+        the subnetworks active in the newest episode change; τ stays within
+        [tau_min, tau_max] (beyond the paper)."""
+        c = self.config
+        timing = []
+        for e, a, o in zip(samples, advantages, owns, strict=True):
+            t = len(a)
+            share = o[:t, ::NEURONS_PER_SUBNETWORK] / t  # T' × K
+            timing.append(Sample(share, np.ones((t, 1)), a, e.eps_tau[:, None]))
+        mask = np.asarray(active_rows.reshape(-1, NEURONS_PER_SUBNETWORK).any(axis=1))[:, None]
+        tau, self.sigma_tau = self.timing.update(self.theta_tau, self.sigma_tau, timing, mask)
+        self.theta_tau = np.where(mask, np.clip(tau, c.tau_min, c.tau_max), self.theta_tau)
 
     def _grow(self, source: int, newest: Episode, active: int) -> None:
         """Add a subnetwork copied from ``source`` (or, from :data:`BLANK`, a
@@ -299,6 +355,8 @@ class GollumLearner:
         sigma_pm = np.full((n, n), c.supplementary_sigma)
         sigma_pm[: n - 4, : n - 4] = self.sigma_PM
         self.sigma_PM = sigma_pm
+        self.theta_tau = net.taus[:, None]  # the new skill walks at its source's τ
+        self.sigma_tau = np.append(self.sigma_tau, [[c.tau_sigma]], axis=0)
         self.replay.clear()
         self.health.grow()
 
@@ -310,6 +368,8 @@ class GollumLearner:
             "theta_PM": self.theta_PM,
             "sigma_M": self.sigma_M,
             "sigma_PM": self.sigma_PM,
+            "theta_tau": self.theta_tau,
+            "sigma_tau": self.sigma_tau,
             "episode": np.array(self.episode),
             "pending": np.array(self.pending),
             "rng": np.array(json.dumps(self.rng.bit_generator.state)),
@@ -326,6 +386,9 @@ class GollumLearner:
         self.theta_PM = np.array(a["theta_PM"])
         self.sigma_M = np.array(a["sigma_M"])
         self.sigma_PM = np.array(a["sigma_PM"])
+        k = self.sigma_PM.shape[0] // NEURONS_PER_SUBNETWORK  # τ absent in older checkpoints
+        self.theta_tau = np.array(a.get("theta_tau", self.net.taus[:, None]))
+        self.sigma_tau = np.array(a.get("sigma_tau", np.full((k, 1), self.config.tau_sigma)))
         self.episode = int(a["episode"])
         self.pending = int(a.get("pending", 0))  # absent in checkpoints of before it
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
@@ -364,6 +427,9 @@ class GollumLearner:
             "sigma/supplementary": float(self.sigma_PM[self._cross()].mean())
             if self.net.n_subnetworks > 1
             else 0.0,
+            "timing/tau": float(self.theta_tau[active, 0]),
+            "timing/explored_tau": float(self.theta_tau[active, 0] + e.eps_tau[active]),
+            "sigma/tau": float(self.sigma_tau[active, 0]),
         }
         actual, predicted, band = e.FB.mean(axis=0), o.mean(axis=0), o_delta.mean(axis=0)
         for i, name in enumerate(self.observation_names):

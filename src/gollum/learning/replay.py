@@ -25,6 +25,8 @@ class Episode:
         W_M: the explored W_M (θ'), N × N_a.
         eps_PM: exploration noise of W_PM, N × N (0 within subnetworks).
         selected: the subnetwork S selected by the I layer at each step, T.
+        eps_tau: exploration noise of each subnetwork's τ (τ' − τ), K
+            (0 with τ fixed).
     """
 
     B: np.ndarray
@@ -36,6 +38,7 @@ class Episode:
     W_M: np.ndarray
     eps_PM: np.ndarray
     selected: np.ndarray
+    eps_tau: np.ndarray
 
     @property
     def n_neurons(self) -> int:
@@ -63,14 +66,17 @@ class Episode:
     @classmethod
     def from_arrays(cls, arrays: dict[str, np.ndarray], prefix: str) -> Episode:
         """Inverse of :meth:`arrays`. Checkpoints written before ``selected``
-        existed get the subnetwork whose bases led each step instead."""
+        existed get the subnetwork whose bases led each step instead; before
+        ``eps_tau``, no τ noise."""
         values = {
             f.name: np.array(arrays[f"{prefix}{f.name}"])
             for f in fields(cls)
-            if f"{prefix}{f.name}" in arrays or f.name != "selected"
+            if f"{prefix}{f.name}" in arrays or f.name not in ("selected", "eps_tau")
         }
         if "selected" not in values:
             values["selected"] = primary_contribution(values["B"]).argmax(axis=1)
+        if "eps_tau" not in values:
+            values["eps_tau"] = np.zeros(values["B"].shape[1] // NEURONS_PER_SUBNETWORK)
         return cls(**values)
 
 

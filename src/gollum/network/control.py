@@ -36,8 +36,9 @@ from gollum.network.layers import (
     DENSE_LIMIT,
     BasisInhibition,
     NeuronConstants,
+    retimed,
     sigmoid,
-    transition_matrix,
+    transition_parts,
 )
 from gollum.network.output import OutputSpec
 from gollum.network.parameters import Parameters
@@ -70,7 +71,8 @@ class NetworkConfig:
 
     Attributes:
         tau: τ, propagation speed of the C/B/I layers; sets the walking
-            frequency (authors' code: 0.18).
+            frequency (authors' code: 0.18). The initial τ of every
+            subnetwork: each then keeps its own (``Parameters.tau``).
         basis_inhibition: off-diagonal w_BC shaping, ``"code"`` (default:
             chosen by measurement, see docs/network.md) or ``"paper"``
             (see :func:`gollum.network.layers.w_bc`).
@@ -132,7 +134,7 @@ class GollumNetwork:
         self.config = config or NetworkConfig()
         self.structure = structure or Structure.single()
         n = self.structure.n_neurons
-        self.params = params or Parameters.initial(n, n_feedback, output.n_joints)
+        self.params = params or Parameters.initial(n, n_feedback, output.n_joints, self.config.tau)
         self.params.check_shapes(n, n_feedback, output.n_joints)
         self._x = self._blank_state(n)
         self.fb_bar = np.zeros(n_feedback)
@@ -153,28 +155,44 @@ class GollumNetwork:
         return self.structure.n_subnetworks
 
     @property
-    def tau(self) -> float:
-        """τ (propagation speed)."""
-        return self.config.tau
+    def taus(self) -> np.ndarray:
+        """τ of each subnetwork (K, a copy): each skill's propagation speed."""
+        return self.params.tau[::NEURONS_PER_SUBNETWORK].copy()
+
+    def set_taus(self, taus: np.ndarray) -> None:
+        """Set each subnetwork's τ (K values in (0, 1)), hence its walking
+        frequency, without touching the weights."""
+        taus = np.asarray(taus, dtype=float)
+        if taus.shape != (self.n_subnetworks,) or np.any(taus <= 0) or np.any(taus >= 1):
+            raise ValueError(f"taus must be {self.n_subnetworks} values in (0, 1), got {taus}")
+        self.params.tau[:] = np.repeat(taus, NEURONS_PER_SUBNETWORK)
+        self._retime()
 
     def _derive(self) -> None:
-        """Rebuild the κ-derived fixed weights (after growth or retiming)."""
+        """Rebuild the κ-derived fixed weights (after growth)."""
         c = self.config
-        self._a = transition_matrix(self.structure, c.tau, c.constants, c.basis_inhibition)
-        self._tau, self._restart = c.tau, c.constants.restart
+        self._parts = transition_parts(self.structure, c.constants, c.basis_inhibition)
+        self._restart = c.constants.restart
         self._smoothing = 1.0 / c.selection_smoothing if c.selection_smoothing else 0.0
         k = self.n_subnetworks
         self._onehot = np.repeat(np.eye(k), NEURONS_PER_SUBNETWORK, axis=1)
         o = self.output
         # tanh keeps M in (−1, 1): clip only joints whose limits are tighter
         self._clip = bool(np.any(o.offsets - 1 < o.lower) or np.any(o.offsets + 1 > o.upper))
+        self._retime()
+
+    def _retime(self) -> None:
+        """The τ-dependent part: A = F + diag(τ_rows) T, and τ S of Eq. (ip2)."""
+        self._a = retimed(self._parts, self.params.tau)
+        self._tau_s = self._onehot * self.params.tau
 
     def retime(self, tau: float) -> None:
-        """Change τ, hence the walking frequency, without touching the weights."""
+        """Every subnetwork at propagation speed ``tau`` (its default for new
+        ones too), without touching the weights."""
         from dataclasses import replace
 
         self.config = replace(self.config, tau=tau)
-        self._derive()
+        self.set_taus(np.full(self.n_subnetworks, tau))
 
     def grow(self, source: int) -> int:
         """Add a subnetwork copied from ``source``; return its index.
@@ -234,7 +252,7 @@ class GollumNetwork:
         firsts = set(self.structure.first_neurons().tolist())
         for _ in range(self.config.warmup_steps):
             self.step(fb)
-        for _ in range(50 * 4 * int(1 + 1 / self.tau)):
+        for _ in range(50 * 4 * int(1 + 1 / self.params.tau.min())):
             if int(np.argmax(self.B)) in firsts:
                 break
             self.step(fb)
@@ -264,7 +282,7 @@ class GollumNetwork:
         pre = self._a @ x
         sigmoid(pre[:n], out=x[:n])
         np.minimum(np.maximum(pre[n : 2 * n], 0.0), 1.0, out=x[n : 2 * n])
-        np.maximum(pre[2 * n :] + self._tau * self._onehot[k], 0.0, out=x[2 * n : 3 * n])
+        np.maximum(pre[2 * n :] + self._tau_s[k], 0.0, out=x[2 * n : 3 * n])
         if x[:n].max() < self._restart:
             x[0] = 1.0
         self._fb, self._ip = fb, ip

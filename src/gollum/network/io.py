@@ -64,7 +64,13 @@ def network_from_arrays(arrays: dict[str, Any], source: str = "arrays") -> Gollu
             )
         cfg = dict(meta["config"])
         cfg["constants"] = NeuronConstants(**cfg["constants"])
-        params = Parameters(**{k: np.array(arrays[f"param/{k}"], dtype=float) for k in NAMES})
+        n = np.array(arrays["kappa"]).shape[0]
+        stored = {
+            # τ per subnetwork: files written before it walk at the config's τ
+            "param/tau": np.full(n, float(cfg["tau"])),
+            **{k: v for k, v in arrays.items() if k.startswith("param/")},
+        }
+        params = Parameters(**{k: np.array(stored[f"param/{k}"], dtype=float) for k in NAMES})
         net = GollumNetwork(
             n_feedback=int(meta["n_feedback"]),
             output=OutputSpec.from_dict(meta["output"]),

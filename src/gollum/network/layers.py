@@ -9,7 +9,10 @@ speed (walking frequency); "predecessor of i" = any k with κ[k, i]; "successor
 of i" = any j with κ[i, j].
 
 The three recurrent layers are stacked into one state x = [C, B, I] (3N) so
-that one sparse mat-vec advances them all (:func:`transition_matrix`).
+that one sparse mat-vec advances them all (:func:`transition_matrix`). τ is
+per neuron (one value per subnetwork, each skill its own frequency); the
+matrix is affine in it row by row, A = F + diag(τ_rows) T
+(:func:`transition_parts`), so a new τ costs one scaled add, not a rebuild.
 """
 
 from __future__ import annotations
@@ -89,7 +92,8 @@ def w_bc(s: Structure, tau: float, inhibition: BasisInhibition) -> np.ndarray:
 
     ``"paper"``: −0.5τ from each predecessor of i, −0.25τ from each successor.
     ``"code"`` (authors' public code): −0.5τ from each successor of i and
-    −0.25τ from each successor's successor.
+    −0.25τ from each successor's successor. (Row i scales with B_i's own τ;
+    :func:`transition_parts` takes the shape at τ = 1.)
     """
     kappa = s.kappa.astype(float)
     if inhibition == "paper":
@@ -104,10 +108,12 @@ def w_bc(s: Structure, tau: float, inhibition: BasisInhibition) -> np.ndarray:
     return w
 
 
-def transition_matrix(
-    s: Structure, tau: float, k: NeuronConstants, inhibition: BasisInhibition
-) -> np.ndarray | sp.csr_array:
-    """The stacked affine part A of the recurrent layers, pre = A x.
+def transition_parts(
+    s: Structure, k: NeuronConstants, inhibition: BasisInhibition
+) -> tuple[np.ndarray | sp.csr_array, np.ndarray | sp.csr_array]:
+    """(F, T) with A = F + diag(τ_rows) T the stacked affine part of the
+    recurrent layers, pre = A x, for per-neuron τ (τ_rows = [0, τ, τ], the
+    C rows not depending on it).
 
     The state is x = [C, B, I, 1] (3N + 1, the last entry a constant 1 that
     carries the biases). Rows are ordered [C, B, I]:
@@ -117,15 +123,44 @@ def transition_matrix(
     - I_pre = w_IC C + (1 − τ) I − 1                (then + τ I', ReLU)
     """
     n = s.n_neurons
-    decay = sp.eye_array(n, format="csr") * (1.0 - tau)
+    eye, zero = sp.eye_array(n, format="csr"), sp.csr_array((n, n))
     bias = np.concatenate([np.full(n, k.bias), np.zeros(n), np.full(n, -1.0)])[:, None]
-    blocks = [
-        [sp.csr_array(w_cc(s, k)), sp.csr_array(w_cb(s, k)), sp.diags_array(w_ci(s, k))],
-        [sp.csr_array(w_bc(s, tau, inhibition)), decay, None],
-        [sp.csr_array(w_ic(s)), None, decay],
-    ]
-    a = sp.hstack([sp.block_array(blocks), sp.csr_array(bias)], format="csr")
-    return a.toarray() if n <= DENSE_LIMIT else a
+    fixed = sp.block_array(
+        [
+            [sp.csr_array(w_cc(s, k)), sp.csr_array(w_cb(s, k)), sp.diags_array(w_ci(s, k))],
+            [None, eye, None],
+            [sp.csr_array(w_ic(s)), None, eye],
+        ]
+    )
+    per_tau = sp.block_array(
+        [
+            [zero, None, None],
+            [sp.csr_array(w_bc(s, 1.0, inhibition)), -eye, None],
+            [None, None, -eye],
+        ]
+    )
+    f = sp.hstack([fixed, sp.csr_array(bias)], format="csr")
+    t = sp.hstack([per_tau, sp.csr_array((3 * n, 1))], format="csr")
+    return (f.toarray(), t.toarray()) if n <= DENSE_LIMIT else (f, t)
+
+
+def retimed(
+    parts: tuple[np.ndarray | sp.csr_array, np.ndarray | sp.csr_array], tau: np.ndarray
+) -> np.ndarray | sp.csr_array:
+    """A = F + diag(τ_rows) T for per-neuron ``tau`` (N)."""
+    f, t = parts
+    rows = np.concatenate([np.zeros(tau.size), tau, tau])
+    if isinstance(f, np.ndarray):
+        return f + rows[:, None] * t
+    return sp.csr_array(f + sp.diags_array(rows) @ t)
+
+
+def transition_matrix(
+    s: Structure, tau: float | np.ndarray, k: NeuronConstants, inhibition: BasisInhibition
+) -> np.ndarray | sp.csr_array:
+    """The stacked affine part A of the recurrent layers at ``tau`` (one
+    value, or one per neuron): see :func:`transition_parts`."""
+    return retimed(transition_parts(s, k, inhibition), np.broadcast_to(tau, (s.n_neurons,)))
 
 
 sigmoid = expit

@@ -13,8 +13,13 @@ parameters are a block of 4 rows (and, for W_PM, 4 columns):
 | W_Vd  | N       | V_δ = max(ε, Σ W_Vd B)  (vcn)     | 1                      |
 | W_O   | N × F   | O_i = Σ_k W_O[k,i] B_k  (on)      | 0; row k = template    |
 | W_Od  | N × F   | O_δ = max(ε, Σ W_Od B)  (ocn)     | 1                      |
+| tau   | N       | τ of the C/B/I rows  (ip2, tb)    | NetworkConfig.tau      |
 
 F is the number of feedback signals (21 on MORF), N_a the number of joints.
+τ is one value per subnetwork, repeated over its 4 neurons: each skill walks
+at its own frequency (learned when ``LearnerConfig.tau_sigma`` > 0). Change it
+only through :meth:`gollum.network.control.GollumNetwork.set_taus` (the
+network rebuilds its transition matrix from it).
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ import numpy as np
 
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
 
-NAMES = ("W_Ip", "b_Ip", "W_PM", "W_M", "W_V", "W_Vd", "W_O", "W_Od")
+NAMES = ("W_Ip", "b_Ip", "W_PM", "W_M", "W_V", "W_Vd", "W_O", "W_Od", "tau")
 
 
 @dataclass
@@ -40,10 +45,12 @@ class Parameters:
     W_Vd: np.ndarray
     W_O: np.ndarray
     W_Od: np.ndarray
+    tau: np.ndarray
 
     @classmethod
-    def initial(cls, n_neurons: int, n_feedback: int, n_joints: int) -> Parameters:
-        """The paper's initial values for a network of ``n_neurons``."""
+    def initial(cls, n_neurons: int, n_feedback: int, n_joints: int, tau: float) -> Parameters:
+        """The paper's initial values for a network of ``n_neurons`` walking
+        at propagation speed ``tau``."""
         n, f = n_neurons, n_feedback
         return cls(
             W_Ip=np.zeros((n, f)),
@@ -54,6 +61,7 @@ class Parameters:
             W_Vd=np.ones(n),
             W_O=np.zeros((n, f)),
             W_Od=np.ones((n, f)),
+            tau=np.full(n, float(tau)),
         )
 
     @property
@@ -70,8 +78,9 @@ class Parameters:
         return Parameters(**{k: v.copy() for k, v in self.arrays().items()})
 
     def check_shapes(self, n_neurons: int, n_feedback: int, n_joints: int) -> None:
-        """Raise ``ValueError`` naming the first array whose shape is wrong."""
-        expected = Parameters.initial(n_neurons, n_feedback, n_joints).arrays()
+        """Raise ``ValueError`` naming the first array whose shape is wrong
+        (or τ outside (0, 1), or not one value per subnetwork)."""
+        expected = Parameters.initial(n_neurons, n_feedback, n_joints, 0.5).arrays()
         for name, value in self.arrays().items():
             if value.shape != expected[name].shape:
                 raise ValueError(
@@ -79,6 +88,9 @@ class Parameters:
                 )
             if not np.isfinite(value).all():
                 raise ValueError(f"parameter {name} contains NaN or Inf")
+        per_subnetwork = self.tau.reshape(-1, NEURONS_PER_SUBNETWORK)
+        if np.any(self.tau <= 0) or np.any(self.tau >= 1) or np.ptp(per_subnetwork, axis=1).any():
+            raise ValueError("parameter tau must be in (0, 1), one value per subnetwork")
 
     def grow(self, source: int) -> Parameters:
         """Parameters with one more subnetwork, a copy of ``source``.
