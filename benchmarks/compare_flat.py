@@ -7,7 +7,9 @@ gollum/MORF-papersim-v0`` runs under the authors' servo profile.
 DroQ at 20 updates per step costs ≈ 15–18 CPU minutes per seed. Every
 trained controller is kept in ``<json stem>_controllers/`` (for ``gollum
 interpret --compare --controllers``); ``--settings`` runs each method with
-the settings ``benchmarks/tune_flat.py`` chose.
+the settings ``benchmarks/tune_flat.py`` chose. A stopped run resumes: the
+seeds the JSON holds (same robot, budget, settings) are kept (``--rerun``
+runs them again).
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ def main() -> None:
     parser.add_argument("--env", default=DEFAULT_ROBOT, help="the robot (and servo profile)")
     add_arguments(parser)
     parser.add_argument("--settings", type=Path, help="tune_flat.py JSON: use the chosen settings")
+    parser.add_argument("--rerun", action="store_true", help="rerun the seeds the JSON holds")
     args = parser.parse_args()
     settings = chosen_settings(args.settings) if args.settings else None
     result = run_comparison(
@@ -43,6 +46,7 @@ def main() -> None:
         backend=args.backend,
         address=args.address,
         env_id=args.env,
+        rerun=args.rerun,
     )
     print(table(result))
 

@@ -44,3 +44,30 @@ def test_a_new_method_is_one_registry_entry(tmp_path, monkeypatch):
 
     assert trials("constant") == [{"speed": 3.0}]
     assert methods.method("constant") is toy
+
+
+def test_a_stopped_comparison_resumes_and_new_settings_rerun(tmp_path, monkeypatch):
+    log = tmp_path / "trained.txt"  # the runs may train in worker processes
+
+    def train(seed, episodes, save, settings, env_id):
+        with log.open("a") as f:
+            f.write(f"{seed} {settings.get('speed', 3.0)}\n")
+        return Episodes([settings.get("speed", 3.0)] * episodes, [1.0] * episodes)
+
+    def trained():
+        return [
+            (int(a), float(b)) for a, b in (line.split() for line in log.read_text().splitlines())
+        ]
+
+    toy = Method("constant", "Constant", "c.txt", train, None, {"speed": (3.0,)}, "—", 0.01)
+    monkeypatch.setitem(METHODS, "constant", toy)
+    out = tmp_path / "compare.json"
+    run_comparison(("constant",), 2, 3, 1, out)
+    result = run_comparison(("constant",), 3, 3, 1, out)  # seeds 0, 1 kept
+    assert trained() == [(0, 3.0), (1, 3.0), (2, 3.0)] and result["seeds"] == 3
+    run_comparison(("constant",), 3, 3, 1, out, settings={"constant": {"speed": 4.0}})
+    assert trained()[3:] == [(0, 4.0), (1, 4.0), (2, 4.0)], "other settings: every seed again"
+    run_comparison(("constant",), 1, 3, 1, out, settings={"constant": {"speed": 4.0}}, rerun=True)
+    assert trained()[6:] == [(0, 4.0)]
+    other_robot = run_comparison(("constant",), 1, 3, 1, out, env_id="gollum/Ant-v0")
+    assert other_robot["env_id"] == "gollum/Ant-v0" and trained()[7:] == [(0, 3.0)]

@@ -409,6 +409,7 @@ def _compare(args: argparse.Namespace) -> int:
         backend=args.backend,
         address=args.address,
         env_id=args.env,
+        rerun=args.rerun,
     )
     print(table(result))
     print(f"written: {args.out} and {Path(args.out).with_suffix('.png')}")
@@ -594,6 +595,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="runs/compare_flat.json")
     p.add_argument(
         "--settings", help="a gollum tune JSON: each tuned method runs its chosen settings"
+    )
+    p.add_argument(
+        "--rerun", action="store_true", help="run again the seeds OUT already holds (else kept)"
     )
 
     p = cmd("tune", _tune, "the same small grid search for every method (flat floor)")

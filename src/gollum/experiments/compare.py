@@ -15,6 +15,7 @@ cost of moving about", American Scientist 63(4).
 from __future__ import annotations
 
 import json
+from collections import defaultdict
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
@@ -104,16 +105,19 @@ def run_comparison(
     backend: str = "local",
     address: str | None = None,
     env_id: str = DEFAULT_ROBOT,
+    rerun: bool = False,
 ) -> dict[str, Any]:
     """Run every (method, seed) on the robot ``env_id``; write ``out`` (JSON)
-    and a figure beside it.
+    and a figure beside it after each run.
 
     ``seeds`` is a count (0…n−1) or a list; ``controllers`` (default: the
     folder ``<out stem>_controllers`` beside ``out``) receives every trained
     controller, for ``gollum interpret --compare --controllers``;
     ``settings`` (method → overrides, e.g. the ``chosen`` ones of
-    :mod:`gollum.experiments.tuning`) are recorded in ``out``. With ``out``
-    already holding finished seeds of other methods, those are kept.
+    :mod:`gollum.experiments.tuning`) are recorded in ``out``. A stopped
+    comparison resumes: the seeds ``out`` already holds for the same robot,
+    budget and settings are kept and not run again (``rerun`` runs them
+    anew), and so are other methods' seeds.
     ``backend``/``address``: the local pool or Ray (:mod:`gollum.experiments.backends`).
     """
     settings = settings or {}
@@ -121,14 +125,18 @@ def run_comparison(
         method(m)  # a clear error for an unknown one
     seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
     root = controllers or out.with_name(out.stem + "_controllers")
+    runs, kept = _previous(out, episodes, env_id)
+    for m in methods:
+        if rerun or kept.get(m, {}) != settings.get(m, {}):
+            runs[m] = {}
+    settings = {**kept, **settings}
     slowest_first = sorted(methods, key=lambda m: -list(METHODS).index(m))
     jobs: list[Job] = [
         (m, s, episodes, controller_dir(root, m, s), settings.get(m, {}), env_id)
         for m in slowest_first
         for s in seed_list
+        if s not in runs[m]
     ]
-    runs, kept = _previous(out, episodes, methods)
-    settings = {**kept, **settings}
     mass = float(make_env(env_id).unwrapped.mass)
     result: dict[str, Any] = {}
     announce([j[0] for j in jobs], episodes, workers)
@@ -139,33 +147,30 @@ def run_comparison(
         lambda r: f"done: {r[0]} seed {r[1]}: {np.mean(r[2].speed_cm_s[-WINDOW:]):.2f} cm/s",
     ):
         runs[m][s] = e
-        result = _write(runs, episodes, out, settings, mass)  # partial results survive a stop
-    return result
+        result = _write(runs, episodes, out, settings, mass, env_id)  # survives a stop
+    return result or _write(runs, episodes, out, settings, mass, env_id)
 
 
 Runs = dict[str, dict[int, Episodes]]
 """method → seed → its run."""
 
 
-def _previous(
-    out: Path, episodes: int, methods: tuple[str, ...]
-) -> tuple[Runs, dict[str, dict[str, Any]]]:
-    """Runs and settings of ``out``'s methods not rerun now (same budget),
-    plus empty rows for those that are (a run written before power was
-    recorded keeps an empty power curve)."""
-    runs: Runs = {m: {} for m in methods}
+def _previous(out: Path, episodes: int, env_id: str) -> tuple[Runs, dict[str, dict[str, Any]]]:
+    """Runs and settings of ``out`` of the same budget and robot, every
+    method (empty rows for the others); a run written before power was
+    recorded keeps an empty power curve."""
+    runs: Runs = defaultdict(dict)
     kept: dict[str, dict[str, Any]] = {}
     if out.exists():
         old = json.loads(out.read_text())
-        if old.get("episodes") == episodes and "curves" in old:
+        same = (old.get("episodes"), old.get("env_id", DEFAULT_ROBOT)) == (episodes, env_id)
+        if same and "curves" in old:
             power = old.get("power_curves", {})
             for m, per_seed in old["curves"].items():
-                if m not in methods:
-                    runs[m] = {
-                        int(s): Episodes(v, power.get(m, {}).get(s, []))
-                        for s, v in per_seed.items()
-                    }
-                    kept[m] = old.get("settings", {}).get(m, {})
+                runs[m] = {
+                    int(s): Episodes(v, power.get(m, {}).get(s, [])) for s, v in per_seed.items()
+                }
+                kept[m] = old.get("settings", {}).get(m, {})
     return runs, kept
 
 
@@ -175,9 +180,12 @@ def _write(
     out: Path,
     settings: dict[str, dict[str, Any]],
     mass: float,
+    env_id: str,
 ) -> dict[str, Any]:
     """Summarise the finished (method, seed) runs and write JSON and figure."""
-    runs = dict(sorted(runs.items(), key=lambda kv: list(METHODS).index(kv[0])))  # colours
+    runs = dict(
+        sorted(((m, r) for m, r in runs.items() if r), key=lambda kv: list(METHODS).index(kv[0]))
+    )
     speed = {m: np.array([r[s].speed_cm_s for s in sorted(r)]) for m, r in runs.items() if r}
     power = {
         m: np.array([r[s].power_w for s in sorted(r)])
@@ -192,6 +200,7 @@ def _write(
         m: {str(s): r[s].power_w for s in sorted(r)} for m, r in runs.items() if m in power
     }
     result["settings"] = {m: settings.get(m, {}) for m in runs}
+    result["env_id"] = env_id
     write_json(out, result)
     figure(speed, power, mass, episodes, out.with_suffix(".png"))
     return result
