@@ -108,7 +108,7 @@ def test_advantages_match_hand_computation():
         np.zeros(4, dtype=int),
         np.zeros(1),
     )
-    (a,) = learner._advantages([e])  # V = 0 initially, so R − V = R
+    (a,) = learner._advantages([learner._prepared(e)])  # V = 0 initially, so R − V = R
     r = returns(e.r, "mean_to_end")  # [1, 1, 1.5, 3]
     expected = np.clip(r / np.sqrt(np.mean(r**2)), -1.5, 1.5)
     np.testing.assert_allclose(a, expected)

@@ -53,4 +53,9 @@ def descend(
 
 def deviation_targets(errors: list[np.ndarray]) -> np.ndarray:
     """Per episode, max_t |error| broadcast over its steps (stacked)."""
+    if len({len(e) for e in errors}) == 1:  # equal lengths (the learner's): one batched max
+        stacked = np.abs(np.stack(errors))
+        return np.broadcast_to(stacked.max(axis=1, keepdims=True), stacked.shape).reshape(
+            -1, *stacked.shape[2:]
+        )
     return np.concatenate([np.broadcast_to(np.abs(e).max(axis=0), e.shape) for e in errors])

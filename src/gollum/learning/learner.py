@@ -29,6 +29,8 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -70,6 +72,11 @@ class GollumLearner:
         self.observation_names = observation_names or tuple(
             f"fb{i}" for i in range(network.n_feedback)
         )
+        self._observation_keys = [
+            f"obs/{name}/{x}"
+            for name in self.observation_names
+            for x in ("actual", "predicted", "upper", "lower")
+        ]
         n, na = network.n_neurons, network.output.n_joints
         self.theta_M = network.params.W_M.copy()
         self.theta_PM = network.params.W_PM.copy()
@@ -108,6 +115,7 @@ class GollumLearner:
         self._trace: dict[str, list[Any]] | None = None
         self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
         self._eps_tau = np.zeros(network.n_subnetworks)  # τ' − τ of this episode
+        self._memo: dict[int, Prepared] = {}  # id(episode) → what updates read of it
 
     # ------------------------------------------------------------ episode
     def _cross(self) -> np.ndarray:
@@ -141,12 +149,13 @@ class GollumLearner:
             raise RuntimeError("call begin_episode() before act()")
         q = self.net.step(fb)
         tr = self._trace
-        tr["B"].append(self.net.B.copy())
-        tr["raw"].append(self.net.premotor_raw)
-        tr["M"].append(self.net.signals_M)
+        b, raw, m, lead = self.net.trace()
+        tr["B"].append(b)
+        tr["raw"].append(raw)
+        tr["M"].append(m)
         tr["FB"].append(np.asarray(fb, dtype=float))
         tr["S"].append(self.net.selected)
-        tr["lead"].append(int(np.argmax(self.net.C)))
+        tr["lead"].append(lead)
         return q
 
     def reward(self, r: float) -> None:
@@ -211,20 +220,21 @@ class GollumLearner:
 
     # ------------------------------------------------------------ learning
     def _returns(self, e: Episode) -> np.ndarray:
-        c = self.config
-        t = complete_steps(len(e.r), c.return_mode, c.horizon, c.cut)
-        with_min = reward_spec(c.reward).with_min
-        return returns(e.r, c.return_mode, c.horizon, with_min)[:t]
+        return self._prepared(e).r
 
-    def _advantages(
-        self, samples: list[Episode], rs: list[np.ndarray] | None = None
-    ) -> list[np.ndarray]:
+    def _prepared(self, e: Episode) -> Prepared:
+        """What the updates read of episode ``e`` that depends only on it
+        (returns, bases, masks, gradients), computed once while it is in the
+        replay instead of at each of the N updates it takes part in."""
+        hit = self._memo.get(id(e))
+        if hit is None or hit.episode is not e:
+            hit = self._memo[id(e)] = Prepared.of(e, self.config, self.net.output.gains)
+        return hit
+
+    def _advantages(self, prepared: list[Prepared]) -> list[np.ndarray]:
         """A = (R − V) / rms(R − V), clipped, negatives scaled (the authors' code)."""
         c = self.config
-        rs = rs or [self._returns(e) for e in samples]
-        gaps = []
-        for e, r in zip(samples, rs, strict=True):
-            gaps.append(r - e.normalised_bases()[: len(r)] @ self.net.params.W_V)
+        gaps = [p.r - p.nb @ self.net.params.W_V for p in prepared]
         rms = np.sqrt(np.mean(np.concatenate(gaps) ** 2)) + 1e-12
         out = []
         for g in gaps:
@@ -255,20 +265,15 @@ class GollumLearner:
             "it was undone (check the rewards and learning rates)"
         )
 
-    def _fit_critics(
-        self, samples: list[Episode], rs: list[np.ndarray], owns: list[np.ndarray]
-    ) -> None:
+    def _fit_critics(self, prepared: list[Prepared]) -> None:
         """V, V_δ, O, O_δ fitted on each step's own bases (Eqs. vn, vcn, on, ocn)."""
         c, p = self.config, self.net.params
-        bs = [
-            (e.normalised_bases() * o)[: len(r)] for e, r, o in zip(samples, rs, owns, strict=True)
-        ]
+        bs, rs, fbs = [x.b_own for x in prepared], [x.r for x in prepared], [x.fb for x in prepared]
         b, r = np.concatenate(bs), np.concatenate(rs)
         lam = critics.curvature(b)
         p.W_V[:] = critics.descend(p.W_V, b, r, c.value_lr, c.value_iterations, lam)
         dev = critics.deviation_targets([ri - bi @ p.W_V for ri, bi in zip(rs, bs, strict=True)])
         p.W_Vd[:] = critics.descend(p.W_Vd, b, dev, c.bound_lr, lam=lam)
-        fbs = [e.FB[: len(ri)] for e, ri in zip(samples, rs, strict=True)]
         p.W_O[:] = critics.descend(p.W_O, b, np.concatenate(fbs), c.observation_lr, lam=lam)
         dev_o = critics.deviation_targets([f - bi @ p.W_O for f, bi in zip(fbs, bs, strict=True)])
         p.W_Od[:] = critics.descend(p.W_Od, b, dev_o, c.bound_lr, lam=lam)
@@ -277,28 +282,24 @@ class GollumLearner:
         """Critics, then primary and supplementary PGPE on the replay."""
         c = self.config
         samples = list(self.replay)
-        rs = [self._returns(e) for e in samples]
-        owns = [e.own() for e in samples]
-        self._fit_critics(samples, rs, owns)
-        advantages = self._advantages(samples, rs)
-        masks = [(e.B > c.mask_epsilon) & o for e, o in zip(samples, owns, strict=True)]  # 𝓜
-        active_rows: np.ndarray = np.asarray(masks[-1].any(axis=0))
-        gains = self.net.output.gains
-        primary = []
-        for e, a, m in zip(samples, advantages, masks, strict=True):
-            t = len(a)
-            rows, cols = gradients.motor_gradient(e.raw[:t], e.M[:t], gains)
-            primary.append(Sample(rows * m[:t], cols, a, e.eps_M))
+        prepared = [self._prepared(e) for e in samples]
+        self._memo = {id(e): x for e, x in zip(samples, prepared, strict=True)}
+        self._fit_critics(prepared)
+        advantages = self._advantages(prepared)
+        active_rows = prepared[-1].active
+        primary = [
+            Sample(x.motor[0], x.motor[1], a, e.eps_M)
+            for e, x, a in zip(samples, prepared, advantages, strict=True)
+        ]
         mask_m = np.broadcast_to(active_rows[:, None], self.theta_M.shape)
         self.theta_M, self.sigma_M = self.primary.update(
             self.theta_M, self.sigma_M, primary, mask_m
         )
         if c.supplementary and self.net.n_subnetworks > 1:
-            supp = []
-            for e, a, m in zip(samples, advantages, masks, strict=True):
-                t = len(a)
-                rows, cols = gradients.premotor_gradient(e.raw[:t], e.M[:t], e.B[:t], e.W_M, gains)
-                supp.append(Sample(rows, cols * m[:t], a, e.eps_PM))
+            supp = [
+                Sample(*x.premotor, a, e.eps_PM)
+                for e, x, a in zip(samples, prepared, advantages, strict=True)
+            ]
             mask_pm = self._cross() & active_rows[None, :]
             self.theta_PM, self.sigma_PM = self.supplementary.update(
                 self.theta_PM, self.sigma_PM, supp, mask_pm
@@ -306,13 +307,13 @@ class GollumLearner:
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
         if c.tau_sigma:
-            self._learn_tau(samples, advantages, owns, active_rows)
+            self._learn_tau(samples, prepared, advantages, active_rows)
 
     def _learn_tau(
         self,
         samples: list[Episode],
+        prepared: list[Prepared],
         advantages: list[np.ndarray],
-        owns: list[np.ndarray],
         active_rows: np.ndarray,
     ) -> None:
         """Each subnetwork's τ by Eq. (rpg)/(rpg_sigma) with |∇| replaced by
@@ -322,9 +323,9 @@ class GollumLearner:
         [tau_min, tau_max] (beyond the paper)."""
         c = self.config
         timing = []
-        for e, a, o in zip(samples, advantages, owns, strict=True):
+        for e, x, a in zip(samples, prepared, advantages, strict=True):
             t = len(a)
-            share = o[:t, ::NEURONS_PER_SUBNETWORK] / t  # T' × K
+            share = x.own[:, ::NEURONS_PER_SUBNETWORK] / t  # T' × K
             timing.append(Sample(share, np.ones((t, 1)), a, e.eps_tau[:, None]))
         mask = np.asarray(active_rows.reshape(-1, NEURONS_PER_SUBNETWORK).any(axis=1))[:, None]
         tau, self.sigma_tau = self.timing.update(self.theta_tau, self.sigma_tau, timing, mask)
@@ -358,6 +359,7 @@ class GollumLearner:
         self.theta_tau = net.taus[:, None]  # the new skill walks at its source's τ
         self.sigma_tau = np.append(self.sigma_tau, [[c.tau_sigma]], axis=0)
         self.replay.clear()
+        self._memo = {}
         self.health.grow()
 
     # ------------------------------------------------------------ state
@@ -402,7 +404,7 @@ class GollumLearner:
         """What the paper's logs hold for one episode (before its update)."""
         p, eps = self.net.params, self.net.config.constants.epsilon
         b = e.normalised_bases()
-        r = self._returns(e)
+        r = self._prepared(e).r
         v = b @ p.W_V
         v_delta = np.maximum(eps, b @ p.W_Vd)
         o, o_delta = b @ p.W_O, np.maximum(eps, b @ p.W_Od)
@@ -432,9 +434,54 @@ class GollumLearner:
             "sigma/tau": float(self.sigma_tau[active, 0]),
         }
         actual, predicted, band = e.FB.mean(axis=0), o.mean(axis=0), o_delta.mean(axis=0)
-        for i, name in enumerate(self.observation_names):
-            rec[f"obs/{name}/actual"] = float(actual[i])
-            rec[f"obs/{name}/predicted"] = float(predicted[i])
-            rec[f"obs/{name}/upper"] = float(predicted[i] + band[i])
-            rec[f"obs/{name}/lower"] = float(predicted[i] - band[i])
+        values = np.stack([actual, predicted, predicted + band, predicted - band], axis=1)
+        rec.update(zip(self._observation_keys, values.ravel().tolist(), strict=True))
         return rec
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """What the updates read of one replayed episode (T' complete steps):
+    the returns R, the normalised bases b̂ (and b̂ on the selected skill's
+    own bases), FB, the own mask, the primary mask 𝓜's active rows and the
+    primary gradient factors |∇_{W_M}| ⊙ 𝓜."""
+
+    episode: Episode
+    r: np.ndarray
+    nb: np.ndarray
+    b_own: np.ndarray
+    fb: np.ndarray
+    own: np.ndarray
+    mask: np.ndarray
+    active: np.ndarray
+    motor: tuple[np.ndarray, np.ndarray]
+    gains: np.ndarray
+
+    @classmethod
+    def of(cls, e: Episode, c: LearnerConfig, gains: np.ndarray) -> Prepared:
+        t = complete_steps(len(e.r), c.return_mode, c.horizon, c.cut)
+        r = returns(e.r, c.return_mode, c.horizon, reward_spec(c.reward).with_min)[:t]
+        own = e.own()
+        mask = (e.B > c.mask_epsilon) & own  # 𝓜
+        nb = e.normalised_bases()
+        rows, cols = gradients.motor_gradient(e.raw[:t], e.M[:t], gains)
+        return cls(
+            e,
+            r,
+            nb[:t],
+            (nb * own)[:t],
+            e.FB[:t],
+            own[:t],
+            mask[:t],
+            np.asarray(mask.any(axis=0)),
+            (rows * mask[:t], cols),
+            gains,
+        )
+
+    @cached_property
+    def premotor(self) -> tuple[np.ndarray, np.ndarray]:
+        """Factors of Σ_j |∂M_j/∂W_PM| ⊙ 𝓜 (supplementary learning; W_M is
+        the episode's explored one, so this too is computed once)."""
+        e, t = self.episode, len(self.r)
+        rows, cols = gradients.premotor_gradient(e.raw[:t], e.M[:t], e.B[:t], e.W_M, self.gains)
+        return rows, cols * self.mask

@@ -260,7 +260,7 @@ def run_episode(run: Run) -> dict[str, Any]:
         run.obs, _, _, _, info = run.env.step(q)
         learner.reward(reward(cfg.reward, info))
         speeds.append(info["velocity"])
-        powers.append(float(np.sum(info["power"])))
+        powers.append(float(np.add.reduce(info["power"])))
         falls += info.get("fell", False)
         carries += info.get("carried_back", False)
     record = {

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, fields
+from functools import cached_property
 
 import numpy as np
 
@@ -46,7 +47,11 @@ class Episode:
         return self.B.shape[1]
 
     def normalised_bases(self) -> np.ndarray:
-        """B[t] / ΣB[t] (what V and O are read from)."""
+        """B[t] / ΣB[t] (what V and O are read from; computed once)."""
+        return self._normalised
+
+    @cached_property
+    def _normalised(self) -> np.ndarray:
         return self.B / np.maximum(self.B.sum(axis=1, keepdims=True), 1e-9)
 
     def own(self) -> np.ndarray:
@@ -56,6 +61,10 @@ class Episode:
         steps on which the I layer selected it, so the steps a ring needs to
         reach a newly selected skill never train the skill it is leaving.
         """
+        return self._own
+
+    @cached_property
+    def _own(self) -> np.ndarray:
         sub = np.arange(self.n_neurons) // NEURONS_PER_SUBNETWORK
         return sub[None, :] == self.selected[:, None]
 

@@ -174,7 +174,8 @@ class GollumNetwork:
         self._parts = transition_parts(self.structure, c.constants, c.basis_inhibition)
         self._restart = c.constants.restart
         self._smoothing = 1.0 / c.selection_smoothing if c.selection_smoothing else 0.0
-        k = self.n_subnetworks
+        self._n, self._k = self.n_neurons, self.n_subnetworks
+        k = self._k
         self._onehot = np.repeat(np.eye(k), NEURONS_PER_SUBNETWORK, axis=1)
         o = self.output
         # tanh keeps M in (−1, 1): clip only joints whose limits are tighter
@@ -233,7 +234,7 @@ class GollumNetwork:
     def _clear_outputs(self) -> None:
         n = self.n_neurons
         self._fb = np.zeros(self.n_feedback)
-        self._ip = np.zeros(n)
+        self._ip: np.ndarray | None = np.zeros(n)
         self._raw = np.zeros(n)
         self._m = np.zeros(self.output.n_joints)
         self._q = self.output.offsets.copy()
@@ -270,24 +271,32 @@ class GollumNetwork:
         return fb
 
     def step(self, fb: np.ndarray) -> np.ndarray:
-        """Advance one control step with feedback ``fb``; return joint targets q."""
+        """Advance one control step with feedback ``fb``; return joint targets
+        q (a new array each step)."""
         fb = self._check_feedback(fb)
-        p, n, x = self.params, self.n_neurons, self._x
+        n, x = self._n, self._x
         if self._smoothing:  # FB̄ ← FB̄ + (FB − FB̄)/T, the input of I'
             self.fb_bar += (fb - self.fb_bar) * self._smoothing
-            ip = sigmoid(p.W_Ip @ self.fb_bar + p.b_Ip)
-        else:
-            ip = sigmoid(p.W_Ip @ fb + p.b_Ip)
-        self._selected = k = winner(ip, self.n_subnetworks)
+        if self._k > 1:
+            self._ip = self._selection(fb)
+            k = winner(self._ip, self._k)
+        else:  # one skill is always selected; I' is computed only if read (signals)
+            self._ip, k = None, 0
+        self._selected = k
         pre = self._a @ x
         sigmoid(pre[:n], out=x[:n])
         np.minimum(np.maximum(pre[n : 2 * n], 0.0), 1.0, out=x[n : 2 * n])
         np.maximum(pre[2 * n :] + self._tau_s[k], 0.0, out=x[2 * n : 3 * n])
-        if x[:n].max() < self._restart:
+        if np.maximum.reduce(x[:n]) < self._restart:
             x[0] = 1.0
-        self._fb, self._ip = fb, ip
+        self._fb = fb
         self._motor()
-        return self._q.copy()
+        return self._q
+
+    def _selection(self, fb: np.ndarray) -> np.ndarray:
+        """I' = σ(W_Ip FB + b_Ip) (Eq. ip1), on FB̄ when smoothed."""
+        p = self.params
+        return sigmoid(p.W_Ip @ (self.fb_bar if self._smoothing else fb) + p.b_Ip)
 
     def _motor(self) -> None:
         """M and q from the current bases (Eqs. pmn, mn).
@@ -295,7 +304,7 @@ class GollumNetwork:
         With raw = W_PM B, PM = raw / ΣB and ΣPM = Σraw / ΣB, so
         u = W_Mᵀ PM / ΣPM = W_Mᵀ raw / Σraw: ΣB cancels on the hot path.
         """
-        n = self.n_neurons
+        n = self._n
         b = self._x[n : 2 * n]
         active = np.flatnonzero(b > ACTIVE) if n > DENSE_LIMIT else None
         if active is not None and active.size * SPARSE_SHARE < n:
@@ -350,7 +359,7 @@ class GollumNetwork:
         """Every layer's signal after the last step, by name (copies)."""
         out: dict[str, Any] = {
             "FB": self._fb,
-            "I_prime": self._ip,
+            "I_prime": self._selection(self._fb) if self._ip is None else self._ip,
             "I": self.I,
             "C": self.C,
             "B": self.B,
@@ -384,6 +393,12 @@ class GollumNetwork:
             self._raw[None], self._m[None], self.B[None], self.params.W_M, self.output.gains
         )
         return rows[0], cols[0]
+
+    def trace(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+        """What a learner keeps of the last step: B (a copy), raw = W_PM B
+        and M (new arrays each step, not copied), and the leading C neuron."""
+        n = self._n
+        return self._x[n : 2 * n].copy(), self._raw, self._m, int(np.argmax(self._x[:n]))
 
     @property
     def signals_M(self) -> np.ndarray:
