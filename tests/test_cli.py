@@ -358,3 +358,24 @@ def test_wandb_gets_every_record_field_offline(tmp_path, monkeypatch):
         list(Records.load(run).column("learn/speed_cm_s"))
     )
     assert "contrib/primary/0" in rows[0] and "condition" not in rows[0]
+
+
+def test_results_refresh_only_the_benchmark_sections(tmp_path):
+    """`gollum results --benchmarks-only` rewrites the sections read from the
+    benchmark JSONs and keeps the ones read from runs that are not here."""
+    bench = tmp_path / "benchmarks"
+    bench.mkdir()
+    repo = Path(__file__).parents[1] / "benchmarks" / "results"
+    (bench / "compare_flat.json").write_text((repo / "compare_flat.json").read_text())
+    out = tmp_path / "results.md"
+    kept = "# Results\n\n| claim | paper | measured | p |\n| flat | ≈ 10 | 17.5 | |\n"
+    pointer = "\nWhere this falls short of the paper, and why: [analysis](results_analysis.md).\n"
+    out.write_text(kept + "\n## Flat floor: stale\n\nstale\n" + pointer)
+    args = ["results", "--out", str(out), "--benchmarks", str(bench), "--benchmarks-only"]
+    assert main(args) == 0
+    text = out.read_text()
+    assert text.startswith(kept) and "stale" not in text
+    assert "| method | settings | seeds | episode 100 | episode 200 | p (200) | power (W)" in text
+    assert text.endswith(pointer)
+    (tmp_path / "empty.md").write_text("# nothing here\n")
+    assert main([*args[:1], "--out", str(tmp_path / "empty.md"), *args[3:]]) == 2

@@ -188,12 +188,16 @@ def _video(args: argparse.Namespace) -> int:
 
 
 def _results(args: argparse.Namespace) -> int:
-    from gollum.experiments.results import write_results
+    from gollum.experiments.results import refresh_benchmark_sections, write_results
 
     runs = Path(args.runs)
     out = Path(args.out) if args.out else runs / "results.md"
     bench = Path(args.benchmarks) if args.benchmarks else None
-    print(f"results: {write_results(runs, out, bench)}")
+    if args.benchmarks_only:
+        path = refresh_benchmark_sections(out, bench or runs.parent / "benchmarks" / "results")
+    else:
+        path = write_results(runs, out, bench)
+    print(f"results: {path}")
     return 0
 
 
@@ -635,6 +639,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="markdown file to write (default: RUNS/results.md)")
     p.add_argument(
         "--benchmarks", help="benchmark JSON folder (default: benchmarks/results beside RUNS)"
+    )
+    p.add_argument(
+        "--benchmarks-only",
+        action="store_true",
+        help="rewrite only OUT's sections read from benchmark JSONs (the runs need not be here)",
     )
 
     p = cmd("explain", _explain, "behaviour model (JSON, DOT, figure) of a network or run")

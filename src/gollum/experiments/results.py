@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.methods import METHODS
 from gollum.experiments.runner import seed_dirs
 from gollum.experiments.summary import segments
@@ -201,8 +202,20 @@ def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
         out,
         title,
         "Speed at episodes 100 and 200 (cm/s, mean [min, max] over seeds), t-test "
-        f"against GOLLUM; `{command}`.",
-        ["method", "settings", "seeds", "episode 100", "episode 200", "p (200)", "paper (200)"],
+        "against GOLLUM; mean electrical power of all motors (W) and cost of transport "
+        "P̄ / (m g v̄) over the 10 episodes before 200 (— where the run predates power "
+        f"records); `{command}`.",
+        [
+            "method",
+            "settings",
+            "seeds",
+            "episode 100",
+            "episode 200",
+            "p (200)",
+            "power (W)",
+            "CoT",
+            "paper (200)",
+        ],
     )
     if d is None:
         return
@@ -214,24 +227,29 @@ def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
         p = d["p_vs_gollum"].get(m, {}).get("200")
         n = len(d.get("seeds_per_method", {}).get(m, [])) or d["seeds"]
         chosen = ", ".join(f"{k} {v:g}" for k, v in d.get("settings", {}).get(m, {}).items())
+        power, cot = d.get("power_w", {}).get(m), d.get("cot", {}).get(m)
         out.append(
             f"| {m} | {chosen or 'default'} | {n} | {cells[0]} | {cells[1]} | "
-            f"{'' if p is None else f'{p:.3g}'} | {METHODS[m].paper if m in METHODS else ''} |"
+            f"{'' if p is None else f'{p:.3g}'} | {'—' if power is None else f'{power:.1f}'} | "
+            f"{'—' if cot is None else f'{cot:.2f}'} | "
+            f"{METHODS[m].paper if m in METHODS else ''} |"
         )
 
 
 def _tuning(path: Path, out: list[str]) -> None:
     """The fair-tuning grid of ``benchmarks/tune_flat.py``, if it ran."""
+    env = json.loads(path.read_text()).get("env_id", DEFAULT_ROBOT) if path.exists() else ""
     d = _section(
         path,
         out,
-        "Fair tuning: the same grid for every method",
+        f"Fair tuning on {env}: the same grid for every method",
         "Four trials per method (two settings × two values: the published or "
         "default one and a larger one, the default trial first), each scored by "
         "its last-10-episode speed at the end of the budget averaged over the "
         "tuning seeds 100 and 101 (not the "
-        "comparison's); `python benchmarks/tune_flat.py`.",
-        ["method", "settings", "score (cm/s)", "chosen"],
+        f"comparison's), with its mean power; `python benchmarks/tune_flat.py --env {env} "
+        f"--json {path}`.",
+        ["method", "settings", "score (cm/s)", "power (W)", "chosen"],
     )
     if d is None:
         return
@@ -243,7 +261,8 @@ def _tuning(path: Path, out: list[str]) -> None:
             cells = ", ".join(f"{k} {v:g}" for k, v in t["settings"].items())
             best = t["settings"] == entry.get("chosen")
             mark = ("✓" if entry.get("complete") else "best so far") if best else ""
-            out.append(f"| {m} | {cells} | {score} | {mark} |")
+            power = "—" if t.get("power_w") is None else f"{t['power_w']:.1f}"
+            out.append(f"| {m} | {cells} | {score} | {power} | {mark} |")
 
 
 PAPER_XAI = {
@@ -345,6 +364,63 @@ def _continual(path: Path, out: list[str], images: Path) -> None:
             out.append(f"\n![{experiment} {variant}](images/{f.name})")
 
 
+def benchmark_sections(benchmarks: Path, images: Path) -> list[str]:
+    """The sections read from the benchmark JSON files alone: comparisons,
+    tuning, XAI, forgetting by frozen evaluation."""
+    out: list[str] = []
+    _comparison(
+        benchmarks / "compare_flat.json",
+        out,
+        "Flat floor: GOLLUM and the baselines, published settings",
+        "python benchmarks/compare_flat.py --seeds 5",
+    )
+    _comparison(
+        benchmarks / "compare_flat_tuned.json",
+        out,
+        "Flat floor: each method with its tuned settings",
+        "python benchmarks/compare_flat.py --seeds 5 --settings benchmarks/results/tune_flat.json",
+    )
+    _comparison(
+        benchmarks / "compare_flat_papersim.json",
+        out,
+        "Flat floor, the authors' servo profile (paper-sim): published settings",
+        "python benchmarks/compare_flat.py --seeds 5 --env gollum/MORF-papersim-v0 "
+        "--json benchmarks/results/compare_flat_papersim.json",
+    )
+    _comparison(
+        benchmarks / "compare_flat_papersim_tuned.json",
+        out,
+        "Flat floor, the authors' servo profile (paper-sim): tuned settings",
+        "python benchmarks/compare_flat.py --seeds 5 --env gollum/MORF-papersim-v0 "
+        "--settings benchmarks/results/tune_flat_papersim.json "
+        "--json benchmarks/results/compare_flat_papersim_tuned.json",
+    )
+    _tuning(benchmarks / "tune_flat.json", out)
+    _tuning(benchmarks / "tune_flat_papersim.json", out)
+    _xai(benchmarks / "xai_compare.json", out, "published-settings")
+    _xai(benchmarks / "xai_compare_tuned.json", out, "tuned")
+    _continual(benchmarks / "continual.json", out, images)
+    return out
+
+
+FALLS_SHORT = "\nWhere this falls short of the paper, and why: "
+
+
+def refresh_benchmark_sections(path: Path, benchmarks: Path) -> Path:
+    """Rewrite the benchmark sections of an existing results file in place
+    (from its first comparison header to the closing pointer), keeping the
+    sections read from the experiment runs, for when those runs are not on
+    this machine."""
+    text = path.read_text()
+    start = text.find("\n## Flat floor")
+    end = text.find(FALLS_SHORT)
+    if start < 0 or end < start:
+        raise ValueError(f"{path} has no benchmark sections to refresh (write it with runs)")
+    body = "\n".join(benchmark_sections(benchmarks, path.parent / "images"))
+    path.write_text(text[:start] + body + text[end:])
+    return path
+
+
 def write_results(root: Path, path: Path, benchmarks: Path | None = None) -> Path:
     """Write the results table (markdown) and its figures next to ``path``.
 
@@ -378,26 +454,8 @@ def write_results(root: Path, path: Path, benchmarks: Path | None = None) -> Pat
     _flat(runs, out)
     _ratio_claims(runs, out)
     _growth(runs, out)
-    _comparison(
-        benchmarks / "compare_flat.json",
-        out,
-        "Flat floor: GOLLUM and the baselines, published settings",
-        "python benchmarks/compare_flat.py --seeds 5",
-    )
-    _comparison(
-        benchmarks / "compare_flat_tuned.json",
-        out,
-        "Flat floor: each method with its tuned settings",
-        "python benchmarks/compare_flat.py --seeds 5 --settings benchmarks/results/tune_flat.json",
-    )
-    _tuning(benchmarks / "tune_flat.json", out)
-    _xai(benchmarks / "xai_compare.json", out, "published-settings")
-    _xai(benchmarks / "xai_compare_tuned.json", out, "tuned")
-    _continual(benchmarks / "continual.json", out, path.parent / "images")
-    out.append(
-        "\nWhere this falls short of the paper, and why: "
-        "[results_analysis.md](results_analysis.md)."
-    )
+    out += benchmark_sections(benchmarks, path.parent / "images")
+    out.append(FALLS_SHORT + "[results_analysis.md](results_analysis.md).")
     figures = ablation_figures(runs, path.parent / "images")
     if figures:
         out.append("\n## Learning curves of the variants (reward, min–max over seeds)\n")
