@@ -22,6 +22,7 @@ Returns over an episode of T steps:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -42,6 +43,13 @@ def cost_of_transport(mass: float, velocity: float, power: float) -> float | Non
     """CoT = P / (m g v) (dimensionless) of a robot of ``mass`` kg drawing
     ``power`` W at ``velocity`` m/s; None when it does not move forward."""
     return float(power) / (mass * GRAVITY * float(velocity)) if velocity > 1e-6 else None
+
+
+def total_power(info: dict[str, Any]) -> float:
+    """Σ_u P_u of one step's ``info["power"]`` (W); NaN for a robot that
+    reports no power (the contract's minimal env, docs/robots.md)."""
+    power = info.get("power")
+    return float(np.add.reduce(power)) if power is not None else math.nan
 
 
 def reward_terms(mass: float, velocity: float, power: np.ndarray) -> dict[str, float]:

@@ -36,7 +36,7 @@ import numpy as np
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.learning.evaluate import EVALUATION_STEPS, Evaluation, Evaluations, segment_ends
 from gollum.network.output import OutputSpec
-from gollum.rewards import reward
+from gollum.rewards import reward, total_power
 from gollum.runs import RECORDS, append_record
 
 N_KERNELS = 20
@@ -209,7 +209,7 @@ def rollout(  # noqa: ANN001
         obs, _, _, _, info = env.step(controller.step(obs))
         rewards.append(reward(reward_name, info))  # type: ignore[arg-type]
         speeds.append(info["velocity"])
-        powers.append(float(np.sum(info["power"])))
+        powers.append(total_power(info))
     return float(np.mean(rewards)), float(np.mean(speeds)), float(np.mean(powers))
 
 

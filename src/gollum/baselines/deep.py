@@ -28,6 +28,7 @@ import numpy as np
 
 from gollum.baselines.wrappers import baseline_env
 from gollum.envs import DEFAULT_ROBOT
+from gollum.rewards import total_power
 
 
 class EpisodeMeter(gym.Wrapper):
@@ -44,7 +45,7 @@ class EpisodeMeter(gym.Wrapper):
     def step(self, action: np.ndarray) -> Any:  # noqa: ANN401
         out = self.env.step(action)
         self._v.append(out[4]["velocity"])
-        self._p.append(float(np.sum(out[4]["power"])))
+        self._p.append(total_power(out[4]))
         if out[3]:
             self.speeds.append(100.0 * float(np.mean(self._v)))
             self.powers.append(float(np.mean(self._p)))

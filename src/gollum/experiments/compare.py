@@ -137,7 +137,7 @@ def run_comparison(
         for s in seed_list
         if s not in runs[m]
     ]
-    mass = float(make_env(env_id).unwrapped.mass)
+    mass = getattr(make_env(env_id).unwrapped, "mass", None)  # None: no cost of transport
     result: dict[str, Any] = {}
     announce([j[0] for j in jobs], episodes, workers)
     done = unordered(run_job, jobs, workers, backend, address)
@@ -179,7 +179,7 @@ def _write(
     episodes: int,
     out: Path,
     settings: dict[str, dict[str, Any]],
-    mass: float,
+    mass: float | None,
     env_id: str,
 ) -> dict[str, Any]:
     """Summarise the finished (method, seed) runs and write JSON and figure."""
@@ -190,10 +190,10 @@ def _write(
     power = {
         m: np.array([r[s].power_w for s in sorted(r)])
         for m, r in runs.items()
-        if r and all(e.power_w for e in r.values())
+        if mass and r and all(e.power_w and np.isfinite(e.power_w).all() for e in r.values())
     }
     result = summarise(speed, min(len(a) for a in speed.values()), episodes)
-    result.update(energy(speed, power, mass, episodes))
+    result.update(energy(speed, power, float(mass or 0.0), episodes))
     result["seeds_per_method"] = {m: sorted(r) for m, r in runs.items()}
     result["curves"] = {m: {str(s): r[s].speed_cm_s for s in sorted(r)} for m, r in runs.items()}
     result["power_curves"] = {
@@ -202,7 +202,7 @@ def _write(
     result["settings"] = {m: settings.get(m, {}) for m in runs}
     result["env_id"] = env_id
     write_json(out, result)
-    figure(speed, power, mass, episodes, out.with_suffix(".png"))
+    figure(speed, power, float(mass or 0.0), episodes, out.with_suffix(".png"))
     return result
 
 
@@ -220,7 +220,7 @@ def energy(
     p = {m: float(_last_window(a, episodes).mean()) for m, a in power.items()}
     v = {m: float(_last_window(speed[m], episodes).mean()) / 100.0 for m in power}
     cot = {m: cost_of_transport(mass, v[m], p[m]) for m in power}
-    return {"power_w": p, "cot": cot, "mass_kg": mass}
+    return {"power_w": p, "cot": cot, "mass_kg": mass or None}
 
 
 def marks(episodes: int) -> list[int]:

@@ -90,7 +90,8 @@ def tune(
         m, s, e, settings = done
         trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
         trial["last_speeds"][str(s)] = float(np.mean(e.speed_cm_s[-WINDOW:]))
-        trial.setdefault("last_power_w", {})[str(s)] = float(np.mean(e.power_w[-WINDOW:]))
+        power = float(np.mean(e.power_w[-WINDOW:]))
+        trial.setdefault("last_power_w", {})[str(s)] = power if np.isfinite(power) else None
         _save(result, seeds, out)
 
     if backend == "ray" and jobs:

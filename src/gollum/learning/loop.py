@@ -42,7 +42,7 @@ from gollum.learning.learner import GollumLearner
 from gollum.network import GollumNetwork, NetworkConfig
 from gollum.network.io import network_arrays, network_from_arrays, save
 from gollum.network.layers import NeuronConstants
-from gollum.rewards import reward
+from gollum.rewards import reward, total_power
 from gollum.runs import (
     CHECKPOINT,
     CONFIG,
@@ -260,7 +260,7 @@ def run_episode(run: Run) -> dict[str, Any]:
         run.obs, _, _, _, info = run.env.step(q)
         learner.reward(reward(cfg.reward, info))
         speeds.append(info["velocity"])
-        powers.append(float(np.add.reduce(info["power"])))
+        powers.append(total_power(info))
         falls += info.get("fell", False)
         carries += info.get("carried_back", False)
     record = {
