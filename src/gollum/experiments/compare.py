@@ -137,6 +137,14 @@ def run_comparison(
         for s in seed_list
         if s not in runs[m]
     ]
+    kept_runs = sum(s in runs[m] for m in methods for s in seed_list)
+    if kept_runs:
+        import sys
+
+        print(
+            f"kept {kept_runs} finished run(s) from {out} (--rerun runs them again)",
+            file=sys.stderr,
+        )
     mass = getattr(make_env(env_id).unwrapped, "mass", None)  # None: no cost of transport
     result: dict[str, Any] = {}
     announce([j[0] for j in jobs], episodes, workers)
