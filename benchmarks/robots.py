@@ -21,20 +21,14 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import tempfile
 from pathlib import Path
 from typing import Any
 
-import gymnasium as gym
 import numpy as np
 
-import gollum.envs  # noqa: F401 - registers the robots
 from gollum.atomic import write_json
-from gollum.baselines.cpg_rbf_pibb import train
-from gollum.envs.conditions import Condition, Schedule
 from gollum.experiments.backends import add_arguments, unordered
-from gollum.learning.loop import RunConfig, learn
-from gollum.runs import Records
+from gollum.experiments.compare import train
 
 ROBOTS = {
     "morf": "gollum/MORF-v0",
@@ -48,18 +42,10 @@ WINDOW = 10
 
 
 def one_run(job: tuple[str, str, int, int]) -> tuple[str, str, int, list[float]]:
-    """Per-episode speeds (cm/s) of one method on one robot, one seed."""
+    """Per-episode speeds (cm/s) of one method on one robot, one seed (the
+    method registry's training, :mod:`gollum.experiments.methods`)."""
     robot, method, seed, episodes = job
-    env_id = ROBOTS[robot]
-    if method == "cpg-rbf":
-        env = gym.make(env_id).unwrapped
-        speeds = train(env, episodes, seed)["speeds"]
-        env.close()
-        return robot, method, seed, speeds
-    config = RunConfig(Schedule.constant(Condition(), episodes), seed=seed, env_id=env_id)
-    with tempfile.TemporaryDirectory() as tmp:
-        learn(config, tmp, progress=False)
-        return robot, method, seed, list(Records.load(tmp).column("learn/speed_cm_s"))
+    return robot, method, seed, train(method, seed, episodes, env_id=ROBOTS[robot]).speed_cm_s
 
 
 def marks(speeds: list[float]) -> dict[str, float]:
