@@ -15,6 +15,7 @@ cost of moving about", American Scientist 63(4).
 from __future__ import annotations
 
 import json
+import sys
 from collections import defaultdict
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -35,8 +36,6 @@ WINDOW = 10
 
 def announce(methods: list[str], episodes: int, workers: int) -> None:
     """Before long work: the expected CPU time and wall time, on stderr."""
-    import sys
-
     minutes = sum(method(m).cpu_minutes for m in methods) * episodes / 200
     if minutes >= 5:
         print(
@@ -139,8 +138,6 @@ def run_comparison(
     ]
     kept_runs = sum(s in runs[m] for m in methods for s in seed_list)
     if kept_runs:
-        import sys
-
         print(
             f"kept {kept_runs} finished run(s) from {out} (--rerun runs them again)",
             file=sys.stderr,
