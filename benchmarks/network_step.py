@@ -83,6 +83,8 @@ def main() -> None:
     parser.add_argument("--json", type=Path, help="write results here")
     parser.add_argument("--repeat", type=int, default=2000)
     args = parser.parse_args()
+    if args.repeat < EPISODE:
+        parser.error(f"--repeat must be at least one episode ({EPISODE} steps)")
     plain, grad, call = {}, {}, {}
     print(f"{'K':>5} {'µs/step':>10} {'+grad (episode)':>16} {'+grad (per call)':>17}")
     for k in KS:

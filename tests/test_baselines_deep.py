@@ -1,5 +1,7 @@
 """DNN + PPO and DNN + DroQ: wrappers, DroQ's departures from SAC, tiny runs."""
 
+import tempfile
+
 import numpy as np
 import pytest
 
@@ -106,14 +108,21 @@ def _replay_actions(model, normalize, steps):
 
 
 @pytest.mark.slow
-def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(tmp_path):
+def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(
+    tmp_path, monkeypatch
+):
     """The XAI rollout of a saved policy (read layer by layer, for the hidden
-    activity) acts exactly as stable-baselines3's predict, within the limits."""
+    activity) acts exactly as stable-baselines3's predict, within the limits;
+    training leaves nothing in the temp directory."""
     from gollum.interpret.controllers import _load_dnn, rollout
 
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(scratch))
     speeds, powers = ppo(episodes=10, seed=0, save=tmp_path / "ppo")
     assert len(speeds) == len(powers) == 10 and min(powers) > 0  # W, every motor's
     assert [len(x) for x in droq(episodes=2, seed=0, save=tmp_path / "droq", utd=1)] == [2, 2]
+    assert not list(scratch.glob("SB3-*"))  # no empty log folders of stable-baselines3
     lo, hi = K.joint_limits()
     for method, width in (("ppo", 64), ("droq", 256)):
         trace = rollout(method, tmp_path / method)(0)

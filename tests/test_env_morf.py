@@ -1,5 +1,7 @@
 """gollum/MORF-v0: API, conditions, physics properties (issue: MuJoCo MORF)."""
 
+from dataclasses import replace
+
 import gymnasium as gym
 import numpy as np
 import pytest
@@ -10,6 +12,7 @@ from gollum.envs.conditions import Condition, Schedule
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import OBSERVATION_NAMES, MorfEnv
 from gollum.envs.morf.gaits import Tripod
+from gollum.envs.morf.servo import SERVOS
 from gollum.envs.terrains import TERRAINS
 
 
@@ -358,5 +361,12 @@ def test_servo_profiles_datasheet_and_the_papers_simulator():
     assert speed < 1.8 * 1.1 and torque == pytest.approx(4.8)
     speed, torque = fastest(fresh())
     assert speed > 2 * 1.8 and torque == pytest.approx(4.1)
+    # a profile of one's own: the datasheet's gains, the paper-sim's cap
+    capped = replace(SERVOS["datasheet"], name="capped", no_load_speed=1.8)
+    env = MorfEnv(servo=capped)
+    env.reset(seed=0)
+    assert env.servo is capped
+    speed, _ = fastest(env)
+    assert speed < 1.8 * 1.1
     with pytest.raises(ValueError, match="unknown servo profile 'ideal'"):
         MorfEnv(servo="ideal")

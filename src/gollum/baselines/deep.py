@@ -94,6 +94,15 @@ def _target_entropy(value: float | None, env: gym.Env) -> float:
     return float(value) if value is not None else -float(np.prod(env.action_space.shape or ())) / 2
 
 
+def _silent(model: Any) -> None:  # noqa: ANN401 - a stable-baselines3 algorithm
+    """Give ``model`` a logger that writes nothing: without one,
+    stable-baselines3's ``learn`` makes an empty ``SB3-<date>`` folder in the
+    temp directory on every call (``configure`` with no folder)."""
+    from stable_baselines3.common.logger import Logger
+
+    model.set_logger(Logger(folder=None, output_formats=[]))
+
+
 def ppo(
     episodes: int,
     seed: int = 0,
@@ -136,6 +145,7 @@ def ppo(
         policy_kwargs={"log_std_init": s["log_std_init"]},
     )
     budget = episodes * steps
+    _silent(model)
     model.learn(total_timesteps=budget - budget % rollout or rollout)
     if save is not None:
         save.mkdir(parents=True, exist_ok=True)
@@ -183,6 +193,7 @@ def droq(
         verbose=0,
         policy_kwargs={"net_arch": [256, 256], "dropout_rate": s["dropout_rate"]},
     )
+    _silent(model)
     model.learn(total_timesteps=episodes * steps)
     if save is not None:
         save.mkdir(parents=True, exist_ok=True)

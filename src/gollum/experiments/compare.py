@@ -40,7 +40,8 @@ def announce(methods: list[str], episodes: int, workers: int) -> None:
     if minutes >= 5:
         print(
             f"{len(methods)} runs, about {minutes:.0f} CPU minutes "
-            f"(≈ {minutes / max(workers, 1):.0f} min on {workers} workers); "
+            f"(≈ {minutes / max(workers, 1):.0f} min on {workers} "
+            f"worker{'s' if workers != 1 else ''}); "
             "partial results are written after every run",
             file=sys.stderr,
             flush=True,

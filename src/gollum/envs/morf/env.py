@@ -19,7 +19,7 @@ from gollum.envs.ground import Ground, apply_ground
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.gaits import Tripod
 from gollum.envs.morf.model import START_HEIGHT
-from gollum.envs.morf.servo import SERVOS
+from gollum.envs.morf.servo import SERVOS, ServoProfile
 from gollum.envs.physics import VELOCITY_BOUND, joint_state, physics_state, restore_physics
 from gollum.envs.resistance import ResistiveLayer
 from gollum.envs.terrains import get_terrain
@@ -141,7 +141,9 @@ class MorfEnv(MujocoEnv):
     ``servo`` picks the motors' model (:data:`gollum.envs.morf.servo.SERVOS`):
     ``datasheet`` (the XM430-W350's torque–speed line, the default) or
     ``paper-sim`` (the paper's simulator: 4.8 N·m, at most 1.8 rad/s;
-    registered as ``gollum/MORF-papersim-v0``).
+    registered as ``gollum/MORF-papersim-v0``), or any
+    :class:`~gollum.envs.morf.servo.ServoProfile` (e.g. one that changes a
+    single property of a profile, to see what that property costs).
 
     ## Version history
     - v0: first version (MuJoCo 4.0.1; 5 ms physics, 20 Hz control).
@@ -164,9 +166,9 @@ class MorfEnv(MujocoEnv):
         commands: bool = False,
         joint_states: bool = False,
         normalized_actions: bool = False,
-        servo: str = "datasheet",
+        servo: str | ServoProfile = "datasheet",
     ) -> None:
-        if servo not in SERVOS:
+        if not isinstance(servo, ServoProfile) and servo not in SERVOS:
             raise ValueError(f"unknown servo profile {servo!r}; choose from {list(SERVOS)}")
         self._condition = resolve(
             Condition(terrain, slope_deg, tuple(frozen), tuple(legs_lost), command)
@@ -199,9 +201,9 @@ class MorfEnv(MujocoEnv):
             raise RuntimeError(f"{MODEL_PATH}: its first actuators must be the 18 servos")
         self._servos = slice(0, n)  # a view of the servos' rows, each physics step
         self._lower, self._upper = m.actuator_ctrlrange[self._servos].T.copy()
-        self.servo = SERVOS[servo]
+        self.servo = servo if isinstance(servo, ServoProfile) else SERVOS[servo]
         """The servo profile (:data:`gollum.envs.morf.servo.SERVOS`)."""
-        if servo != "datasheet":  # the model is built with the datasheet's servos
+        if self.servo != SERVOS["datasheet"]:  # the model is built with the datasheet's servos
             self._apply_servo()
         self._frozen: dict[str, float] = {}
         self._hold = np.full(len(K.JOINTS), np.nan)  # frozen angle per joint, NaN if free

@@ -1,0 +1,220 @@
+"""What the paper's servos cost GOLLUM and the CPG-RBF, one servo property at a time.
+
+The paper-sim profile (docs/environment.md, "Servo profiles") differs from
+the XM430 datasheet's in two properties: its torque–speed line (4.8 N·m,
+at most 1.8 rad/s, vs 4.1 N·m and 4.8 rad/s) and a stiffer position loop
+(59.9 rad/s of no-load speed per rad of error vs 19.0). This trains GOLLUM
+and CPG-RBF + PI^BB (published settings, flat floor, 200 episodes, seeds
+0…n−1) under each profile, then walks every trained controller for 200
+steps (the first 50 left out) under four servos: the datasheet's,
+the datasheet's line with paper-sim's stiffness (``stiff``), paper-sim's
+line with the datasheet's stiffness (``capped``), and paper-sim. Per walk: speed,
+power and the TC joints' reach (the swing of the joint angle over the swing
+of its target: 1 = the leg follows its command). Per controller, from its
+walk under its own profile: its fastest target (the 95th percentile over
+steps of |Δq|/Δt, fastest joint; rad/s) and the TC joints' short phase (the
+share of steps in which a TC target moves in its rarer direction: 0.5 for
+a sine, ≈ 0.25 for a swing between two of four via points).
+
+``--taus`` also trains GOLLUM under paper-sim with the ring fixed at each τ
+(a slower cycle gives the swing more time; rows ``gollum paper-sim <τ>``).
+JSON: ``runs`` (method, profile [, τ] → ``trained``: the speed of the last
+10 training episodes {mean, min, max} over seeds; ``walks``: servo →
+{speed_cm_s, power_w, reach_tc}; ``fastest_target_rad_s``;
+``short_phase_tc``; means over seeds), ``servos``, ``seeds``, ``episodes``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import tempfile
+from dataclasses import asdict, replace
+from multiprocessing import Pool
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gollum.atomic import write_json
+from gollum.baselines.cpg_rbf_pibb import for_body
+from gollum.envs.morf import constants as K
+from gollum.envs.morf.env import MorfEnv
+from gollum.envs.morf.servo import SERVOS, ServoProfile
+from gollum.experiments.compare import train
+from gollum.experiments.methods import method
+from gollum.network import NetworkConfig, load
+
+PROFILES = {"datasheet": "gollum/MORF-v0", "paper-sim": "gollum/MORF-papersim-v0"}
+"""The training profiles → their env ids."""
+
+
+def speed_per_error(p: ServoProfile) -> float:
+    """The no-load joint speed per rad of position error (1/s), kp / (damping + kv)."""
+    return p.kp / (p.damping + p.kv)
+
+
+def crossed(line: ServoProfile, gains: ServoProfile, name: str) -> ServoProfile:
+    """``line``'s torque–speed line (stall torque, no-load speed) with
+    ``gains``' speed per rad of error (and its kv)."""
+    kp = speed_per_error(gains) * (line.damping + gains.kv)
+    return replace(line, name=name, kp=kp, kv=gains.kv)
+
+
+_D, _P = SERVOS["datasheet"], SERVOS["paper-sim"]
+WALK_SERVOS: dict[str, ServoProfile] = {
+    "datasheet": _D,
+    "stiff": crossed(_D, _P, "stiff"),
+    "capped": crossed(_P, _D, "capped"),
+    "paper-sim": _P,
+}
+"""The servos each trained controller walks under: the two profiles, and
+each of paper-sim's two properties alone."""
+METHODS = ("gollum", "cpg-rbf")
+STEPS, SETTLE = 200, 50
+WINDOW = 10
+TC = np.array([j.endswith("_TC") for j in K.JOINTS])
+
+
+def policy(name: str, folder: Path, env: MorfEnv) -> Any:  # noqa: ANN401 - obs → targets
+    """The saved controller of method ``name`` in ``folder``, as a step function."""
+    path = folder / method(name).controller
+    if name == "gollum":
+        return load(path).step
+    with np.load(path) as f:
+        return for_body(env, int(f["period"]), f["weights"]).step
+
+
+def walk(name: str, folder: Path, servo: ServoProfile) -> tuple[dict[str, float], dict[str, float]]:
+    """Walk the controller ``STEPS`` steps under ``servo``: (speed, power,
+    the TC reach), and the :func:`shape` of its targets (after ``SETTLE`` steps)."""
+    env = MorfEnv(servo=servo)
+    obs, _ = env.reset(seed=0)
+    step = policy(name, folder, env)
+    rows = []
+    for _ in range(STEPS):
+        target = np.array(step(obs), dtype=float)
+        obs, _, _, _, info = env.step(target)
+        rows.append((target, info["joint_position"], info["velocity"], info["power"].sum()))
+    targets, angles, speed, power = (np.array(c) for c in zip(*rows[SETTLE:], strict=True))
+    span = np.ptp(targets[:, TC], axis=0)
+    moving = span > 1e-6  # a joint held still has no reach
+    reach = np.ptp(angles[:, TC], axis=0)[moving] / span[moving]
+    figures = {
+        "speed_cm_s": 100 * float(speed.mean()),
+        "power_w": float(power.mean()),
+        "reach_tc": float(reach.mean()) if moving.any() else float("nan"),
+    }
+    return figures, shape(targets, env.dt)
+
+
+def shape(targets: np.ndarray, dt: float) -> dict[str, float]:
+    """The targets' fastest change (rad/s) and the TC joints' short phase."""
+    rate = np.abs(np.diff(targets, axis=0)) / dt
+    d = np.diff(targets[:, TC], axis=0)
+    short = np.minimum((d > 0).mean(axis=0), (d < 0).mean(axis=0))
+    return {
+        "fastest_target_rad_s": float(np.percentile(rate, 95, axis=0).max()),
+        "short_phase_tc": float(short.mean()),
+    }
+
+
+def one(job: tuple[str, str, int, int, float | None]) -> dict[str, Any]:
+    """Train (method, profile, seed), then walk it under every servo."""
+    name, profile, seed, episodes, tau = job
+    settings = {} if tau is None else {"network": NetworkConfig(tau=tau)}
+    with tempfile.TemporaryDirectory() as tmp:
+        run = train(name, seed, episodes, Path(tmp), settings, PROFILES[profile])
+        walks = {s: walk(name, Path(tmp), servo) for s, servo in WALK_SERVOS.items()}
+    return {
+        "job": job,
+        "trained": float(np.mean(run.speed_cm_s[-WINDOW:])),
+        "walks": {s: figures for s, (figures, _) in walks.items()},
+        **walks[profile][1],  # the targets' shape under its own profile
+    }
+
+
+def _spread(values: list[float]) -> dict[str, float]:
+    a = np.array(values)
+    return {
+        "mean": round(float(a.mean()), 2),
+        "min": round(float(a.min()), 2),
+        "max": round(float(a.max()), 2),
+    }
+
+
+def summarise(done: list[dict[str, Any]]) -> dict[str, Any]:
+    """Mean over seeds of every figure; the trained speed with its spread."""
+    out: dict[str, Any] = {}
+    for key in dict.fromkeys(d["job"][:2] + (d["job"][4],) for d in done):
+        runs = [d for d in done if d["job"][:2] + (d["job"][4],) == key]
+        walks = {
+            s: {f: round(float(np.mean([r["walks"][s][f] for r in runs])), 3) for f in w}
+            for s, w in runs[0]["walks"].items()
+        }
+        out[" ".join(str(k) for k in key if k is not None)] = {
+            "trained": _spread([r["trained"] for r in runs]),
+            "walks": walks,
+            **{
+                f: round(float(np.mean([r[f] for r in runs])), 3)
+                for f in ("fastest_target_rad_s", "short_phase_tc")
+            },
+        }
+    return out
+
+
+def print_table(rows: dict[str, Any]) -> None:
+    """Per controller: trained speed; per servo: cm/s, W, TC reach; the
+    targets' fastest change and short phase."""
+    servos = list(WALK_SERVOS)
+    print(
+        f"{'controller (trained under)':26s} {'trained':>7s} "
+        + " ".join(f"{s + ': cm/s W reach':>22s}" for s in servos)
+        + f" {'fastest':>7s} {'short':>5s}"
+    )
+    for key, r in rows.items():
+        cells = (r["walks"][s] for s in servos)
+        walks = " ".join(
+            f"{w['speed_cm_s']:10.1f} {w['power_w']:5.0f} {w['reach_tc']:5.2f}" for w in cells
+        )
+        print(
+            f"{key:26s} {r['trained']['mean']:7.2f} {walks} "
+            f"{r['fastest_target_rad_s']:7.2f} {r['short_phase_tc']:5.2f}"
+        )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="write results here")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--episodes", type=int, default=200)
+    parser.add_argument(
+        "--taus", default="0.12,0.09", help="GOLLUM's fixed τ values under paper-sim ('' none)"
+    )
+    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    args = parser.parse_args()
+    if args.episodes < WINDOW:
+        parser.error(f"--episodes must be at least {WINDOW}")
+    taus = [float(t) for t in args.taus.split(",") if t]
+    jobs: list[tuple[str, str, int, int, float | None]] = [
+        (m, p, s, args.episodes, None) for m in METHODS for p in PROFILES for s in range(args.seeds)
+    ]
+    jobs += [("gollum", "paper-sim", s, args.episodes, t) for t in taus for s in range(args.seeds)]
+    with Pool(args.workers) as pool:
+        done = list(pool.imap(one, jobs))
+    rows = summarise(done)
+    print_table(rows)
+    if args.json:
+        result = {
+            "runs": rows,
+            "servos": {k: asdict(v) for k, v in WALK_SERVOS.items()},
+            "seeds": args.seeds,
+            "episodes": args.episodes,
+            "steps": STEPS,
+            "settle": SETTLE,
+        }
+        write_json(args.json, result)
+
+
+if __name__ == "__main__":
+    main()
