@@ -27,10 +27,8 @@ JSON: ``runs`` (method, profile [, τ] → ``trained``: the speed of the last
 from __future__ import annotations
 
 import argparse
-import os
 import tempfile
 from dataclasses import asdict, replace
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
@@ -41,7 +39,8 @@ from gollum.baselines.cpg_rbf_pibb import for_body
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import MorfEnv
 from gollum.envs.morf.servo import SERVOS, ServoProfile
-from gollum.experiments.compare import train
+from gollum.experiments.backends import add_arguments, unordered
+from gollum.experiments.compare import progress, train
 from gollum.experiments.methods import method
 from gollum.network import NetworkConfig, load
 
@@ -134,6 +133,12 @@ def one(job: tuple[str, str, int, int, float | None]) -> dict[str, Any]:
     }
 
 
+def _label(done: dict[str, Any]) -> str:
+    name, profile, seed, _, tau = done["job"]
+    ring = f", τ {tau}" if tau is not None else ""
+    return f"done: {name} under {profile}{ring}, seed {seed}: {done['trained']:.2f} cm/s"
+
+
 def _spread(values: list[float]) -> dict[str, float]:
     a = np.array(values)
     return {
@@ -191,7 +196,7 @@ def main() -> None:
     parser.add_argument(
         "--taus", default="0.12,0.09", help="GOLLUM's fixed τ values under paper-sim ('' none)"
     )
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    add_arguments(parser)
     args = parser.parse_args()
     if args.episodes < WINDOW:
         parser.error(f"--episodes must be at least {WINDOW}")
@@ -200,8 +205,8 @@ def main() -> None:
         (m, p, s, args.episodes, None) for m in METHODS for p in PROFILES for s in range(args.seeds)
     ]
     jobs += [("gollum", "paper-sim", s, args.episodes, t) for t in taus for s in range(args.seeds)]
-    with Pool(args.workers) as pool:
-        done = list(pool.imap(one, jobs))
+    finished = unordered(one, jobs, args.workers, args.backend, args.address)
+    done = sorted(progress(finished, len(jobs), _label), key=lambda d: jobs.index(d["job"]))
     rows = summarise(done)
     print_table(rows)
     if args.json:
