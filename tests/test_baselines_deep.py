@@ -108,9 +108,7 @@ def _replay_actions(model, normalize, steps):
 
 
 @pytest.mark.slow
-def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(
-    tmp_path, monkeypatch
-):
+def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(tmp_path, monkeypatch):
     """The XAI rollout of a saved policy (read layer by layer, for the hidden
     activity) acts exactly as stable-baselines3's predict, within the limits;
     training leaves nothing in the temp directory."""
