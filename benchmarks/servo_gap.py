@@ -16,6 +16,12 @@ steps of |Δq|/Δt, fastest joint; rad/s) and the TC joints' short phase (the
 share of steps in which a TC target moves in its rarer direction: 0.5 for
 a sine, ≈ 0.25 for a swing between two of four via points).
 
+Each CPG-RBF's gait is also fitted into a one-ring GOLLUM network (its
+commanded targets under its own profile as a demonstration,
+:func:`gollum.demonstration.imitate`: τ matched to its period, W_M by
+least squares; rows ``gollum fitted to cpg-rbf <profile>``): can the
+network express that gait, whatever its learner finds?
+
 ``--taus`` also trains GOLLUM under paper-sim with the ring fixed at each τ
 (a slower cycle gives the swing more time; rows ``gollum paper-sim <τ>``).
 JSON: ``runs`` (method, profile [, τ] → ``trained``: the speed of the last
@@ -27,7 +33,9 @@ JSON: ``runs`` (method, profile [, τ] → ``trained``: the speed of the last
 from __future__ import annotations
 
 import argparse
+import itertools
 import tempfile
+from collections.abc import Callable
 from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
@@ -36,8 +44,10 @@ import numpy as np
 
 from gollum.atomic import write_json
 from gollum.baselines.cpg_rbf_pibb import for_body
+from gollum.demonstration import Demonstration, imitate
+from gollum.demonstration.fit import start
 from gollum.envs.morf import constants as K
-from gollum.envs.morf.env import MorfEnv
+from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
 from gollum.envs.morf.servo import SERVOS, ServoProfile
 from gollum.experiments.backends import add_arguments, unordered
 from gollum.experiments.compare import progress, train
@@ -73,23 +83,45 @@ METHODS = ("gollum", "cpg-rbf")
 STEPS, SETTLE = 200, 50
 WINDOW = 10
 TC = np.array([j.endswith("_TC") for j in K.JOINTS])
+Job = tuple[str, str, int, int, "float | None"]
+"""(method, training profile, seed, episodes, GOLLUM's fixed τ or None)."""
 
 
-def policy(name: str, folder: Path, env: MorfEnv) -> Any:  # noqa: ANN401 - obs → targets
-    """The saved controller of method ``name`` in ``folder``, as a step function."""
+Step = Callable[[np.ndarray], np.ndarray]
+"""observation → joint targets."""
+
+
+def policy(name: str, folder: Path) -> Callable[[MorfEnv], Step]:
+    """The saved controller of method ``name`` in ``folder``, made for an env."""
     path = folder / method(name).controller
     if name == "gollum":
-        return load(path).step
+        return lambda env: load(path).step
     with np.load(path) as f:
-        return for_body(env, int(f["period"]), f["weights"]).step
+        period, weights = int(f["period"]), f["weights"]
+    return lambda env: for_body(env, period, weights).step
 
 
-def walk(name: str, folder: Path, servo: ServoProfile) -> tuple[dict[str, float], dict[str, float]]:
-    """Walk the controller ``STEPS`` steps under ``servo``: (speed, power,
-    the TC reach), and the :func:`shape` of its targets (after ``SETTLE`` steps)."""
+def imitation(targets: np.ndarray, env: MorfEnv) -> Callable[[MorfEnv], Step]:
+    """A one-ring GOLLUM network whose W_M is fitted to ``targets`` (a
+    controller's commanded joint targets; :func:`gollum.demonstration.imitate`,
+    no refinement on the robot), replayed from its reset."""
+    demo = Demonstration((np.arange(len(targets)) + 1) * env.dt, targets, env.output_spec.names)
+    fit = imitate(demo, env.output_spec)
+
+    def make(env: MorfEnv) -> Step:
+        start(fit.network, fit.context, fit.lead)
+        cue = itertools.cycle(fit.context)
+        return lambda obs: fit.network.step(next(cue))
+
+    return make
+
+
+def walk(make: Callable[[MorfEnv], Step], servo: ServoProfile) -> tuple[dict[str, float], Any]:
+    """Walk a controller ``STEPS`` steps under ``servo``: (speed, power, the
+    TC reach) and its targets, after ``SETTLE`` steps."""
     env = MorfEnv(servo=servo)
     obs, _ = env.reset(seed=0)
-    step = policy(name, folder, env)
+    step = make(env)
     rows = []
     for _ in range(STEPS):
         target = np.array(step(obs), dtype=float)
@@ -104,12 +136,12 @@ def walk(name: str, folder: Path, servo: ServoProfile) -> tuple[dict[str, float]
         "power_w": float(power.mean()),
         "reach_tc": float(reach.mean()) if moving.any() else float("nan"),
     }
-    return figures, shape(targets, env.dt)
+    return figures, targets
 
 
-def shape(targets: np.ndarray, dt: float) -> dict[str, float]:
+def shape(targets: np.ndarray) -> dict[str, float]:
     """The targets' fastest change (rad/s) and the TC joints' short phase."""
-    rate = np.abs(np.diff(targets, axis=0)) / dt
+    rate = np.abs(np.diff(targets, axis=0)) * CONTROL_HZ
     d = np.diff(targets[:, TC], axis=0)
     short = np.minimum((d > 0).mean(axis=0), (d < 0).mean(axis=0))
     return {
@@ -118,25 +150,34 @@ def shape(targets: np.ndarray, dt: float) -> dict[str, float]:
     }
 
 
-def one(job: tuple[str, str, int, int, float | None]) -> dict[str, Any]:
-    """Train (method, profile, seed), then walk it under every servo."""
+def row(make: Callable[[MorfEnv], Step], profile: str) -> tuple[dict[str, Any], Any]:
+    """Walks under every servo, the targets' shape under ``profile``, and
+    those targets."""
+    walks = {s: walk(make, servo) for s, servo in WALK_SERVOS.items()}
+    own = walks[profile][1]
+    return {"walks": {s: w for s, (w, _) in walks.items()}, **shape(own)}, own
+
+
+def one(job: Job) -> list[dict[str, Any]]:
+    """Train (method, profile, seed), then walk it under every servo; a
+    CPG-RBF's gait also fitted into a GOLLUM ring and walked."""
     name, profile, seed, episodes, tau = job
     settings = {} if tau is None else {"network": NetworkConfig(tau=tau)}
     with tempfile.TemporaryDirectory() as tmp:
         run = train(name, seed, episodes, Path(tmp), settings, PROFILES[profile])
-        walks = {s: walk(name, Path(tmp), servo) for s, servo in WALK_SERVOS.items()}
-    return {
-        "job": job,
-        "trained": float(np.mean(run.speed_cm_s[-WINDOW:])),
-        "walks": {s: figures for s, (figures, _) in walks.items()},
-        **walks[profile][1],  # the targets' shape under its own profile
-    }
+        figures, targets = row(policy(name, Path(tmp)), profile)
+    key = f"{name} {profile}" + (f" {tau}" if tau is not None else "")
+    out = [{"row": key, "job": job, "trained": float(np.mean(run.speed_cm_s[-WINDOW:])), **figures}]
+    if name == "cpg-rbf":
+        fitted, _ = row(imitation(targets, MorfEnv(servo=SERVOS[profile])), profile)
+        out.append({"row": f"gollum fitted to {key}", "job": job, **fitted})
+    return out
 
 
-def _label(done: dict[str, Any]) -> str:
-    name, profile, seed, _, tau = done["job"]
+def _label(done: list[dict[str, Any]]) -> str:
+    name, profile, seed, _, tau = done[0]["job"]
     ring = f", τ {tau}" if tau is not None else ""
-    return f"done: {name} under {profile}{ring}, seed {seed}: {done['trained']:.2f} cm/s"
+    return f"done: {name} under {profile}{ring}, seed {seed}: {done[0]['trained']:.2f} cm/s"
 
 
 def _spread(values: list[float]) -> dict[str, float]:
@@ -149,16 +190,18 @@ def _spread(values: list[float]) -> dict[str, float]:
 
 
 def summarise(done: list[dict[str, Any]]) -> dict[str, Any]:
-    """Mean over seeds of every figure; the trained speed with its spread."""
+    """Per row, the mean over seeds of every figure; the trained speed with
+    its spread."""
     out: dict[str, Any] = {}
-    for key in dict.fromkeys(d["job"][:2] + (d["job"][4],) for d in done):
-        runs = [d for d in done if d["job"][:2] + (d["job"][4],) == key]
+    for key in dict.fromkeys(d["row"] for d in done):
+        runs = [d for d in done if d["row"] == key]
         walks = {
             s: {f: round(float(np.mean([r["walks"][s][f] for r in runs])), 3) for f in w}
             for s, w in runs[0]["walks"].items()
         }
-        out[" ".join(str(k) for k in key if k is not None)] = {
-            "trained": _spread([r["trained"] for r in runs]),
+        trained = {"trained": _spread([r["trained"] for r in runs])} if "trained" in runs[0] else {}
+        out[key] = {
+            **trained,
             "walks": walks,
             **{
                 f: round(float(np.mean([r[f] for r in runs])), 3)
@@ -173,7 +216,7 @@ def print_table(rows: dict[str, Any]) -> None:
     targets' fastest change and short phase."""
     servos = list(WALK_SERVOS)
     print(
-        f"{'controller (trained under)':26s} {'trained':>7s} "
+        f"{'controller (trained under)':36s} {'trained':>7s} "
         + " ".join(f"{s + ': cm/s W reach':>22s}" for s in servos)
         + f" {'fastest':>7s} {'short':>5s}"
     )
@@ -183,7 +226,7 @@ def print_table(rows: dict[str, Any]) -> None:
             f"{w['speed_cm_s']:10.1f} {w['power_w']:5.0f} {w['reach_tc']:5.2f}" for w in cells
         )
         print(
-            f"{key:26s} {r['trained']['mean']:7.2f} {walks} "
+            f"{key:36s} {r['trained']['mean'] if 'trained' in r else float('nan'):7.2f} {walks} "
             f"{r['fastest_target_rad_s']:7.2f} {r['short_phase_tc']:5.2f}"
         )
 
@@ -201,12 +244,13 @@ def main() -> None:
     if args.episodes < WINDOW:
         parser.error(f"--episodes must be at least {WINDOW}")
     taus = [float(t) for t in args.taus.split(",") if t]
-    jobs: list[tuple[str, str, int, int, float | None]] = [
+    jobs: list[Job] = [
         (m, p, s, args.episodes, None) for m in METHODS for p in PROFILES for s in range(args.seeds)
     ]
     jobs += [("gollum", "paper-sim", s, args.episodes, t) for t in taus for s in range(args.seeds)]
     finished = unordered(one, jobs, args.workers, args.backend, args.address)
-    done = sorted(progress(finished, len(jobs), _label), key=lambda d: jobs.index(d["job"]))
+    ordered = sorted(progress(finished, len(jobs), _label), key=lambda d: jobs.index(d[0]["job"]))
+    done = [r for rows in ordered for r in rows]
     rows = summarise(done)
     print_table(rows)
     if args.json:
