@@ -169,7 +169,10 @@ class MorfEnv(MujocoEnv):
         servo: str | ServoProfile = "datasheet",
     ) -> None:
         if not isinstance(servo, ServoProfile) and servo not in SERVOS:
-            raise ValueError(f"unknown servo profile {servo!r}; choose from {list(SERVOS)}")
+            raise ValueError(
+                f"unknown servo profile {servo!r}; choose from {list(SERVOS)} "
+                "or pass a ServoProfile"
+            )
         self._condition = resolve(
             Condition(terrain, slope_deg, tuple(frozen), tuple(legs_lost), command)
         )
