@@ -23,6 +23,7 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import train
+from gollum.experiments.summary import spread
 from gollum.network import NetworkConfig
 
 CYCLES = {28: 0.10, 22: 0.18, 15: 0.38}
@@ -63,12 +64,7 @@ def main() -> None:
             key = f"{m} {c} steps" + (f" (tau {CYCLES[c]})" if m == "gollum" else "")
             table[key] = {}
             for mark in (k for k in MARKS if k <= args.episodes):
-                w = a[:, mark - WINDOW : mark].mean(axis=1)
-                table[key][str(mark)] = {
-                    "mean": round(float(w.mean()), 2),
-                    "min": round(float(w.min()), 2),
-                    "max": round(float(w.max()), 2),
-                }
+                table[key][str(mark)] = spread(a[:, mark - WINDOW : mark].mean(axis=1), 2)
     print(f"{'run':28s} " + " ".join(f"{'ep ' + str(k):>20s}" for k in MARKS))
     for key, row in table.items():
         cells = [f"{v['mean']:6.2f} [{v['min']:.1f}, {v['max']:.1f}]" for v in row.values()]

@@ -27,6 +27,7 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.envs.conditions import PRESETS, Schedule
 from gollum.experiments.backends import add_arguments, start_all
+from gollum.experiments.summary import spread
 from gollum.learning.loop import RunConfig, run_episode, start
 from gollum.network.control import NetworkConfig
 
@@ -70,12 +71,7 @@ def main() -> None:
     speeds = np.array([r["speeds"] for r in runs])
     table = {}
     for mark in (m for m in MARKS if m <= args.episodes):
-        window = speeds[:, mark - WINDOW : mark].mean(axis=1)
-        table[str(mark)] = {
-            "mean": round(float(window.mean()), 2),
-            "min": round(float(window.min()), 2),
-            "max": round(float(window.max()), 2),
-        }
+        table[str(mark)] = spread(speeds[:, mark - WINDOW : mark].mean(axis=1), 2)
     wall = sum(r["wall"] for r in runs)
     overhead = 1.0 - sum(r["sim"] for r in runs) / wall
     per_episode_ms = 1000 * wall / (args.seeds * args.episodes)

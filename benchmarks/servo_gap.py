@@ -51,7 +51,8 @@ from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
 from gollum.envs.morf.servo import SERVOS, ServoProfile
 from gollum.experiments.backends import add_arguments, unordered
 from gollum.experiments.compare import progress, train
-from gollum.experiments.methods import method
+from gollum.experiments.methods import method, saved_cpg_rbf
+from gollum.experiments.summary import spread
 from gollum.network import NetworkConfig, load
 
 PROFILES = {"datasheet": "gollum/MORF-v0", "paper-sim": "gollum/MORF-papersim-v0"}
@@ -93,11 +94,9 @@ Step = Callable[[np.ndarray], np.ndarray]
 
 def policy(name: str, folder: Path) -> Callable[[MorfEnv], Step]:
     """The saved controller of method ``name`` in ``folder``, made for an env."""
-    path = folder / method(name).controller
     if name == "gollum":
-        return lambda env: load(path).step
-    with np.load(path) as f:
-        period, weights = int(f["period"]), f["weights"]
+        return lambda env: load(folder / method(name).controller).step
+    weights, period = saved_cpg_rbf(folder)
     return lambda env: for_body(env, period, weights).step
 
 
@@ -180,15 +179,6 @@ def _label(done: list[dict[str, Any]]) -> str:
     return f"done: {name} under {profile}{ring}, seed {seed}: {done[0]['trained']:.2f} cm/s"
 
 
-def _spread(values: list[float]) -> dict[str, float]:
-    a = np.array(values)
-    return {
-        "mean": round(float(a.mean()), 2),
-        "min": round(float(a.min()), 2),
-        "max": round(float(a.max()), 2),
-    }
-
-
 def summarise(done: list[dict[str, Any]]) -> dict[str, Any]:
     """Per row, the mean over seeds of every figure; the trained speed with
     its spread."""
@@ -199,7 +189,8 @@ def summarise(done: list[dict[str, Any]]) -> dict[str, Any]:
             s: {f: round(float(np.mean([r["walks"][s][f] for r in runs])), 3) for f in w}
             for s, w in runs[0]["walks"].items()
         }
-        trained = {"trained": _spread([r["trained"] for r in runs])} if "trained" in runs[0] else {}
+        fitted = "trained" not in runs[0]  # a fitted gait: nothing trained
+        trained = {} if fitted else {"trained": spread([r["trained"] for r in runs], 2)}
         out[key] = {
             **trained,
             "walks": walks,

@@ -28,6 +28,7 @@ from gollum.atomic import write_json
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.experiments.backends import unordered
 from gollum.experiments.methods import METHODS, Episodes, method
+from gollum.experiments.summary import spread
 from gollum.rewards import cost_of_transport
 
 MARKS = (100, 200)
@@ -240,12 +241,7 @@ def summarise(arrays: dict[str, np.ndarray], seeds: int, episodes: int) -> dict[
     for m, a in arrays.items():
         table[m] = {}
         for mark in marks(episodes):
-            w = a[:, mark - WINDOW : mark].mean(axis=1)
-            table[m][str(mark)] = {
-                "mean": float(w.mean()),
-                "min": float(w.min()),
-                "max": float(w.max()),
-            }
+            table[m][str(mark)] = spread(a[:, mark - WINDOW : mark].mean(axis=1))
     p: dict[str, Any] = {}
     if "gollum" in arrays:
         g = arrays["gollum"]

@@ -108,6 +108,13 @@ def _train_cpg_rbf(
     return Episodes(list(out["speeds"]), list(out["powers"]))
 
 
+def saved_cpg_rbf(folder: Path) -> tuple[np.ndarray, int]:
+    """The weights and CPG period of the CPG-RBF saved in ``folder`` (a file
+    from before the period was saved: the comparison's 30 steps)."""
+    with np.load(folder / CPG_RBF.controller) as f:
+        return f["weights"], int(f["period"]) if "period" in f else 30
+
+
 def _train_deep(algorithm: str) -> Train:
     def train(
         seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
@@ -130,9 +137,7 @@ def _rollout_gollum(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollo
 def _rollout_cpg_rbf(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollout
     from gollum.interpret.controllers import cpg_rbf_rollout
 
-    with np.load(folder / CPG_RBF.controller) as f:
-        period = int(f["period"]) if "period" in f else 30
-        return cpg_rbf_rollout(f["weights"], period, env_id=env_id)
+    return cpg_rbf_rollout(*saved_cpg_rbf(folder), env_id=env_id)
 
 
 def _rollout_deep(algorithm: str) -> Callable[[Path, str], Any]:

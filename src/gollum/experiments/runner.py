@@ -18,7 +18,7 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
-from gollum.experiments.summary import summarise
+from gollum.experiments.summary import spread, summarise
 from gollum.learning.loop import RunConfig, finish
 from gollum.logs import NO_LOGS, Logs
 from gollum.runs import NETWORK, Records, read_config
@@ -146,9 +146,9 @@ def aggregate(parent: str | Path) -> dict[str, Any]:
     reward = np.array([r.column("learn/reward") for r in records])
     result = {
         "seeds": [read_config(d)["seed"] for d in runs],
-        "final_speed_cm_s": _stats([s["final_speed_cm_s"] for s in summaries]),
-        "final_reward": _stats([s["final_reward"] for s in summaries]),
-        "subnetworks": _stats([s["subnetworks"] for s in summaries]),
+        "final_speed_cm_s": spread([s["final_speed_cm_s"] for s in summaries]),
+        "final_reward": spread([s["final_reward"] for s in summaries]),
+        "subnetworks": spread([s["subnetworks"] for s in summaries]),
         "runs": [d.name for d in runs],
     }
     write_json(parent / "aggregate.json", result)
@@ -156,8 +156,3 @@ def aggregate(parent: str | Path) -> dict[str, Any]:
     learning_curves({"speed": speed}, changes, parent / "learning_curve.png")
     learning_curves({"reward": reward}, changes, parent / "reward_curve.png", ylabel="reward")
     return result
-
-
-def _stats(values: list[float]) -> dict[str, float]:
-    v = np.asarray(values, dtype=float)
-    return {"mean": float(v.mean()), "min": float(v.min()), "max": float(v.max())}

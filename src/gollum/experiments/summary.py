@@ -1,14 +1,26 @@
-"""``summary.json`` of a run: headline numbers per condition segment."""
+"""``summary.json`` of a run: headline numbers per condition segment; the
+mean / min / max spread every summary over seeds uses."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from gollum.atomic import write_json
 from gollum.runs import Records
 
 WINDOW = 10
+
+
+def spread(values: Sequence[float] | np.ndarray, digits: int | None = None) -> dict[str, float]:
+    """Mean, min and max of ``values`` (e.g. one figure over seeds), rounded
+    to ``digits`` if given."""
+    v = np.asarray(values, dtype=float)
+    stats = {"mean": float(v.mean()), "min": float(v.min()), "max": float(v.max())}
+    return stats if digits is None else {k: round(x, digits) for k, x in stats.items()}
 
 
 def segments(rec: Records) -> list[dict[str, Any]]:
