@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import argparse
 import itertools
+import sys
 import tempfile
 from collections.abc import Callable
 from dataclasses import asdict, replace
@@ -168,8 +169,12 @@ def one(job: Job) -> list[dict[str, Any]]:
     key = f"{name} {profile}" + (f" {tau}" if tau is not None else "")
     out = [{"row": key, "job": job, "trained": float(np.mean(run.speed_cm_s[-WINDOW:])), **figures}]
     if name == "cpg-rbf":
-        fitted, _ = row(imitation(targets, MorfEnv(servo=SERVOS[profile])), profile)
-        out.append({"row": f"gollum fitted to {key}", "job": job, **fitted})
+        try:
+            fitted, _ = row(imitation(targets, MorfEnv(servo=SERVOS[profile])), profile)
+        except ValueError as e:  # a gait not learned yet (a short budget): nothing to fit
+            print(f"{key} seed {seed}: not fitted ({e})", file=sys.stderr)
+        else:
+            out.append({"row": f"gollum fitted to {key}", "job": job, **fitted})
     return out
 
 
