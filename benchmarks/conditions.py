@@ -34,25 +34,12 @@ from typing import Any
 import numpy as np
 
 from gollum.atomic import write_json
-from gollum.envs.conditions import Condition, Schedule
+from gollum.envs.conditions import PAPER_CONDITIONS, Condition, Schedule
 from gollum.learning.config import LearnerConfig
 from gollum.learning.evaluate import frozen
 from gollum.learning.loop import RunConfig, advance, learn, start
 from gollum.network.io import load, save
 
-RF2 = ("RF_CF",)
-CONDITIONS: dict[str, Condition] = {
-    "slope_10": Condition(slope_deg=10),
-    "slope_15": Condition(slope_deg=15),
-    "slope_25": Condition(slope_deg=25),
-    "rf2_frozen": Condition(frozen=RF2),
-    "slope_10_rf2": Condition(slope_deg=10, frozen=RF2),
-    "thin_mat": Condition("thin_mat"),
-    "thick_sponge": Condition("thick_sponge"),
-    "rough_paver": Condition("rough_paver"),
-    "inclined_paver": Condition("inclined_paver"),
-    "gravel": Condition("gravel"),
-}
 BANDS: dict[str, tuple[float, float]] = {
     "slope_10": (0.4, 0.7),
     "slope_15": (0.35, 0.7),
@@ -98,7 +85,7 @@ def one_seed(args: tuple[int, Path, bool, list[str]]) -> dict[str, Any]:
     base = frozen(net, Condition(), "cot", steps=STEPS, seed=seed)
     out: dict[str, Any] = {"seed": seed, "flat_reward": base.reward, "flat_speed": base.speed_cm_s}
     for key in keys:
-        c = CONDITIONS[key]
+        c = PAPER_CONDITIONS[key]
         e = frozen(net, c, "cot", steps=STEPS, seed=seed)
         out[key] = {
             "reward": e.reward,
@@ -142,7 +129,7 @@ def figure(result: dict[str, Any], path: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    keys = list(CONDITIONS)
+    keys = list(PAPER_CONDITIONS)
     x = np.arange(len(keys))
     fig, ax = plt.subplots(figsize=(9, 3.8))
     for i, k in enumerate(keys):
@@ -176,12 +163,12 @@ def main() -> None:
     parser.add_argument("--networks", type=Path, default=Path("runs/conditions_networks"))
     parser.add_argument("--after", action="store_true", help="also learn 150 episodes on each")
     parser.add_argument(
-        "--only", nargs="+", choices=list(CONDITIONS), help="re-measure these; keep the rest"
+        "--only", nargs="+", choices=list(PAPER_CONDITIONS), help="re-measure these; keep the rest"
     )
     args = parser.parse_args()
     if args.only and not (args.json and args.json.exists()):
         parser.error("--only needs the --json file whose other conditions it keeps")
-    keys = args.only or list(CONDITIONS)
+    keys = args.only or list(PAPER_CONDITIONS)
     with Pool(args.workers) as pool:
         jobs = [(s, args.networks, args.after, keys) for s in range(args.seeds)]
         seeds = pool.map(one_seed, jobs)
@@ -189,7 +176,7 @@ def main() -> None:
         seeds = merged(json.loads(args.json.read_text())["per_seed"], seeds)
     result: dict[str, Any] = {"transfer_ratio": {}, "speed_ratio": {}, "bands": {}, "inside": {}}
     print(f"{'condition':<16} {'reward ratio':>13} {'band':>14} {'speed ratio':>12}")
-    for key in CONDITIONS:
+    for key in PAPER_CONDITIONS:
         ratio = float(np.mean([s[key]["transfer_ratio"] for s in seeds]))
         speed = float(np.mean([s[key]["speed_ratio"] for s in seeds]))
         lo, hi = BANDS[key]
@@ -206,7 +193,7 @@ def main() -> None:
     print(f"progress on 25° in {steps_s:g} s: {result['progress_m_25']:.2f} m")
     if args.after:
         result["after_learning"] = {
-            k: float(np.mean([s[k]["after_learning"] for s in seeds])) for k in CONDITIONS
+            k: float(np.mean([s[k]["after_learning"] for s in seeds])) for k in PAPER_CONDITIONS
         }
         result["paper_after"] = PAPER_AFTER
         for k, v in result["after_learning"].items():

@@ -1,9 +1,11 @@
-"""Real-time factor of gollum/MORF-v0 under the scripted tripod gait, per terrain.
+"""Real-time factor of gollum/MORF-v0 under the scripted tripod gait, per condition.
 
 Simulated seconds per wall second on one core (the env's full step: 10
-physics steps, power read-out, observation, info). Prints a table and writes
-JSON with key ``realtime_factor`` (terrain → factor). Goals (issue): ≥ 50× on
-flat, ≥ 15× on the height-field terrains, ≥ 5× on gravel.
+physics steps, power read-out, observation, info) on the flat floor and on
+every condition of the paper (:data:`gollum.envs.conditions.PAPER_CONDITIONS`:
+slopes, the RF2 dysfunction, terrains). Prints a table and writes JSON with
+keys ``realtime_factor`` and ``tripod_speed_cm_s`` (condition key → value).
+Goal (issue 11): every condition ≥ 10× real time.
 """
 
 from __future__ import annotations
@@ -15,16 +17,16 @@ import time
 from pathlib import Path
 
 from gollum.atomic import write_json
-from gollum.envs.morf.env import MorfEnv
+from gollum.envs import DEFAULT_ROBOT, make_env
+from gollum.envs.conditions import PAPER_CONDITIONS, Condition
 from gollum.envs.morf.gaits import Tripod
-from gollum.envs.terrains import TERRAINS
 
 
-def realtime_factor(terrain: str, seconds: float, repeats: int) -> tuple[float, float]:
-    """Best-of-``repeats`` real-time factor and the gait's speed (cm/s)."""
+def realtime_factor(c: Condition, seconds: float, repeats: int) -> tuple[float, float]:
+    """Best-of-``repeats`` real-time factor and the gait's speed (cm/s) on ``c``."""
     gait, best, speed = Tripod(), 0.0, 0.0
     for _ in range(repeats):
-        env = MorfEnv(terrain)
+        env = make_env(DEFAULT_ROBOT, c)
         env.reset(seed=0)
         steps = int(seconds / env.dt)
         actions = [gait(i * env.dt) for i in range(steps)]
@@ -44,9 +46,9 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     args = parser.parse_args()
     factors, speeds = {}, {}
-    print(f"{'terrain':16s} {'× real time':>12s} {'tripod cm/s':>12s}")
-    for name in TERRAINS:
-        factors[name], speeds[name] = realtime_factor(name, args.seconds, args.repeats)
+    print(f"{'condition':16s} {'× real time':>12s} {'tripod cm/s':>12s}")
+    for name, c in {"flat": Condition(), **PAPER_CONDITIONS}.items():
+        factors[name], speeds[name] = realtime_factor(c, args.seconds, args.repeats)
         print(f"{name:16s} {factors[name]:12.1f} {speeds[name]:12.1f}")
     if args.json:
         args.json.parent.mkdir(parents=True, exist_ok=True)

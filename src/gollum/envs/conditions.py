@@ -153,6 +153,23 @@ def sequence(conditions: tuple[Condition, ...], episodes_each: int) -> Schedule:
 
 _RF2 = ("RF_CF",)
 _MIDDLE = ("LM", "RM")
+PAPER_CONDITIONS: dict[str, Condition] = {
+    "slope_10": Condition(slope_deg=10),
+    "slope_15": Condition(slope_deg=15),
+    "slope_25": Condition(slope_deg=25),
+    "rf2_frozen": Condition(frozen=_RF2),
+    "slope_10_rf2": Condition(slope_deg=10, frozen=_RF2),
+    "thin_mat": Condition("thin_mat"),
+    "thick_sponge": Condition("thick_sponge"),
+    "rough_paver": Condition("rough_paver"),
+    "inclined_paver": Condition("inclined_paver"),
+    "gravel": Condition("gravel"),
+}
+"""Every condition the paper's physical robot met beside the flat floor, by
+key (Srisuchinnawong & Manoonpong, IJRR 2025, Results): the slopes, the RF2
+dysfunction alone and on 10°, and the five terrains. The calibration
+(``benchmarks/conditions.py``) and the simulator's speed
+(``benchmarks/sim_speed.py``) are measured on these."""
 _DIRECTIONS = ("forward", "backward", "forward", "left", "right", "backward", "forward")
 PRESETS: dict[str, Schedule] = {
     "flat": Schedule.constant(Condition(), 200),
