@@ -71,3 +71,24 @@ def test_a_stopped_comparison_resumes_and_new_settings_rerun(tmp_path, monkeypat
     assert trained()[6:] == [(0, 4.0)]
     other_robot = run_comparison(("constant",), 1, 3, 1, out, env_id="gollum/Ant-v0")
     assert other_robot["env_id"] == "gollum/Ant-v0" and trained()[7:] == [(0, 3.0)]
+
+
+def test_a_run_recorded_without_power_is_run_again(tmp_path, monkeypatch):
+    log = tmp_path / "trained.txt"
+
+    def train(seed, episodes, save, settings, env_id):
+        with log.open("a") as f:
+            f.write(f"{seed}\n")
+        return Episodes([3.0 + seed] * episodes, [2.0] * episodes)
+
+    toy = Method("constant", "Constant", "c.txt", train, None, {"speed": (3.0,)}, "—", 0.01)
+    monkeypatch.setitem(METHODS, "constant", toy)
+    out = tmp_path / "compare.json"
+    run_comparison(("constant",), 2, 3, 1, out)
+    old = json.loads(out.read_text())
+    del old["power_curves"]["constant"]["1"]  # seed 1 as written before power was recorded
+    out.write_text(json.dumps(old))
+    result = run_comparison(("constant",), 2, 3, 1, out)
+    assert log.read_text().split() == ["0", "1", "1"], "only the run without power again"
+    assert result["power_w"]["constant"] == pytest.approx(2.0)
+    assert json.loads(out.read_text())["power_curves"]["constant"]["1"] == [2.0] * 3

@@ -118,7 +118,9 @@ def run_comparison(
     :mod:`gollum.experiments.tuning`) are recorded in ``out``. A stopped
     comparison resumes: the seeds ``out`` already holds for the same robot,
     budget and settings are kept and not run again (``rerun`` runs them
-    anew), and so are other methods' seeds.
+    anew), and so are other methods' seeds; a kept run recorded without its
+    power curve (written before power was recorded) is run again, and kept
+    in ``out`` until its new run replaces it.
     ``backend``/``address``: the local pool or Ray (:mod:`gollum.experiments.backends`).
     """
     settings = settings or {}
@@ -132,18 +134,23 @@ def run_comparison(
             runs[m] = {}
     settings = {**kept, **settings}
     slowest_first = sorted(methods, key=lambda m: -list(METHODS).index(m))
+    todo = {
+        m: [s for s in seed_list if s not in runs[m] or not runs[m][s].power_w] for m in methods
+    }
     jobs: list[Job] = [
         (m, s, episodes, controller_dir(root, m, s), settings.get(m, {}), env_id)
         for m in slowest_first
-        for s in seed_list
-        if s not in runs[m]
+        for s in todo[m]
     ]
-    kept_runs = sum(s in runs[m] for m in methods for s in seed_list)
+    kept_runs = sum(len(seed_list) - len(todo[m]) for m in methods)
+    without_power = sum(s in runs[m] for m in methods for s in todo[m])
     if kept_runs:
         print(
             f"kept {kept_runs} finished run(s) from {out} (--rerun runs them again)",
             file=sys.stderr,
         )
+    if without_power:
+        print(f"running again {without_power} run(s) recorded without power", file=sys.stderr)
     mass = getattr(make_env(env_id).unwrapped, "mass", None)  # None: no cost of transport
     result: dict[str, Any] = {}
     announce([j[0] for j in jobs], episodes, workers)
