@@ -2,11 +2,13 @@
 
 import csv
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
 
 from gollum.envs.conditions import Condition, Schedule
+from gollum.learning.config import LearnerConfig
 from gollum.learning.loop import (
     RunConfig,
     advance,
@@ -73,6 +75,22 @@ def test_resume_gives_identical_records(tmp_path):
     assert (tmp_path / "whole" / evaluation).read_text() == (
         tmp_path / "split" / evaluation
     ).read_text()
+
+
+def test_a_gait_encoded_run_walks_its_tripods_and_resumes_identically(tmp_path):
+    """encoding="gait" on MORF reads the env's tripods; a resumed run repeats
+    the whole one bit for bit."""
+    config = replace(SHORT, learner=LearnerConfig(encoding="gait"))
+    learn(config, tmp_path / "whole", progress=False)
+    run = start(config, tmp_path / "split")
+    advance(run, until=4, progress=False)
+    rings = run.learner.theta_M.reshape(-1, 4, 18)  # each ring's 4 neurons × 18 joints
+    np.testing.assert_array_equal(rings[..., 0], rings[..., 12])  # LF_TC = RM_TC (a tripod)
+    late = np.roll(rings[..., 0], 2, axis=1)  # LM_TC: half a cycle later
+    np.testing.assert_array_equal(rings[..., 3], late)
+    run.close()
+    resume(tmp_path / "split", progress=False)
+    assert rows(tmp_path / "whole") == rows(tmp_path / "split")
 
 
 def test_checkpoint_is_atomic_and_errors_are_clear(tmp_path):

@@ -198,3 +198,64 @@ def test_tau_fixed_by_default_draws_nothing_and_changes_nothing():
     learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=1)
     run_episodes(learner, np.array([LEVEL]), 5, np.random.default_rng(0))
     np.testing.assert_array_equal(net.taus, [0.18, 0.18])
+
+
+QUADRUPED = OutputSpec(
+    names=tuple(f"{leg}_{joint}" for leg in ("LF", "LH", "RF", "RH") for joint in ("hip", "knee")),
+    gains=np.ones(8),
+    offsets=np.linspace(-0.2, 0.2, 8),  # a posture that differs per leg
+    lower=np.full(8, -1.5),
+    upper=np.full(8, 1.5),
+)
+TROT = (("LF", "RH"), ("LH", "RF"))
+
+
+def test_gait_encoding_learns_one_trajectory_per_joint_type_half_a_cycle_apart():
+    """encoding="gait": explored and learned W_M keep one column per joint
+    type and ring, the other leg group's rolled by half the ring; the legs
+    of a group then move their joints of a type identically, step by step;
+    the weights still learn, and a second, inactive skill keeps its own."""
+    net = GollumNetwork(1, QUADRUPED)
+    net.grow(0)
+    cfg = LearnerConfig(neurogenesis=False, encoding="gait")
+    learner = GollumLearner(net, cfg, seed=0, gait=TROT)
+    net.reset(np.array([0.0]))
+    col = {name: i for i, name in enumerate(QUADRUPED.names)}
+    rng, skill_1 = np.random.default_rng(0), learner.theta_M[4:].copy()
+
+    def tied(w):  # both rings: LF = RH, LH = RF = LF rolled by two neurons
+        rings = w.reshape(2, 4, 8)
+        for joint in ("hip", "knee"):
+            lf, rh = rings[:, :, col[f"LF_{joint}"]], rings[:, :, col[f"RH_{joint}"]]
+            late = rings[:, :, [col[f"LH_{joint}"], col[f"RF_{joint}"]]]
+            np.testing.assert_array_equal(lf, rh)
+            np.testing.assert_array_equal(late, np.roll(lf, 2, axis=1)[:, :, None].repeat(2, 2))
+
+    for _ in range(6):
+        learner.begin_episode(np.array([0.0]))
+        tied(net.params.W_M)  # the explored θ'
+        for _ in range(cfg.steps_per_episode):
+            learner.act(np.array([0.0]))
+            m = net.signals["M"]
+            assert m[col["LF_hip"]] == m[col["RH_hip"]] and m[col["LH_knee"]] == m[col["RF_knee"]]
+            learner.reward(float(rng.normal()))
+        learner.end_episode()
+        tied(learner.theta_M)
+    assert np.abs(learner.theta_M[:4]).max() > 0, "the active skill learns"
+    np.testing.assert_array_equal(learner.theta_M[4:], skill_1)
+
+
+def test_gait_encoding_without_a_gait_is_the_joint_encoding_and_names_are_checked():
+    """A body without leg groups keeps one column per joint (as the
+    CPG-RBF's direct encoding): the same run as encoding="joint"."""
+    runs = []
+    for encoding in ("joint", "gait"):
+        net = GollumNetwork(1, QUADRUPED)
+        learner = GollumLearner(net, LearnerConfig(encoding=encoding), seed=0)
+        net.reset(np.array([0.0]))
+        run_episodes(learner, np.array([0.0]), 3, np.random.default_rng(0))
+        runs.append(learner.theta_M)
+    np.testing.assert_array_equal(*runs)
+    assert np.abs(runs[0]).max() > 0
+    with pytest.raises(ValueError, match="encoding must be 'joint' or 'gait'"):
+        LearnerConfig(encoding="tripod")

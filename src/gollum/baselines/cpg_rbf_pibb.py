@@ -35,7 +35,7 @@ import numpy as np
 
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.learning.evaluate import EVALUATION_STEPS, Evaluation, Evaluations, segment_ends
-from gollum.network.output import OutputSpec
+from gollum.network.output import Gait, OutputSpec, gait_encoding
 from gollum.rewards import reward, total_power
 from gollum.runs import RECORDS, append_record
 
@@ -83,7 +83,7 @@ class CpgRbf:
     spec: OutputSpec
     period: int = 30
     weights: np.ndarray | None = None
-    gait: tuple[tuple[str, ...], tuple[str, ...]] | None = None
+    gait: Gait | None = None
 
     def __post_init__(self) -> None:
         self.phi = 2 * np.pi / self.period
@@ -91,7 +91,7 @@ class CpgRbf:
         cycle = limit_cycle(self.phi)
         idx = np.linspace(0, len(cycle), N_KERNELS, endpoint=False).astype(int)
         self.centres = cycle[idx]
-        self.types, self.delayed = encoding(self.spec, self.gait)
+        self.types, self.delayed = gait_encoding(self.spec, self.gait)
         self.offsets, self.lower, self.upper = self.spec.offsets, self.spec.lower, self.spec.upper
         if self.weights is None:
             self.weights = initial_weights(self.spec, self.gait)
@@ -168,27 +168,10 @@ class PIBB:
         return p
 
 
-Gait = tuple[tuple[str, ...], tuple[str, ...]]
-
-
-def encoding(spec: OutputSpec, gait: Gait | None) -> tuple[np.ndarray, np.ndarray]:
-    """(row of W per joint, whether it takes the delayed kernels): the
-    joint's type (``LEG_TYPE`` names, types in order of first appearance) and
-    its leg's group under ``gait``; each joint its own row without one."""
-    if gait is None:
-        return np.arange(spec.n_joints), np.zeros(spec.n_joints, dtype=bool)
-    legs, types = zip(*(name.split("_", 1) for name in spec.names), strict=True)
-    unknown = set(legs) - set(gait[0] + gait[1])
-    if unknown:
-        raise ValueError(f"the gait's groups {gait} leave out the legs {sorted(unknown)}")
-    order = list(dict.fromkeys(types))
-    return np.array([order.index(t) for t in types]), np.array([leg in gait[1] for leg in legs])
-
-
 def initial_weights(spec: OutputSpec, gait: Gait | None = None) -> np.ndarray:
     """Zero offsets from the standing posture (the posture is in ``offsets``):
     one row of 20 per joint type (indirect encoding) or per joint (direct)."""
-    return np.zeros((int(encoding(spec, gait)[0].max()) + 1, N_KERNELS))
+    return np.zeros((int(gait_encoding(spec, gait)[0].max()) + 1, N_KERNELS))
 
 
 def for_body(body: Any, period: int, weights: np.ndarray | None = None) -> CpgRbf:  # noqa: ANN401

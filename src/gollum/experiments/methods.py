@@ -156,9 +156,10 @@ GOLLUM = Method(
     _train_gollum,
     _rollout_gollum,
     # LearnerConfig: its walking frequency fixed (the paper's τ 0.18) or
-    # learned (σ_τ 0.06, docs/learning.md), and its step scale, this
-    # project's default and twice it
-    {"tau_sigma": (0.0, 0.06), "step_scale": (6e-5, 1.2e-4)},
+    # learned (σ_τ 0.06, docs/learning.md), and its motor encoding, the
+    # paper's one column per joint or the gait encoding (the CPG-RBF's
+    # tripods, gollum.learning.encoding)
+    {"tau_sigma": (0.0, 0.06), "encoding": ("joint", "gait")},
     "≈ 10",
     0.1,
 )

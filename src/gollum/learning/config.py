@@ -83,6 +83,12 @@ class LearnerConfig:
             swinging ±0.5 rad peaks at 2π·0.5·1.5 ≈ 4.7 rad/s, the XM430's
             no-load speed of 4.8 rad/s (ROBOTIS e-Manual, XM430-W350):
             faster than that its servos do not follow).
+        encoding: ``joint`` (the paper: one W_M column per joint, learned
+            entry by entry) or ``gait`` (beyond the paper: the joints of a
+            type share one column per ring, the second leg group of the
+            robot's ``gait`` half a cycle late, as the CPG-RBF's indirect
+            encoding; one column per joint on a robot without a ``gait``;
+            :mod:`gollum.learning.encoding`).
     """
 
     steps_per_episode: int = 30
@@ -123,6 +129,7 @@ class LearnerConfig:
     tau_lr: float = 0.1
     tau_min: float = 0.08
     tau_max: float = 0.5
+    encoding: str = "joint"
 
     def __post_init__(self) -> None:
         positive = (
@@ -166,6 +173,10 @@ class LearnerConfig:
             raise ValueError(
                 "LearnerConfig.transfer must be 'previous', 'first' or 'helpful', "
                 f"got {self.transfer!r}"
+            )
+        if self.encoding not in ("joint", "gait"):
+            raise ValueError(
+                f"LearnerConfig.encoding must be 'joint' or 'gait', got {self.encoding!r}"
             )
         if not 0 <= self.negative_advantage_scale <= 1:
             raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")

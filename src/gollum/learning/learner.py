@@ -38,6 +38,7 @@ import numpy as np
 from gollum.learning import critics
 from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution, supplementary_contribution
+from gollum.learning.encoding import GaitEncoding
 from gollum.learning.health import RingHealth
 from gollum.learning.neurogenesis import BLANK, Decision, decide
 from gollum.learning.pgpe import PGPE, Sample
@@ -45,6 +46,7 @@ from gollum.learning.replay import Episode, Replay
 from gollum.network import gradients
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
+from gollum.network.output import Gait
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
 from gollum.rewards import complete_steps, returns, reward_spec
 
@@ -57,6 +59,8 @@ class GollumLearner:
         config: every constant of the learner.
         seed: seed of the exploration noise.
         observation_names: names of FB, for the records.
+        gait: the robot's two leg groups in anti-phase (the env's
+            ``gait``), read by ``config.encoding = "gait"``.
     """
 
     def __init__(
@@ -65,9 +69,11 @@ class GollumLearner:
         config: LearnerConfig | None = None,
         seed: int = 0,
         observation_names: tuple[str, ...] | None = None,
+        gait: Gait | None = None,
     ) -> None:
         self.net = network
         self.config = c = config or LearnerConfig()
+        self.encoding = GaitEncoding(network.output, gait) if c.encoding == "gait" else None
         self.rng = np.random.default_rng(seed)
         self.observation_names = observation_names or tuple(
             f"fb{i}" for i in range(network.n_feedback)
@@ -78,6 +84,8 @@ class GollumLearner:
             for x in ("actual", "predicted", "upper", "lower")
         ]
         n, na = network.n_neurons, network.output.n_joints
+        if self.encoding:
+            network.params.W_M[:] = self.encoding.tie(network.params.W_M)
         self.theta_M = network.params.W_M.copy()
         self.theta_PM = network.params.W_PM.copy()
         self.sigma_M = np.full((n, na), c.primary_sigma)
@@ -135,6 +143,8 @@ class GollumLearner:
             self._eps_tau = (tau - self.theta_tau)[:, 0]
             self.net.set_taus(tau[:, 0])
         eps_m = self.primary.explore(self.sigma_M, self.rng)
+        if self.encoding:
+            eps_m = self.encoding.draw(eps_m)
         eps_pm = self.supplementary.explore(self.sigma_PM, self.rng) * self._cross()
         if not self.config.supplementary:
             eps_pm[:] = 0.0
@@ -295,6 +305,8 @@ class GollumLearner:
         self.theta_M, self.sigma_M = self.primary.update(
             self.theta_M, self.sigma_M, primary, mask_m
         )
+        if self.encoding:
+            self.theta_M, self.sigma_M = map(self.encoding.tie, (self.theta_M, self.sigma_M))
         if c.supplementary and self.net.n_subnetworks > 1:
             supp = [
                 Sample(*x.premotor, a, e.eps_PM)

@@ -224,12 +224,19 @@ def _fresh(config: RunConfig, directory: Path, lock: RunLock, network: GollumNet
         )
     else:
         net = copy.deepcopy(network)
-    names = tuple(getattr(env, "observation_structure", {}) or ())
-    learner = GollumLearner(net, config.learner, config.seed, names or None)
+    learner = _learner(env, net, config)
     net.reset(obs)
     (directory / RECORDS).unlink(missing_ok=True)
     (directory / EVALUATION).unlink(missing_ok=True)
     return Run(config, directory, env, learner, obs, lock, Evaluations.empty(config.schedule))
+
+
+def _learner(env: Any, net: GollumNetwork, config: RunConfig) -> GollumLearner:  # noqa: ANN401
+    """The run's learner, with the env's feedback names and leg groups
+    (the env contract's optional ``observation_structure`` and ``gait``)."""
+    names = tuple(getattr(env, "observation_structure", {}) or ())
+    gait = getattr(env, "gait", None)
+    return GollumLearner(net, config.learner, config.seed, names or None, gait)
 
 
 def _output_spec(env: Any, env_id: str) -> Any:  # noqa: ANN401
@@ -382,8 +389,7 @@ def _restore(directory: Path, lock: RunLock) -> Run:
         arrays = {k[4:]: v for k, v in a.items() if k.startswith("env/") and k != "env/meta"}
         env.set_state_from({**arrays, **meta})
         net = network_from_arrays({k[4:]: v for k, v in a.items() if k.startswith("net/")})
-        names = tuple(getattr(env, "observation_structure", {}) or ())
-        learner = GollumLearner(net, config.learner, config.seed, names or None)
+        learner = _learner(env, net, config)
         learner.load_state_arrays({k[8:]: v for k, v in a.items() if k.startswith("learner/")})
         obs = np.array(a["obs"], dtype=float)
     except Exception as e:  # noqa: BLE001 - whatever a damaged state breaks, say so once

@@ -95,3 +95,25 @@ class OutputSpec:
 
     def __hash__(self) -> int:
         return hash(self.names)
+
+
+Gait = tuple[tuple[str, ...], tuple[str, ...]]
+"""Two groups of legs in anti-phase (the env contract's optional ``gait``:
+MORF's tripods, the amputated MORF's trot)."""
+
+
+def gait_encoding(spec: OutputSpec, gait: Gait | None) -> tuple[np.ndarray, np.ndarray]:
+    """(type per joint, whether it moves half a cycle late): the joint's
+    type (``LEG_TYPE`` names, types in order of first appearance) and
+    whether its leg is in the second group of ``gait``; without a gait each
+    joint is its own type and none is late. The indirect encoding of the
+    CPG-RBF (Thor & Manoonpong: one trajectory per joint type, the second
+    group half a cycle behind) and GOLLUM's ``encoding="gait"``."""
+    if gait is None:
+        return np.arange(spec.n_joints), np.zeros(spec.n_joints, dtype=bool)
+    legs, types = zip(*(name.split("_", 1) for name in spec.names), strict=True)
+    unknown = set(legs) - set(gait[0] + gait[1])
+    if unknown:
+        raise ValueError(f"the gait's groups {gait} leave out the legs {sorted(unknown)}")
+    order = list(dict.fromkeys(types))
+    return np.array([order.index(t) for t in types]), np.array([leg in gait[1] for leg in legs])
