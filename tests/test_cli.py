@@ -366,7 +366,8 @@ def test_results_refresh_only_the_benchmark_sections(tmp_path):
     bench = tmp_path / "benchmarks"
     bench.mkdir()
     repo = Path(__file__).parents[1] / "benchmarks" / "results"
-    (bench / "compare_flat.json").write_text((repo / "compare_flat.json").read_text())
+    for name in ("compare_flat.json", "compare_flat_tuned.json"):  # numbers and names as settings
+        (bench / name).write_text((repo / name).read_text())
     out = tmp_path / "results.md"
     kept = "# Results\n\n| claim | paper | measured | p |\n| flat | ≈ 10 | 17.5 | |\n"
     pointer = "\nWhere this falls short of the paper, and why: [analysis](results_analysis.md).\n"
@@ -376,6 +377,7 @@ def test_results_refresh_only_the_benchmark_sections(tmp_path):
     text = out.read_text()
     assert text.startswith(kept) and "stale" not in text
     assert "| method | settings | seeds | episode 100 | episode 200 | p (200) | power (W)" in text
+    assert "| gollum | tau_sigma 0.06, encoding gait |" in text
     assert text.endswith(pointer)
     (tmp_path / "empty.md").write_text("# nothing here\n")
     assert main([*args[:1], "--out", str(tmp_path / "empty.md"), *args[3:]]) == 2

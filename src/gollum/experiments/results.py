@@ -195,6 +195,13 @@ def _section(path: Path, out: list[str], title: str, intro: str, columns: list[s
     return json.loads(path.read_text())
 
 
+def _settings(settings: dict[str, Any]) -> str:
+    """A method's settings as table text (numbers in short form)."""
+    return ", ".join(
+        f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in settings.items()
+    )
+
+
 def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
     """A baseline comparison of ``benchmarks/compare_flat.py``, if it ran."""
     d = _section(
@@ -226,7 +233,7 @@ def _comparison(path: Path, out: list[str], title: str, command: str) -> None:
         ]
         p = d["p_vs_gollum"].get(m, {}).get("200")
         n = len(d.get("seeds_per_method", {}).get(m, [])) or d["seeds"]
-        chosen = ", ".join(f"{k} {v:g}" for k, v in d.get("settings", {}).get(m, {}).items())
+        chosen = _settings(d.get("settings", {}).get(m, {}))
         power, cot = d.get("power_w", {}).get(m), d.get("cot", {}).get(m)
         out.append(
             f"| {m} | {chosen or 'default'} | {n} | {cells[0]} | {cells[1]} | "
@@ -258,7 +265,7 @@ def _tuning(path: Path, out: list[str]) -> None:
             score = "not run" if t.get("score") is None else f"{t['score']:.2f}"
             if t.get("score") is not None and not t.get("complete"):
                 score += " (partial)"
-            cells = ", ".join(f"{k} {v:g}" for k, v in t["settings"].items())
+            cells = _settings(t["settings"])
             best = t["settings"] == entry.get("chosen")
             mark = ("✓" if entry.get("complete") else "best so far") if best else ""
             power = "—" if t.get("power_w") is None else f"{t['power_w']:.1f}"

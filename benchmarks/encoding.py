@@ -1,0 +1,82 @@
+"""GOLLUM's motor encoding: one W_M column per joint (the paper) or per joint type (gait).
+
+Flat floor, speed reward, published settings otherwise, 200 episodes, seeds
+0…n−1, under both servo profiles, with τ fixed (the paper's 0.18) and
+learned (σ_τ 0.06). ``encoding="gait"`` (:mod:`gollum.learning.encoding`)
+shares each joint type's column between the legs of a tripod, the other
+tripod half a cycle late, as the CPG-RBF's indirect encoding: 12 weights
+per ring instead of 72. Reports speed at episodes 100 and 200 (mean of the
+10 episodes before the mark; mean [min, max] over seeds) and power at 200.
+Writes JSON with ``speed_cm_s`` (run → episode → {mean, min, max}),
+``power_w`` (run → W), ``per_seed_200`` (run → list), ``seeds``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+
+from gollum.atomic import write_json
+from gollum.experiments.backends import add_arguments, start_all
+from gollum.experiments.compare import train
+from gollum.experiments.summary import spread
+
+PROFILES = {"datasheet": "gollum/MORF-v0", "paper-sim": "gollum/MORF-papersim-v0"}
+VARIANTS = {
+    "joint, fixed τ": {},
+    "gait, fixed τ": {"encoding": "gait"},
+    "joint, learned τ": {"tau_sigma": 0.06},
+    "gait, learned τ": {"encoding": "gait", "tau_sigma": 0.06},
+}
+MARKS = (100, 200)
+WINDOW = 10
+
+
+def one(args: tuple[str, str, int, int]) -> tuple[list[float], list[float]]:
+    """Per-episode speeds and powers of one (profile, variant, seed)."""
+    profile, variant, seed, episodes = args
+    run = train("gollum", seed, episodes, settings=VARIANTS[variant], env_id=PROFILES[profile])
+    return run.speed_cm_s, run.power_w
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", type=Path, help="write results here")
+    parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument("--episodes", type=int, default=200)
+    add_arguments(parser)
+    args = parser.parse_args()
+    runs = [f"{p}: {v}" for p in PROFILES for v in VARIANTS]
+    jobs = [(*r.split(": "), s, args.episodes) for r in runs for s in range(args.seeds)]
+    done = start_all(one, jobs, args.workers, args.backend, args.address).get()
+    speed, power, last = {}, {}, {}
+    for i, r in enumerate(runs):
+        rows = done[i * args.seeds : (i + 1) * args.seeds]
+        s, p = np.array([d[0] for d in rows]), np.array([d[1] for d in rows])
+        speed[r] = {
+            str(m): spread(s[:, m - WINDOW : m].mean(axis=1), 2)
+            for m in MARKS
+            if m <= args.episodes
+        }
+        power[r] = round(float(p[:, -WINDOW:].mean()), 1)
+        last[r] = [round(float(x), 2) for x in s[:, -WINDOW:].mean(axis=1)]
+    print(f"{'run':30s} " + " ".join(f"{'ep ' + m:>20s}" for m in speed[runs[0]]) + "  power")
+    for r in runs:
+        cells = [f"{v['mean']:6.2f} [{v['min']:.1f}, {v['max']:.1f}]" for v in speed[r].values()]
+        print(f"{r:30s} " + " ".join(f"{c:>20s}" for c in cells) + f"  {power[r]:5.1f} W")
+    if args.json:
+        result = {
+            "speed_cm_s": speed,
+            "power_w": power,
+            "per_seed_200": last,
+            "seeds": args.seeds,
+            "episodes": args.episodes,
+            "window": WINDOW,
+        }
+        write_json(args.json, result)
+
+
+if __name__ == "__main__":
+    main()
