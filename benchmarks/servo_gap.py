@@ -23,8 +23,11 @@ least squares; rows ``gollum fitted to cpg-rbf <profile>``): can the
 network express that gait, whatever its learner finds?
 
 ``--taus`` also trains GOLLUM under paper-sim with the ring fixed at each τ
-(a slower cycle gives the swing more time; rows ``gollum paper-sim <τ>``).
-JSON: ``runs`` (method, profile [, τ] → ``trained``: the speed of the last
+(a slower cycle gives the swing more time; rows ``gollum paper-sim τ <τ>``),
+and GOLLUM is trained under paper-sim with the gait encoding too (the
+CPG-RBF's tripod sharing of the motor weights, ``encoding="gait"``; row
+``gollum paper-sim gait encoding``).
+JSON: ``runs`` (method, profile [, variant] → ``trained``: the speed of the last
 10 training episodes {mean, min, max} over seeds; ``walks``: servo →
 {speed_cm_s, power_w, reach_tc}; ``fastest_target_rad_s``;
 ``short_phase_tc``; means over seeds), ``servos``, ``seeds``, ``episodes``.
@@ -85,8 +88,9 @@ METHODS = ("gollum", "cpg-rbf")
 STEPS, SETTLE = 200, 50
 WINDOW = 10
 TC = np.array([j.endswith("_TC") for j in K.JOINTS])
-Job = tuple[str, str, int, int, "float | None"]
-"""(method, training profile, seed, episodes, GOLLUM's fixed τ or None)."""
+Job = tuple[str, str, int, int, str, dict[str, Any]]
+"""(method, training profile, seed, episodes, the variant's name ('' for
+the published settings) and its settings)."""
 
 
 Step = Callable[[np.ndarray], np.ndarray]
@@ -161,12 +165,11 @@ def row(make: Callable[[MorfEnv], Step], profile: str) -> tuple[dict[str, Any], 
 def one(job: Job) -> list[dict[str, Any]]:
     """Train (method, profile, seed), then walk it under every servo; a
     CPG-RBF's gait also fitted into a GOLLUM ring and walked."""
-    name, profile, seed, episodes, tau = job
-    settings = {} if tau is None else {"network": NetworkConfig(tau=tau)}
+    name, profile, seed, episodes, variant, settings = job
     with tempfile.TemporaryDirectory() as tmp:
         run = train(name, seed, episodes, Path(tmp), settings, PROFILES[profile])
         figures, targets = row(policy(name, Path(tmp)), profile)
-    key = f"{name} {profile}" + (f" {tau}" if tau is not None else "")
+    key = f"{name} {profile}" + (f" {variant}" if variant else "")
     out = [{"row": key, "job": job, "trained": float(np.mean(run.speed_cm_s[-WINDOW:])), **figures}]
     if name == "cpg-rbf":
         try:
@@ -179,9 +182,9 @@ def one(job: Job) -> list[dict[str, Any]]:
 
 
 def _label(done: list[dict[str, Any]]) -> str:
-    name, profile, seed, _, tau = done[0]["job"]
-    ring = f", τ {tau}" if tau is not None else ""
-    return f"done: {name} under {profile}{ring}, seed {seed}: {done[0]['trained']:.2f} cm/s"
+    name, profile, seed, _, variant, _ = done[0]["job"]
+    label = f", {variant}" if variant else ""
+    return f"done: {name} under {profile}{label}, seed {seed}: {done[0]['trained']:.2f} cm/s"
 
 
 def summarise(done: list[dict[str, Any]]) -> dict[str, Any]:
@@ -239,11 +242,17 @@ def main() -> None:
     args = parser.parse_args()
     if args.episodes < WINDOW:
         parser.error(f"--episodes must be at least {WINDOW}")
-    taus = [float(t) for t in args.taus.split(",") if t]
+    variants: dict[str, dict[str, Any]] = {
+        f"τ {t}": {"network": NetworkConfig(tau=float(t))} for t in args.taus.split(",") if t
+    }
+    variants["gait encoding"] = {"encoding": "gait"}
+    seeds = range(args.seeds)
     jobs: list[Job] = [
-        (m, p, s, args.episodes, None) for m in METHODS for p in PROFILES for s in range(args.seeds)
+        (m, p, s, args.episodes, "", {}) for m in METHODS for p in PROFILES for s in seeds
     ]
-    jobs += [("gollum", "paper-sim", s, args.episodes, t) for t in taus for s in range(args.seeds)]
+    jobs += [
+        ("gollum", "paper-sim", s, args.episodes, v, c) for v, c in variants.items() for s in seeds
+    ]
     finished = unordered(one, jobs, args.workers, args.backend, args.address)
     ordered = sorted(progress(finished, len(jobs), _label), key=lambda d: jobs.index(d[0]["job"]))
     done = [r for rows in ordered for r in rows]
