@@ -74,9 +74,14 @@ def test_a_stopped_comparison_resumes_and_new_settings_rerun(tmp_path, monkeypat
 
 
 def test_a_run_recorded_without_power_is_run_again(tmp_path, monkeypatch):
+    """Kept runs without a power curve (from before power was recorded) run
+    again; each stays in the JSON until replaced, and a rerun stopped
+    halfway keeps the power it already recorded."""
     log = tmp_path / "trained.txt"
 
     def train(seed, episodes, save, settings, env_id):
+        if (tmp_path / "stop").exists() and seed == 1:
+            raise RuntimeError("stopped")  # while seed 1 runs again
         with log.open("a") as f:
             f.write(f"{seed}\n")
         return Episodes([3.0 + seed] * episodes, [2.0] * episodes)
@@ -86,9 +91,15 @@ def test_a_run_recorded_without_power_is_run_again(tmp_path, monkeypatch):
     out = tmp_path / "compare.json"
     run_comparison(("constant",), 2, 3, 1, out)
     old = json.loads(out.read_text())
-    del old["power_curves"]["constant"]["1"]  # seed 1 as written before power was recorded
+    del old["power_curves"]["constant"]  # both seeds as written before power was recorded
     out.write_text(json.dumps(old))
+    (tmp_path / "stop").touch()
+    with pytest.raises(RuntimeError, match="stopped"):
+        run_comparison(("constant",), 2, 3, 1, out)
+    kept = json.loads(out.read_text())
+    assert kept["seeds_per_method"]["constant"] == [0, 1], "seed 1 kept until replaced"
+    assert list(kept["power_curves"]["constant"]) == ["0"] and not kept["power_w"]
+    (tmp_path / "stop").unlink()
     result = run_comparison(("constant",), 2, 3, 1, out)
-    assert log.read_text().split() == ["0", "1", "1"], "only the run without power again"
+    assert log.read_text().split() == ["0", "1", "0", "1"], "seed 0 not a third time"
     assert result["power_w"]["constant"] == pytest.approx(2.0)
-    assert json.loads(out.read_text())["power_curves"]["constant"]["1"] == [2.0] * 3

@@ -210,8 +210,8 @@ def _write(
     result.update(energy(speed, power, float(mass or 0.0), episodes))
     result["seeds_per_method"] = {m: sorted(r) for m, r in runs.items()}
     result["curves"] = {m: {str(s): r[s].speed_cm_s for s in sorted(r)} for m, r in runs.items()}
-    result["power_curves"] = {
-        m: {str(s): r[s].power_w for s in sorted(r)} for m, r in runs.items() if m in power
+    result["power_curves"] = {  # every recorded curve, so a stopped power rerun resumes
+        m: {str(s): r[s].power_w for s in sorted(r) if r[s].power_w} for m, r in runs.items()
     }
     result["settings"] = {m: settings.get(m, {}) for m in runs}
     result["env_id"] = env_id
