@@ -1,12 +1,14 @@
 """GOLLUM's motor encoding: one W_M column per joint (the paper) or per joint type (gait).
 
 Flat floor, speed reward, published settings otherwise, 200 episodes, seeds
-0…n−1, under both servo profiles, with τ fixed (the paper's 0.18) and
-learned (σ_τ 0.06). ``encoding="gait"`` (:mod:`gollum.learning.encoding`)
-shares each joint type's column between the legs of a tripod, the other
-tripod half a cycle late, as the CPG-RBF's indirect encoding: 12 weights
-per ring instead of 72. Reports speed at episodes 100 and 200 (mean of the
-10 episodes before the mark; mean [min, max] over seeds) and power at 200.
+0…n−1, on MORF under both servo profiles and on the amputated MORF (its
+trot), with τ fixed (the paper's 0.18) and learned (σ_τ 0.06).
+``encoding="gait"`` (:mod:`gollum.learning.encoding`) shares each joint
+type's column between the legs of a group of the robot's gait (MORF's
+tripods), the other group half a cycle late, as the CPG-RBF's indirect
+encoding: 12 weights per ring instead of 72 on MORF. Reports speed at
+episodes 100 and 200 (mean of the 10 episodes before the mark; mean [min,
+max] over seeds) and power at 200.
 Writes JSON with ``speed_cm_s`` (run → episode → {mean, min, max}),
 ``power_w`` (run → W), ``per_seed_200`` (run → list), ``seeds``.
 """
@@ -23,7 +25,12 @@ from gollum.experiments.backends import add_arguments, start_all
 from gollum.experiments.compare import train
 from gollum.experiments.summary import spread
 
-PROFILES = {"datasheet": "gollum/MORF-v0", "paper-sim": "gollum/MORF-papersim-v0"}
+ROBOTS = {
+    "datasheet": "gollum/MORF-v0",
+    "paper-sim": "gollum/MORF-papersim-v0",
+    "amputated": "gollum/MORF-amputated-v0",
+}
+"""Run name → env id: MORF with either servo profile, the amputated MORF."""
 VARIANTS = {
     "joint, fixed τ": {},
     "gait, fixed τ": {"encoding": "gait"},
@@ -35,9 +42,9 @@ WINDOW = 10
 
 
 def one(args: tuple[str, str, int, int]) -> tuple[list[float], list[float]]:
-    """Per-episode speeds and powers of one (profile, variant, seed)."""
-    profile, variant, seed, episodes = args
-    run = train("gollum", seed, episodes, settings=VARIANTS[variant], env_id=PROFILES[profile])
+    """Per-episode speeds and powers of one (robot, variant, seed)."""
+    robot, variant, seed, episodes = args
+    run = train("gollum", seed, episodes, settings=VARIANTS[variant], env_id=ROBOTS[robot])
     return run.speed_cm_s, run.power_w
 
 
@@ -48,7 +55,7 @@ def main() -> None:
     parser.add_argument("--episodes", type=int, default=200)
     add_arguments(parser)
     args = parser.parse_args()
-    runs = [f"{p}: {v}" for p in PROFILES for v in VARIANTS]
+    runs = [f"{r}: {v}" for r in ROBOTS for v in VARIANTS]
     jobs = [(*r.split(": "), s, args.episodes) for r in runs for s in range(args.seeds)]
     done = start_all(one, jobs, args.workers, args.backend, args.address).get()
     speed, power, last = {}, {}, {}
