@@ -103,3 +103,51 @@ def test_a_run_recorded_without_power_is_run_again(tmp_path, monkeypatch):
     result = run_comparison(("constant",), 2, 3, 1, out)
     assert log.read_text().split() == ["0", "1", "0", "1"], "seed 0 not a third time"
     assert result["power_w"]["constant"] == pytest.approx(2.0)
+
+
+def _meanwhile(code):
+    """Run ``code`` in another Python process, as a second comparison would."""
+    import subprocess
+    import sys
+
+    subprocess.run([sys.executable, "-c", code], check=True, capture_output=True)
+
+
+def test_comparisons_writing_one_file_at_once_keep_each_others_runs(tmp_path, monkeypatch):
+    out = tmp_path / "compare.json"
+
+    def train(seed, episodes, save, settings, env_id):
+        if seed == 0:  # another process finishes its comparison while this one trains
+            _meanwhile(
+                "from pathlib import Path; from gollum.experiments.compare import run_comparison;"
+                f"run_comparison(('cpg-rbf',), 1, 3, 1, Path({str(out)!r}))"
+            )
+        return Episodes([3.0 + seed] * episodes, [1.0] * episodes)
+
+    toy = Method("constant", "Constant", "c.txt", train, None, {"speed": (3.0,)}, "—", 0.01)
+    monkeypatch.setitem(METHODS, "constant", toy)
+    result = run_comparison(("constant",), 2, 3, 1, out)
+    assert result["seeds_per_method"] == {"cpg-rbf": [0], "constant": [0, 1]}
+    assert json.loads(out.read_text())["seeds_per_method"] == result["seeds_per_method"]
+
+
+def test_searches_writing_one_file_at_once_keep_each_others_trials(tmp_path, monkeypatch):
+    from gollum.experiments.tuning import tune
+
+    out = tmp_path / "tune.json"
+
+    def train(seed, episodes, save, settings, env_id):
+        if settings["speed"] == 3.0:
+            _meanwhile(
+                "from pathlib import Path; from gollum.experiments.tuning import tune;"
+                f"tune(('cpg-rbf',), (100,), 3, 1, Path({str(out)!r}))"
+            )
+        return Episodes([settings["speed"]] * episodes, [1.0] * episodes)
+
+    toy = Method("constant", "Constant", "c.txt", train, None, {"speed": (3.0, 4.0)}, "—", 0.01)
+    monkeypatch.setitem(METHODS, "constant", toy)
+    result = tune(("constant",), (100,), 3, 1, out)
+    on_disk = json.loads(out.read_text())["methods"]
+    assert set(result["methods"]) == set(on_disk) == {"constant", "cpg-rbf"}
+    assert len(on_disk["cpg-rbf"]["trials"]) == 4 and on_disk["cpg-rbf"]["complete"]
+    assert on_disk["constant"]["chosen"] == {"speed": 4.0}

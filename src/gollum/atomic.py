@@ -1,16 +1,22 @@
 """Safe files: atomic writes (temporary file in the same folder, fsync,
-rename) and ``.npz`` reads that fail with one clear error.
+rename), a lock for files that several processes update, and ``.npz``
+reads that fail with one clear error.
 
 A crash at any moment leaves either the old file or the new one, never half
 of one (network files, run checkpoints, records and configs rely on it).
+Processes that update one file (two comparisons of different methods
+writing one JSON) read and write it inside :func:`locked`, so neither
+loses what the other wrote.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
 
@@ -31,6 +37,19 @@ def _replace(path: Path, mode: str, write: Callable[[IO[Any]], object]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+@contextlib.contextmanager
+def locked(path: Path) -> Iterator[None]:
+    """Hold the exclusive lock of ``path`` (``flock`` on ``.<name>.lock``
+    beside it; other processes wait) while the block reads and rewrites it."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with (path.parent / f".{path.name}.lock").open("a") as f:
+        fcntl.flock(f, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(f, fcntl.LOCK_UN)
 
 
 def write_npz(path: Path, arrays: dict[str, Any], compressed: bool = False) -> Path:

@@ -24,7 +24,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
-from gollum.atomic import write_json
+from gollum.atomic import locked, write_json
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.experiments.backends import unordered
 from gollum.experiments.methods import METHODS, Episodes, method
@@ -120,7 +120,10 @@ def run_comparison(
     budget and settings are kept and not run again (``rerun`` runs them
     anew), and so are other methods' seeds; a kept run recorded without its
     power curve (written before power was recorded) is run again, and kept
-    in ``out`` until its new run replaces it.
+    in ``out`` until its new run replaces it. Several comparisons may write
+    one ``out`` at once (other methods, or other seeds of one method at the
+    same settings): each finished run is merged into the file as it is then,
+    under its lock (:func:`gollum.atomic.locked`).
     ``backend``/``address``: the local pool or Ray (:mod:`gollum.experiments.backends`).
     """
     settings = settings or {}
@@ -129,9 +132,9 @@ def run_comparison(
     seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
     root = controllers or out.with_name(out.stem + "_controllers")
     runs, kept = _previous(out, episodes, env_id)
-    for m in methods:
-        if rerun or kept.get(m, {}) != settings.get(m, {}):
-            runs[m] = {}
+    anew = {m for m in methods if rerun or kept.get(m, {}) != settings.get(m, {})}
+    for m in anew:
+        runs[m] = {}
     settings = {**kept, **settings}
     slowest_first = sorted(methods, key=lambda m: -list(METHODS).index(m))
     todo = {
@@ -152,6 +155,7 @@ def run_comparison(
     if without_power:
         print(f"running again {without_power} run(s) recorded without power", file=sys.stderr)
     mass = getattr(make_env(env_id).unwrapped, "mass", None)  # None: no cost of transport
+    fresh: Runs = {m: {} for m in methods}
     result: dict[str, Any] = {}
     announce([j[0] for j in jobs], episodes, workers)
     done = unordered(run_job, jobs, workers, backend, address)
@@ -160,9 +164,33 @@ def run_comparison(
         len(jobs),
         lambda r: f"done: {r[0]} seed {r[1]}: {np.mean(r[2].speed_cm_s[-WINDOW:]):.2f} cm/s",
     ):
-        runs[m][s] = e
-        result = _write(runs, episodes, out, settings, mass, env_id)  # survives a stop
-    return result or _write(runs, episodes, out, settings, mass, env_id)
+        fresh[m][s] = e
+        result = _update(out, fresh, anew, settings, episodes, mass, env_id)  # survives a stop
+        anew = set()  # the first write replaced their old rows
+    return result or _update(out, fresh, anew, settings, episodes, mass, env_id)
+
+
+def _update(
+    out: Path,
+    fresh: Runs,
+    anew: set[str],
+    settings: dict[str, dict[str, Any]],
+    episodes: int,
+    mass: float | None,
+    env_id: str,
+) -> dict[str, Any]:
+    """Merge this comparison's ``fresh`` runs into ``out`` as it is now
+    (what other processes wrote since is kept; the rows of the methods in
+    ``anew``, started again or at other settings, are replaced), under the
+    file's lock; write it and return its summary."""
+    with locked(out):
+        runs, kept = _previous(out, episodes, env_id)
+        for m in anew:
+            runs[m] = {}
+        for m, per_seed in fresh.items():
+            runs[m].update(per_seed)
+        mine = {m: settings.get(m, {}) for m in fresh}
+        return _write(runs, episodes, out, {**kept, **mine}, mass, env_id)
 
 
 Runs = dict[str, dict[int, Episodes]]

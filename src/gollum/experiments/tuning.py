@@ -12,7 +12,9 @@ mean power of those episodes (W), shown beside the score. ``env_id`` picks
 the robot and with it the servo profile (``gollum/MORF-papersim-v0``).
 
 Every finished (method, trial, seed) is written at once and skipped when the
-same command runs again, so a stopped search resumes where it was. On
+same command runs again, so a stopped search resumes where it was; searches
+run at once on one file (other methods, other seeds) merge their runs into
+it under its lock (:func:`gollum.atomic.locked`). On
 ``backend="ray"`` the grid runs on Ray Tune (:func:`on_ray_tune`).
 """
 
@@ -26,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.atomic import write_json
+from gollum.atomic import locked, write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import connect, unordered
 from gollum.experiments.compare import WINDOW, Job, announce, progress, run_job
@@ -92,7 +94,9 @@ def tune(
         trial["last_speeds"][str(s)] = float(np.mean(e.speed_cm_s[-WINDOW:]))
         power = float(np.mean(e.power_w[-WINDOW:]))
         trial.setdefault("last_power_w", {})[str(s)] = power if np.isfinite(power) else None
-        _save(result, seeds, out)
+        with locked(out):  # another search may have written the file since
+            _merge(result, _load(out, episodes, env_id))
+            _save(result, seeds, out)
 
     if backend == "ray" and jobs:
         on_ray_tune(jobs, workers, address, take)
@@ -106,8 +110,24 @@ def tune(
             ),
         ):
             take(done)
-    _save(result, seeds, out)
+    with locked(out):
+        _merge(result, _load(out, episodes, env_id))
+        _save(result, seeds, out)
     return result
+
+
+def _merge(result: dict[str, Any], disk: dict[str, Any]) -> None:
+    """Add to ``result`` what ``disk`` (the file as it is now) holds and it
+    lacks: other methods, and the seeds other searches ran of its trials."""
+    for m, entry in disk["methods"].items():
+        if m not in result["methods"]:
+            result["methods"][m] = entry
+            continue
+        others = {json.dumps(t["settings"], sort_keys=True): t for t in entry["trials"]}
+        for t in result["methods"][m]["trials"]:
+            other = others.get(json.dumps(t["settings"], sort_keys=True), {})
+            for key in ("last_speeds", "last_power_w"):
+                t[key] = {**other.get(key, {}), **t.get(key, {})}
 
 
 def on_ray_tune(
