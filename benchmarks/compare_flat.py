@@ -4,7 +4,7 @@ Writes ``benchmarks/results/compare_flat.json`` (keys ``speed_cm_s``: method
 → episode → {mean, min, max}; ``power_w`` and ``cot``: method → value at the
 last mark; ``seeds``; ``p_vs_gollum``) and a PNG beside it. ``--env
 gollum/MORF-papersim-v0`` runs under the authors' servo profile.
-DroQ at 20 updates per step costs ≈ 15–18 CPU minutes per seed. Every
+DroQ at 20 updates per step costs ≈ 17–75 CPU minutes per seed. Every
 trained controller is kept in ``<json stem>_controllers/`` (for ``gollum
 interpret --compare --controllers``); ``--settings`` runs each method with
 the settings ``benchmarks/tune_flat.py`` chose. A stopped run resumes: the
@@ -14,24 +14,19 @@ runs them again).
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from gollum.envs import DEFAULT_ROBOT
-from gollum.experiments.backends import add_arguments
+from gollum.experiments.backends import sweep_parser
 from gollum.experiments.compare import run_comparison, table
 from gollum.experiments.methods import METHODS
 from gollum.experiments.tuning import chosen_settings
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, default=Path("benchmarks/results/compare_flat.json"))
+    parser = sweep_parser(__doc__, Path("benchmarks/results/compare_flat.json"))
     parser.add_argument("--methods", default=",".join(METHODS))
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--episodes", type=int, default=200)
     parser.add_argument("--env", default=DEFAULT_ROBOT, help="the robot (and servo profile)")
-    add_arguments(parser)
     parser.add_argument("--settings", type=Path, help="tune_flat.py JSON: use the chosen settings")
     parser.add_argument("--rerun", action="store_true", help="rerun the seeds the JSON holds")
     args = parser.parse_args()

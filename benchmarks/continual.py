@@ -31,10 +31,7 @@ and ``seeds``; ``supplementary`` holds the Welch test of ``full`` against
 
 from __future__ import annotations
 
-import argparse
 import json
-import os
-import platform
 import time
 from dataclasses import replace
 from pathlib import Path
@@ -46,7 +43,7 @@ from scipy import stats
 from gollum.atomic import write_json
 from gollum.baselines.cpg_rbf_pibb import fine_tune
 from gollum.experiments import continual as cl
-from gollum.experiments.backends import add_arguments, unordered
+from gollum.experiments.backends import machine, sweep_parser, unordered
 from gollum.experiments.presets import default_config
 from gollum.learning.evaluate import Evaluations, distinct_conditions
 from gollum.learning.loop import finish
@@ -177,7 +174,7 @@ def summary(
     experiments' blocks come from ``kept`` (an earlier summary)."""
     out: dict[str, Any] = {
         "seeds": seeds,
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+        "machine": machine(),
     }
     out |= {e: b for e, b in (kept or {}).items() if e in EXPERIMENTS and e not in experiments}
     for experiment in experiments:
@@ -227,11 +224,8 @@ def table(result: dict[str, Any]) -> str:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--seeds", type=int, default=5)
+    parser = sweep_parser(__doc__, episodes=None)
     parser.add_argument("--runs", type=Path, default=Path("runs/continual"))
-    add_arguments(parser)
     parser.add_argument("--scale", type=float, help="every segment this many times as long")
     parser.add_argument("--summary-only", action="store_true", help="only aggregate the runs kept")
     parser.add_argument(

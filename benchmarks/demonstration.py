@@ -23,7 +23,6 @@ worst segment RMS and subnetworks), ``machine``.
 from __future__ import annotations
 
 import argparse
-import os
 import platform
 import time
 from dataclasses import replace
@@ -36,6 +35,7 @@ import gollum.envs  # noqa: F401 - registers the robots
 from gollum.atomic import write_json
 from gollum.demonstration import MOTIONS, ImitationConfig, imitate, record
 from gollum.demonstration.replay import on_robot
+from gollum.experiments.backends import machine
 
 VARIANTS = ("default", "no-dwell", "no-cue-lead", "own-onset")
 
@@ -97,7 +97,7 @@ def main() -> None:
             }
             for v, per in runs.items()
         },
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_version()}",
+        "machine": f"{machine()}, {platform.python_version()}",
     }
     print(f"{'showcase':<16} {'segment':<12} {'skill':>5} {'RMS rad':>8} {'worst joint':>11}")
     for s, r in default.items():

@@ -15,15 +15,12 @@ Writes JSON with ``speed_cm_s`` (run → episode → {mean, min, max}),
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
 import numpy as np
 
 from gollum.atomic import write_json
-from gollum.experiments.backends import add_arguments, start_all
-from gollum.experiments.compare import train
-from gollum.experiments.summary import spread
+from gollum.experiments.backends import start_all, sweep_parser
+from gollum.experiments.compare import MARKS, train
+from gollum.experiments.summary import WINDOW, at_marks
 
 ROBOTS = {
     "datasheet": "gollum/MORF-v0",
@@ -37,8 +34,6 @@ VARIANTS = {
     "joint, learned τ": {"tau_sigma": 0.06},
     "gait, learned τ": {"encoding": "gait", "tau_sigma": 0.06},
 }
-MARKS = (100, 200)
-WINDOW = 10
 
 
 def one(args: tuple[str, str, int, int]) -> tuple[list[float], list[float]]:
@@ -49,11 +44,7 @@ def one(args: tuple[str, str, int, int]) -> tuple[list[float], list[float]]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--episodes", type=int, default=200)
-    add_arguments(parser)
+    parser = sweep_parser(__doc__)
     args = parser.parse_args()
     runs = [f"{r}: {v}" for r in ROBOTS for v in VARIANTS]
     jobs = [(*r.split(": "), s, args.episodes) for r in runs for s in range(args.seeds)]
@@ -62,11 +53,7 @@ def main() -> None:
     for i, r in enumerate(runs):
         rows = done[i * args.seeds : (i + 1) * args.seeds]
         s, p = np.array([d[0] for d in rows]), np.array([d[1] for d in rows])
-        speed[r] = {
-            str(m): spread(s[:, m - WINDOW : m].mean(axis=1), 2)
-            for m in MARKS
-            if m <= args.episodes
-        }
+        speed[r] = at_marks(s, MARKS, 2)
         power[r] = round(float(p[:, -WINDOW:].mean()), 1)
         last[r] = [round(float(x), 2) for x in s[:, -WINDOW:].mean(axis=1)]
     print(f"{'run':30s} " + " ".join(f"{'ep ' + m:>20s}" for m in speed[runs[0]]) + "  power")

@@ -18,8 +18,6 @@
 from __future__ import annotations
 
 import argparse
-import os
-import platform
 import tempfile
 from pathlib import Path
 
@@ -27,6 +25,7 @@ import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs.conditions import Condition, Schedule
+from gollum.experiments.backends import machine
 from gollum.faults import (
     MUTATIONS,
     NAN_PROBES,
@@ -125,7 +124,7 @@ def main() -> None:
         "silent_nan_probes": nan,
         "nan_probes": len(NAN_PROBES),
         "concurrent_writers_refused": refused,
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+        "machine": machine(),
     }
     print(
         f"kills survived {k['survived']}/{k['tried']} ({k['mid_run']} mid-run), "

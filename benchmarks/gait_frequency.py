@@ -13,23 +13,19 @@ GOLLUM's on MORF, its ring's period does not depend on the body).
 
 from __future__ import annotations
 
-import argparse
-import os
-from multiprocessing import Pool
 from pathlib import Path
 
 import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs import DEFAULT_ROBOT
-from gollum.experiments.compare import train
-from gollum.experiments.summary import spread
+from gollum.experiments.backends import start_all, sweep_parser
+from gollum.experiments.compare import MARKS, train
+from gollum.experiments.summary import at_marks
 from gollum.network import NetworkConfig
 
 CYCLES = {28: 0.10, 22: 0.18, 15: 0.38}
 """Steps per gait cycle → GOLLUM's τ giving it (measured ring periods)."""
-MARKS = (100, 200)
-WINDOW = 10
 
 
 def one(args: tuple[str, int, int, int, str]) -> tuple[str, int, int, list[float]]:
@@ -42,11 +38,7 @@ def one(args: tuple[str, int, int, int, str]) -> tuple[str, int, int, list[float
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, default=Path("benchmarks/results/gait_frequency.json"))
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--episodes", type=int, default=200)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser = sweep_parser(__doc__, Path("benchmarks/results/gait_frequency.json"))
     parser.add_argument("--env", default=DEFAULT_ROBOT, help="the robot (default: MORF)")
     args = parser.parse_args()
     jobs = [
@@ -55,16 +47,13 @@ def main() -> None:
         for c in CYCLES
         for s in range(args.seeds)
     ]
-    with Pool(args.workers) as pool:
-        done = pool.map(one, jobs)
+    done = start_all(one, jobs, args.workers, args.backend, args.address).get()
     table: dict[str, dict[str, dict[str, float]]] = {}
     for m in ("gollum", "cpg-rbf"):
         for c in CYCLES:
             a = np.array([v for mm, cc, _, v in done if (mm, cc) == (m, c)])
             key = f"{m} {c} steps" + (f" (tau {CYCLES[c]})" if m == "gollum" else "")
-            table[key] = {}
-            for mark in (k for k in MARKS if k <= args.episodes):
-                table[key][str(mark)] = spread(a[:, mark - WINDOW : mark].mean(axis=1), 2)
+            table[key] = at_marks(a, MARKS, 2)
     print(f"{'run':28s} " + " ".join(f"{'ep ' + str(k):>20s}" for k in MARKS))
     for key, row in table.items():
         cells = [f"{v['mean']:6.2f} [{v['min']:.1f}, {v['max']:.1f}]" for v in row.values()]

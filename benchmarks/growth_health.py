@@ -24,9 +24,6 @@ Four measurements (JSON keys in brackets):
 
 from __future__ import annotations
 
-import argparse
-import os
-import platform
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -35,7 +32,7 @@ import numpy as np
 from scipy import stats
 
 from gollum.atomic import write_json
-from gollum.experiments.backends import add_arguments, start_all
+from gollum.experiments.backends import machine, start_all, sweep_parser
 from gollum.experiments.presets import default_config
 from gollum.learning import critics
 from gollum.learning.loop import learn
@@ -96,10 +93,7 @@ def _synthetic(job: tuple[str, dict[str, Any], int]) -> float:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--seeds", type=int, default=5)
-    add_arguments(parser)
+    parser = sweep_parser(__doc__, episodes=None)
     args = parser.parse_args()
     jobs = [(e, s) for e in SEQUENCES for s in range(args.seeds)]
     cases = {"on": ({}, True), "off": ({"supplementary": False}, True)}
@@ -143,7 +137,7 @@ def main() -> None:
     print(f"critic residual: one basis {one:.2g}, single ring (excess) {ring:.2g}")
     result["seeds"] = args.seeds
     result["per_run"] = runs
-    result["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
+    result["machine"] = machine()
     if args.json:
         write_json(args.json, result)
 

@@ -15,24 +15,19 @@ cycle), 0.38 ≈ 15 steps (two cycles per episode).
 
 from __future__ import annotations
 
-import argparse
-import os
-import platform
 import tempfile
 import time
-from pathlib import Path
 
 import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs.conditions import PRESETS, Schedule
-from gollum.experiments.backends import add_arguments, start_all
-from gollum.experiments.summary import spread
+from gollum.experiments.backends import machine, start_all, sweep_parser
+from gollum.experiments.summary import WINDOW, at_marks
 from gollum.learning.loop import RunConfig, run_episode, start
 from gollum.network.control import NetworkConfig
 
 MARKS = (50, 100, 200)
-WINDOW = 10
 
 
 def one_seed(args: tuple[int, int, float]) -> dict:
@@ -59,19 +54,13 @@ def one_seed(args: tuple[int, int, float]) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--episodes", type=int, default=200)
-    add_arguments(parser)
+    parser = sweep_parser(__doc__)
     parser.add_argument("--tau", type=float, default=NetworkConfig().tau, help="walking frequency")
     args = parser.parse_args()
     jobs = [(s, args.episodes, args.tau) for s in range(args.seeds)]
     runs = start_all(one_seed, jobs, args.workers, args.backend, args.address).get()
     speeds = np.array([r["speeds"] for r in runs])
-    table = {}
-    for mark in (m for m in MARKS if m <= args.episodes):
-        table[str(mark)] = spread(speeds[:, mark - WINDOW : mark].mean(axis=1), 2)
+    table = at_marks(speeds, MARKS, 2)
     wall = sum(r["wall"] for r in runs)
     overhead = 1.0 - sum(r["sim"] for r in runs) / wall
     per_episode_ms = 1000 * wall / (args.seeds * args.episodes)
@@ -92,7 +81,7 @@ def main() -> None:
             "overhead_share": round(overhead, 4),
             "wall_ms_per_episode": round(per_episode_ms, 1),
             "per_seed_final_cm_s": [round(float(s[-WINDOW:].mean()), 2) for s in speeds],
-            "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+            "machine": machine(),
         }
         write_json(args.json, result)
 

@@ -10,7 +10,6 @@ and K = 256 at most 20× the cost of K = 16.
 from __future__ import annotations
 
 import argparse
-import os
 import platform
 import time
 from pathlib import Path
@@ -18,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from gollum.atomic import write_json
+from gollum.experiments.backends import machine
 from gollum.network import GollumNetwork, OutputSpec, gradients
 
 N_FEEDBACK, N_JOINTS = 21, 18
@@ -104,7 +104,7 @@ def main() -> None:
             "us_per_step_with_grad_per_call": {str(k): round(v, 2) for k, v in call.items()},
             "ratio_k256_over_k16": round(ratio, 2),
             "params_per_subnetwork": per_sub,
-            "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+            "machine": machine(),
             "python": platform.python_version(),
             "numpy": np.__version__,
         }

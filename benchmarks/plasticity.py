@@ -27,18 +27,14 @@ rerun with the same ``--json`` keeps the runs already there (resume).
 
 from __future__ import annotations
 
-import argparse
 import json
-import os
-import platform
 import tempfile
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from gollum.atomic import write_json
-from gollum.experiments.backends import add_arguments, unordered
+from gollum.experiments.backends import machine, sweep_parser, unordered
 from gollum.experiments.presets import default_config
 from gollum.learning.config import LearnerConfig
 from gollum.learning.evaluate import Evaluations
@@ -96,15 +92,12 @@ def _summary(runs: list[dict[str, Any]], seeds: int) -> dict[str, Any]:
             for k in KEYS
         }
         out[variant]["n"] = len(mine)
-    out["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
+    out["machine"] = machine()
     return out
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--seeds", type=int, default=5)
-    add_arguments(parser)
+    parser = sweep_parser(__doc__, episodes=None)
     args = parser.parse_args()
     runs: list[dict[str, Any]] = []
     if args.json and args.json.exists():

@@ -18,17 +18,14 @@ JSON: ``speed_cm_s``: robot → method → {"100": mean, "200": mean}, plus
 
 from __future__ import annotations
 
-import argparse
-import os
-import platform
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from gollum.atomic import write_json
-from gollum.experiments.backends import add_arguments, unordered
-from gollum.experiments.compare import train
+from gollum.experiments.backends import machine, sweep_parser, unordered
+from gollum.experiments.compare import MARKS, train
+from gollum.experiments.summary import WINDOW
 
 ROBOTS = {
     "morf": "gollum/MORF-v0",
@@ -37,8 +34,6 @@ ROBOTS = {
     "half-cheetah": "gollum/HalfCheetah-v0",
 }
 METHODS = ("gollum", "cpg-rbf")
-MARKS = (100, 200)
-WINDOW = 10
 
 
 def one_run(job: tuple[str, str, int, int]) -> tuple[str, str, int, list[float]]:
@@ -54,11 +49,7 @@ def marks(speeds: list[float]) -> dict[str, float]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--episodes", type=int, default=200)
-    add_arguments(parser)
+    parser = sweep_parser(__doc__)
     args = parser.parse_args()
     jobs = [(r, m, s, args.episodes) for r in ROBOTS for m in METHODS for s in range(args.seeds)]
     per_seed: dict[str, dict[str, dict[int, dict[str, float]]]] = {
@@ -79,7 +70,7 @@ def main() -> None:
             row = {k: float(np.mean([r[k] for r in runs])) for k in runs[0]}
             result["speed_cm_s"][robot][method] = row
             print(f"{robot:<16}{method:<10}" + "".join(f"{v:10.2f}" for v in row.values()))
-    result["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
+    result["machine"] = machine()
     if args.json:
         write_json(args.json, result)
 

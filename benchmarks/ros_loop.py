@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import platform
 import signal
 import subprocess
@@ -35,12 +34,13 @@ import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs.conditions import Condition, Schedule
+from gollum.experiments.backends import machine
+from gollum.experiments.summary import WINDOW
 from gollum.hardware.ros import local_core
 from gollum.hardware.run import ENV_ID
 from gollum.learning.loop import RunConfig, learn
 from gollum.runs import Records
 
-WINDOW = 10
 MARK = 30
 
 
@@ -94,7 +94,7 @@ def main() -> None:
             str(last): {"ros": mean_at(over_ros, last), "in_process": mean_at(in_process, last)},
         },
         "mean_abs_episode_difference_cm_s": float(np.mean(np.abs(over_ros - in_process))),
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores, {platform.python_version()}",
+        "machine": f"{machine()}, {platform.python_version()}",
     }
     print(f"steps {out['steps']}, dropped {out['dropped']}")
     for what in ("jitter_ms", "latency_ms"):

@@ -35,7 +35,6 @@ JSON: ``runs`` (method, profile [, variant] → ``trained``: the speed of the la
 
 from __future__ import annotations
 
-import argparse
 import itertools
 import sys
 import tempfile
@@ -53,10 +52,10 @@ from gollum.demonstration.fit import start
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
 from gollum.envs.morf.servo import SERVOS, ServoProfile
-from gollum.experiments.backends import add_arguments, unordered
+from gollum.experiments.backends import sweep_parser, unordered
 from gollum.experiments.compare import progress, train
 from gollum.experiments.methods import method, saved_cpg_rbf
-from gollum.experiments.summary import spread
+from gollum.experiments.summary import WINDOW, spread
 from gollum.network import NetworkConfig, load
 
 PROFILES = {"datasheet": "gollum/MORF-v0", "paper-sim": "gollum/MORF-papersim-v0"}
@@ -86,7 +85,6 @@ WALK_SERVOS: dict[str, ServoProfile] = {
 each of paper-sim's two properties alone."""
 METHODS = ("gollum", "cpg-rbf")
 STEPS, SETTLE = 200, 50
-WINDOW = 10
 TC = np.array([j.endswith("_TC") for j in K.JOINTS])
 Job = tuple[str, str, int, int, str, dict[str, Any]]
 """(method, training profile, seed, episodes, the variant's name ('' for
@@ -231,14 +229,10 @@ def print_table(rows: dict[str, Any]) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--episodes", type=int, default=200)
+    parser = sweep_parser(__doc__)
     parser.add_argument(
         "--taus", default="0.12,0.09", help="GOLLUM's fixed τ values under paper-sim ('' none)"
     )
-    add_arguments(parser)
     args = parser.parse_args()
     if args.episodes < WINDOW:
         parser.error(f"--episodes must be at least {WINDOW}")

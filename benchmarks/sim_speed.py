@@ -11,8 +11,6 @@ Goal (issue 11): every condition ≥ 10× real time.
 from __future__ import annotations
 
 import argparse
-import os
-import platform
 import time
 from pathlib import Path
 
@@ -20,6 +18,7 @@ from gollum.atomic import write_json
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.envs.conditions import PAPER_CONDITIONS, Condition
 from gollum.envs.morf.gaits import Tripod
+from gollum.experiments.backends import machine
 
 
 def realtime_factor(c: Condition, seconds: float, repeats: int) -> tuple[float, float]:
@@ -56,7 +55,7 @@ def main() -> None:
             "realtime_factor": {k: round(v, 1) for k, v in factors.items()},
             "tripod_speed_cm_s": {k: round(v, 2) for k, v in speeds.items()},
             "simulated_seconds": args.seconds,
-            "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+            "machine": machine(),
         }
         write_json(args.json, result)
 

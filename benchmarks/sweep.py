@@ -15,12 +15,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import tempfile
 import time
 from pathlib import Path
 
 from gollum.atomic import write_json
+from gollum.experiments.backends import machine
 from gollum.experiments.runner import run_experiment
 from gollum.faults import records_without_times
 
@@ -56,7 +56,7 @@ def main() -> None:
         "workers": args.workers,
         "experiment": args.experiment,
         "identical": identical,
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+        "machine": machine(),
     }
     print(f"{'backend':<8}{'wall (s)':>10}")
     for backend, seconds in wall.items():

@@ -10,8 +10,12 @@ then belong on storage every node mounts: docs/scaling.md).
 
 from __future__ import annotations
 
+import argparse
+import os
+import platform
 from collections.abc import Callable, Iterator
 from multiprocessing import Pool
+from pathlib import Path
 from typing import Any
 
 from gollum.runs import die_with_parent
@@ -129,8 +133,6 @@ class _Ray:
 
 def add_arguments(parser: Any, workers: bool = True) -> None:  # noqa: ANN401 - an ArgumentParser
     """``--backend``, ``--address`` (and ``--workers``) on a command line."""
-    import os
-
     if workers:
         parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     parser.add_argument(
@@ -140,3 +142,26 @@ def add_arguments(parser: Any, workers: bool = True) -> None:  # noqa: ANN401 - 
         help="local: a process pool (default); ray: one Ray task per run (the ray extra)",
     )
     parser.add_argument("--address", help="with --backend ray: an existing Ray cluster's address")
+
+
+def sweep_parser(
+    doc: str, json: Path | None = None, seeds: int | None = 5, episodes: int | None = 200
+) -> argparse.ArgumentParser:
+    """The command line a sweep script (a benchmark) starts with: its
+    description (the first line of ``doc``), ``--json`` (default ``json``;
+    none: write nothing unless given), ``--seeds`` and ``--episodes`` with
+    these defaults (``None``: the script has no such option), and the
+    backend's options (:func:`add_arguments`)."""
+    parser = argparse.ArgumentParser(description=doc.splitlines()[0])
+    parser.add_argument("--json", type=Path, default=json, help="write results here")
+    if seeds is not None:
+        parser.add_argument("--seeds", type=int, default=seeds)
+    if episodes is not None:
+        parser.add_argument("--episodes", type=int, default=episodes)
+    add_arguments(parser)
+    return parser
+
+
+def machine() -> str:
+    """The machine a benchmark ran on, as its JSON records it ("x86_64, 2 cores")."""
+    return f"{platform.machine()}, {os.cpu_count()} cores"

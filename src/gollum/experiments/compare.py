@@ -28,11 +28,10 @@ from gollum.atomic import locked, write_json
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.experiments.backends import unordered
 from gollum.experiments.methods import METHODS, Episodes, method
-from gollum.experiments.summary import spread
+from gollum.experiments.summary import WINDOW, at_marks
 from gollum.rewards import cost_of_transport
 
 MARKS = (100, 200)
-WINDOW = 10
 
 
 def announce(methods: list[str], episodes: int, workers: int) -> None:
@@ -272,11 +271,7 @@ def marks(episodes: int) -> list[int]:
 
 def summarise(arrays: dict[str, np.ndarray], seeds: int, episodes: int) -> dict[str, Any]:
     """speed_cm_s (method → episode → stats), t-tests vs GOLLUM."""
-    table: dict[str, Any] = {}
-    for m, a in arrays.items():
-        table[m] = {}
-        for mark in marks(episodes):
-            table[m][str(mark)] = spread(a[:, mark - WINDOW : mark].mean(axis=1))
+    table = {m: at_marks(a, marks(episodes)) for m, a in arrays.items()}
     p: dict[str, Any] = {}
     if "gollum" in arrays:
         g = arrays["gollum"]

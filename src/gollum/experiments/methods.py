@@ -192,7 +192,7 @@ DROQ = Method(
     # learning rate, and target entropy −|A|/2 and −|A| (MORF: |A| = 18)
     {"learning_rate": (3e-4, 1e-3), "target_entropy": (-9.0, -18.0)},
     "≈ 2",
-    20.0,  # 20 critic updates per step: 17–30 CPU minutes (docs/baselines.md)
+    45.0,  # 20 critic updates per step: 17–75 CPU minutes as measured (docs/baselines.md)
 )
 METHODS: dict[str, Method] = {m.name: m for m in (GOLLUM, CPG_RBF, PPO, DROQ)}
 """Every method, in the order of tables and figures (fixed colours)."""

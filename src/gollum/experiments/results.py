@@ -17,11 +17,9 @@ from scipy import stats
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.methods import METHODS
 from gollum.experiments.runner import seed_dirs
-from gollum.experiments.summary import segments
+from gollum.experiments.summary import WINDOW, segments
 from gollum.runs import Records, read_config
 from gollum.viz import plots
-
-WINDOW = 10
 
 
 def find_runs(root: Path) -> dict[tuple[str, str], list[Path]]:

@@ -1,9 +1,10 @@
 """``summary.json`` of a run: headline numbers per condition segment; the
-mean / min / max spread every summary over seeds uses."""
+mean / min / max spread every summary over seeds uses, and the speed at
+marks every comparison reports."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +14,7 @@ from gollum.atomic import write_json
 from gollum.runs import Records
 
 WINDOW = 10
+"""Episodes averaged for a figure at an episode mark (or a segment's start or end)."""
 
 
 def spread(values: Sequence[float] | np.ndarray, digits: int | None = None) -> dict[str, float]:
@@ -21,6 +23,18 @@ def spread(values: Sequence[float] | np.ndarray, digits: int | None = None) -> d
     v = np.asarray(values, dtype=float)
     stats = {"mean": float(v.mean()), "min": float(v.min()), "max": float(v.max())}
     return stats if digits is None else {k: round(x, digits) for k, x in stats.items()}
+
+
+def at_marks(
+    curves: np.ndarray, marks: Iterable[int], digits: int | None = None
+) -> dict[str, dict[str, float]]:
+    """Episode mark → the :func:`spread` over seeds (the rows of ``curves``,
+    one value per episode) of the mean of the ``WINDOW`` episodes before it;
+    marks past the curves' end are left out."""
+    a = np.asarray(curves, dtype=float)
+    return {
+        str(m): spread(a[:, m - WINDOW : m].mean(axis=1), digits) for m in marks if m <= a.shape[1]
+    }
 
 
 def segments(rec: Records) -> list[dict[str, Any]]:

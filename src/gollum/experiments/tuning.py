@@ -31,8 +31,9 @@ import numpy as np
 from gollum.atomic import locked, write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import connect, unordered
-from gollum.experiments.compare import WINDOW, Job, announce, progress, run_job
+from gollum.experiments.compare import Job, announce, progress, run_job
 from gollum.experiments.methods import Episodes, method
+from gollum.experiments.summary import WINDOW
 
 TUNING_SEEDS = (100, 101)
 

@@ -45,7 +45,8 @@ class GaitEncoding:
     def __init__(self, spec: OutputSpec, gait: Gait | None) -> None:
         self.types, self.delayed = gait_encoding(spec, gait)
         self.n_types = int(self.types.max()) + 1
-        self._first = [int(np.flatnonzero(self.types == g)[0]) for g in range(self.n_types)]
+        self._members = [self.types == g for g in range(self.n_types)]
+        self._first = [int(np.flatnonzero(m)[0]) for m in self._members]
 
     def _align(self, w: np.ndarray) -> np.ndarray:
         """Each second-group column rolled by half a cycle within its ring
@@ -64,9 +65,7 @@ class GaitEncoding:
         aligned = self._align(w)
         first = aligned[:, self._first]
         deviation = aligned - first[:, self.types]
-        mean = np.stack(
-            [deviation[:, self.types == g].mean(axis=1) for g in range(self.n_types)], axis=1
-        )
+        mean = np.stack([deviation[:, m].mean(axis=1) for m in self._members], axis=1)
         return self._expand(first + mean)
 
     def draw(self, noise: np.ndarray) -> np.ndarray:

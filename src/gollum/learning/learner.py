@@ -73,7 +73,8 @@ class GollumLearner:
     ) -> None:
         self.net = network
         self.config = c = config or LearnerConfig()
-        self.encoding = GaitEncoding(network.output, gait) if c.encoding == "gait" else None
+        tied = c.encoding == "gait" and gait is not None  # no gait: one column per joint
+        self.encoding = GaitEncoding(network.output, gait) if tied else None
         self.rng = np.random.default_rng(seed)
         self.observation_names = observation_names or tuple(
             f"fb{i}" for i in range(network.n_feedback)
