@@ -28,8 +28,16 @@ def ros(tmp_path_factory):
         yield env
 
 
+def _default_ctrl_c() -> None:
+    """Ctrl-C as in a terminal: a shell's background job (``make test &``)
+    ignores SIGINT, and its children would inherit that."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _spawn(ros, *args: str, **pipes) -> subprocess.Popen:  # noqa: ANN003
-    return subprocess.Popen([*GOLLUM, *args], env=ros, text=True, **pipes)
+    return subprocess.Popen(
+        [*GOLLUM, *args], env=ros, text=True, preexec_fn=_default_ctrl_c, **pipes
+    )
 
 
 def _ros_learn(ros, run: Path, episodes: int, **pipes) -> subprocess.Popen:  # noqa: ANN003
@@ -85,12 +93,15 @@ def test_ctrl_c_leaves_the_robot_standing(ros, tmp_path):
     sim = _sim(ros, stats)
     run = tmp_path / "run"
     learner = _ros_learn(ros, run, 100, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    deadline = time.monotonic() + 60
-    while not (run / "records.csv").exists() and time.monotonic() < deadline:
-        time.sleep(0.2)
-    learner.send_signal(signal.SIGINT)
-    _, err = learner.communicate(timeout=30)
-    out = _stop(sim, stats)
+    try:
+        deadline = time.monotonic() + 60
+        while not (run / "records.csv").exists() and time.monotonic() < deadline:
+            time.sleep(0.2)
+        learner.send_signal(signal.SIGINT)
+        _, err = learner.communicate(timeout=30)
+    finally:
+        learner.kill()  # a failure here must not leave a robot for the next tests
+        out = _stop(sim, stats)
     assert learner.returncode == 130, err
     assert "interrupted" in err
     np.testing.assert_allclose(out["last_targets"], K.standing_pose())
