@@ -25,7 +25,6 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import tempfile
 from multiprocessing import Pool
 from pathlib import Path
@@ -35,6 +34,7 @@ import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs.conditions import PAPER_CONDITIONS, Condition, Schedule
+from gollum.experiments.backends import machine
 from gollum.learning.config import LearnerConfig
 from gollum.learning.evaluate import frozen
 from gollum.learning.loop import RunConfig, advance, learn, start
@@ -200,7 +200,7 @@ def main() -> None:
             print(f"after 150 episodes on {k}: {v:.2f} (paper {PAPER_AFTER.get(k, '—')})")
     result["seeds"] = args.seeds
     result["per_seed"] = seeds
-    result["machine"] = f"{platform.machine()}, {os.cpu_count()} cores"
+    result["machine"] = machine()
     if args.json:
         write_json(args.json, result)
         figure(result, args.json.with_suffix(".png"))

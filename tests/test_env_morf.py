@@ -53,6 +53,21 @@ def test_render_smoke():
     env.close()
 
 
+def test_each_ground_has_its_terrains_friction_cone():
+    """Gravel's many contacts use pyramidal cones, every other ground the
+    model's elliptic ones, also after a change of ground without a reset."""
+    import mujoco
+
+    env = fresh(terrain="gravel")
+    assert env.model.opt.cone == mujoco.mjtCone.mjCONE_PYRAMIDAL
+    for name in ("flat", "rough_paver", "gravel", "thick_sponge"):
+        env.set_condition(Condition(name))
+        want = "mjCONE_PYRAMIDAL" if TERRAINS[name].cone == "pyramidal" else "mjCONE_ELLIPTIC"
+        assert env.model.opt.cone == getattr(mujoco.mjtCone, want)
+    assert TERRAINS["gravel"].cone == "pyramidal"
+    assert {t.cone for n, t in TERRAINS.items() if n != "gravel"} == {"elliptic"}
+
+
 @pytest.mark.parametrize("terrain", sorted(TERRAINS))
 def test_stands_ten_seconds_on_every_terrain(terrain):
     env = fresh(terrain=terrain)

@@ -3,8 +3,9 @@
 The scene (:func:`gollum.envs.morf.model.build_xml`) holds one rigid plane,
 one soft plane and one height field in a static ``ground_frame`` body. A
 condition change only edits the compiled model — which geoms collide and
-render, their contact parameters, the frame's tilt, the height-field data and
-the texture — so the robot, the controller and learning carry on.
+render, their contact parameters, the friction cone (``opt.cone``), the
+frame's tilt, the height-field data and the texture — so the robot, the
+controller and learning carry on.
 """
 
 from __future__ import annotations
@@ -19,6 +20,8 @@ from gollum.envs.terrains import ARENA_X, ARENA_Y, CELL, GroundCamera, Terrain, 
 
 HIDDEN_GROUP = 4
 """Geom group not drawn by the default visual options."""
+CONES = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
+"""A terrain's friction cone → MuJoCo's ``opt.cone`` value."""
 RIGID = {"solref": (0.02, 1.0), "solimp": (0.9, 0.95, 0.001, 0.5, 2.0), "friction": 1.0}
 
 
@@ -107,6 +110,7 @@ def apply_ground(m: mujoco.MjModel, terrain: Terrain, slope_deg: float) -> Groun
     _set_geom(m, "ground_soft", kind == "soft", kind == "soft", params)
     _set_geom(m, "ground_hfield", kind == "hfield", kind == "hfield", params)
     m.geom("ground_soft").pos[2] = terrain.thickness
+    m.opt.cone = CONES[terrain.cone]
     relief = heights(terrain)
     if relief is not None:
         m.geom("ground_hfield").pos[2] = _write_relief(m, relief)

@@ -17,7 +17,7 @@ it is what renders) and read back by the ground camera of
 |                 | 0.6 (calibrated, see below)                             |                   |
 | gravel          | height field of random 1–3 cm stones, loose: friction   | mottled green-grey|
 |                 | 0.2, a soft contact (≈ 1–2 cm sink) and a resistive     |                   |
-|                 | 1.5 cm layer, k 1500 N/m (calibrated)                   |                   |
+|                 | 1.5 cm layer, k 2500 N/m (calibrated); pyramidal cones  |                   |
 
 Deformable ground resists a foot inside it (:mod:`gollum.envs.resistance`,
 resistive force theory): MuJoCo's soft contact alone only lets the feet
@@ -42,7 +42,13 @@ contact that lets the feet sink between them — give 0.43 with impedance
 (0.25, 0.9, 0.006) at ≈ 14× real time (deeper sinks: 0.11 with (0.3, 0.9,
 0.02), but ≈ 116 contacts instead of 7 and 5.8× real time). The resistance
 of the loose layer to the feet inside it (k 1500 N/m over 1.5 cm) takes it
-to 0.16 at the same contact count.
+to 0.16 at the same contact count. Its ≈ 40 contacts a step made gravel
+the one condition near the 10× real-time floor (8.9–12.4× with MuJoCo's
+elliptic friction cones); it uses pyramidal cones (MuJoCo's default
+``cone``, documentation "Solver options": each contact's friction cone as
+four edges instead of a quadratic cone), 23–26× real time, recalibrated
+to k 2500 N/m: the frozen flat gait's reward ratio 0.14 (0.15 elliptic at
+k 1500), the tripod gait 9.8 cm/s (9.9).
 """
 
 from __future__ import annotations
@@ -83,6 +89,9 @@ class Terrain:
             soft terrain's layer is its ``thickness`` (:attr:`layer_top`).
         resistance: the layer's resistance to a foot inside it, k of
             :mod:`gollum.envs.resistance` (N per metre of depth).
+        cone: MuJoCo's friction cone on this ground (its ``opt.cone``):
+            ``elliptic``, or ``pyramidal`` where many contacts make the
+            elliptic one slow (the gravel).
         hue: mean hue of the texture (0–1).
         hue_spread: standard deviation of the texture's hue.
         saturation: texture saturation.
@@ -100,6 +109,7 @@ class Terrain:
     tilted_friction: float | None = None
     layer: float = 0.0
     resistance: float = 0.0
+    cone: Literal["elliptic", "pyramidal"] = "elliptic"
     hue: float = 0.5
     hue_spread: float = 0.01
     saturation: float = 0.5
@@ -124,7 +134,7 @@ Measured with that gait (5 seeds, inverse-CoT reward ratio to flat on
 
 SPONGE_RESISTANCE = 600.0
 MAT_RESISTANCE = 1500.0
-GRAVEL_RESISTANCE = 1500.0
+GRAVEL_RESISTANCE = 2500.0
 GRAVEL_DEPTH = 0.015
 """Resistance k of each deformable layer (N per metre of depth,
 :mod:`gollum.envs.resistance`) and the loose gravel's depth (its stones are
@@ -132,7 +142,8 @@ up to 1.5 cm high). Calibrated with the frozen flat-floor gait (5 seeds,
 inverse-CoT reward ratio to flat; docs/environment.md), k in N/m:
 sponge (4 cm) 50 0.68, 150 0.46, 400 0.18, 600 0.09, 800 0.06; mat 2 cm
 500 0.52, 1500 0.18, 1 cm 1500 0.59, 5000 0.21; gravel (1.5 cm) 200 0.43,
-600 0.33, 1500 0.16. In resistive force theory the coefficient grows with
+600 0.33, 1500 0.16 (elliptic cones); pyramidal cones 1500 0.25, 2500 0.14,
+4000 0.06. In resistive force theory the coefficient grows with
 the medium's density and grain contact (Li, Zhang & Goldman 2013): the dense
 mat and the gravel resist 2.5× more than the open-cell sponge."""
 
@@ -207,6 +218,7 @@ TERRAINS: dict[str, Terrain] = {
             relief="gravel",
             layer=GRAVEL_DEPTH,
             resistance=GRAVEL_RESISTANCE,
+            cone="pyramidal",
             hue=0.3,
             hue_spread=0.06,
             saturation=0.2,

@@ -22,7 +22,9 @@ decoded from the authors' CoppeliaSim scene) and
   (:mod:`gollum.envs.resistance`); their controls are 0 on every other
   ground, so they add no force there.
 - Physics: dt 5 ms (10 sub-steps per 20 Hz control step), implicitfast,
-  elliptic cones, impratio 10 (MuJoCo documentation, solver options); solver tolerance 1e-6
+  elliptic cones (each terrain may set its own: pyramidal on the gravel,
+  :mod:`gollum.envs.terrains`), impratio 10 (MuJoCo documentation, solver
+  options); solver tolerance 1e-6
   (not 1e-8: ≈ 7 % faster, same gait speed to 0.1 cm/s).
 - Ground: a static body, tilted at run time by the slope (+ the terrain's
   own incline) about y, holding a rigid plane, a soft plane and a height
