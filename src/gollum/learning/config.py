@@ -88,7 +88,9 @@ class LearnerConfig:
             type share one column per ring, the second leg group of the
             robot's ``gait`` half a cycle late, as the CPG-RBF's indirect
             encoding; one column per joint on a robot without a ``gait``;
-            :mod:`gollum.learning.encoding`).
+            :mod:`gollum.learning.encoding`). A leg group spans both
+            sides, so the gait encoding moves left and right alike: it
+            walks forward and backward but cannot turn on the spot.
     """
 
     steps_per_episode: int = 30

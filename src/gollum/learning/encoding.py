@@ -23,7 +23,10 @@ keeps one column per joint.
 
 Measured (published settings otherwise, 200 episodes, seeds 0–4): on the
 paper-sim servos 22.6 cm/s instead of 9.5 with one column per joint; on the
-datasheet servos 24.6 instead of 17.5 (docs/learning.md).
+datasheet servos 24.6 instead of 17.5 (docs/learning.md). MORF's tripods
+each hold legs of both sides, so the tied trajectories move the two sides
+alike: turning on the spot (``command="left"``) is out of its reach (0.1
+cm/s-equivalent after 150 episodes, against 14.6 per joint, 3 seeds).
 """
 
 from __future__ import annotations
