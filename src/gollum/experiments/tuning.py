@@ -95,9 +95,7 @@ def tune(
         trial["last_speeds"][str(s)] = float(np.mean(e.speed_cm_s[-WINDOW:]))
         power = float(np.mean(e.power_w[-WINDOW:]))
         trial.setdefault("last_power_w", {})[str(s)] = power if np.isfinite(power) else None
-        with locked(out):  # another search may have written the file since
-            _merge(result, _load(out, episodes, env_id))
-            _save(result, seeds, out)
+        _update(result, seeds, out, episodes, env_id)
 
     if backend == "ray" and jobs:
         on_ray_tune(jobs, workers, address, take)
@@ -111,10 +109,18 @@ def tune(
             ),
         ):
             take(done)
+    _update(result, seeds, out, episodes, env_id)
+    return result
+
+
+def _update(
+    result: dict[str, Any], seeds: tuple[int, ...], out: Path, episodes: int, env_id: str
+) -> None:
+    """Write ``result`` to ``out`` with what other searches wrote there since
+    (:func:`_merge`), under the file's lock."""
     with locked(out):
         _merge(result, _load(out, episodes, env_id))
         _save(result, seeds, out)
-    return result
 
 
 def _merge(result: dict[str, Any], disk: dict[str, Any]) -> None:
