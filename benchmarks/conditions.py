@@ -22,11 +22,8 @@ checked by its frozen reward, bit for bit).
 
 from __future__ import annotations
 
-import argparse
 import json
-import os
 import tempfile
-from multiprocessing import Pool
 from pathlib import Path
 from typing import Any
 
@@ -34,7 +31,7 @@ import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs.conditions import PAPER_CONDITIONS, Condition, Schedule
-from gollum.experiments.backends import machine
+from gollum.experiments.backends import machine, start_all, sweep_parser
 from gollum.learning.config import LearnerConfig
 from gollum.learning.evaluate import frozen
 from gollum.learning.loop import RunConfig, advance, learn, start
@@ -156,10 +153,7 @@ def figure(result: dict[str, Any], path: Path) -> Path:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--seeds", type=int, default=5)
-    parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    parser = sweep_parser(__doc__, episodes=None)
     parser.add_argument("--networks", type=Path, default=Path("runs/conditions_networks"))
     parser.add_argument("--after", action="store_true", help="also learn 150 episodes on each")
     parser.add_argument(
@@ -169,9 +163,8 @@ def main() -> None:
     if args.only and not (args.json and args.json.exists()):
         parser.error("--only needs the --json file whose other conditions it keeps")
     keys = args.only or list(PAPER_CONDITIONS)
-    with Pool(args.workers) as pool:
-        jobs = [(s, args.networks, args.after, keys) for s in range(args.seeds)]
-        seeds = pool.map(one_seed, jobs)
+    jobs = [(s, args.networks, args.after, keys) for s in range(args.seeds)]
+    seeds = start_all(one_seed, jobs, args.workers, args.backend, args.address).get()
     if args.only:
         seeds = merged(json.loads(args.json.read_text())["per_seed"], seeds)
     result: dict[str, Any] = {"transfer_ratio": {}, "speed_ratio": {}, "bands": {}, "inside": {}}
