@@ -25,7 +25,7 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.experiments.backends import machine, sweep_parser, unordered
 from gollum.experiments.compare import MARKS, train
-from gollum.experiments.summary import WINDOW
+from gollum.experiments.summary import at_marks
 
 ROBOTS = {
     "morf": "gollum/MORF-v0",
@@ -43,31 +43,35 @@ def one_run(job: tuple[str, str, int, int]) -> tuple[str, str, int, list[float]]
     return robot, method, seed, train(method, seed, episodes, env_id=ROBOTS[robot]).speed_cm_s
 
 
-def marks(speeds: list[float]) -> dict[str, float]:
-    """Speed at each mark: the mean of the 10 episodes up to it."""
-    return {str(m): float(np.mean(speeds[m - WINDOW : m])) for m in MARKS if m <= len(speeds)}
+def means(curves: list[list[float]]) -> dict[str, float]:
+    """Speed at each mark, mean over the seeds (the rows of ``curves``)."""
+    return {m: s["mean"] for m, s in at_marks(np.array(curves), MARKS).items()}
 
 
 def main() -> None:
     parser = sweep_parser(__doc__)
     args = parser.parse_args()
     jobs = [(r, m, s, args.episodes) for r in ROBOTS for m in METHODS for s in range(args.seeds)]
-    per_seed: dict[str, dict[str, dict[int, dict[str, float]]]] = {
+    curves: dict[str, dict[str, dict[int, list[float]]]] = {
         r: {m: {} for m in METHODS} for r in ROBOTS
     }
     for robot, method, seed, speeds in unordered(
         one_run, jobs, args.workers, args.backend, args.address
     ):
-        per_seed[robot][method][seed] = marks(speeds)
+        curves[robot][method][seed] = speeds
+    per_seed = {
+        r: {m: {s: means([c]) for s, c in sorted(by_seed.items())} for m, by_seed in row.items()}
+        for r, row in curves.items()
+    }
     result: dict[str, Any] = {"speed_cm_s": {}, "per_seed": per_seed, "seeds": args.seeds}
     print(f"{'robot':<16}{'method':<10}" + "".join(f"{'ep ' + str(m):>10}" for m in MARKS))
     for robot in ROBOTS:
         result["speed_cm_s"][robot] = {}
         for method in METHODS:
-            runs = list(per_seed[robot][method].values())
+            runs = [curves[robot][method][s] for s in sorted(curves[robot][method])]
             if not runs:
                 continue
-            row = {k: float(np.mean([r[k] for r in runs])) for k in runs[0]}
+            row = means(runs)
             result["speed_cm_s"][robot][method] = row
             print(f"{robot:<16}{method:<10}" + "".join(f"{v:10.2f}" for v in row.values()))
     result["machine"] = machine()
