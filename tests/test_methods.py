@@ -151,3 +151,28 @@ def test_searches_writing_one_file_at_once_keep_each_others_trials(tmp_path, mon
     assert set(result["methods"]) == set(on_disk) == {"constant", "cpg-rbf"}
     assert len(on_disk["cpg-rbf"]["trials"]) == 4 and on_disk["cpg-rbf"]["complete"]
     assert on_disk["constant"]["chosen"] == {"speed": 4.0}
+
+
+def test_a_tuning_run_recorded_without_power_is_run_again(tmp_path, monkeypatch):
+    """A trial's seed scored before power was recorded runs again (and only
+    that one), so every tuning table gets its power column."""
+    from gollum.experiments.tuning import tune
+
+    log = tmp_path / "trained.txt"
+
+    def train(seed, episodes, save, settings, env_id):
+        with log.open("a") as f:  # the runs may train in worker processes
+            f.write(f"{seed}:{settings['speed']}\n")
+        return Episodes([settings["speed"]] * episodes, [2.0 * settings["speed"]] * episodes)
+
+    toy = Method("constant", "Constant", "c.txt", train, None, {"speed": (3.0, 4.0)}, "—", 0.01)
+    monkeypatch.setitem(METHODS, "constant", toy)
+    out = tmp_path / "tune.json"
+    tune(("constant",), (100, 101), 3, 1, out)
+    old = json.loads(out.read_text())
+    del old["methods"]["constant"]["trials"][1]["last_power_w"]["101"]  # as written before
+    out.write_text(json.dumps(old))
+    result = tune(("constant",), (100, 101), 3, 1, out)
+    assert log.read_text().split()[4:] == ["101:4.0"], "only the run without power again"
+    powers = [t["power_w"] for t in result["methods"]["constant"]["trials"]]
+    assert powers == pytest.approx([6.0, 8.0]) and result["methods"]["constant"]["complete"]

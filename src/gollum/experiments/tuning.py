@@ -12,9 +12,10 @@ mean power of those episodes (W), shown beside the score. ``env_id`` picks
 the robot and with it the servo profile (``gollum/MORF-papersim-v0``).
 
 Every finished (method, trial, seed) is written at once and skipped when the
-same command runs again, so a stopped search resumes where it was; searches
-run at once on one file (other methods, other seeds) merge their runs into
-it under its lock (:func:`gollum.atomic.locked`). On
+same command runs again, so a stopped search resumes where it was (one
+recorded before power was recorded runs again, its score kept until it is
+replaced); searches run at once on one file (other methods, other seeds)
+merge their runs into it under its lock (:func:`gollum.atomic.locked`). On
 ``backend="ray"`` the grid runs on Ray Tune (:func:`on_ray_tune`).
 """
 
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -85,13 +87,16 @@ def tune(
             jobs += [
                 (m, s, episodes, None, t["settings"], env_id)
                 for s in seeds
-                if str(s) not in t["last_speeds"]
+                if str(s) not in t["last_speeds"] or str(s) not in t.get("last_power_w", {})
             ]
+    again = sum(str(j[1]) in _trial(result, j[0], j[4])["last_speeds"] for j in jobs)
+    if again:
+        print(f"running again {again} run(s) recorded without power", file=sys.stderr)
     announce([j[0] for j in jobs], episodes, workers)
 
     def take(done: Done) -> None:
         m, s, e, settings = done
-        trial = next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
+        trial = _trial(result, m, settings)
         trial["last_speeds"][str(s)] = float(np.mean(e.speed_cm_s[-WINDOW:]))
         power = float(np.mean(e.power_w[-WINDOW:]))
         trial.setdefault("last_power_w", {})[str(s)] = power if np.isfinite(power) else None
@@ -111,6 +116,11 @@ def tune(
             take(done)
     _update(result, seeds, out, episodes, env_id)
     return result
+
+
+def _trial(result: dict[str, Any], m: str, settings: dict[str, Any]) -> dict[str, Any]:
+    """The trial of method ``m`` with ``settings``."""
+    return next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
 
 
 def _update(
