@@ -211,6 +211,21 @@ def test_tune_compare_and_interpret_at_a_tiny_budget(tmp_path):
     assert main(["interpret", str(tmp_path)]) == 2
 
 
+def test_interpret_compare_trains_and_rolls_out_on_the_robot_given(tmp_path):
+    """--env reaches the XAI comparison: missing controllers are trained on
+    that robot, and metrics of another robot are not kept as this one's."""
+    from gollum.network import load
+
+    saved, xai = tmp_path / "controllers", tmp_path / "xai"
+    argv = ["interpret", "--compare", "--controllers", str(saved), "--seeds", "1"]
+    argv += ["--episodes", "3", "--out", str(xai)]
+    amputated = ["--env", "gollum/MORF-amputated-v0"]
+    assert main([*argv, *amputated, "--methods", "gollum,cpg-rbf"]) == 0
+    assert load(saved / "gollum_seed0" / "network.npz").output.n_joints == 12
+    assert json.loads((xai / "xai_compare.json").read_text())["env_id"] == amputated[1]
+    assert main([*argv, "--methods", "cpg-rbf"]) == 2, "the amputated GOLLUM kept for MORF"
+
+
 def test_an_interrupted_tuning_resumes_to_the_same_result(tmp_path):
     from gollum.experiments.tuning import tune
 

@@ -356,6 +356,7 @@ def _interpret(args: argparse.Namespace) -> int:
             Path(args.out),
             Path(args.controllers) if args.controllers else None,
             tuple(args.methods.split(",")),
+            args.env or DEFAULT_ROBOT,
         )
         means = {
             m: {k: float(sum(v) / len(v)) for k, v in values.items()}

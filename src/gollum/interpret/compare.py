@@ -5,9 +5,11 @@ t-tests against GOLLUM.
 The controllers are the ones ``gollum compare`` saves (one folder per
 method and seed); any that is missing is trained here first (200 flat
 episodes by default), so ``--methods gollum,cpg-rbf`` works from nothing.
-Rerunning some methods into an existing ``xai_compare.json`` (same seeds)
-keeps the metrics of the others, so one retrained controller kind does not
-cost the rest again.
+Each is trained and rolled out on one robot, ``env_id`` (the servo
+profile with it: ``gollum/MORF-papersim-v0`` for a paper-sim comparison's
+controllers). Rerunning some methods into an existing ``xai_compare.json``
+(same seeds, budget and robot) keeps the metrics of the others, so one
+retrained controller kind does not cost the rest again.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import numpy as np
 from scipy import stats
 
 from gollum.atomic import write_json
+from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import announce, controller_dir, progress, train
 from gollum.experiments.methods import METHODS, method
 from gollum.interpret.controllers import rollout
@@ -28,18 +31,22 @@ from gollum.interpret.metrics import as_dict, evaluate
 FIELDS = ("sparsity", "tree_depth", "tree_nodes", "fidelity_mse", "fidelity_r2")
 
 
-def ensure_controller(name: str, seed: int, episodes: int, root: Path) -> Path:
-    """The folder of (method ``name``, seed) under ``root``, trained first if missing."""
+def ensure_controller(
+    name: str, seed: int, episodes: int, root: Path, env_id: str = DEFAULT_ROBOT
+) -> Path:
+    """The folder of (method ``name``, seed) under ``root``, trained first on
+    ``env_id`` if missing."""
     folder = controller_dir(root, name, seed)
     if not (folder / METHODS[name].controller).exists():
         print(f"training {name} seed {seed} ({episodes} episodes)", flush=True)
-        train(name, seed, episodes, save=folder)
+        train(name, seed, episodes, save=folder, env_id=env_id)
     return folder
 
 
-def _metrics(name: str, seed: int, episodes: int, root: Path) -> dict[str, float]:
-    """The XAI metrics of one controller (trained first if missing)."""
-    return as_dict(evaluate(rollout(name, ensure_controller(name, seed, episodes, root))))
+def _metrics(name: str, seed: int, episodes: int, root: Path, env_id: str) -> dict[str, float]:
+    """The XAI metrics of one controller on ``env_id`` (trained first if missing)."""
+    folder = ensure_controller(name, seed, episodes, root, env_id)
+    return as_dict(evaluate(rollout(name, folder, env_id)))
 
 
 def compare(
@@ -48,16 +55,19 @@ def compare(
     out: Path,
     controllers: Path | None = None,
     methods: tuple[str, ...] = tuple(METHODS),
+    env_id: str = DEFAULT_ROBOT,
 ) -> dict:
-    """Metrics per method over seeds 0…n−1, t-tests GOLLUM vs each; JSON + figure.
+    """Metrics per method over seeds 0…n−1 on the robot ``env_id``, t-tests
+    GOLLUM vs each; JSON + figure.
 
-    Methods of an earlier ``out/xai_compare.json`` with the same seeds and
-    episodes that are not in ``methods`` are kept with their controllers.
+    Methods of an earlier ``out/xai_compare.json`` with the same seeds,
+    episodes and robot that are not in ``methods`` are kept with their
+    controllers.
     """
     for m in methods:
         method(m)  # a clear error for an unknown one
     root = controllers or out / "controllers"
-    kept, sources = _previous(out / "xai_compare.json", seeds, episodes, methods)
+    kept, sources = _previous(out / "xai_compare.json", seeds, episodes, methods, env_id)
     if "gollum" not in methods and METHODS["gollum"].display not in kept:
         raise ValueError("the comparison is against GOLLUM: include 'gollum' in methods")
     jobs = [(m, s) for m in methods for s in range(seeds)]
@@ -66,7 +76,7 @@ def compare(
     ]
     announce(missing, episodes, 1)  # missing controllers are trained here, one at a time
     results = progress(
-        ((m, s, _metrics(m, s, episodes, root)) for m, s in jobs),
+        ((m, s, _metrics(m, s, episodes, root, env_id)) for m, s in jobs),
         len(jobs),
         lambda r: (
             f"{METHODS[r[0]].display} seed {r[1]}: "
@@ -91,6 +101,7 @@ def compare(
     result = {
         "seeds": seeds,
         "episodes": episodes,
+        "env_id": env_id,
         "controllers": {n: sources[n] for n in table},
         "metrics": table,
         "p_vs_gollum": tests,
@@ -102,13 +113,14 @@ def compare(
 
 
 def _previous(
-    path: Path, seeds: int, episodes: int, methods: tuple[str, ...]
+    path: Path, seeds: int, episodes: int, methods: tuple[str, ...], env_id: str
 ) -> tuple[dict, dict[str, str]]:
     """Metrics and controller folders of ``path``'s methods not rerun now."""
     if not path.exists():
         return {}, {}
     old = json.loads(path.read_text())
-    if old.get("seeds") != seeds or old.get("episodes") != episodes:
+    same = (old.get("seeds"), old.get("episodes"), old.get("env_id", DEFAULT_ROBOT))
+    if same != (seeds, episodes, env_id):
         return {}, {}
     rerun = {METHODS[m].display for m in methods}
     folders = old.get("controllers", {})
