@@ -281,14 +281,19 @@ PAPER_XAI = {
 
 def _xai(path: Path, out: list[str], which: str) -> None:
     """An XAI comparison of ``gollum interpret --compare``, if it ran."""
-    methods = list(json.loads(path.read_text())["metrics"]) if path.exists() else []
+    stored = json.loads(path.read_text()) if path.exists() else {}
+    methods = list(stored.get("metrics", {}))
+    env = stored.get("env_id", DEFAULT_ROBOT)
+    command = "gollum interpret --compare --controllers DIR" + (
+        f" --env {env}" if env != DEFAULT_ROBOT else ""
+    )
     d = _section(
         path,
         out,
         f"Interpretability metrics, controllers of the {which} comparison",
         f"Mean [min, max] over seeds of the controllers trained by the {which} "
         "comparison above; p: t-test against GOLLUM; protocol in "
-        "docs/interpretability.md; `gollum interpret --compare --controllers DIR`.",
+        f"docs/interpretability.md; `{command}`.",
         ["metric", *methods, "paper"],
     )
     if d is None:
@@ -404,6 +409,7 @@ def benchmark_sections(benchmarks: Path, images: Path) -> list[str]:
     _tuning(benchmarks / "tune_flat_papersim.json", out)
     _xai(benchmarks / "xai_compare.json", out, "published-settings")
     _xai(benchmarks / "xai_compare_tuned.json", out, "tuned")
+    _xai(benchmarks / "xai_compare_papersim_tuned.json", out, "paper-sim tuned")
     _continual(benchmarks / "continual.json", out, images)
     return out
 
