@@ -245,6 +245,28 @@ def test_gait_encoding_learns_one_trajectory_per_joint_type_half_a_cycle_apart()
     np.testing.assert_array_equal(learner.theta_M[4:], skill_1)
 
 
+def test_sided_encoding_ties_each_side_apart_so_the_sides_can_differ():
+    """encoding="sided": the gait encoding per side (the env's ``sides``):
+    on each side a leg of the late group is its twin rolled by half the
+    ring, and the left and right trajectories are learned apart; a body
+    with a gait but no sides is refused with what to use instead."""
+    net = GollumNetwork(1, QUADRUPED)
+    learner = GollumLearner(
+        net, LearnerConfig(encoding="sided"), 0, gait=TROT, sides=(("LF", "LH"), ("RF", "RH"))
+    )
+    net.reset(np.array([0.0]))
+    run_episodes(learner, np.array([0.0]), 4, np.random.default_rng(0))
+    w, col = learner.theta_M, {name: i for i, name in enumerate(QUADRUPED.names)}
+    for joint in ("hip", "knee"):
+        for early, late in (("LF", "LH"), ("RH", "RF")):  # the trot's groups, per side
+            np.testing.assert_array_equal(
+                w[:, col[f"{late}_{joint}"]], np.roll(w[:, col[f"{early}_{joint}"]], 2)
+            )
+        assert not np.allclose(w[:, col[f"LF_{joint}"]], w[:, col[f"RH_{joint}"]]), "sides tied"
+    with pytest.raises(ValueError, match="no sides: use encoding='gait'"):
+        GollumLearner(GollumNetwork(1, QUADRUPED), LearnerConfig(encoding="sided"), gait=TROT)
+
+
 def test_gait_encoding_without_a_gait_is_the_joint_encoding_and_names_are_checked():
     """A body without leg groups keeps one column per joint (as the
     CPG-RBF's direct encoding): the same run as encoding="joint"."""
@@ -257,5 +279,5 @@ def test_gait_encoding_without_a_gait_is_the_joint_encoding_and_names_are_checke
         runs.append(learner.theta_M)
     np.testing.assert_array_equal(*runs)
     assert np.abs(runs[0]).max() > 0
-    with pytest.raises(ValueError, match="encoding must be 'joint' or 'gait'"):
+    with pytest.raises(ValueError, match="encoding must be 'joint', 'gait' or 'sided'"):
         LearnerConfig(encoding="tripod")

@@ -71,7 +71,8 @@ def _train_gollum(
     seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
 ) -> Episodes:
     """GOLLUM from scratch; ``settings`` are LearnerConfig fields, plus
-    ``network`` (a NetworkConfig; default the paper's, τ 0.18)."""
+    ``network`` (a NetworkConfig; default the paper's, τ 0.18) and
+    ``command`` (the commanded direction, default forward)."""
     from gollum.envs.conditions import Condition, Schedule
     from gollum.learning.config import LearnerConfig
     from gollum.learning.loop import RunConfig, run_episode, start
@@ -80,7 +81,7 @@ def _train_gollum(
 
     settings = dict(settings)
     network = settings.pop("network", None) or NetworkConfig()
-    schedule = Schedule.constant(Condition(), episodes)
+    schedule = Schedule.constant(Condition(command=settings.pop("command", "forward")), episodes)
     config = RunConfig(schedule, LearnerConfig(**settings), network, seed=seed, env_id=env_id)
     with tempfile.TemporaryDirectory() as tmp:
         run = start(config, tmp)

@@ -91,6 +91,8 @@ class LearnerConfig:
             :mod:`gollum.learning.encoding`). A leg group spans both
             sides, so the gait encoding moves left and right alike: it
             walks forward and backward but cannot turn on the spot.
+            ``sided``: the gait encoding per side (the robot's ``sides``),
+            so left and right legs may differ.
     """
 
     steps_per_episode: int = 30
@@ -176,9 +178,9 @@ class LearnerConfig:
                 "LearnerConfig.transfer must be 'previous', 'first' or 'helpful', "
                 f"got {self.transfer!r}"
             )
-        if self.encoding not in ("joint", "gait"):
+        if self.encoding not in ("joint", "gait", "sided"):
             raise ValueError(
-                f"LearnerConfig.encoding must be 'joint' or 'gait', got {self.encoding!r}"
+                f"LearnerConfig.encoding must be 'joint', 'gait' or 'sided', got {self.encoding!r}"
             )
         if not 0 <= self.negative_advantage_scale <= 1:
             raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")

@@ -27,6 +27,9 @@ datasheet servos 24.6 instead of 17.5 (docs/learning.md). MORF's tripods
 each hold legs of both sides, so the tied trajectories move the two sides
 alike: turning on the spot (``command="left"``) is out of its reach (0.1
 cm/s-equivalent after 150 episodes, against 14.6 per joint, 3 seeds).
+``encoding = "sided"`` ties the joints of a type on each side apart (the
+env contract's optional ``sides``: MORF's L and R legs), 4 × 6 weights per
+ring on MORF, so the two sides can move differently.
 """
 
 from __future__ import annotations
@@ -41,12 +44,13 @@ HALF_CYCLE = NEURONS_PER_SUBNETWORK // 2
 
 
 class GaitEncoding:
-    """The tie of W_M's columns (and of σ_M's) under the body's ``gait``;
-    a body without one (``None``) keeps one column per joint, as the
-    CPG-RBF's direct encoding does."""
+    """The tie of W_M's columns (and of σ_M's) under the body's ``gait``
+    (with its ``sides`` given, per joint type and side); a body without a
+    gait (``None``) keeps one column per joint, as the CPG-RBF's direct
+    encoding does."""
 
-    def __init__(self, spec: OutputSpec, gait: Gait | None) -> None:
-        self.types, self.delayed = gait_encoding(spec, gait)
+    def __init__(self, spec: OutputSpec, gait: Gait | None, sides: Gait | None = None) -> None:
+        self.types, self.delayed = gait_encoding(spec, gait, sides)
         self.n_types = int(self.types.max()) + 1
         self._members = [self.types == g for g in range(self.n_types)]
         self._first = [int(np.flatnonzero(m)[0]) for m in self._members]

@@ -60,7 +60,9 @@ class GollumLearner:
         seed: seed of the exploration noise.
         observation_names: names of FB, for the records.
         gait: the robot's two leg groups in anti-phase (the env's
-            ``gait``), read by ``config.encoding = "gait"``.
+            ``gait``), read by ``config.encoding = "gait"`` and ``"sided"``.
+        sides: the robot's left and right legs (the env's ``sides``), read
+            by ``config.encoding = "sided"``.
     """
 
     def __init__(
@@ -70,11 +72,18 @@ class GollumLearner:
         seed: int = 0,
         observation_names: tuple[str, ...] | None = None,
         gait: Gait | None = None,
+        sides: Gait | None = None,
     ) -> None:
         self.net = network
         self.config = c = config or LearnerConfig()
-        tied = c.encoding == "gait" and gait is not None  # no gait: one column per joint
-        self.encoding = GaitEncoding(network.output, gait) if tied else None
+        if c.encoding == "sided" and gait is not None and sides is None:
+            raise ValueError(
+                "encoding='sided' needs the robot's left and right legs (the env's sides); "
+                "this robot gives a gait but no sides: use encoding='gait'"
+            )
+        tied = c.encoding != "joint" and gait is not None  # no gait: one column per joint
+        by_side = sides if c.encoding == "sided" else None
+        self.encoding = GaitEncoding(network.output, gait, by_side) if tied else None
         self.rng = np.random.default_rng(seed)
         self.observation_names = observation_names or tuple(
             f"fb{i}" for i in range(network.n_feedback)

@@ -233,10 +233,11 @@ def _fresh(config: RunConfig, directory: Path, lock: RunLock, network: GollumNet
 
 def _learner(env: Any, net: GollumNetwork, config: RunConfig) -> GollumLearner:  # noqa: ANN401
     """The run's learner, with the env's feedback names and leg groups
-    (the env contract's optional ``observation_structure`` and ``gait``)."""
+    (the env contract's optional ``observation_structure``, ``gait`` and
+    ``sides``)."""
     names = tuple(getattr(env, "observation_structure", {}) or ())
-    gait = getattr(env, "gait", None)
-    return GollumLearner(net, config.learner, config.seed, names or None, gait)
+    gait, sides = getattr(env, "gait", None), getattr(env, "sides", None)
+    return GollumLearner(net, config.learner, config.seed, names or None, gait, sides)
 
 
 def _output_spec(env: Any, env_id: str) -> Any:  # noqa: ANN401

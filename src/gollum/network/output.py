@@ -102,18 +102,26 @@ Gait = tuple[tuple[str, ...], tuple[str, ...]]
 MORF's tripods, the amputated MORF's trot)."""
 
 
-def gait_encoding(spec: OutputSpec, gait: Gait | None) -> tuple[np.ndarray, np.ndarray]:
+def gait_encoding(
+    spec: OutputSpec, gait: Gait | None, sides: Gait | None = None
+) -> tuple[np.ndarray, np.ndarray]:
     """(type per joint, whether it moves half a cycle late): the joint's
-    type (``LEG_TYPE`` names, types in order of first appearance) and
-    whether its leg is in the second group of ``gait``; without a gait each
-    joint is its own type and none is late. The indirect encoding of the
-    CPG-RBF (Thor & Manoonpong: one trajectory per joint type, the second
-    group half a cycle behind) and GOLLUM's ``encoding="gait"``."""
+    type (``LEG_TYPE`` names, types in order of first appearance; with
+    ``sides``, the left and the right legs, a type per joint type and side)
+    and whether its leg is in the second group of ``gait``; without a gait
+    each joint is its own type and none is late. The indirect encoding of
+    the CPG-RBF (Thor & Manoonpong: one trajectory per joint type, the
+    second group half a cycle behind) and GOLLUM's ``encoding="gait"`` and
+    ``"sided"``."""
     if gait is None:
         return np.arange(spec.n_joints), np.zeros(spec.n_joints, dtype=bool)
     legs, types = zip(*(name.split("_", 1) for name in spec.names), strict=True)
-    unknown = set(legs) - set(gait[0] + gait[1])
-    if unknown:
-        raise ValueError(f"the gait's groups {gait} leave out the legs {sorted(unknown)}")
-    order = list(dict.fromkeys(types))
-    return np.array([order.index(t) for t in types]), np.array([leg in gait[1] for leg in legs])
+    for groups, what in ((gait, "gait"), (sides, "sides")):
+        unknown = set(legs) - set(groups[0] + groups[1]) if groups else set()
+        if unknown:
+            raise ValueError(f"the {what} groups {groups} leave out the legs {sorted(unknown)}")
+    keys = [
+        t if sides is None else (t, leg in sides[1]) for leg, t in zip(legs, types, strict=True)
+    ]
+    order = list(dict.fromkeys(keys))
+    return np.array([order.index(k) for k in keys]), np.array([leg in gait[1] for leg in legs])

@@ -33,6 +33,8 @@ class AmputatedMorfEnv(MorfEnv):
 
     gait = (("LF", "RH"), ("LH", "RF"))
     """Diagonal pairs in anti-phase (a trot): the gait a four-legged body suggests."""
+    sides = (("LF", "LH"), ("RF", "RH"))
+    """The left and the right legs that are kept."""
 
     def __init__(
         self,

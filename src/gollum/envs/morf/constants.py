@@ -25,6 +25,7 @@ JOINTS = tuple(f"{leg}_{j}" for leg in LEGS for j in JOINT_TYPES)
 PAPER_NAMES = {f"{leg}{i + 1}": f"{leg}_{j}" for leg in LEGS for i, j in enumerate(JOINT_TYPES)}
 """The paper's motor names ("RF2" = the right-front CF joint) → joint names."""
 TRIPODS = (("LF", "LH", "RM"), ("LM", "RF", "RH"))
+SIDES = (("LF", "LM", "LH"), ("RF", "RM", "RH"))
 
 # Joint positions in the body frame (m), left legs; right legs mirror y.
 TC_POS = {

@@ -152,6 +152,8 @@ class MorfEnv(MujocoEnv):
     metadata = {"render_modes": ["human", "rgb_array", "depth_array"], "render_fps": CONTROL_HZ}
     gait: tuple[tuple[str, ...], tuple[str, ...]] = K.TRIPODS
     """The legs' two anti-phase groups, for a baseline's indirect encoding."""
+    sides: tuple[tuple[str, ...], tuple[str, ...]] = K.SIDES
+    """The left and the right legs, for GOLLUM's ``encoding="sided"``."""
 
     def __init__(
         self,
