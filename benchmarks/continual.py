@@ -10,6 +10,8 @@ Variants, ``--seeds`` seeds each:
   and the paper's ablations (:mod:`gollum.experiments.presets`);
 - ``paper-growth``: GOLLUM with the paper's growth rule (value AND
   observation mismatch, at once, copying the previously active skill);
+- ``sided-encoding``: GOLLUM with W_M in the gait encoding per side
+  (beyond the paper, :mod:`gollum.learning.encoding`);
 - ``isolated``: an upper bound, a fresh GOLLUM per condition that learns only
   that condition's segments (it is told which condition it is); also the
   from-scratch reference of forward transfer;
@@ -22,7 +24,9 @@ kept under ``--runs`` (default ``runs/continual``): a rerun resumes the
 unfinished ones and reuses the finished, so results land as they finish
 (``--json`` is rewritten after every ten runs). ``--experiments NAME ...``
 runs only those and keeps the others' results from the ``--json`` file
-(after a change that affects some sequences only).
+(after a change that affects some sequences only); ``--variants NAME ...``
+runs only those variants (and the ``isolated`` references every metric
+needs) and keeps the other variants' rows.
 
 JSON: experiment → variant → {metric: mean over seeds}, with ``per_seed``
 and ``seeds``; ``supplementary`` holds the Welch test of ``full`` against
@@ -56,8 +60,11 @@ ABLATION_OF = {
     "no-supplementary": "no-supplementary",
     "naive-init": "naive-init",
     "paper-growth": "paper-growth",
+    "sided-encoding": "sided-encoding",
 }
 VARIANTS = (*ABLATION_OF, "isolated", "cpg-rbf")
+FIRST = ("full", "no-neurogenesis", "isolated")
+"""Run first: the goals (``full`` against ``no-neurogenesis``) and the references."""
 METRICS = (
     "average_performance",
     "forgetting",
@@ -98,20 +105,18 @@ def run_dir(root: Path, experiment: str, variant: str, seed: int, condition: int
 
 
 def jobs(
-    seeds: int, root: Path, scale: float | None, experiments: tuple[str, ...] = EXPERIMENTS
+    seeds: int,
+    root: Path,
+    scale: float | None,
+    experiments: tuple[str, ...] = EXPERIMENTS,
+    variants: tuple[str, ...] = VARIANTS,
 ) -> list[Job]:
-    """Every run of the sweep; ``full`` and ``no-neurogenesis`` first (the
-    goals), then the references, then the rest."""
+    """Every run of the sweep's ``variants`` (with the ``isolated``
+    references); :data:`FIRST` first, then the rest."""
+    chosen = {*variants, "isolated"}
+    order = [v for v in FIRST if v in chosen] + [v for v in VARIANTS if v in chosen - set(FIRST)]
     out = []
-    for variant in (
-        "full",
-        "no-neurogenesis",
-        "isolated",
-        "no-supplementary",
-        "naive-init",
-        "paper-growth",
-        "cpg-rbf",
-    ):
+    for variant in order:
         for experiment in experiments:
             n = len(distinct_conditions(default_config(experiment).schedule))
             for seed in range(seeds):
@@ -169,9 +174,11 @@ def summary(
     scale: float | None = None,
     experiments: tuple[str, ...] = EXPERIMENTS,
     kept: dict[str, Any] | None = None,
+    variants: tuple[str, ...] = VARIANTS,
 ) -> dict[str, Any]:
     """Everything finished so far, aggregated over seeds; the other
-    experiments' blocks come from ``kept`` (an earlier summary)."""
+    experiments' blocks, and the other variants' rows of these, come from
+    ``kept`` (an earlier summary)."""
     out: dict[str, Any] = {
         "seeds": seeds,
         "machine": machine(),
@@ -179,7 +186,12 @@ def summary(
     out |= {e: b for e, b in (kept or {}).items() if e in EXPERIMENTS and e not in experiments}
     for experiment in experiments:
         block: dict[str, Any] = {}
+        earlier = (kept or {}).get(experiment, {})
         for variant in VARIANTS:
+            if variant not in variants and variant != "isolated":
+                if variant in earlier:
+                    block[variant] = earlier[variant]
+                continue
             per_seed = [
                 m for s in range(seeds) if (m := metrics(root, experiment, variant, s, scale))
             ]
@@ -235,12 +247,21 @@ def main() -> None:
         default=list(EXPERIMENTS),
         help="run these; the others' results are kept from the --json file",
     )
+    parser.add_argument(
+        "--variants",
+        nargs="+",
+        choices=VARIANTS,
+        default=list(VARIANTS),
+        help="run these (and the isolated references); the others' rows are kept",
+    )
     args = parser.parse_args()
-    experiments = tuple(args.experiments)
+    experiments, variants = tuple(args.experiments), tuple(args.variants)
     kept = None
-    if args.json and args.json.exists() and experiments != EXPERIMENTS:
+    if args.json and args.json.exists() and (experiments, variants) != (EXPERIMENTS, VARIANTS):
         kept = json.loads(args.json.read_text())
-    todo = [] if args.summary_only else jobs(args.seeds, args.runs, args.scale, experiments)
+    todo = (
+        [] if args.summary_only else jobs(args.seeds, args.runs, args.scale, experiments, variants)
+    )
     t0 = time.perf_counter()
     finished = unordered(one_job, todo, args.workers, args.backend, args.address) if todo else []
     for i, (experiment, variant, seed, seconds) in enumerate(finished, 1):
@@ -251,9 +272,9 @@ def main() -> None:
             flush=True,
         )
         if args.json and i % 10 == 0:
-            result = summary(args.runs, args.seeds, args.scale, experiments, kept)
+            result = summary(args.runs, args.seeds, args.scale, experiments, kept, variants)
             write_json(args.json, result, indent=1)
-    result = summary(args.runs, args.seeds, args.scale, experiments, kept)
+    result = summary(args.runs, args.seeds, args.scale, experiments, kept, variants)
     if args.json:
         write_json(args.json, result, indent=1)
     print(table(result))

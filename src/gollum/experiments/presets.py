@@ -19,7 +19,9 @@ is the paper's growth rule (value AND observation mismatch, at once, always
 copying the previously active skill) in place of this project's
 (docs/learning.md); ``learned-tau`` (beyond the paper) lets every skill
 learn its own walking frequency (τ explored with σ_τ = 0.06, within
-0.08–0.5; the default keeps the paper's fixed τ).
+0.08–0.5; the default keeps the paper's fixed τ); ``sided-encoding``
+(beyond the paper) learns W_M in the gait encoding per side
+(:mod:`gollum.learning.encoding`; the default keeps one column per joint).
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "naive-init": {"transfer": "first"},
     "paper-growth": {**PAPER_GROWTH, "transfer": "previous"},
     "learned-tau": {"tau_sigma": 0.06},
+    "sided-encoding": {"encoding": "sided"},
 }
 
 
