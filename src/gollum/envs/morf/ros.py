@@ -60,6 +60,10 @@ class RosMorfEnv(gym.Env):
     metadata = {"render_modes": [], "render_fps": CONTROL_HZ}
     live: weakref.WeakSet[RosMorfEnv] = weakref.WeakSet()
     """The robot envs of this process (to leave each standing on exit)."""
+    gait = K.TRIPODS
+    """The robot's legs in two anti-phase tripods, as the simulated MORF's."""
+    sides = K.SIDES
+    """Its left and right legs, as the simulated MORF's."""
 
     def __init__(
         self,
