@@ -25,18 +25,18 @@ Measured (published settings otherwise, 200 episodes, seeds 0–4): on the
 paper-sim servos 22.6 cm/s instead of 9.5 with one column per joint; on the
 datasheet servos 24.6 instead of 17.5 (docs/learning.md). MORF's tripods
 each hold legs of both sides, so the tied trajectories move the two sides
-alike: turning on the spot (``command="left"``) is out of its reach (0.1
-cm/s-equivalent after 150 episodes, against 14.6 per joint, 3 seeds).
+alike: turning on the spot (``command="left"``) is out of its reach (0.02
+cm/s-equivalent after 150 episodes, against 13.9 per joint, 5 seeds).
 ``encoding = "sided"`` ties the joints of a type on each side apart (the
 env contract's optional ``sides``: MORF's L and R legs), 4 × 6 weights per
-ring on MORF, so the two sides can move differently.
+ring on MORF, so the two sides can move differently: it turns at 19.3.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from gollum.network.output import Gait, OutputSpec, gait_encoding
+from gollum.network.output import Gait, OutputSpec, Sides, gait_encoding
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
 
 HALF_CYCLE = NEURONS_PER_SUBNETWORK // 2
@@ -49,7 +49,7 @@ class GaitEncoding:
     gait (``None``) keeps one column per joint, as the CPG-RBF's direct
     encoding does."""
 
-    def __init__(self, spec: OutputSpec, gait: Gait | None, sides: Gait | None = None) -> None:
+    def __init__(self, spec: OutputSpec, gait: Gait | None, sides: Sides | None = None) -> None:
         self.types, self.delayed = gait_encoding(spec, gait, sides)
         self.n_types = int(self.types.max()) + 1
         self._members = [self.types == g for g in range(self.n_types)]

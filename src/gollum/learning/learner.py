@@ -46,7 +46,7 @@ from gollum.learning.replay import Episode, Replay
 from gollum.network import gradients
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
-from gollum.network.output import Gait
+from gollum.network.output import Gait, Sides
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
 from gollum.rewards import complete_steps, returns, reward_spec
 
@@ -72,7 +72,7 @@ class GollumLearner:
         seed: int = 0,
         observation_names: tuple[str, ...] | None = None,
         gait: Gait | None = None,
-        sides: Gait | None = None,
+        sides: Sides | None = None,
     ) -> None:
         self.net = network
         self.config = c = config or LearnerConfig()

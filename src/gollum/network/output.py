@@ -100,10 +100,12 @@ class OutputSpec:
 Gait = tuple[tuple[str, ...], tuple[str, ...]]
 """Two groups of legs in anti-phase (the env contract's optional ``gait``:
 MORF's tripods, the amputated MORF's trot)."""
+Sides = tuple[tuple[str, ...], tuple[str, ...]]
+"""The left legs and the right legs (the env contract's optional ``sides``)."""
 
 
 def gait_encoding(
-    spec: OutputSpec, gait: Gait | None, sides: Gait | None = None
+    spec: OutputSpec, gait: Gait | None, sides: Sides | None = None
 ) -> tuple[np.ndarray, np.ndarray]:
     """(type per joint, whether it moves half a cycle late): the joint's
     type (``LEG_TYPE`` names, types in order of first appearance; with
