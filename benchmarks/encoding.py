@@ -27,6 +27,7 @@ from gollum.atomic import write_json
 from gollum.experiments.backends import start_all, sweep_parser
 from gollum.experiments.compare import MARKS, train
 from gollum.experiments.summary import WINDOW, at_marks, spread
+from gollum.learning.config import ENCODINGS
 
 ROBOTS = {
     "datasheet": "gollum/MORF-v0",
@@ -34,7 +35,6 @@ ROBOTS = {
     "amputated": "gollum/MORF-amputated-v0",
 }
 """Run name → env id: MORF with either servo profile, the amputated MORF."""
-ENCODINGS = ("joint", "gait", "sided")
 VARIANTS = {
     f"{e}, {t}": {"encoding": e, **tau}
     for tau, t in (({}, "fixed τ"), ({"tau_sigma": 0.06}, "learned τ"))

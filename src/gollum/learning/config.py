@@ -9,6 +9,8 @@ from gollum.rewards import REWARDS, ReturnMode, RewardName
 
 PAPER_GROWTH: dict[str, Any] = {"growth": "paper", "growth_patience": 1}
 """The growth constants of the paper (and of configs from before the novelty rule)."""
+ENCODINGS = ("joint", "gait", "sided")
+"""The motor encodings of W_M (:attr:`LearnerConfig.encoding`)."""
 
 
 @dataclass(frozen=True)
@@ -178,10 +180,9 @@ class LearnerConfig:
                 "LearnerConfig.transfer must be 'previous', 'first' or 'helpful', "
                 f"got {self.transfer!r}"
             )
-        if self.encoding not in ("joint", "gait", "sided"):
-            raise ValueError(
-                f"LearnerConfig.encoding must be 'joint', 'gait' or 'sided', got {self.encoding!r}"
-            )
+        if self.encoding not in ENCODINGS:
+            names = ", ".join(repr(e) for e in ENCODINGS[:-1]) + f" or {ENCODINGS[-1]!r}"
+            raise ValueError(f"LearnerConfig.encoding must be {names}, got {self.encoding!r}")
         if not 0 <= self.negative_advantage_scale <= 1:
             raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")
 
