@@ -2,13 +2,18 @@
 stalls, reuse reaches its skill, ablations change what they name, and
 supplementary learning helps where only W_PM can help."""
 
+import warnings
+
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gollum.learning import critics
 from gollum.learning.config import LearnerConfig
+from gollum.learning.health import RingHealth
 from gollum.learning.learner import GollumLearner
+from gollum.learning.neurogenesis import holders, preferred_subnetwork
 from gollum.learning.synthetic import FROZEN_PRIMARY, supplementary_task_reward
 from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, fit_selection
 from gollum.network.timing import ring_period
@@ -198,3 +203,117 @@ def test_supplementary_learning_beats_off_where_only_w_pm_helps():
         for s in range(3)
     ]
     assert all(a > b for a, b in zip(on, off, strict=True))
+
+
+# ------------------------------------------------------ growth decisions
+def _episode(learner: GollumLearner, fb: np.ndarray, rewards: np.ndarray) -> tuple[dict, set]:
+    """One learning episode on feedback ``fb``; its record and the skills selected."""
+    learner.begin_episode(fb)
+    selected = set()
+    for r in rewards:
+        learner.act(fb)
+        selected.add(learner.net.selected)
+        learner.reward(float(r))
+    return learner.end_episode(), selected
+
+
+def _skill(net: GollumNetwork, learner: GollumLearner, k: int) -> dict[str, np.ndarray]:
+    """Everything skill ``k`` has learned: its motor rows, σ, the W_PM columns
+    it supplies, its critics and its template."""
+    rows = net.structure.neurons(k)
+    out = {"theta_M": learner.theta_M[rows], "sigma_M": learner.sigma_M[rows]}
+    out.update(theta_PM=learner.theta_PM[:, rows], sigma_PM=learner.sigma_PM[:, rows])
+    out.update({n: getattr(net.params, n)[rows] for n in ("W_O", "W_Od", "W_V", "W_Vd")})
+    return {k: v.copy() for k, v in out.items()}
+
+
+def test_a_skill_not_selected_in_an_episode_keeps_everything_exactly():
+    """Its older episodes in the replay do not move it (critics included)."""
+    net = chain([0], seed=3)
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=3)
+    rng = np.random.default_rng(3)
+    for _ in range(4):
+        _episode(learner, TEMPLATES[0], rng.normal(size=30))
+    checked = 0
+    for _ in range(6):
+        before = _skill(net, learner, 0)
+        _, selected = _episode(learner, TEMPLATES[1], rng.normal(size=30))
+        if 0 not in selected:
+            checked += 1
+            for name, value in _skill(net, learner, 0).items():
+                np.testing.assert_array_equal(value, before[name], err_msg=f"{name} moved")
+    assert checked >= 4
+
+
+def test_a_skill_entered_during_an_episode_is_explored_and_learns_from_it():
+    net = chain([0], seed=4)
+    net.reset(TEMPLATES[0])
+    leads(net, TEMPLATES[0], 50)
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=4)
+    theta = learner.theta_M.copy()
+    _, selected = _episode(learner, TEMPLATES[1], np.random.default_rng(4).normal(size=30))
+    assert 1 in selected
+    assert np.abs(learner.theta_M[4:8] - theta[4:8]).sum() > 0
+
+
+def test_reuse_names_only_the_skill_the_i_layer_selects():
+    net = chain([0], seed=5)
+    net.params.W_Od[4:8] = 1.0  # skill 1's band holds almost anything
+    novel = -TEMPLATES[1]
+    assert preferred_subnetwork(net, novel) == 0 and holders(net, novel, 0.01).tolist() == [
+        False,
+        True,
+    ]
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, LearnerConfig(growth_patience=1), seed=5)
+    record, _ = _episode(learner, novel, np.full(30, 0.1))
+    assert record["growth/event"] == "grow" and net.n_subnetworks == 3
+
+
+def test_a_new_skill_band_holds_its_condition_and_no_other():
+    net = chain([], seed=6)
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, LearnerConfig(growth_patience=1), seed=6)
+    rng = np.random.default_rng(6)
+    learner.begin_episode(TEMPLATES[1])
+    for _ in range(30):
+        learner.act(TEMPLATES[1] + 0.01 * rng.standard_normal(F))
+        learner.reward(0.1)
+    assert learner.end_episode()["growth/event"] == "grow"
+    for k in range(F):
+        assert holders(net, TEMPLATES[k], 0.01)[1] == (k == 1), f"skill 1 on template {k}"
+
+
+def test_growth_at_max_subnetworks_is_recorded_and_warned_once():
+    net = chain([0], seed=7)
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, LearnerConfig(growth_patience=1, max_subnetworks=2), seed=7)
+    with pytest.warns(RuntimeWarning, match="max_subnetworks=2"):
+        record, _ = _episode(learner, TEMPLATES[2], np.full(30, 0.1))
+    assert record["growth/event"] == "cap" and net.n_subnetworks == 2
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        record, _ = _episode(learner, TEMPLATES[2], np.full(30, 0.1))
+    assert record["growth/event"] == "cap"
+
+
+def test_the_steps_into_a_known_skill_are_no_observation_mismatch():
+    """The ring's way from skill 0 to skill 1 is predicted by skill 0's
+    template: those steps do not count against skill 1 (the mismatch stays
+    well below the 0.3 between the two templates; 0.26 if they counted)."""
+    net = chain([0], seed=8)
+    net.reset(TEMPLATES[0])
+    leads(net, TEMPLATES[0], 50)
+    learner = GollumLearner(net, LearnerConfig(), seed=8)
+    record, selected = _episode(learner, TEMPLATES[1], np.full(30, 0.1))
+    assert selected == {1}
+    assert record["growth/observation_gap"] < 0.15 and record["growth/event"] != "grow"
+
+
+def test_ring_health_counts_a_stall_and_not_a_cycling_ring():
+    net = chain([], seed=9)
+    period = int(PERIOD) + 2
+    assert RingHealth(net).update([0] * (3 * period))["health/stalled_steps"] > 0
+    cycling = [i % 4 for i in range(3 * period)]
+    assert RingHealth(net).update(cycling)["health/stalled_steps"] == 0

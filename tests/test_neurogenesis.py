@@ -156,12 +156,41 @@ def test_growth_waits_for_two_episodes_and_learns_nothing_meanwhile():
     np.testing.assert_array_equal(learner.theta_M[4:8], before["W_M"][0:4])  # it helped: copied
 
 
-def test_a_transient_of_one_episode_grows_nothing():
+def test_a_transient_of_one_episode_grows_nothing_and_trains_nothing():
+    net = trained_single(0.0, 1.0)
+    learner = GollumLearner(net, CFG, seed=0)
+    _episode(learner, np.array([0.0]), 0.1)
+    template = net.params.W_O.copy()
+    _episode(learner, np.array([0.3]), 0.1)  # one excursion
+    for _ in range(CFG.growth_memory + 12):
+        _episode(learner, np.array([0.0]), 0.1)
+    assert net.n_subnetworks == 1
+    # what the skill learned after the excursion is what it learns of 0.0 alone
+    np.testing.assert_allclose(net.params.W_O, template, atol=1e-12)
+
+
+def test_two_different_novelties_do_not_add_up_to_a_growth():
+    net = trained_single(0.0, 1.0)
+    learner = GollumLearner(net, CFG, seed=0)
+    for fb in (0.3, 0.0, -0.3, 0.0, 0.3, 0.0, -0.3):
+        _episode(learner, np.array([fb]), 0.1)
+    assert net.n_subnetworks == 1
+
+
+def test_a_novelty_that_comes_back_every_other_episode_grows_its_skill():
+    net = trained_single(0.0, 1.0)
+    learner = GollumLearner(net, CFG, seed=0)
+    events = [_episode(learner, np.array([fb]), 0.1)["growth/event"] for fb in (0.3, 0.0, 0.3)]
+    assert events == ["none", "none", "grow"] and net.n_subnetworks == 2
+
+
+def test_a_request_is_forgotten_after_growth_memory_episodes():
     net = trained_single(0.0, 1.0)
     learner = GollumLearner(net, CFG, seed=0)
     _episode(learner, np.array([0.3]), 0.1)
-    _episode(learner, np.array([0.0]), 0.1)
-    _episode(learner, np.array([0.3]), 0.1)
+    for _ in range(CFG.growth_memory + 1):
+        _episode(learner, np.array([0.0]), 0.1)
+    assert _episode(learner, np.array([0.3]), 0.1)["growth/event"] == "none"
     assert net.n_subnetworks == 1
 
 

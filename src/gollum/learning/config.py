@@ -61,9 +61,13 @@ class LearnerConfig:
             template band (no skill has met it), whatever the value says
             (docs/learning.md: a weak skill's value never mismatches, so the
             paper's rule lets it be retrained on a conflicting condition).
-        growth_patience: episodes in a row that must ask for growth before a
-            subnetwork grows (1: the paper, at once; 2: a one-episode
-            transient after a skill switch grows nothing).
+        growth_patience: requests for the same novel feedback that must be
+            made before a subnetwork grows (1: the paper, at once; 2: a
+            one-episode excursion or transient grows nothing).
+        growth_memory: episodes a request for growth is remembered: the
+            next request for the same novelty must come within this many
+            episodes to count toward ``growth_patience`` (episodes served by
+            a known skill in between do not reset it).
         supplementary: learn the cross-subnetwork W_PM (ablation: False).
         transfer: ``previous`` (copy the previously active subnetwork, direct
             transfer), ``first`` (naive initialisation: copy subnetwork 0) or
@@ -126,6 +130,7 @@ class LearnerConfig:
     neurogenesis: bool = True
     growth: str = "novelty"
     growth_patience: int = 2
+    growth_memory: int = 8
     supplementary: bool = True
     transfer: str = "helpful"
     reset_each_episode: bool = False
@@ -142,7 +147,8 @@ class LearnerConfig:
             "steps_per_episode replay horizon primary_lr primary_sigma supplementary_lr "
             "supplementary_sigma step_scale sigma_step_scale step_clip supplementary_step_clip "
             "advantage_clip "
-            "value_lr value_iterations bound_lr observation_lr max_subnetworks growth_patience"
+            "value_lr value_iterations bound_lr observation_lr max_subnetworks growth_patience "
+            "growth_memory"
         ).split()
         for name in positive:
             if not getattr(self, name) > 0:

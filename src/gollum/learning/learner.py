@@ -11,6 +11,9 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
    and then either grows the network (no weight update that episode; the
    replay is cleared, as in the authors' code) or fits the critics and
    applies both PGPE rules on the replay, and returns the episode's record.
+   An episode that asked for growth and is waiting for it (growth patience)
+   leaves the replay at once: it trains nothing, no policy, critic or
+   template, unless the same novelty comes back and a skill grows for it.
 
 With ``LearnerConfig.tau_sigma`` > 0 each subnetwork's τ (its walking
 frequency) is explored the same way, one draw per episode, and learned by
@@ -18,9 +21,11 @@ the same rule (:meth:`GollumLearner._learn_tau`), within
 [``tau_min``, ``tau_max``].
 
 Every update is restricted, step by step, to the subnetwork the I layer
-selected at that step (:meth:`gollum.learning.replay.Episode.own`): a skill
-learns only from its own steps, so inactive skills' W_M, σ_M, W_PM columns,
-critics, templates and τ never change.
+selected at that step (:meth:`gollum.learning.replay.Episode.own`), and as a
+whole to the subnetworks selected in the newest episode: a skill learns only
+from its own steps while it is selected, so a skill not selected in an
+episode keeps its W_M, σ_M, W_PM columns, critics, templates and τ exactly
+(older replayed episodes of it do not move it).
 
 Ring health (:mod:`gollum.learning.health`) is recorded per episode.
 """
@@ -29,6 +34,7 @@ from __future__ import annotations
 
 import json
 import math
+import warnings
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
@@ -40,7 +46,14 @@ from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution, supplementary_contribution
 from gollum.learning.encoding import GaitEncoding
 from gollum.learning.health import RingHealth
-from gollum.learning.neurogenesis import BLANK, Decision, decide
+from gollum.learning.neurogenesis import (
+    BLANK,
+    Decision,
+    band_of,
+    decide,
+    novel_feedback,
+    same_novelty,
+)
 from gollum.learning.pgpe import PGPE, Sample
 from gollum.learning.replay import Episode, Replay
 from gollum.network import gradients
@@ -128,7 +141,8 @@ class GollumLearner:
             c.tau_sigma,
         )
         self.episode = 0
-        self.pending = 0  # consecutive episodes that asked for growth so far
+        self.pending = Pending.none(network.n_feedback)
+        self._capped = False  # warned that growth met max_subnetworks
         self.health = RingHealth(network)
         self._trace: dict[str, list[Any]] | None = None
         self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
@@ -214,29 +228,52 @@ class GollumLearner:
             self.net.set_taus(self.theta_tau[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
         asked = decide(self.net, episode, self._returns(episode), active, self.config)
-        decision = self._patient(asked)
+        decision = self._patient(asked, episode)
         record = self._record(episode, active, decision)
         record.update(health)
         if decision.kind == "grow":
             self._grow(decision.subnetwork, episode, active)
-        elif asked.kind != "grow":  # waiting to grow, no skill learns the foreign episode
+        elif asked.kind == "grow":  # waiting to grow: the foreign episode trains nothing
+            self.replay.drop_newest()
+        else:
+            self._warn_cap(decision)
             self._finite_update(episode)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
         self.episode += 1
         return record
 
-    def _patient(self, decision: Decision) -> Decision:
-        """Grow only once ``growth_patience`` episodes in a row asked for it
-        (a one-episode transient after a skill switch is not a new condition);
-        while it waits, no update is made (:meth:`end_episode`)."""
+    def _patient(self, decision: Decision, episode: Episode) -> Decision:
+        """Grow only once ``growth_patience`` requests were made for the same
+        novel feedback (:func:`gollum.learning.neurogenesis.same_novelty`),
+        each within ``growth_memory`` episodes of the one before: a
+        one-episode excursion or transient is not a new condition, and two
+        novelties alternating with each other do not add up. Episodes served
+        by a known skill in between do not reset the count, so a condition
+        that comes back every other episode still grows its skill."""
+        p, c = self.pending, self.config
+        if p.count and self.episode - p.episode > c.growth_memory:
+            p = self.pending = Pending.none(self.net.n_feedback)
         if decision.kind != "grow":
-            self.pending = 0
             return decision
-        self.pending += 1
-        if self.pending < self.config.growth_patience:
+        fb = novel_feedback(episode)
+        same = p.count and same_novelty(self.net, fb, p.feedback)
+        self.pending = Pending(p.count + 1 if same else 1, fb, self.episode)
+        if self.pending.count < c.growth_patience:
             return Decision("none", decision.subnetwork, decision.mismatch)
-        self.pending = 0
+        self.pending = Pending.none(self.net.n_feedback)
         return decision
+
+    def _warn_cap(self, decision: Decision) -> None:
+        """Warn once per learner that growth was refused at ``max_subnetworks``."""
+        if decision.kind == "cap" and not self._capped:
+            self._capped = True
+            warnings.warn(
+                f"episode {self.episode}: a new condition was detected but the network is at "
+                f"max_subnetworks={self.config.max_subnetworks}; the active skill learns it "
+                "(recorded as growth/event 'cap')",
+                RuntimeWarning,
+                stacklevel=3,
+            )
 
     # ------------------------------------------------------------ learning
     def _returns(self, e: Episode) -> np.ndarray:
@@ -285,18 +322,25 @@ class GollumLearner:
             "it was undone (check the rewards and learning rates)"
         )
 
-    def _fit_critics(self, prepared: list[Prepared]) -> None:
-        """V, V_δ, O, O_δ fitted on each step's own bases (Eqs. vn, vcn, on, ocn)."""
+    def _fit_critics(self, prepared: list[Prepared], rows: np.ndarray) -> None:
+        """V, V_δ, O, O_δ fitted on each step's own bases (Eqs. vn, vcn, on,
+        ocn); only ``rows`` (the neurons of the skills selected in the newest
+        episode) change."""
         c, p = self.config, self.net.params
         bs, rs, fbs = [x.b_own for x in prepared], [x.r for x in prepared], [x.fb for x in prepared]
         b, r = np.concatenate(bs), np.concatenate(rs)
         lam = critics.curvature(b)
-        p.W_V[:] = critics.descend(p.W_V, b, r, c.value_lr, c.value_iterations, lam)
+
+        def fit(w: np.ndarray, target: np.ndarray, lr: float, iterations: int = 1) -> None:
+            new = critics.descend(w, b, target, lr, iterations, lam)
+            w[rows] = new[rows]
+
+        fit(p.W_V, r, c.value_lr, c.value_iterations)
         dev = critics.deviation_targets([ri - bi @ p.W_V for ri, bi in zip(rs, bs, strict=True)])
-        p.W_Vd[:] = critics.descend(p.W_Vd, b, dev, c.bound_lr, lam=lam)
-        p.W_O[:] = critics.descend(p.W_O, b, np.concatenate(fbs), c.observation_lr, lam=lam)
+        fit(p.W_Vd, dev, c.bound_lr)
+        fit(p.W_O, np.concatenate(fbs), c.observation_lr)
         dev_o = critics.deviation_targets([f - bi @ p.W_O for f, bi in zip(fbs, bs, strict=True)])
-        p.W_Od[:] = critics.descend(p.W_Od, b, dev_o, c.bound_lr, lam=lam)
+        fit(p.W_Od, dev_o, c.bound_lr)
 
     def _learn(self, newest: Episode) -> None:
         """Critics, then primary and supplementary PGPE on the replay."""
@@ -304,7 +348,7 @@ class GollumLearner:
         samples = list(self.replay)
         prepared = [self._prepared(e) for e in samples]
         self._memo = {id(e): x for e, x in zip(samples, prepared, strict=True)}
-        self._fit_critics(prepared)
+        self._fit_critics(prepared, self._selected_rows(newest))
         advantages = self._advantages(prepared)
         active_rows = prepared[-1].active
         primary = [
@@ -330,6 +374,11 @@ class GollumLearner:
         self.net.params.W_PM[:] = self.theta_PM
         if c.tau_sigma:
             self._learn_tau(samples, prepared, advantages, active_rows)
+
+    def _selected_rows(self, e: Episode) -> np.ndarray:
+        """Neurons of the subnetworks the I layer selected in episode ``e``, (N,)."""
+        sub = np.arange(self.net.n_neurons) // NEURONS_PER_SUBNETWORK
+        return np.isin(sub, np.unique(e.selected))
 
     def _learn_tau(
         self,
@@ -366,7 +415,7 @@ class GollumLearner:
             p.W_M[rows] = p.W_V[rows] = 0.0
             p.W_PM[rows, : rows.start] = p.W_PM[: rows.start, rows] = 0.0
         net.params.W_O[rows] = newest.FB.mean(axis=0)
-        net.params.W_Od[rows] = 1.0
+        net.params.W_Od[rows] = band_of(newest, c.mismatch_floor)
         net.params.W_Vd[rows] = 1.0
         fit_selection(net.params, net.structure)
         n = net.n_neurons
@@ -395,7 +444,9 @@ class GollumLearner:
             "theta_tau": self.theta_tau,
             "sigma_tau": self.sigma_tau,
             "episode": np.array(self.episode),
-            "pending": np.array(self.pending),
+            "pending": np.array(self.pending.count),
+            "pending_feedback": self.pending.feedback,
+            "pending_episode": np.array(self.pending.episode),
             "rng": np.array(json.dumps(self.rng.bit_generator.state)),
             "replay_size": np.array(len(self.replay)),
         }
@@ -414,7 +465,7 @@ class GollumLearner:
         self.theta_tau = np.array(a.get("theta_tau", self.net.taus[:, None]))
         self.sigma_tau = np.array(a.get("sigma_tau", np.full((k, 1), self.config.tau_sigma)))
         self.episode = int(a["episode"])
-        self.pending = int(a.get("pending", 0))  # absent in checkpoints of before it
+        self.pending = Pending.of(a, self.net.n_feedback)
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
         self.health.load_state_arrays({k[7:]: v for k, v in a.items() if k.startswith("health/")})
         self.replay = Replay(self.config.replay)
@@ -459,6 +510,29 @@ class GollumLearner:
         values = np.stack([actual, predicted, predicted + band, predicted - band], axis=1)
         rec.update(zip(self._observation_keys, values.ravel().tolist(), strict=True))
         return rec
+
+
+@dataclass(frozen=True)
+class Pending:
+    """A request for growth not yet granted: how many requests for the same
+    novel feedback so far, that feedback (F,), and the episode of the last."""
+
+    count: int
+    feedback: np.ndarray
+    episode: int
+
+    @classmethod
+    def none(cls, n_feedback: int) -> Pending:
+        """No request pending."""
+        return cls(0, np.zeros(n_feedback), -1)
+
+    @classmethod
+    def of(cls, a: dict[str, Any], n_feedback: int) -> Pending:
+        """From checkpoint arrays; checkpoints from before the novelty was
+        kept (``pending`` only) or before patience start with none pending."""
+        if "pending_feedback" not in a:
+            return cls.none(n_feedback)
+        return cls(int(a["pending"]), np.array(a["pending_feedback"]), int(a["pending_episode"]))
 
 
 @dataclass(frozen=True)

@@ -19,17 +19,22 @@ initialisation, an ablation: the structure is the same either way).
 
 The default rule (``growth="novelty"``, measured in docs/learning.md): the
 observation mismatch as above, and then the episode's median feedback is
-held by some subnetwork's template (reuse it, or nothing if it is the
-active one) or by none — a condition no skill has met, and a subnetwork
-grows whatever the value says. The paper's value test cannot see a conflict
-when the I layer sends a new condition to a weak skill (its V − V_δ is near
-zero, so no reward is "too low"), and that skill is then retrained on the
-conflicting condition. With ``transfer="helpful"`` the new subnetwork copies
-the previously active one only if it still earned a positive reward on the
-episode; otherwise it starts blank (:data:`BLANK`), standing, since a gait
-walking the wrong way is a worse start than none. The learner grows only
-after ``growth_patience`` episodes in a row asked for it
-(:class:`gollum.learning.learner.GollumLearner`).
+held by the template of the subnetwork the I layer selects for it (reuse it,
+or nothing if it is the active one) or not — then a subnetwork grows,
+whatever the value says. Reuse names only the I layer's winner: a skill
+whose band holds the feedback but which the I layer would not select cannot
+serve it (the winner would run, and be retrained, instead). The paper's
+value test cannot see a conflict when the I layer sends a new condition to a
+weak skill (its V − V_δ is near zero, so no reward is "too low"), and that
+skill is then retrained on the conflicting condition. With
+``transfer="helpful"`` the new subnetwork copies the previously active one
+only if it still earned a positive reward on the episode; otherwise it
+starts blank (:data:`BLANK`), standing, since a gait walking the wrong way
+is a worse start than none. The learner grows only after ``growth_patience``
+requests for the same novel feedback
+(:class:`gollum.learning.learner.GollumLearner`). At ``max_subnetworks``
+nothing grows: the decision is ``cap`` and the active skill learns the
+condition (the learner warns once).
 """
 
 from __future__ import annotations
@@ -45,7 +50,7 @@ from gollum.learning.replay import Episode
 from gollum.network.control import GollumNetwork, winner
 from gollum.network.layers import sigmoid
 
-Kind = Literal["none", "reuse", "grow"]
+Kind = Literal["none", "reuse", "grow", "cap"]
 BLANK = -1
 """The source of a skill grown blank (no transfer)."""
 
@@ -67,8 +72,9 @@ class Mismatch:
 
 @dataclass(frozen=True)
 class Decision:
-    """What neurogenesis did: nothing, reuse subnetwork k, or grow from k
-    (:data:`BLANK`: a blank skill)."""
+    """What neurogenesis did: nothing, reuse subnetwork k, grow from k
+    (:data:`BLANK`: a blank skill), or ``cap``: growth was asked for at
+    ``max_subnetworks`` and refused (k is the active skill)."""
 
     kind: Kind
     subnetwork: int
@@ -112,6 +118,26 @@ def preferred_subnetwork(net: GollumNetwork, fb: np.ndarray) -> int:
     return winner(sigmoid(net.params.W_Ip @ fb + net.params.b_Ip), net.n_subnetworks)
 
 
+def novel_feedback(episode: Episode) -> np.ndarray:
+    """The episode's median feedback, (F,): robust to the step the env changed on."""
+    return np.median(episode.FB, axis=0)
+
+
+def band_of(episode: Episode, floor: float) -> np.ndarray:
+    """A new skill's band W_Od from the episode it grew on, (F,): per sensor
+    the largest deviation from the episode's mean (what Eq. ocn fits the
+    band toward), at least ``floor``. A band of 1 would hold almost any
+    later condition for tens of episodes."""
+    return np.maximum(np.abs(episode.FB - episode.FB.mean(axis=0)).max(axis=0), floor)
+
+
+def same_novelty(net: GollumNetwork, fb: np.ndarray, pending: np.ndarray) -> bool:
+    """Whether feedback ``fb`` is the novelty ``pending`` asked about: it is
+    nearer to ``pending`` than to every subnetwork's template."""
+    o, _ = templates(net)
+    return bool(np.linalg.norm(fb - pending) < np.linalg.norm(fb - o, axis=1).min())
+
+
 def holders(net: GollumNetwork, fb: np.ndarray, floor: float) -> np.ndarray:
     """Per subnetwork, whether its template holds ``fb`` inside its band, (K,)."""
     o, band = templates(net)
@@ -126,11 +152,9 @@ def decide(
     if cfg.growth == "novelty":
         if not (cfg.neurogenesis and test.observation):
             return Decision("none", active, test)
-        fb = np.median(episode.FB, axis=0)  # robust to the step the env changed on
-        held = holders(net, fb, cfg.mismatch_floor)
-        if held.any():
-            best = preferred_subnetwork(net, fb)
-            best = best if held[best] else int(np.flatnonzero(held)[0])
+        fb = novel_feedback(episode)
+        best = preferred_subnetwork(net, fb)
+        if holders(net, fb, cfg.mismatch_floor)[best]:
             return Decision("reuse" if best != active else "none", best, test)
         return _grow(net, active, test, cfg, episode)
     if not (cfg.neurogenesis and test.both):
@@ -150,7 +174,7 @@ def _grow(
     active one if it still earned a positive reward on this episode, else
     from a blank skill (:data:`BLANK`: zero motor weights, standing)."""
     if net.n_subnetworks >= cfg.max_subnetworks:
-        return Decision("none", active, test)
+        return Decision("cap", active, test)
     if cfg.transfer == "first":
         return Decision("grow", 0, test)
     if cfg.transfer == "helpful" and float(np.mean(episode.r)) <= 0:

@@ -99,6 +99,11 @@ class Replay:
         """Keep ``episode``; the oldest falls out when full."""
         self.episodes.append(episode)
 
+    def drop_newest(self) -> None:
+        """Forget the newest episode (one that asked for growth and waits:
+        it trains nothing)."""
+        self.episodes.pop()
+
     def clear(self) -> None:
         """Forget every episode (after a growth, as the authors' code does:
         the episodes before it belong to the condition the old skill met)."""
