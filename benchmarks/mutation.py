@@ -1,0 +1,315 @@
+"""Mutation check of the growth and dual-learning mechanisms: would the tests
+catch each one broken?
+
+Each entry of :data:`MUTATIONS` breaks one mechanism the project keeps (a
+name, the paper's or the project's reason for it, and ``(file, text,
+replacement)`` edits whose text occurs exactly once). Each is applied to a
+temporary copy of the project (never to the checkout), the growth and
+learning tests (:data:`TESTS`) run there, and the mutation is ``caught`` if
+at least one test fails, ``survived`` otherwise. A text that no longer occurs
+is ``moved``: the code changed and the entry must follow it
+(``tests/test_mutation_list.py`` checks that in CI). Goal: every mutation
+caught.
+
+    python benchmarks/mutation.py [--only M1 M2 ...] [--json benchmarks/results/mutation.json]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+from gollum.atomic import write_json
+
+ROOT = Path(__file__).resolve().parents[1]
+TESTS = (
+    "tests/test_growth_soundness.py",
+    "tests/test_neurogenesis.py",
+    "tests/test_learning_rules.py",
+    "tests/test_network_dynamics.py",
+    "tests/test_network_outputs.py",
+    "tests/test_learning_loop.py",
+)
+L = "src/gollum/learning/learner.py"
+N = "src/gollum/learning/neurogenesis.py"
+C = "src/gollum/learning/critics.py"
+S = "src/gollum/network/structure.py"
+P = "src/gollum/network/control.py"
+H = "src/gollum/learning/health.py"
+CFG = "src/gollum/learning/config.py"
+Edit = tuple[str, str, str]
+
+MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
+    "M1": (
+        "primary mask 𝓜 without the per-step own mask",
+        [(L, "mask = (e.B > c.mask_epsilon) & own", "mask = (e.B > c.mask_epsilon)")],
+    ),
+    "M2": ("critics fitted on all bases (no own mask)", [(L, "(nb * own)[:t],", "nb[:t],")]),
+    "M3": (
+        "M1 and M2 together",
+        [
+            (L, "mask = (e.B > c.mask_epsilon) & own", "mask = (e.B > c.mask_epsilon)"),
+            (L, "(nb * own)[:t],", "nb[:t],"),
+        ],
+    ),
+    "M4": (
+        "critic step capped at 1/λ (oscillates)",
+        [(C, "lr = min(lr, 0.5 / max(lam, 1e-12))", "lr = min(lr, 1.0 / max(lam, 1e-12))")],
+    ),
+    "M5": ("critic step cap removed", [(C, "lr = min(lr, 0.5 / max(lam, 1e-12))", "lr = lr")]),
+    "M6": (
+        "growth links only ring 0 to the new ring",
+        [
+            (S, "kappa[firsts, n_old + 1] = True", "kappa[firsts[:1], n_old + 1] = True"),
+            (S, "kappa[n_old, firsts + 1] = True", "kappa[n_old, firsts[:1] + 1] = True"),
+        ],
+    ),
+    "M7": (
+        "soft I' into the I layer (no winner-take-all)",
+        [
+            (
+                P,
+                "np.maximum(pre[2 * n :] + self._tau_s[k], 0.0, out=x[2 * n : 3 * n])",
+                "np.maximum(pre[2 * n :] + (self.params.tau * self._ip if self._ip is not None"
+                " else self._tau_s[k]), 0.0, out=x[2 * n : 3 * n])",
+            )
+        ],
+    ),
+    "M8": (
+        "mismatch on all steps (settled-steps filter removed)",
+        [
+            (
+                N,
+                "keep = keep if keep.any() else np.ones(t, dtype=bool)",
+                "keep = np.ones(t, dtype=bool)",
+            )
+        ],
+    ),
+    "M9": (
+        "growth patience ignored",
+        [(L, "if self.pending.count < c.growth_patience:", "if False:")],
+    ),
+    "M10": (
+        "the episode waiting for growth is learned",
+        [
+            (
+                L,
+                "            self.replay.drop_newest()\n",
+                "            self._finite_update(episode)\n",
+            )
+        ],
+    ),
+    "M11": (
+        "replay not cleared on growth",
+        [(L, "        self.replay.clear()\n", "        pass\n")],
+    ),
+    "M12": (
+        "primary mask of the newest episode's active rows removed",
+        [
+            (
+                L,
+                "mask_m = np.broadcast_to(active_rows[:, None], self.theta_M.shape)",
+                "mask_m = np.ones(self.theta_M.shape, dtype=bool)",
+            )
+        ],
+    ),
+    "M13": (
+        "supplementary mask of the newest episode's active columns removed",
+        [(L, "mask_pm = self._cross() & active_rows[None, :]", "mask_pm = self._cross()")],
+    ),
+    "M14": (
+        "supplementary per-step column mask removed",
+        [(L, "return rows, cols * self.mask", "return rows, cols")],
+    ),
+    "M15": (
+        "reuse the first skill whose band holds the feedback, not the I layer's winner",
+        [
+            (
+                N,
+                "        if holders(net, fb, cfg.mismatch_floor)[best]:\n",
+                "        held = holders(net, fb, cfg.mismatch_floor)\n"
+                "        best = best if held[best] else int(np.flatnonzero(held)[0]) if held.any()"
+                " else best\n"
+                "        if held[best]:\n",
+            )
+        ],
+    ),
+    "M16": (
+        "templates ignored: grow on any observation mismatch",
+        [(N, "        if holders(net, fb, cfg.mismatch_floor)[best]:\n", "        if False:\n")],
+    ),
+    "M17": (
+        "a blank skill keeps the copied W_M",
+        [(L, "p.W_M[rows] = p.W_V[rows] = 0.0", "p.W_V[rows] = 0.0")],
+    ),
+    "M18": (
+        "helpful transfer inverted",
+        [
+            (
+                N,
+                'if cfg.transfer == "helpful" and float(np.mean(episode.r)) <= 0:',
+                'if cfg.transfer == "helpful" and float(np.mean(episode.r)) > 0:',
+            )
+        ],
+    ),
+    "M19": (
+        "I' not refitted after growth",
+        [(L, "        fit_selection(net.params, net.structure)\n", "        pass\n")],
+    ),
+    "M20": (
+        "a new skill's band set to 1 (holds every later condition)",
+        [
+            (
+                L,
+                "net.params.W_Od[rows] = band_of(newest, c.mismatch_floor)",
+                "net.params.W_Od[rows] = 1.0",
+            )
+        ],
+    ),
+    "M21": (
+        "supplementary constants of the authors' code (lr 0.05, clip 0.1)",
+        [
+            (CFG, "supplementary_lr: float = 0.002", "supplementary_lr: float = 0.05"),
+            (CFG, "supplementary_step_clip: float = 0.02", "supplementary_step_clip: float = 0.1"),
+        ],
+    ),
+    "M22": (
+        "value mismatch always true",
+        [
+            (
+                N,
+                "return Mismatch(value_gap < 0, obs_gap > 0, value_gap, obs_gap)",
+                "return Mismatch(True, obs_gap > 0, value_gap, obs_gap)",
+            )
+        ],
+    ),
+    "M23": (
+        "ring health never counts a stall",
+        [(H, "stalled += self.dwell > period", "stalled += 0")],
+    ),
+    "M24": (
+        "exploration noise only for the skill the episode starts in (the authors' code)",
+        [
+            (
+                L,
+                "        if self.encoding:\n            eps_m = self.encoding.draw(eps_m)\n",
+                "        if self.encoding:\n            eps_m = self.encoding.draw(eps_m)\n"
+                "        _r = self.net.structure.neurons(int(np.argmax(self.net.B)) // 4)\n"
+                "        _z = np.zeros_like(eps_m)\n"
+                "        _z[_r] = eps_m[_r]\n"
+                "        eps_m = _z\n",
+            )
+        ],
+    ),
+    "M25": (
+        "any two novelties count as the same",
+        [
+            (
+                N,
+                "return bool(np.linalg.norm(fb - pending)",
+                "return True or bool(np.linalg.norm(fb - pending)",
+            )
+        ],
+    ),
+    "M26": (
+        "a growth request is never forgotten",
+        [(L, "if p.count and self.episode - p.episode > c.growth_memory:", "if False:")],
+    ),
+    "M27": (
+        "critics of skills not selected in the newest episode move",
+        [(L, "w[rows] = new[rows]", "w[:] = new")],
+    ),
+    "M28": (
+        "growth at max_subnetworks recorded as nothing",
+        [(N, 'return Decision("cap", active, test)', 'return Decision("none", active, test)')],
+    ),
+    "M29": (
+        "patience reset by an episode a known skill serves (requests in a row)",
+        [
+            (
+                L,
+                '        if decision.kind != "grow":\n            return decision\n',
+                '        if decision.kind != "grow":\n'
+                "            self.pending = Pending.none(self.net.n_feedback)\n"
+                "            return decision\n",
+            )
+        ],
+    ),
+    "M30": (
+        "no warning at max_subnetworks",
+        [(L, 'if decision.kind == "cap" and not self._capped:', "if False:")],
+    ),
+}
+
+
+def apply(root: Path, edits: list[Edit]) -> bool:
+    """Apply ``edits`` under ``root``; False if a text does not occur exactly once."""
+    for path, old, new in edits:
+        file = root / path
+        text = file.read_text() if file.exists() else ""
+        if text.count(old) != 1:
+            return False
+        file.write_text(text.replace(old, new))
+    return True
+
+
+def check(name: str) -> dict[str, Any]:
+    """Apply mutation ``name`` to a temporary copy and run :data:`TESTS` there."""
+    what, edits = MUTATIONS[name]
+    ignore = shutil.ignore_patterns(
+        ".venv", "runs", ".git", "__pycache__", "*.egg-info", ".*_cache"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        copy = Path(tmp) / "project"
+        shutil.copytree(ROOT, copy, ignore=ignore)
+        if not apply(copy, edits):
+            return {"mutation": name, "what": what, "result": "moved", "failed": [], "s": 0.0}
+        t0 = time.perf_counter()
+        env = dict(os.environ, PYTHONPATH=str(copy / "src"))
+        cmd = [sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-rf", *TESTS]
+        out = subprocess.run(cmd, cwd=copy, capture_output=True, text=True, env=env, timeout=1800)
+        failed = sorted(set(re.findall(r"FAILED (\S+?)(?: - |\n|$)", out.stdout)))
+        if out.returncode not in (0, 1):  # collection or import error: the mutation broke it
+            failed = failed or [f"pytest exit {out.returncode}"]
+    return {
+        "mutation": name,
+        "what": what,
+        "result": "caught" if failed else "survived",
+        "failed": failed,
+        "s": round(time.perf_counter() - t0, 1),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--only", nargs="+", choices=list(MUTATIONS), help="these mutations only")
+    ap.add_argument("--json", type=Path, help="write the results here")
+    args = ap.parse_args()
+    names = args.only or list(MUTATIONS)
+    rows = []
+    t0 = time.perf_counter()
+    for i, name in enumerate(names, 1):
+        row = check(name)
+        rows.append(row)
+        eta = (time.perf_counter() - t0) / i * (len(names) - i)
+        first = row["failed"][0] if row["failed"] else ""
+        print(f"{name:>4}  {row['result']:<8} {row['what'][:60]:<60} {first}  (ETA {eta:.0f} s)")
+    caught = sum(r["result"] == "caught" for r in rows)
+    print(f"caught {caught} of {len(rows)}")
+    if args.json:
+        write_json(
+            args.json,
+            {"tests": list(TESTS), "caught": caught, "total": len(rows), "mutations": rows},
+        )
+
+
+if __name__ == "__main__":
+    main()
