@@ -247,6 +247,10 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         "no warning at max_subnetworks",
         [(L, 'if decision.kind == "cap" and not self._capped:', "if False:")],
     ),
+    "M31": (
+        "templates never anchored (a gradual change drags one skill along)",
+        [("src/gollum/learning/anchors.py", "self.episodes[skills] += 1", "pass")],
+    ),
 }
 
 

@@ -13,7 +13,7 @@ from gollum.learning import critics
 from gollum.learning.config import LearnerConfig
 from gollum.learning.health import RingHealth
 from gollum.learning.learner import GollumLearner
-from gollum.learning.neurogenesis import holders, preferred_subnetwork
+from gollum.learning.neurogenesis import holders, preferred_subnetwork, templates
 from gollum.learning.synthetic import FROZEN_PRIMARY, supplementary_task_reward
 from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, fit_selection
 from gollum.network.timing import ring_period
@@ -317,3 +317,40 @@ def test_ring_health_counts_a_stall_and_not_a_cycling_ring():
     assert RingHealth(net).update([0] * (3 * period))["health/stalled_steps"] > 0
     cycling = [i % 4 for i in range(3 * period)]
     assert RingHealth(net).update(cycling)["health/stalled_steps"] == 0
+
+
+def test_a_template_learns_only_from_the_steps_its_skill_was_selected_on():
+    """Skill 0's bases still lead while the ring moves to skill 1 (selected):
+    skill 0's template must not learn skill 1's feedback from those steps,
+    though the replay keeps them when skill 0 is selected again."""
+    net = chain([0], seed=10)
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=10)
+    for fb in (0, 0, 0, 1, 0, 0):
+        _episode(learner, TEMPLATES[fb], np.full(30, 0.1))
+    np.testing.assert_array_equal(net.params.W_O[0:4, 1], 0.0)
+
+
+def test_a_gradual_change_grows_skills_and_leaves_the_old_condition_its_own():
+    """A ramp away from skill 0's condition: skill 0's template stays within
+    its anchored band, new skills grow along the ramp, and the old condition
+    is still served by skill 0."""
+    net = chain([], seed=11)
+    net.reset(TEMPLATES[0])
+    cfg = LearnerConfig(neurogenesis=True)
+    learner = GollumLearner(net, cfg, seed=11)
+    rng = np.random.default_rng(11)
+    ramp = [0.0] * (cfg.template_anchor + 10) + list(np.linspace(0.0, 0.3, 150)) + [0.3] * 20
+    for i, x in enumerate(ramp):  # noise wider than a ramp's step: each episode is in the band
+        if i == cfg.template_anchor + 10:
+            home = templates(net)[0][0, 1]
+        learner.begin_episode(TEMPLATES[0])
+        for _ in range(30):
+            learner.act(TEMPLATES[0] + x * np.eye(F)[1] + 0.03 * rng.standard_normal(F))
+            learner.reward(0.1)
+        learner.end_episode()
+    o, _ = templates(net)
+    assert net.n_subnetworks >= 2
+    assert abs(o[0, 1] - home) < 0.1, "skill 0 stayed within a third of the ramp of home"
+    assert preferred_subnetwork(net, TEMPLATES[0]) == 0
+    assert preferred_subnetwork(net, TEMPLATES[0] + 0.3 * np.eye(F)[1]) != 0

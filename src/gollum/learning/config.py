@@ -68,6 +68,11 @@ class LearnerConfig:
             next request for the same novelty must come within this many
             episodes to count toward ``growth_patience`` (episodes served by
             a known skill in between do not reset it).
+        template_anchor: episodes a skill is selected in before its
+            template and band are anchored (:mod:`gollum.learning.anchors`:
+            afterwards its template stays within the anchored band, so a
+            gradual change grows new skills instead of dragging one skill's
+            template along; 0: no anchor, the paper).
         supplementary: learn the cross-subnetwork W_PM (ablation: False).
         transfer: ``previous`` (copy the previously active subnetwork, direct
             transfer), ``first`` (naive initialisation: copy subnetwork 0) or
@@ -131,6 +136,7 @@ class LearnerConfig:
     growth: str = "novelty"
     growth_patience: int = 2
     growth_memory: int = 8
+    template_anchor: int = 30
     supplementary: bool = True
     transfer: str = "helpful"
     reset_each_episode: bool = False
@@ -189,6 +195,8 @@ class LearnerConfig:
         if self.encoding not in ENCODINGS:
             names = ", ".join(repr(e) for e in ENCODINGS[:-1]) + f" or {ENCODINGS[-1]!r}"
             raise ValueError(f"LearnerConfig.encoding must be {names}, got {self.encoding!r}")
+        if self.template_anchor < 0:
+            raise ValueError("LearnerConfig.template_anchor must be >= 0 (0: no anchor)")
         if not 0 <= self.negative_advantage_scale <= 1:
             raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")
 

@@ -42,6 +42,7 @@ from typing import Any
 import numpy as np
 
 from gollum.learning import critics
+from gollum.learning.anchors import TemplateAnchors
 from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution, supplementary_contribution
 from gollum.learning.encoding import GaitEncoding
@@ -144,10 +145,17 @@ class GollumLearner:
         self.pending = Pending.none(network.n_feedback)
         self._capped = False  # warned that growth met max_subnetworks
         self.health = RingHealth(network)
+        self.anchors = self._fresh_anchors()
         self._trace: dict[str, list[Any]] | None = None
         self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
         self._eps_tau = np.zeros(network.n_subnetworks)  # τ' − τ of this episode
         self._memo: dict[int, Prepared] = {}  # id(episode) → what updates read of it
+
+    def _fresh_anchors(self) -> TemplateAnchors:
+        c, net = self.config, self.net
+        return TemplateAnchors(
+            net.n_subnetworks, net.n_feedback, c.template_anchor, c.mismatch_floor
+        )
 
     # ------------------------------------------------------------ episode
     def _cross(self) -> np.ndarray:
@@ -349,6 +357,7 @@ class GollumLearner:
         prepared = [self._prepared(e) for e in samples]
         self._memo = {id(e): x for e, x in zip(samples, prepared, strict=True)}
         self._fit_critics(prepared, self._selected_rows(newest))
+        self.anchors.update(self.net.params, np.unique(newest.selected))
         advantages = self._advantages(prepared)
         active_rows = prepared[-1].active
         primary = [
@@ -432,6 +441,7 @@ class GollumLearner:
         self.replay.clear()
         self._memo = {}
         self.health.grow()
+        self.anchors.grow()
 
     # ------------------------------------------------------------ state
     def state_arrays(self) -> dict[str, Any]:
@@ -451,6 +461,7 @@ class GollumLearner:
             "replay_size": np.array(len(self.replay)),
         }
         out.update({f"health/{k}": v for k, v in self.health.state_arrays().items()})
+        out.update({f"anchors/{k}": v for k, v in self.anchors.state_arrays().items()})
         for i, e in enumerate(self.replay):
             out.update(e.arrays(f"replay/{i}/"))
         return out
@@ -468,6 +479,8 @@ class GollumLearner:
         self.pending = Pending.of(a, self.net.n_feedback)
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
         self.health.load_state_arrays({k[7:]: v for k, v in a.items() if k.startswith("health/")})
+        self.anchors = self._fresh_anchors()
+        self.anchors.load_state_arrays({k[8:]: v for k, v in a.items() if k.startswith("anchors/")})
         self.replay = Replay(self.config.replay)
         for i in range(int(a["replay_size"])):
             self.replay.add(Episode.from_arrays(a, f"replay/{i}/"))
