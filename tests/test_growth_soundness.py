@@ -2,6 +2,7 @@
 stalls, reuse reaches its skill, ablations change what they name, and
 supplementary learning helps where only W_PM can help."""
 
+import copy
 import warnings
 
 import numpy as np
@@ -354,3 +355,25 @@ def test_a_gradual_change_grows_skills_and_leaves_the_old_condition_its_own():
     assert abs(o[0, 1] - home) < 0.1, "skill 0 stayed within a third of the ramp of home"
     assert preferred_subnetwork(net, TEMPLATES[0]) == 0
     assert preferred_subnetwork(net, TEMPLATES[0] + 0.3 * np.eye(F)[1]) != 0
+
+
+def test_supplementary_noise_on_a_skill_not_selected_in_an_episode_teaches_nothing():
+    """An episode's W_PM noise on the columns of a skill that the I layer did
+    not select in it (skill 0, while the ring still ran in it on its way to
+    skill 1) enters no update: changing it leaves θ_PM and σ_PM bit-identical."""
+    net = chain([0], seed=12)
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=12)
+    rng = np.random.default_rng(12)
+    for fb in (0, 0, 0, 1):
+        _, selected = _episode(learner, TEMPLATES[fb], rng.normal(size=30))
+    assert selected == {1}
+    twin = copy.deepcopy(learner)
+    switch = list(twin.replay)[-1]
+    switch.eps_PM[4:8, 0:4] = rng.normal(0, 0.05, (4, 4))  # skill 1's rows, skill 0's bases
+    rewards = rng.normal(size=30)
+    for a in (learner, twin):
+        _, selected = _episode(a, TEMPLATES[0], rewards)
+        assert 0 in selected
+    np.testing.assert_array_equal(twin.theta_PM, learner.theta_PM)
+    np.testing.assert_array_equal(twin.sigma_PM, learner.sigma_PM)
