@@ -169,7 +169,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 L,
-                "net.params.W_Od[rows] = band_of(newest, c.mismatch_floor)",
+                "net.params.W_Od[rows] = band",
                 "net.params.W_Od[rows] = 1.0",
             )
         ],

@@ -417,6 +417,7 @@ class GollumLearner:
         supplementary links cleared: a skill learning from standing) with the
         current template."""
         c, net = self.config, self.net
+        band = band_of(net, newest, c.mismatch_floor)  # from the templates before it
         new = net.grow(active if source == BLANK else source)
         rows = net.structure.neurons(new)
         if source == BLANK:
@@ -424,7 +425,7 @@ class GollumLearner:
             p.W_M[rows] = p.W_V[rows] = 0.0
             p.W_PM[rows, : rows.start] = p.W_PM[: rows.start, rows] = 0.0
         net.params.W_O[rows] = newest.FB.mean(axis=0)
-        net.params.W_Od[rows] = band_of(newest, c.mismatch_floor)
+        net.params.W_Od[rows] = band
         net.params.W_Vd[rows] = 1.0
         fit_selection(net.params, net.structure)
         n = net.n_neurons

@@ -123,12 +123,20 @@ def novel_feedback(episode: Episode) -> np.ndarray:
     return np.median(episode.FB, axis=0)
 
 
-def band_of(episode: Episode, floor: float) -> np.ndarray:
+def band_of(net: GollumNetwork, episode: Episode, floor: float) -> np.ndarray:
     """A new skill's band W_Od from the episode it grew on, (F,): per sensor
     the largest deviation from the episode's mean (what Eq. ocn fits the
-    band toward), at least ``floor``. A band of 1 would hold almost any
-    later condition for tens of episodes."""
-    return np.maximum(np.abs(episode.FB - episode.FB.mean(axis=0)).max(axis=0), floor)
+    band toward), widened to half the distance to the nearest existing
+    template, at least ``floor``. So it holds the new condition's variation
+    from episode to episode but never the template it is nearest to; a band
+    of 1 held almost any later condition for tens of episodes, and the
+    episode's own deviation alone grew duplicates on a 25° slope whose pitch
+    varies more between episodes than within one."""
+    mean = episode.FB.mean(axis=0)
+    o, _ = templates(net)
+    nearest = o[np.linalg.norm(o - mean, axis=1).argmin()]
+    spread = np.abs(episode.FB - mean).max(axis=0)
+    return np.maximum(np.maximum(spread, np.abs(mean - nearest) / 2), floor)
 
 
 def same_novelty(net: GollumNetwork, fb: np.ndarray, pending: np.ndarray) -> bool:
