@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from gollum.envs import DEFAULT_ROBOT
+from gollum.envs import DEFAULT_ROBOT, registered_id
 
 
 def _overrides(pairs: list[str]) -> dict[str, Any]:
@@ -214,7 +214,9 @@ def _robot_of(directory: Path) -> str:
     from gollum.runs import read_config
 
     config = directory / "config.json"
-    return str(read_config(config)["env_id"]) if config.is_file() else DEFAULT_ROBOT
+    if not config.is_file():
+        return DEFAULT_ROBOT
+    return registered_id(str(read_config(config)["env_id"]), str(config))
 
 
 def _observation_names(target: Path, n: int) -> tuple[str, ...] | None:

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from gollum.atomic import read_npz, write_npz, write_text
+from gollum.envs import registered_id
 
 CONTEXT_PREFIX = "ctx:"
 ENV_LINE = "# env: "
@@ -171,14 +172,18 @@ def load(path: str | os.PathLike[str], env_id: str = "") -> Demonstration:
         raise DemonstrationFileError(f"{path}: no such demonstration file")
     try:
         if path.suffix == ".npz":
-            return _from_npz(read_npz(path, DemonstrationFileError, "demonstration"), env_id)
-        if path.suffix == ".csv":
-            return _from_csv(path.read_text(), env_id)
+            demo = _from_npz(read_npz(path, DemonstrationFileError, "demonstration"), env_id)
+        elif path.suffix == ".csv":
+            demo = _from_csv(path.read_text(), env_id)
+        else:
+            raise DemonstrationFileError(f"{path}: a demonstration file ends in .csv or .npz")
+        if demo.env_id and not env_id:  # the file's own id: never imports a module
+            registered_id(demo.env_id, f"{path}")
+        return demo
     except DemonstrationFileError:
         raise
     except (ValueError, KeyError, IndexError) as e:
         raise DemonstrationFileError(f"{path}: invalid demonstration ({e})") from None
-    raise DemonstrationFileError(f"{path}: a demonstration file ends in .csv or .npz")
 
 
 def _from_npz(a: dict[str, np.ndarray], env_id: str) -> Demonstration:

@@ -46,6 +46,22 @@ def register_envs() -> None:
 register_envs()
 
 
+def registered_id(env_id: str, source: str) -> str:
+    """``env_id`` if it names an env already registered with Gymnasium; a
+    ``ValueError`` naming ``source`` otherwise. For ids read from files
+    (config.json, a demonstration's ``# env:`` line): Gymnasium imports the
+    module of an id ``module:Name-v0``, so an id from a file someone sent
+    could run code; only ids the user types (or passes to the API) may
+    import a module."""
+    if ":" in env_id or env_id not in registry:
+        raise ValueError(
+            f"{source}: the env id {env_id!r} names no registered env; ids read from files "
+            "never import a module (pass the id on the command line or to the API, after "
+            "importing the module that registers it)"
+        )
+    return env_id
+
+
 def make_env(
     env_id: str, condition: Condition | None = None, commands: bool = False, **options: Any
 ) -> Any:  # noqa: ANN401

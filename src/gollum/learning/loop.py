@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from gollum.atomic import write_npz
-from gollum.envs import DEFAULT_ROBOT, make_env
+from gollum.envs import DEFAULT_ROBOT, make_env, registered_id
 from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.evaluate import (
@@ -132,7 +132,7 @@ class RunConfig:
             learner=LearnerConfig.from_dict({**PAPER_GROWTH, **d["learner"]}),
             network=NetworkConfig(**net),
             seed=int(d["seed"]),
-            env_id=d["env_id"],
+            env_id=registered_id(str(d["env_id"]), "config.json"),
             record_activity=bool(d.get("record_activity", False)),
             evaluation_steps=int(d.get("evaluation_steps", 0)),
         )
