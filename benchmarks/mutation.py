@@ -37,6 +37,7 @@ TESTS = (
     "tests/test_network_dynamics.py",
     "tests/test_network_outputs.py",
     "tests/test_learning_loop.py",
+    "tests/test_profiles.py",
 )
 L = "src/gollum/learning/learner.py"
 N = "src/gollum/learning/neurogenesis.py"
@@ -250,6 +251,20 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M31": (
         "templates never anchored (a gradual change drags one skill along)",
         [("src/gollum/learning/anchors.py", "self.episodes[skills] += 1", "pass")],
+    ),
+    "M32": (
+        "links='tree' ignored (every ring linked with every other)",
+        [
+            (
+                P,
+                "self.structure.grow(link)",
+                "self.structure.grow(None)",
+            )
+        ],
+    ),
+    "M33": (
+        "a tree's new ring hangs from the skill it copies, not the previously active one",
+        [(L, "source, parent=active)", "source)")],
     ),
 }
 

@@ -27,26 +27,23 @@ def _overrides(pairs: list[str]) -> dict[str, Any]:
     return out
 
 
-def _configs(pairs: list[str]) -> dict[str, Any]:
-    """``--set`` pairs → ``{"learner": LearnerConfig, "network": NetworkConfig}``
-    (only those that are overridden); a key of neither is a clear error."""
+def _configs(pairs: list[str], name: str) -> dict[str, Any]:
+    """Profile ``name`` with the ``--set`` pairs on top →
+    ``{"learner": LearnerConfig, "network": NetworkConfig}``; a key of
+    neither is a clear error."""
     from dataclasses import fields
 
-    from gollum.learning.config import LearnerConfig
+    from gollum.learning.profiles import profile
     from gollum.network import NetworkConfig
 
     values = _overrides(pairs)
     net_fields = {f.name for f in fields(NetworkConfig)} - {"constants"}
     network = {k: values.pop(k) for k in list(values) if k in net_fields}
-    out: dict[str, Any] = {}
-    if values:
-        out["learner"] = LearnerConfig.from_dict(values)
-    if network:
-        try:
-            out["network"] = NetworkConfig(**network)
-        except TypeError as e:
-            raise ValueError(f"--set: a NetworkConfig field has the wrong type ({e})") from None
-    return out
+    try:
+        learner, net = profile(name).configs(values, network)
+    except ValueError as e:
+        raise ValueError(f"--set: {e}") from None
+    return {"learner": learner, "network": net}
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -84,9 +81,7 @@ def _learn(args: argparse.Namespace) -> int:
 
     from gollum.envs.conditions import Schedule
     from gollum.experiments.runner import run_dir_name, run_one, stamp
-    from gollum.learning.config import LearnerConfig
     from gollum.learning.loop import RunConfig
-    from gollum.network import NetworkConfig
 
     condition = _condition(args)
     if args.config:  # repeat a run exactly: its config.json
@@ -98,15 +93,15 @@ def _learn(args: argparse.Namespace) -> int:
         )
         condition = config.schedule.at(0)
     else:
-        overrides = _configs(args.set)
-        learner = replace(overrides.get("learner", LearnerConfig()), reward=args.reward)
+        overrides = _configs(args.set, args.profile)
         config = RunConfig(
             Schedule.constant(condition, args.episodes),
-            learner,
-            overrides.get("network", NetworkConfig()),
+            replace(overrides["learner"], reward=args.reward),
+            overrides["network"],
             seed=args.seed,
             env_id=args.env,
             record_activity=args.record_activity,
+            profile=args.profile,
         )
     directory = (
         Path(args.out)
@@ -136,7 +131,8 @@ def _experiment(args: argparse.Namespace) -> int:
         backend=args.backend,
         address=args.address,
         out=args.out,
-        **_configs(args.set),
+        profile=args.profile,
+        **_configs(args.set, args.profile),
     )
     print(f"experiment: {path}")
     return 0
@@ -521,12 +517,22 @@ def build_parser() -> argparse.ArgumentParser:
         )
 
     def set_arg(p: argparse.ArgumentParser) -> None:
+        from gollum.learning.profiles import DEFAULT_PROFILE, PROFILES
+
+        p.add_argument(
+            "--profile",
+            choices=list(PROFILES),
+            default=DEFAULT_PROFILE,
+            help="the named mechanism: gollum (this project's, default), paper (as the paper "
+            "writes it), authors-code (where the authors' code differs); docs/learning.md",
+        )
         p.add_argument(
             "--set",
             action="append",
             default=[],
             metavar="KEY=VALUE",
-            help="override a LearnerConfig or NetworkConfig field, e.g. tau=0.25 (repeatable)",
+            help="override a LearnerConfig or NetworkConfig field on top of the profile, "
+            "e.g. tau=0.25 (repeatable)",
         )
 
     p = cmd("demo", _demo, "learn to walk on the flat floor and write the report (make demo)")

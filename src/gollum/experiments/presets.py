@@ -31,8 +31,10 @@ from typing import Any
 
 from gollum.envs import DEFAULT_ROBOT
 from gollum.envs.conditions import PRESETS, Schedule
+from gollum.learning import profiles
 from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.loop import RunConfig
+from gollum.learning.profiles import DEFAULT_PROFILE
 from gollum.network import NetworkConfig
 from gollum.rewards import RewardName
 
@@ -59,6 +61,7 @@ def default_config(
     record_activity: bool = False,
     scale: float | None = None,
     env_id: str = DEFAULT_ROBOT,
+    profile: str = DEFAULT_PROFILE,
 ) -> RunConfig:
     """The run configuration of ``experiment`` under ``ablation``.
 
@@ -69,7 +72,8 @@ def default_config(
     7 per 10°, …); ``learner`` replaces the default learner constants
     (the ablation and the experiment's reward are applied on top);
     ``record_activity`` keeps every step's layer signals (``gollum activity``);
-    ``env_id`` the robot (docs/robots.md).
+    ``env_id`` the robot (docs/robots.md); ``profile`` the named profile
+    whose learner and network values are the base (:mod:`gollum.learning.profiles`).
     """
     if experiment not in EXPERIMENTS:
         raise ValueError(f"unknown experiment {experiment!r}; choose one of {list(EXPERIMENTS)}")
@@ -84,12 +88,14 @@ def default_config(
         changes = tuple((e, c) for e, c in schedule.changes if e < episodes)
         schedule = Schedule(changes, episodes)
     reward: RewardName = "speed" if experiment in SPEED_REWARD else "cot"
-    learner = replace(learner or LearnerConfig(), reward=reward, **ABLATIONS[ablation])
+    base_learner, base_network = profiles.profile(profile).configs()
+    learner = replace(learner or base_learner, reward=reward, **ABLATIONS[ablation])
     return RunConfig(
         schedule,
         learner,
-        network or NetworkConfig(),
+        network or base_network,
         seed,
         env_id=env_id,
         record_activity=record_activity,
+        profile=profile,
     )

@@ -418,7 +418,7 @@ class GollumLearner:
         current template."""
         c, net = self.config, self.net
         band = band_of(net, newest, c.mismatch_floor)  # from the templates before it
-        new = net.grow(active if source == BLANK else source)
+        new = net.grow(active if source == BLANK else source, parent=active)
         rows = net.structure.neurons(new)
         if source == BLANK:
             p = net.params

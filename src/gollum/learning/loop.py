@@ -39,6 +39,7 @@ from gollum.learning.evaluate import (
     segment_ends,
 )
 from gollum.learning.learner import GollumLearner
+from gollum.learning.profiles import DEFAULT_PROFILE, profile
 from gollum.network import GollumNetwork, NetworkConfig
 from gollum.network.io import network_arrays, network_from_arrays, save
 from gollum.network.layers import NeuronConstants
@@ -80,6 +81,9 @@ class RunConfig:
             PM, M) in ``activity/episode_NNNNN.npz`` for activity figures.
         evaluation_steps: control steps of each frozen evaluation at the end
             of a segment (:mod:`gollum.learning.evaluate`; 0: none).
+        profile: the named profile the learner and network configs were
+            built from (:mod:`gollum.learning.profiles`), recorded for the
+            reader; the configs themselves are what runs.
     """
 
     schedule: Schedule
@@ -89,8 +93,10 @@ class RunConfig:
     env_id: str = DEFAULT_ROBOT
     record_activity: bool = False
     evaluation_steps: int = EVALUATION_STEPS
+    profile: str = DEFAULT_PROFILE
 
     def __post_init__(self) -> None:
+        profile(self.profile)  # a clear error for an unknown name
         if self.evaluation_steps < 0:
             raise ValueError(
                 f"RunConfig.evaluation_steps must be >= 0, got {self.evaluation_steps}"
@@ -109,6 +115,7 @@ class RunConfig:
             "env_id": self.env_id,
             "record_activity": self.record_activity,
             "evaluation_steps": self.evaluation_steps,
+            "profile": self.profile,
             "software": software(),
         }
 
@@ -135,6 +142,7 @@ class RunConfig:
             env_id=registered_id(str(d["env_id"]), "config.json"),
             record_activity=bool(d.get("record_activity", False)),
             evaluation_steps=int(d.get("evaluation_steps", 0)),
+            profile=str(d.get("profile", DEFAULT_PROFILE)),
         )
 
 

@@ -83,6 +83,10 @@ class NetworkConfig:
             that I' sees, FB̄ ← FB̄ + (FB − FB̄)/T (0: the paper's Eq. ip1 on
             the instantaneous FB). About one gait cycle removes the pitch
             swing of the gait from the skill selection (docs/network.md).
+        links: how a grown ring is linked into κ: ``all`` (default: with
+            every ring, so every skill is one transition from every other)
+            or ``tree`` (the paper: only with the ring it grew from, the
+            previously active one; :meth:`Structure.grow`).
     """
 
     tau: float = 0.18
@@ -90,6 +94,7 @@ class NetworkConfig:
     warmup_steps: int = 20
     constants: NeuronConstants = field(default_factory=NeuronConstants)
     selection_smoothing: float = 0.0
+    links: str = "all"
 
     def __post_init__(self) -> None:
         if not 0.0 < self.tau < 1.0:
@@ -99,6 +104,8 @@ class NetworkConfig:
                 "NetworkConfig.basis_inhibition must be 'paper' or 'code', "
                 f"got {self.basis_inhibition!r}"
             )
+        if self.links not in ("all", "tree"):
+            raise ValueError(f"NetworkConfig.links must be 'all' or 'tree', got {self.links!r}")
         if self.warmup_steps < 0:
             raise ValueError(f"NetworkConfig.warmup_steps must be >= 0, got {self.warmup_steps}")
         if not (self.selection_smoothing == 0 or self.selection_smoothing >= 1):
@@ -195,13 +202,17 @@ class GollumNetwork:
         self.config = replace(self.config, tau=tau)
         self.set_taus(np.full(self.n_subnetworks, tau))
 
-    def grow(self, source: int) -> int:
-        """Add a subnetwork copied from ``source``; return its index.
+    def grow(self, source: int, parent: int | None = None) -> int:
+        """Add a subnetwork copied from ``source``; return its index. With
+        ``NetworkConfig.links = "tree"`` it is linked only with ring
+        ``parent`` (default: ``source``).
 
         The ring state of the existing neurons is kept; the new ones start at 0.
         """
         self.structure.neurons(source)  # a clear error for an unknown source
-        self.structure = self.structure.grow()
+        tree = self.config.links == "tree"
+        link = (source if parent is None else parent) if tree else None
+        self.structure = self.structure.grow(link)
         self.params = self.params.grow(source)
         c, b, i = np.split(self._x[:-1], 3)
         pad = np.zeros(self.n_neurons - c.size)

@@ -99,8 +99,9 @@ class Structure:
         sub = self.subnetwork_of()
         return sub[:, None] == sub[None, :]
 
-    def grow(self) -> Structure:
-        """κ with one more ring, linked with every existing ring.
+    def grow(self, parent: int | None = None) -> Structure:
+        """κ with one more ring, linked with every existing ring, or (with a
+        ``parent``) only with that ring, as the paper's κ shows.
 
         Every ring's first neuron a gets a transition into the new ring's
         second neuron n+1, and the new ring's first neuron n one into every
@@ -115,14 +116,21 @@ class Structure:
         The paper links only the previously active ring (a → n, n+2 → a+2);
         that tree strands the ring when the selected skill is not a neighbour
         of the active one (a stall at n+2, or a "reuse" the ring cannot
-        reach): docs/network.md. Which skill the new one is copied from is a
-        weight choice (:meth:`gollum.network.parameters.Parameters.grow`),
-        not a structural one.
+        reach): docs/network.md. That tree is ``parent`` = the previously
+        active ring (``NetworkConfig.links = "tree"``, the ``paper`` profile):
+        κ then reads as the paper's tree of which skill grew from which.
+        Which skill the new one is copied from is a weight choice
+        (:meth:`gollum.network.parameters.Parameters.grow`), not a
+        structural one.
         """
         n_old = self.n_neurons
         kappa = np.zeros((n_old + NEURONS_PER_SUBNETWORK,) * 2, dtype=bool)
         kappa[:n_old, :n_old] = self.kappa
         kappa[n_old:, n_old:] = ring(1)
+        if parent is not None:
+            a = self.neurons(parent).start
+            kappa[a, n_old] = kappa[n_old + 2, a + 2] = True
+            return Structure(kappa)
         firsts = self.first_neurons()
         kappa[firsts, n_old + 1] = True
         kappa[n_old, firsts + 1] = True
