@@ -1,5 +1,6 @@
 """DNN + PPO and DNN + DroQ: wrappers, DroQ's departures from SAC, tiny runs."""
 
+import json
 import tempfile
 
 import numpy as np
@@ -112,7 +113,8 @@ def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(tmp_p
     """The XAI rollout of a saved policy (read layer by layer, for the hidden
     activity) acts exactly as stable-baselines3's predict, within the limits;
     training leaves nothing in the temp directory."""
-    from gollum.interpret.controllers import _load_dnn, rollout
+    from gollum.baselines import saved
+    from gollum.interpret.controllers import rollout
 
     scratch = tmp_path / "scratch"
     scratch.mkdir()
@@ -127,7 +129,8 @@ def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(tmp_p
         assert trace["hidden"].shape == (120, 2 * width)
         assert trace["explain"].shape == (120, width)
         assert np.all(trace["action"] >= lo - 1e-9) and np.all(trace["action"] <= hi + 1e-9)
-        policy, normalize = _load_dnn(tmp_path / method, method)
+        assert not list((tmp_path / method).glob("*.zip")) + list((tmp_path / method).glob("*.pkl"))
+        policy, normalize = saved.load(tmp_path / method, method, baseline_env())
         model = type("M", (), {"predict": policy.predict})
         np.testing.assert_allclose(
             trace["action"][:20], _replay_actions(model, normalize, 20), atol=1e-5
@@ -149,3 +152,69 @@ def test_the_deep_baselines_size_themselves_from_any_robot():
     assert obs.shape == (13,)
     assert len(ppo(4, 0, steps=5, env_id="gollum/Ant-v0", batch_size=10)[0]) == 4
     assert len(droq(4, 0, steps=5, env_id="gollum/HalfCheetah-v0", utd=1, batch_size=8)[1]) == 4
+
+
+PAYLOAD = """
+import os
+class Payload:
+    def __reduce__(self):
+        return (os.system, ("touch {marker}",))
+"""
+
+
+def _crafted_folder(folder, marker):
+    """A controller folder of the old pickled layout whose pickles run a payload."""
+    import pickle
+    import zipfile
+
+    namespace = {}
+    exec(PAYLOAD.format(marker=marker), namespace)  # noqa: S102 - the test's own payload
+    payload = pickle.dumps(namespace["Payload"]())
+    folder.mkdir()
+    (folder / "vecnormalize.pkl").write_bytes(payload)
+    with zipfile.ZipFile(folder / "ppo.zip", "w") as z:
+        z.writestr("data", json.dumps({"policy_class": {":serialized:": payload.hex()}}))
+        z.writestr("policy.pth", payload)
+    return folder
+
+
+def test_a_received_pickled_controller_is_refused_and_never_run(tmp_path, capsys):
+    from gollum.baselines.saved import PickledControllerError
+    from gollum.cli import main
+    from gollum.interpret.controllers import rollout
+
+    marker = tmp_path / "pwned"
+    folder = _crafted_folder(tmp_path / "ppo", marker)
+    with pytest.raises(PickledControllerError, match="convert-controller"):
+        rollout("ppo", folder)
+    assert main(["interpret", str(folder)]) == 2
+    assert "can run code" in capsys.readouterr().err
+    assert main(["convert-controller", str(folder)]) == 2  # no --trust: refused
+    assert not marker.exists(), "a payload ran"
+
+
+@pytest.mark.slow
+def test_an_old_pickled_controller_converts_once_when_trusted(tmp_path):
+    """A folder written as older gollums did (model.save, VecNormalize.save)
+    converts with --trust and then rolls out as before."""
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
+
+    from gollum.baselines import saved
+    from gollum.cli import main
+
+    vec = VecNormalize(DummyVecEnv([lambda: baseline_env()]))
+    model = PPO("MlpPolicy", vec, n_steps=60, batch_size=30, seed=0, device="cpu")
+    model.learn(60)
+    folder = tmp_path / "ppo"
+    folder.mkdir()
+    model.save(folder / "ppo.zip")
+    vec.save(str(folder / "vecnormalize.pkl"))
+    assert main(["convert-controller", str(folder), "--trust"]) == 0
+    policy, normalize = saved.load(folder, "ppo", baseline_env())
+    obs = np.random.default_rng(0).normal(size=vec.observation_space.shape).astype(np.float32)
+    vec.training = False
+    np.testing.assert_allclose(normalize(obs), vec.normalize_obs(obs), rtol=1e-6)
+    ours, _ = policy.predict(normalize(obs), deterministic=True)
+    theirs, _ = model.policy.predict(vec.normalize_obs(obs), deterministic=True)
+    np.testing.assert_allclose(ours, theirs, atol=1e-6)

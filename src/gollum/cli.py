@@ -377,12 +377,27 @@ def _interpret(args: argparse.Namespace) -> int:
     else:
         found = [m.name for m in METHODS.values() if (p / m.controller).exists()]
         if not found:
+            from gollum.baselines.saved import refuse_pickles
+
+            refuse_pickles(p)
             files = sorted(m.controller for m in METHODS.values())
             raise FileNotFoundError(f"{p} holds none of {files}")
         method, folder = found[0], p
     trace = evaluate(rollout(method, folder, args.env or _robot_of(folder)))
     metrics = {k: float(v) for k, v in as_dict(trace).items()}
     print(_metrics_table({method: metrics}, str(p)))
+    return 0
+
+
+def _convert_controller(args: argparse.Namespace) -> int:
+    from gollum.baselines.saved import PICKLED, convert
+
+    folder = Path(args.folder)
+    found = [a for a, names in PICKLED.items() if (folder / names[0]).is_file()]
+    if not found:
+        raise FileNotFoundError(f"{folder} holds no ppo.zip or droq.zip to convert")
+    for algorithm in found:
+        print(f"converted: {convert(folder, algorithm, args.trust)}")
     return 0
 
 
@@ -718,6 +733,21 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--episodes", type=int, default=200, help="training budget of missing ones")
     p.add_argument("--out", default="runs/interpret")
     p.add_argument("--env", help="the robot (default: the run's, else gollum/MORF-v0)")
+
+    p = cmd(
+        "convert-controller",
+        _convert_controller,
+        "rewrite a PPO/DroQ controller folder of an older gollum (pickles) without pickles",
+    )
+    p.add_argument(
+        "folder", help="a controller folder holding ppo.zip (+ vecnormalize.pkl) or droq.zip"
+    )
+    p.add_argument(
+        "--trust",
+        action="store_true",
+        help="required: converting unpickles the old files, which can run code; "
+        "only for files you made or trust",
+    )
 
     p = cmd("sim", _sim, "drive a robot with a fixed policy or a network, optionally filmed")
     env_arg(p)

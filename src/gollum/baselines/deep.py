@@ -26,6 +26,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from gollum.baselines import saved
 from gollum.baselines.wrappers import baseline_env
 from gollum.envs import DEFAULT_ROBOT
 from gollum.rewards import total_power
@@ -115,7 +116,8 @@ def ppo(
     (cm/s) and powers (W).
 
     ``overrides`` replace entries of :data:`PPO_SETTINGS`; ``save`` is a
-    folder that receives ``ppo.zip`` and the normalisation ``vecnormalize.pkl``.
+    folder that receives the policy and its observation normalisation
+    (:mod:`gollum.baselines.saved`: no pickles).
     """
     import torch
     from stable_baselines3 import PPO
@@ -148,9 +150,7 @@ def ppo(
     _silent(model)
     model.learn(total_timesteps=budget - budget % rollout or rollout)
     if save is not None:
-        save.mkdir(parents=True, exist_ok=True)
-        model.save(save / "ppo.zip")
-        vec.save(str(save / "vecnormalize.pkl"))
+        saved.save(save, "ppo", model, vec)
     return env.episodes(episodes)
 
 
@@ -166,7 +166,7 @@ def droq(
     (cm/s) and powers (W).
 
     ``overrides`` replace entries of :data:`DROQ_SETTINGS`; ``save`` is a
-    folder that receives ``droq.zip``.
+    folder that receives the policy (:mod:`gollum.baselines.saved`).
     """
     import torch
 
@@ -196,6 +196,5 @@ def droq(
     _silent(model)
     model.learn(total_timesteps=episodes * steps)
     if save is not None:
-        save.mkdir(parents=True, exist_ok=True)
-        model.save(save / "droq.zip")
+        saved.save(save, "droq", model)
     return env.episodes(episodes)

@@ -177,7 +177,7 @@ CPG_RBF = Method(
 PPO = Method(
     "ppo",
     "DNN+PPO",
-    "ppo.zip",
+    "ppo.pt",
     _train_deep("ppo"),
     _rollout_deep("ppo"),
     {"learning_rate": (3e-4, 1e-3), "log_std_init": (-1.0, -0.5)},
@@ -187,7 +187,7 @@ PPO = Method(
 DROQ = Method(
     "droq",
     "DNN+DroQ",
-    "droq.zip",
+    "droq.pt",
     _train_deep("droq"),
     _rollout_deep("droq"),
     # learning rate, and target entropy −|A|/2 and −|A| (MORF: |A| = 18)

@@ -6,7 +6,9 @@ Every controller of ``gollum compare`` is saved in a folder
 - GOLLUM ``network.npz``; hidden = C, B, PM; tree inputs = B.
 - CPG-RBF ``cpg_rbf.npz`` (3 × 20 weights, CPG period); hidden = the 2 CPG and 40
   kernel neurons; tree inputs = the 40 kernels.
-- DNN + PPO ``ppo.zip`` + ``vecnormalize.pkl``; DNN + DroQ ``droq.zip``;
+- DNN + PPO ``ppo.pt`` (+ ``ppo.json``, ``ppo_normalization.npz``); DNN +
+  DroQ ``droq.pt`` (+ ``droq.json``), saved without pickles
+  (:mod:`gollum.baselines.saved`);
   hidden = both hidden layers of the policy (actor) network; tree inputs =
   the last hidden layer. The deterministic action (PPO: the Gaussian's
   mean, clipped; DroQ: tanh of the mean) is mapped to joint targets as in
@@ -106,9 +108,10 @@ def dnn_rollout(
     """Rollouts of a saved DNN + PPO or DNN + DroQ policy."""
     import torch
 
-    from gollum.baselines.wrappers import ProprioceptiveObservation
+    from gollum.baselines import saved
+    from gollum.baselines.wrappers import ProprioceptiveObservation, baseline_env
 
-    policy, normalize = _load_dnn(Path(folder), method)
+    policy, normalize = saved.load(Path(folder), method, baseline_env(env_id=env_id))
 
     def make() -> tuple[Any, Step]:
         robot = make_env(env_id)
@@ -132,29 +135,15 @@ def dnn_rollout(
     return lambda index: _walk(make, index, steps)
 
 
-def _load_dnn(folder: Path, method: str) -> tuple[Any, Callable[[np.ndarray], np.ndarray]]:
-    """(SB3 policy, observation normalisation) of a saved PPO/DroQ model."""
-    if method == "ppo":
-        import pickle
-
-        from stable_baselines3 import PPO
-
-        with open(folder / "vecnormalize.pkl", "rb") as f:
-            vec = pickle.load(f)  # noqa: S301 -- our own file, written by gollum compare
-        vec.training = False
-        return PPO.load(folder / "ppo.zip", device="cpu").policy, vec.normalize_obs
-    from gollum.baselines.droq import DroQ
-
-    return DroQ.load(folder / "droq.zip", device="cpu").policy, lambda obs: obs
-
-
 def rollout(name: str, folder: str | Path, env_id: str = DEFAULT_ROBOT) -> Rollout:
     """The rollout of the controller of the method ``name`` saved in
     ``folder`` by ``gollum compare`` (on the robot ``env_id``)."""
+    from gollum.baselines.saved import refuse_pickles
     from gollum.experiments.methods import method
 
     folder, m = Path(folder), method(name)
     if not (folder / m.controller).exists():
+        refuse_pickles(folder)
         raise FileNotFoundError(f"no {m.controller} in {folder} (write it with gollum compare)")
     rollout_of: Rollout = m.rollout(folder, env_id)
     return rollout_of
