@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import io
 import json
 import os
 import tempfile
@@ -24,7 +25,15 @@ import numpy as np
 
 
 def _replace(path: Path, mode: str, write: Callable[[IO[Any]], object]) -> Path:
+    """Write ``path`` through a temporary file renamed over it. A link at
+    ``path`` is replaced, never written through; a folder that is itself a
+    link is refused (it would carry the write outside the directory)."""
     path.parent.mkdir(parents=True, exist_ok=True)
+    if path.parent.is_symlink():
+        raise OSError(
+            f"{path.parent} is a symbolic link: refusing to write {path.name} through it "
+            "(remove the link, or point the command at the folder itself)"
+        )
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, mode) as f:
@@ -44,7 +53,7 @@ def locked(path: Path) -> Iterator[None]:
     """Hold the exclusive lock of ``path`` (``flock`` on ``.<name>.lock``
     beside it; other processes wait) while the block reads and rewrites it."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    with (path.parent / f".{path.name}.lock").open("a") as f:
+    with open_lock(path.parent / f".{path.name}.lock") as f:
         fcntl.flock(f, fcntl.LOCK_EX)
         try:
             yield
@@ -52,10 +61,35 @@ def locked(path: Path) -> Iterator[None]:
             fcntl.flock(f, fcntl.LOCK_UN)
 
 
+def open_lock(path: Path) -> IO[str]:
+    """``path`` opened for reading and writing, created if missing, never
+    truncated and never through a symbolic link (``O_NOFOLLOW``: a link
+    planted as the lock file cannot make the lock's writes land elsewhere)."""
+    try:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+    except OSError as e:
+        if path.is_symlink():
+            raise OSError(f"{path} is a symbolic link: refusing to use it as a lock") from None
+        raise e
+    return os.fdopen(fd, "r+")
+
+
 def write_npz(path: Path, arrays: dict[str, Any], compressed: bool = False) -> Path:
     """Write ``arrays`` to ``path`` atomically; return the path."""
     save = np.savez_compressed if compressed else np.savez
     return _replace(path, "wb", lambda f: save(f, **arrays))
+
+
+def write_bytes(path: Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically; return the path."""
+    return _replace(path, "wb", lambda f: f.write(data))
+
+
+def write_figure(fig: Any, path: Path, **savefig: Any) -> Path:  # noqa: ANN401 - a matplotlib Figure
+    """Save a matplotlib figure as PNG to ``path`` atomically."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=100, **savefig)
+    return write_bytes(path, buffer.getvalue())
 
 
 def write_text(path: Path, text: str) -> Path:

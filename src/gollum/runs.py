@@ -33,7 +33,7 @@ from typing import IO, Any
 
 import numpy as np
 
-from gollum.atomic import read_npz, write_npz, write_text
+from gollum.atomic import open_lock, read_npz, write_npz, write_text
 
 CONFIG = "config.json"
 RECORDS = "records.csv"
@@ -63,7 +63,7 @@ class RunLock:
     def acquire(self) -> RunLock:
         """Take the lock or raise :class:`RunError`."""
         self.directory.mkdir(parents=True, exist_ok=True)
-        f = (self.directory / LOCK).open("a+")
+        f = open_lock(self.directory / LOCK)
         try:
             fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
@@ -148,8 +148,11 @@ def append_record(directory: Path, record: dict[str, Any]) -> None:
     """Append one episode's row (lists as JSON) to ``records.csv``."""
     path = directory / RECORDS
     row = {k: json.dumps(v) if isinstance(v, list) else v for k, v in record.items()}
+    if path.is_symlink() or directory.is_symlink():
+        raise RunError(f"{path}: a symbolic link; refusing to append records through it")
     new = not path.exists() or path.stat().st_size == 0
-    with path.open("a", newline="") as f:
+    fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW, 0o644)
+    with os.fdopen(fd, "a", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(row))
         if new:
             writer.writeheader()

@@ -18,6 +18,7 @@ says that it trusts the files.
 
 from __future__ import annotations
 
+import io
 import json
 from collections.abc import Callable
 from pathlib import Path
@@ -25,7 +26,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.atomic import write_json, write_npz
+from gollum.atomic import write_bytes, write_json, write_npz
 
 PICKLED = {"ppo": ("ppo.zip", "vecnormalize.pkl"), "droq": ("droq.zip",)}
 """The pickle files older versions saved, per algorithm."""
@@ -55,8 +56,9 @@ def save(folder: Path, algorithm: str, model: Any, vec: Any = None) -> None:  # 
     """Keep ``model``'s policy (and ``vec``'s observation statistics) in ``folder``."""
     import torch
 
-    folder.mkdir(parents=True, exist_ok=True)
-    torch.save(model.policy.state_dict(), folder / policy_file(algorithm))
+    buffer = io.BytesIO()
+    torch.save(model.policy.state_dict(), buffer)
+    write_bytes(folder / policy_file(algorithm), buffer.getvalue())
     kwargs = {k: v for k, v in model.policy_kwargs.items() if isinstance(v, (int, float, list))}
     write_json(folder / f"{algorithm}.json", {"algorithm": algorithm, "policy_kwargs": kwargs})
     if vec is not None:

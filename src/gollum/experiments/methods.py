@@ -23,6 +23,8 @@ from typing import Any
 
 import numpy as np
 
+from gollum.atomic import write_npz
+
 Grid = dict[str | tuple[str, ...], tuple[Any, ...]]
 
 
@@ -105,7 +107,7 @@ def _train_cpg_rbf(
     if save is not None:
         save.mkdir(parents=True, exist_ok=True)
         c = out["controller"]
-        np.savez(save / CPG_RBF.controller, weights=c.weights, period=c.period)
+        write_npz(save / CPG_RBF.controller, {"weights": c.weights, "period": c.period})
     return Episodes(list(out["speeds"]), list(out["powers"]))
 
 

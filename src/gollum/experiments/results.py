@@ -14,6 +14,7 @@ from typing import Any
 import numpy as np
 from scipy import stats
 
+from gollum.atomic import write_text
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.methods import METHODS
 from gollum.experiments.runner import seed_dirs
@@ -428,7 +429,7 @@ def refresh_benchmark_sections(path: Path, benchmarks: Path) -> Path:
     if start < 0 or end < start:
         raise ValueError(f"{path} has no benchmark sections to refresh (write it with runs)")
     body = "\n".join(benchmark_sections(benchmarks, path.parent / "images"))
-    path.write_text(text[:start] + body + text[end:])
+    write_text(path, text[:start] + body + text[end:])
     return path
 
 
@@ -472,5 +473,5 @@ def write_results(root: Path, path: Path, benchmarks: Path | None = None) -> Pat
         out.append("\n## Learning curves of the variants (reward, min–max over seeds)\n")
         out += [f"![{f.stem}](images/{f.name})" for f in figures]
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text("\n".join(out) + "\n")
+    write_text(path, "\n".join(out) + "\n")
     return path

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.atomic import write_json
+from gollum.atomic import write_figure, write_json, write_text
 from gollum.network.control import GollumNetwork
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
 from gollum.network.timing import ring_period
@@ -142,8 +142,7 @@ def plot_behavior_model(model: dict[str, Any], path: Path) -> Path:
     ax.set_aspect("equal")
     ax.axis("off")
     ax.autoscale()
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=100, bbox_inches="tight")
+    write_figure(fig, path, bbox_inches="tight")
     plt.close(fig)
     return path
 
@@ -162,6 +161,6 @@ def explain(
         model["sequence"] = sequence
     out.mkdir(parents=True, exist_ok=True)
     write_json(out / "behavior_model.json", model)
-    (out / "behavior_model.dot").write_text(to_dot(model))
+    write_text(out / "behavior_model.dot", to_dot(model))
     plot_behavior_model(model, out / "behavior_model.png")
     return model

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 from scipy import stats
 
-from gollum.atomic import write_json
+from gollum.atomic import write_figure, write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import announce, controller_dir, progress, train
 from gollum.experiments.methods import METHODS, method
@@ -157,6 +157,6 @@ def _figure(table: dict, path: Path) -> Path:
         ax.set_title(f, fontsize=9)
         ax.tick_params(axis="x", labelrotation=30, labelsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    write_figure(fig, path)
     plt.close(fig)
     return path

@@ -4,6 +4,7 @@ expsuplementarylearning, rewardcomparesim)."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -11,17 +12,19 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from gollum.atomic import write_figure  # noqa: E402
 from gollum.network.structure import NEURONS_PER_SUBNETWORK  # noqa: E402
 from gollum.runs import Records  # noqa: E402
 
 
-def save_figure(fig, path: Path) -> Path:  # noqa: ANN001
-    """Lay out, save as PNG (creating folders) and close ``fig``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
+def save_figure(fig, path: Path, **savefig: Any) -> Path:  # noqa: ANN001, ANN401
+    """Lay out, save as PNG atomically (creating folders, never through a
+    link) and close ``fig``."""
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
-    return path
+    try:
+        return write_figure(fig, path, **savefig)
+    finally:
+        plt.close(fig)
 
 
 TITLE_PAD = 34

@@ -8,6 +8,7 @@ import json
 from pathlib import Path
 
 from gollum import __version__
+from gollum.atomic import write_text
 from gollum.experiments.summary import summarise
 from gollum.learning.evaluate import EVALUATION, Evaluations
 from gollum.learning.loop import RunConfig
@@ -123,6 +124,4 @@ Ring health: {_health(summary)}.</p>
 {images}
 <h2>Configuration</h2><pre>{config}</pre>
 <p><small>gollum {html.escape(__version__)}</small></p></body></html>"""
-    path = run_dir / "report.html"
-    path.write_text(page)
-    return path
+    return write_text(run_dir / "report.html", page)
