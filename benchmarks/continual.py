@@ -10,6 +10,9 @@ Variants, ``--seeds`` seeds each:
   and the paper's ablations (:mod:`gollum.experiments.presets`);
 - ``paper-growth``: GOLLUM with the paper's growth rule (value AND
   observation mismatch, at once, copying the previously active skill);
+- ``paper``: the paper's mechanism as written, the ``paper`` profile
+  (:mod:`gollum.learning.profiles`: that growth rule, κ as a tree, the
+  horizon return, the paper's basis shaping, no template anchors);
 - ``sided-encoding``: GOLLUM with W_M in the gait encoding per side
   (beyond the paper, :mod:`gollum.learning.encoding`);
 - ``isolated``: an upper bound, a fresh GOLLUM per condition that learns only
@@ -51,6 +54,7 @@ from gollum.experiments.backends import machine, sweep_parser, unordered
 from gollum.experiments.presets import default_config
 from gollum.learning.evaluate import Evaluations, distinct_conditions
 from gollum.learning.loop import finish
+from gollum.learning.profiles import DEFAULT_PROFILE
 from gollum.runs import NETWORK, Records
 
 EXPERIMENTS = ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains")
@@ -62,7 +66,9 @@ ABLATION_OF = {
     "paper-growth": "paper-growth",
     "sided-encoding": "sided-encoding",
 }
-VARIANTS = (*ABLATION_OF, "isolated", "cpg-rbf")
+PROFILE_OF = {"paper": "paper"}
+"""Variants that are a named profile (with no ablation)."""
+VARIANTS = (*ABLATION_OF, *PROFILE_OF, "isolated", "cpg-rbf")
 FIRST = ("full", "no-neurogenesis", "isolated")
 """Run first: the goals (``full`` against ``no-neurogenesis``) and the references."""
 METRICS = (
@@ -85,7 +91,13 @@ def one_job(job: Job) -> tuple[str, str, int, float]:
     experiment, variant, seed, condition, root, scale = job
     t0 = time.perf_counter()
     directory = run_dir(Path(root), experiment, variant, seed, condition)
-    config = default_config(experiment, ABLATION_OF.get(variant, "none"), seed, scale=scale)
+    config = default_config(
+        experiment,
+        ABLATION_OF.get(variant, "none"),
+        seed,
+        scale=scale,
+        profile=PROFILE_OF.get(variant, DEFAULT_PROFILE),
+    )
     if variant == "cpg-rbf":
         if not (directory / "evaluation.json").exists():
             fine_tune(config.schedule, config.learner.reward, seed, directory)
