@@ -234,13 +234,44 @@ def summary(
     return out
 
 
+def league(result: dict[str, Any]) -> dict[str, Any]:
+    """``result`` with, per experiment, ``statistics``: for every variant of
+    at least 2 seeds the IQM of its average performance (the experiment's
+    reward, and speed: the mean final frozen cm/s over the conditions) with
+    a stratified-bootstrap 95 % CI, and ``full`` against it: the difference
+    with its CI, P(full > variant), Welch's p and the verdict
+    (:mod:`gollum.experiments.statistics`)."""
+    from gollum.experiments import statistics
+
+    def scores(row: dict[str, Any]) -> dict[str, list[float]]:
+        runs = row["per_seed"]
+        return {
+            "reward": [m["average_performance"] for m in runs],
+            "speed": [float(np.mean(list(m["final_speed_cm_s"].values()))) for m in runs],
+        }
+
+    for experiment in EXPERIMENTS:
+        block = result.get(experiment, {})
+        rows = {v: scores(block[v]) for v in VARIANTS if v in block and block[v]["seeds"] > 1}
+        stats_block: dict[str, Any] = {}
+        for variant, by in rows.items():
+            stats_block[variant] = {k: statistics.iqm(x) for k, x in by.items()}
+            if variant != "full" and "full" in rows:
+                stats_block[variant]["full_minus_this"] = {
+                    k: statistics.difference(rows["full"][k], x) for k, x in by.items()
+                }
+        if stats_block:
+            block["statistics"] = stats_block
+    return result
+
+
 def table(result: dict[str, Any]) -> str:
     """The summary as a text table."""
     keys = tuple(k for k in METRICS if k != "reuses")
     lines = [f"{'experiment':<19}{'variant':<17}" + "".join(f"{k[:12]:>13}" for k in keys)]
     for experiment in EXPERIMENTS:
         for variant, row in result.get(experiment, {}).items():
-            if variant == "supplementary":
+            if variant in ("supplementary", "statistics"):
                 continue
             cells = "".join(f"{row[k]:13.3f}" if row[k] is not None else f"{'-':>13}" for k in keys)
             lines.append(f"{experiment:<19}{variant:<17}{cells}")
@@ -286,7 +317,7 @@ def main() -> None:
         if args.json and i % 10 == 0:
             result = summary(args.runs, args.seeds, args.scale, experiments, kept, variants)
             write_json(args.json, result, indent=1)
-    result = summary(args.runs, args.seeds, args.scale, experiments, kept, variants)
+    result = league(summary(args.runs, args.seeds, args.scale, experiments, kept, variants))
     if args.json:
         write_json(args.json, result, indent=1)
     print(table(result))
