@@ -53,12 +53,15 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         "primary mask 𝓜 without the per-step own mask",
         [(L, "mask = (e.B > c.mask_epsilon) & own", "mask = (e.B > c.mask_epsilon)")],
     ),
-    "M2": ("critics fitted on all bases (no own mask)", [(L, "(nb * own)[:t],", "nb[:t],")]),
+    "M2": (
+        "critics fitted on all bases (no own mask)",
+        [(L, "            b_own[:t],", "            nb[:t],")],
+    ),
     "M3": (
         "M1 and M2 together",
         [
             (L, "mask = (e.B > c.mask_epsilon) & own", "mask = (e.B > c.mask_epsilon)"),
-            (L, "(nb * own)[:t],", "nb[:t],"),
+            (L, "            b_own[:t],", "            nb[:t],"),
         ],
     ),
     "M4": (
@@ -131,21 +134,12 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [(L, "return rows, cols * self.mask", "return rows, cols")],
     ),
     "M15": (
-        "reuse the first skill whose band holds the feedback, not the I layer's winner",
-        [
-            (
-                N,
-                "        if holders(net, fb, cfg.mismatch_floor)[best]:\n",
-                "        held = holders(net, fb, cfg.mismatch_floor)\n"
-                "        best = best if held[best] else int(np.flatnonzero(held)[0]) if held.any()"
-                " else best\n"
-                "        if held[best]:\n",
-            )
-        ],
+        "a reuse names a skill the I layer does not select (I' not routed to it)",
+        [(L, "        self._route(decision, episode)\n", "")],
     ),
     "M16": (
         "templates ignored: grow on any observation mismatch",
-        [(N, "        if holders(net, fb, cfg.mismatch_floor)[best]:\n", "        if False:\n")],
+        [(N, "        if held.any():\n", "        if False:\n")],
     ),
     "M17": (
         "a blank skill keeps the copied W_M",
@@ -163,7 +157,13 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M19": (
         "I' not refitted after growth",
-        [(L, "        fit_selection(net.params, net.structure)\n", "        pass\n")],
+        [
+            (
+                L,
+                "        net.params.W_Vd[rows] = 1.0\n        self._fit_selection()\n",
+                "        net.params.W_Vd[rows] = 1.0\n",
+            )
+        ],
     ),
     "M20": (
         "a new skill's band set to 1 (holds every later condition)",
@@ -251,6 +251,30 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M31": (
         "templates never anchored (a gradual change drags one skill along)",
         [("src/gollum/learning/anchors.py", "self.episodes[skills] += 1", "pass")],
+    ),
+    "M34": (
+        "reuse the first skill that holds the feedback, not the nearest",
+        [
+            (
+                N,
+                "return winner if distance[winner] <= distance.min() else int(distance.argmin())",
+                "return int(np.flatnonzero(held)[0])",
+            )
+        ],
+    ),
+    "M35": (
+        "I' not retrained on today's templates before a growth request counts",
+        [
+            (
+                L,
+                "            self._fit_selection()\n            asked = decide(",
+                "            asked = decide(",
+            )
+        ],
+    ),
+    "M37": (
+        "critics read the own bases as a share of every basis (not among themselves)",
+        [(L, "        b_own /= np.maximum(b_own.sum(axis=1, keepdims=True), 1e-9)\n", "")],
     ),
     "M32": (
         "links='tree' ignored (every ring linked with every other)",

@@ -258,18 +258,32 @@ def test_a_skill_entered_during_an_episode_is_explored_and_learns_from_it():
     assert np.abs(learner.theta_M[4:8] - theta[4:8]).sum() > 0
 
 
-def test_reuse_names_only_the_skill_the_i_layer_selects():
+def test_a_reuse_routes_the_i_layer_to_the_reused_skill():
+    """Skill 1's template moved (it learned) since I' was fitted: its band
+    holds the feedback, but the stale I' sends it to skill 0. The reuse
+    retrains I' so that skill 1 is the one that runs, and keeps running."""
     net = chain([0], seed=5)
-    net.params.W_Od[4:8] = 1.0  # skill 1's band holds almost anything
-    novel = -TEMPLATES[1]
-    assert preferred_subnetwork(net, novel) == 0 and holders(net, novel, 0.01).tolist() == [
-        False,
-        True,
-    ]
+    moved = 0.25 * np.eye(F)[0] + 0.1 * np.eye(F)[1]
+    net.params.W_O[4:8] = moved
+    assert preferred_subnetwork(net, moved) == 0
+    assert holders(net, moved, 0.01).tolist() == [False, True]
     net.reset(TEMPLATES[0])
-    learner = GollumLearner(net, LearnerConfig(growth_patience=1), seed=5)
-    record, _ = _episode(learner, novel, np.full(30, 0.1))
-    assert record["growth/event"] == "grow" and net.n_subnetworks == 3
+    learner = GollumLearner(net, LearnerConfig(), seed=5)
+    record, _ = _episode(learner, moved, np.full(30, 0.1))
+    assert (record["growth/event"], record["growth/source"]) == ("reuse", 1)
+    assert preferred_subnetwork(net, moved) == 1 and net.n_subnetworks == 2
+    _, selected = _episode(learner, moved, np.full(30, 0.1))
+    assert selected == {1}
+
+
+def test_reuse_picks_the_nearest_of_the_skills_that_hold_the_feedback():
+    net = chain([0, 1], seed=5)
+    net.params.W_Od[:] = 0.5  # every band holds the feedback
+    fb = 0.9 * TEMPLATES[2] + 0.1 * TEMPLATES[0]
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, LearnerConfig(), seed=5)
+    record, _ = _episode(learner, fb, np.full(30, 0.1))
+    assert record["growth/source"] == 2 and preferred_subnetwork(net, fb) == 2
 
 
 def test_a_new_skill_band_holds_its_condition_and_no_other():
@@ -377,3 +391,18 @@ def test_supplementary_noise_on_a_skill_not_selected_in_an_episode_teaches_nothi
         assert 0 in selected
     np.testing.assert_array_equal(twin.theta_PM, learner.theta_PM)
     np.testing.assert_array_equal(twin.sigma_PM, learner.sigma_PM)
+
+
+def test_the_steps_into_a_skill_do_not_scale_its_template():
+    """The ring enters skill 0 from skill 1 on skill 0's own feedback: its
+    template (already exact) must stay exact; fitted on the steps into it,
+    where its bases carry only part of ΣB, it was scaled up."""
+    net = chain([0], seed=13)
+    net.reset(TEMPLATES[1])
+    leads(net, TEMPLATES[1], 60)  # the ring runs in skill 1
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=13)
+    for _ in range(3):
+        _episode(learner, TEMPLATES[0], np.full(30, 0.1))
+    np.testing.assert_allclose(
+        net.params.W_O[0:4], np.broadcast_to(TEMPLATES[0], (4, F)), atol=1e-9
+    )

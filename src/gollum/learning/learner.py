@@ -11,6 +11,11 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
    and then either grows the network (no weight update that episode; the
    replay is cleared, as in the authors' code) or fits the critics and
    applies both PGPE rules on the replay, and returns the episode's record.
+   Before a request for growth counts, I' is retrained on the templates as
+   they are now (the paper trains the sensory preprocessing on the
+   observation templates; templates move as skills learn, so an I' fitted
+   at the last growth can send a known condition to the wrong skill, which
+   then does not hold it) and the decision is taken again.
    An episode that asked for growth and is waiting for it (growth patience)
    leaves the replay at once: it trains nothing, no policy, critic or
    template, unless the same novelty comes back and a skill grows for it.
@@ -53,6 +58,7 @@ from gollum.learning.neurogenesis import (
     band_of,
     decide,
     novel_feedback,
+    preferred_subnetwork,
     same_novelty,
 )
 from gollum.learning.pgpe import PGPE, Sample
@@ -144,6 +150,7 @@ class GollumLearner:
         self.episode = 0
         self.pending = Pending.none(network.n_feedback)
         self._capped = False  # warned that growth met max_subnetworks
+        self.evidence: dict[int, np.ndarray] = {}  # skill → feedback I' must select it for
         self.health = RingHealth(network)
         self.anchors = self._fresh_anchors()
         self._trace: dict[str, list[Any]] | None = None
@@ -236,7 +243,11 @@ class GollumLearner:
             self.net.set_taus(self.theta_tau[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
         asked = decide(self.net, episode, self._returns(episode), active, self.config)
+        if asked.kind == "grow":  # I' may be stale: retrain it on today's templates, ask again
+            self._fit_selection()
+            asked = decide(self.net, episode, self._returns(episode), active, self.config)
         decision = self._patient(asked, episode)
+        self._route(decision, episode)
         record = self._record(episode, active, decision)
         record.update(health)
         if decision.kind == "grow":
@@ -270,6 +281,21 @@ class GollumLearner:
             return Decision("none", decision.subnetwork, decision.mismatch)
         self.pending = Pending.none(self.net.n_feedback)
         return decision
+
+    def _route(self, decision: Decision, episode: Episode) -> None:
+        """Make a reuse real: if the I layer would not select the reused (or
+        kept) skill for this feedback, retrain I' with the feedback as a
+        sample of that skill (kept as its evidence for later refits)."""
+        if decision.kind != "reuse":
+            return
+        fb = novel_feedback(episode)
+        if preferred_subnetwork(self.net, fb) != decision.subnetwork:
+            self.evidence[decision.subnetwork] = fb
+            self._fit_selection()
+
+    def _fit_selection(self) -> None:
+        """Retrain I' on the templates and every skill's evidence."""
+        fit_selection(self.net.params, self.net.structure, evidence=self.evidence)
 
     def _warn_cap(self, decision: Decision) -> None:
         """Warn once per learner that growth was refused at ``max_subnetworks``."""
@@ -427,7 +453,7 @@ class GollumLearner:
         net.params.W_O[rows] = newest.FB.mean(axis=0)
         net.params.W_Od[rows] = band
         net.params.W_Vd[rows] = 1.0
-        fit_selection(net.params, net.structure)
+        self._fit_selection()
         n = net.n_neurons
         self.theta_M = net.params.W_M.copy()
         self.theta_PM = net.params.W_PM.copy()
@@ -458,6 +484,10 @@ class GollumLearner:
             "pending": np.array(self.pending.count),
             "pending_feedback": self.pending.feedback,
             "pending_episode": np.array(self.pending.episode),
+            "evidence_skills": np.array(sorted(self.evidence), dtype=int),
+            "evidence": np.array([self.evidence[k] for k in sorted(self.evidence)]).reshape(
+                len(self.evidence), self.net.n_feedback
+            ),
             "rng": np.array(json.dumps(self.rng.bit_generator.state)),
             "replay_size": np.array(len(self.replay)),
         }
@@ -478,6 +508,8 @@ class GollumLearner:
         self.sigma_tau = np.array(a.get("sigma_tau", np.full((k, 1), self.config.tau_sigma)))
         self.episode = int(a["episode"])
         self.pending = Pending.of(a, self.net.n_feedback)
+        skills = np.array(a.get("evidence_skills", []), dtype=int)  # absent before evidence
+        self.evidence = {int(k): np.array(a["evidence"][i]) for i, k in enumerate(skills)}
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
         self.health.load_state_arrays({k[7:]: v for k, v in a.items() if k.startswith("health/")})
         self.anchors = self._fresh_anchors()
@@ -552,9 +584,10 @@ class Pending:
 @dataclass(frozen=True)
 class Prepared:
     """What the updates read of one replayed episode (T' complete steps):
-    the returns R, the normalised bases b̂ (and b̂ on the selected skill's
-    own bases), FB, the own mask, the primary mask 𝓜's active rows and the
-    primary gradient factors |∇_{W_M}| ⊙ 𝓜."""
+    the returns R, the normalised bases b̂ (and, for the critics, the
+    selected skill's own bases normalised among themselves), FB, the own
+    mask, the primary mask 𝓜's active rows and the primary gradient
+    factors |∇_{W_M}| ⊙ 𝓜."""
 
     episode: Episode
     r: np.ndarray
@@ -574,12 +607,18 @@ class Prepared:
         own = e.own()
         mask = (e.B > c.mask_epsilon) & own  # 𝓜
         nb = e.normalised_bases()
+        # the critics read the selected skill's bases normalised among
+        # themselves: on the ring's way into a skill its own bases carry only
+        # part of ΣB, and fitting b̂·W_O to the feedback there scaled its
+        # template up (a flat template's hue 0.58 → 0.62 on MORF)
+        b_own = e.B * own
+        b_own /= np.maximum(b_own.sum(axis=1, keepdims=True), 1e-9)
         rows, cols = gradients.motor_gradient(e.raw[:t], e.M[:t], gains)
         return cls(
             e,
             r,
             nb[:t],
-            (nb * own)[:t],
+            b_own[:t],
             e.FB[:t],
             own[:t],
             mask[:t],

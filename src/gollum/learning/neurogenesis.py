@@ -19,11 +19,12 @@ initialisation, an ablation: the structure is the same either way).
 
 The default rule (``growth="novelty"``, measured in docs/learning.md): the
 observation mismatch as above, and then the episode's median feedback is
-held by the template of the subnetwork the I layer selects for it (reuse it,
-or nothing if it is the active one) or not — then a subnetwork grows,
-whatever the value says. Reuse names only the I layer's winner: a skill
-whose band holds the feedback but which the I layer would not select cannot
-serve it (the winner would run, and be retrained, instead). The paper's
+held by some subnetwork's template (reuse the nearest holder, or nothing if
+it is the active one and the I layer selects it) or by none — then a subnetwork grows, whatever the
+value says. A reuse is made real: the learner retrains I' with the feedback
+as a sample of the reused skill, so the I layer selects the skill that was
+named (before, a reused skill the I layer did not select left the winner to
+run, and be retrained, on the condition). The paper's
 value test cannot see a conflict when the I layer sends a new condition to a
 weak skill (its V − V_δ is near zero, so no reward is "too low"), and that
 skill is then retrained on the conflicting condition. With
@@ -146,6 +147,16 @@ def same_novelty(net: GollumNetwork, fb: np.ndarray, pending: np.ndarray) -> boo
     return bool(np.linalg.norm(fb - pending) < np.linalg.norm(fb - o, axis=1).min())
 
 
+def nearest_holder(net: GollumNetwork, fb: np.ndarray, held: np.ndarray) -> int:
+    """Of the subnetworks whose template holds ``fb`` (``held``), the one it
+    is nearest to, in units of each template's band (the I layer's winner
+    when it is among them: a tie goes to it)."""
+    o, band = templates(net)
+    distance = np.where(held, (np.abs(fb - o) / band).max(axis=1), np.inf)
+    winner = preferred_subnetwork(net, fb)
+    return winner if distance[winner] <= distance.min() else int(distance.argmin())
+
+
 def holders(net: GollumNetwork, fb: np.ndarray, floor: float) -> np.ndarray:
     """Per subnetwork, whether its template holds ``fb`` inside its band, (K,)."""
     o, band = templates(net)
@@ -161,9 +172,11 @@ def decide(
         if not (cfg.neurogenesis and test.observation):
             return Decision("none", active, test)
         fb = novel_feedback(episode)
-        best = preferred_subnetwork(net, fb)
-        if holders(net, fb, cfg.mismatch_floor)[best]:
-            return Decision("reuse" if best != active else "none", best, test)
+        held = holders(net, fb, cfg.mismatch_floor)
+        if held.any():
+            best = nearest_holder(net, fb, held)
+            moved = best != active or best != preferred_subnetwork(net, fb)
+            return Decision("reuse" if moved else "none", best, test)
         return _grow(net, active, test, cfg, episode)
     if not (cfg.neurogenesis and test.both):
         return Decision("none", active, test)

@@ -5,7 +5,9 @@ observation template of neuron j (row j of W_O), it answers 1 for the neurons
 of j's subnetwork and 0 for all others. The loss is the mean binary
 cross-entropy over all (template, neuron) pairs plus a small L2 penalty that
 keeps the weights finite when the classes are separable; it is minimised by
-L-BFGS (scipy).
+L-BFGS (scipy). ``evidence`` adds samples: a feedback vector that a
+subnetwork's template held when it was reused, labelled as that subnetwork,
+so that the I layer selects the reused skill for it.
 """
 
 from __future__ import annotations
@@ -38,10 +40,20 @@ def _loss_and_grad(
 
 
 def fit_selection(
-    params: Parameters, structure: Structure, l2: float = 1e-5, max_iter: int = 200
+    params: Parameters,
+    structure: Structure,
+    l2: float = 1e-5,
+    max_iter: int = 200,
+    evidence: dict[int, np.ndarray] | None = None,
 ) -> float:
-    """Retrain W_Ip, b_Ip in place on the templates W_O; return the final loss."""
+    """Retrain W_Ip, b_Ip in place on the templates W_O (and on ``evidence``:
+    subnetwork → a feedback vector it must be selected for); return the
+    final loss."""
     x, y = params.W_O, selection_targets(structure)
+    for k, fb in (evidence or {}).items():
+        rows = structure.neurons(k)
+        x = np.vstack([x, np.broadcast_to(fb, (rows.stop - rows.start, len(fb)))])
+        y = np.vstack([y, y[rows]])
     theta0 = np.concatenate([params.W_Ip.ravel(), params.b_Ip])
     res = minimize(
         _loss_and_grad,
