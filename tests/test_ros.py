@@ -164,3 +164,40 @@ def test_loop_statistics():
     assert out["steps"] == 4 and out["dropped"] == 1  # 1.25 after the end: not a drop
     assert out["jitter_ms"]["p50"] == pytest.approx(0.5, abs=0.01)  # 50 ms and 49 ms
     assert out["latency_ms"]["p50"] == pytest.approx(1.5)
+
+
+PUBLISHER = """
+import sys, time
+import numpy as np
+from gollum.envs.morf import constants as K
+from gollum.hardware.ros import Topics, init_node, messages, rospy
+init_node("intruder")
+ros, m = rospy(), messages()
+pub = ros.Publisher(Topics().targets, m["JointState"], queue_size=1)
+time.sleep(1.0)  # let the node connect
+for q in (np.full(18, np.nan), np.full(18, 1e9)):
+    msg = m["JointState"]()
+    msg.header.stamp = ros.get_rostime()
+    msg.name, msg.position = list(K.JOINTS), q.tolist()
+    pub.publish(msg)
+    time.sleep(0.5)
+"""
+
+
+def test_targets_from_anyone_are_guarded_and_never_crash_the_node(ros, tmp_path):
+    """ROS 1 lets anything publish joint targets: a NaN message is dropped,
+    1e9 rad is clipped to the joint limits, the node keeps running."""
+    stats = tmp_path / "stats.json"
+    sim = _sim(ros, stats)
+    try:
+        out = subprocess.run(
+            [sys.executable, "-c", PUBLISHER], env=ros, capture_output=True, text=True, timeout=60
+        )
+        assert out.returncode == 0, out.stderr
+        assert sim.poll() is None, "the node died"
+    finally:
+        result = _stop(sim, stats)
+    lo, hi = K.joint_limits()
+    assert result["targets_dropped"] >= 1 and result["targets_clipped"] >= 18
+    q = np.array(result["last_targets"])
+    assert np.all(np.isfinite(q)) and np.all(q >= lo) and np.all(q <= hi)

@@ -10,6 +10,13 @@ keeps what the loop looked like from the robot's side: the interval between
 commands (jitter), the time from a sensor stamp to the command answering it
 (latency), the sensor messages no command answered (dropped) and the last
 targets it was sent, written as JSON when it stops (``--stats``).
+
+ROS 1 has no authentication: anything on the network can publish joint
+targets. So every target message is guarded (:func:`guard`): a message
+with a non-finite value is dropped and logged (the node keeps running on
+the targets it had), and targets beyond the joint limits are clipped to
+them; both are counted in the statistics (``targets_dropped``,
+``targets_clipped``).
 """
 
 from __future__ import annotations
@@ -28,6 +35,16 @@ from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
 from gollum.hardware.ros import Topics, init_node, messages, rospy, stamp_seconds
 
 
+def guard(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray | None, int]:
+    """Joint targets ``q`` as the motors may take them: ``None`` if any is
+    not finite (the message is dropped), else clipped to [lower, upper];
+    and how many were clipped."""
+    if not np.all(np.isfinite(q)):
+        return None, 0
+    clipped = np.clip(q, lower, upper)
+    return clipped, int(np.count_nonzero(clipped != q))
+
+
 class LoopStats:
     """The control loop seen from the robot: the stamp of every sensor
     reading it published, and for each command its arrival (monotonic s),
@@ -38,6 +55,8 @@ class LoopStats:
     def __init__(self) -> None:
         self.published: list[float] = []
         self.commands: list[tuple[float, float, float]] = []
+        self.dropped_targets = 0
+        self.clipped_targets = 0
 
     def summary(self, period: float) -> dict[str, Any]:
         """p50/p95/p99 of |interval − period| between the commands answering two
@@ -60,6 +79,8 @@ class LoopStats:
             "latency_ms": _percentiles(latency),
             "dropped": dropped,
             "steps": len(order),
+            "targets_dropped": self.dropped_targets,
+            "targets_clipped": self.clipped_targets,
         }
 
 
@@ -86,11 +107,18 @@ def serve(
     names = list(K.JOINTS)
     target: dict[str, np.ndarray] = {"q": K.standing_pose()}
     record = LoopStats()
+    lower, upper = K.joint_limits()
 
     def on_targets(msg: Any) -> None:  # noqa: ANN401
         index = {n: i for i, n in enumerate(msg.name)}
-        if set(index) >= set(names):
-            target["q"] = np.array([msg.position[index[n]] for n in names])
+        if set(index) >= set(names) and len(msg.position) >= len(msg.name):
+            q, clipped = guard(np.array([msg.position[index[n]] for n in names]), lower, upper)
+            if q is None:
+                record.dropped_targets += 1
+                ros.logwarn("dropped a joint-target message holding a non-finite value")
+                return
+            record.clipped_targets += clipped
+            target["q"] = q
         now = ros.get_rostime().to_sec()
         stamp = stamp_seconds(msg)
         record.commands.append((time.monotonic(), now - stamp, round(stamp, 6)))
