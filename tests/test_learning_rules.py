@@ -281,3 +281,27 @@ def test_gait_encoding_without_a_gait_is_the_joint_encoding_and_names_are_checke
     assert np.abs(runs[0]).max() > 0
     with pytest.raises(ValueError, match="encoding must be 'joint', 'gait' or 'sided'"):
         LearnerConfig(encoding="tripod")
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [("primary_lr", float("inf")), ("step_clip", 1e400), ("mask_epsilon", float("nan")),
+     ("mask_epsilon", -0.1), ("mismatch_floor", float("nan")), ("tau_max", float("inf")),
+     ("supplementary_sigma", float("nan"))],
+)  # fmt: skip
+def test_every_setting_out_of_its_range_is_refused_by_name(field, value):
+    with pytest.raises(ValueError, match=f"LearnerConfig.{field}"):
+        LearnerConfig(**{field: value})
+
+
+def test_json_the_project_writes_holds_no_nan(tmp_path):
+    import json
+
+    from gollum.atomic import write_json
+
+    path = write_json(tmp_path / "x.json", {"a": float("nan"), "b": [1.0, float("inf")], "c": 2})
+    assert json.loads(path.read_text(), parse_constant=lambda c: pytest.fail(c)) == {
+        "a": None,
+        "b": [1.0, None],
+        "c": 2,
+    }

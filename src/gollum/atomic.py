@@ -98,8 +98,22 @@ def write_text(path: Path, text: str) -> Path:
 
 
 def write_json(path: Path, value: Any, indent: int = 2) -> Path:  # noqa: ANN401 - any JSON value
-    """Atomically write ``value`` as indented JSON with a final newline."""
-    return write_text(path, json.dumps(value, indent=indent) + "\n")
+    """Atomically write ``value`` as indented JSON with a final newline. JSON
+    has no NaN or infinity: a non-finite number is written as ``null`` (an
+    undefined metric), so every file parses with a strict JSON reader."""
+    text = json.dumps(finite(value), indent=indent, allow_nan=False)
+    return write_text(path, text + "\n")
+
+
+def finite(value: Any) -> Any:  # noqa: ANN401 - any JSON value
+    """``value`` with every non-finite float (NaN, ±inf) replaced by ``None``."""
+    if isinstance(value, float | np.floating):
+        return float(value) if np.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [finite(v) for v in value]
+    return value
 
 
 def read_npz(path: Path, error: type[ValueError], what: str, advice: str = "") -> dict[str, Any]:

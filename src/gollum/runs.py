@@ -123,7 +123,11 @@ def remove_stale_temporaries(directory: str | Path) -> list[Path]:
 def write_config(directory: Path, config: dict[str, Any]) -> Path:
     """``config.json``, atomically."""
     path = directory / CONFIG
-    write_text(path, json.dumps(config, indent=2) + "\n")
+    try:
+        text = json.dumps(config, indent=2, allow_nan=False)
+    except ValueError:
+        raise ValueError(f"{path}: a setting is NaN or infinite; JSON cannot hold it") from None
+    write_text(path, text + "\n")
     return path
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -149,6 +150,15 @@ class LearnerConfig:
     encoding: str = "joint"
 
     def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, float) and not math.isfinite(value):
+                raise ValueError(f"LearnerConfig.{f.name} must be finite, got {value}")
+        for name in ("mask_epsilon", "mismatch_floor"):
+            if not 0 <= getattr(self, name) < 1:
+                raise ValueError(
+                    f"LearnerConfig.{name} must be in [0, 1), got {getattr(self, name)}"
+                )
         positive = (
             "steps_per_episode replay horizon primary_lr primary_sigma supplementary_lr "
             "supplementary_sigma step_scale sigma_step_scale step_clip supplementary_step_clip "

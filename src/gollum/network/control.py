@@ -108,7 +108,7 @@ class NetworkConfig:
             raise ValueError(f"NetworkConfig.links must be 'all' or 'tree', got {self.links!r}")
         if self.warmup_steps < 0:
             raise ValueError(f"NetworkConfig.warmup_steps must be >= 0, got {self.warmup_steps}")
-        if not (self.selection_smoothing == 0 or self.selection_smoothing >= 1):
+        if not (self.selection_smoothing == 0 or 1 <= self.selection_smoothing < float("inf")):
             raise ValueError(
                 "NetworkConfig.selection_smoothing must be 0 (off) or >= 1 steps, "
                 f"got {self.selection_smoothing}"
