@@ -53,7 +53,7 @@ def test_a_second_writer_is_refused_naming_the_holder(tmp_path):
 def test_a_second_command_line_writer_exits_2(tmp_path):
     run = tmp_path / "run"
     with writing(run) as pid:
-        for argv in (["learn", "--episodes", "5", "--out", str(run)], ["resume", str(run)]):
+        for argv in (["learn", "--episodes", "400", "--out", str(run)], ["resume", str(run)]):
             second = cli(*argv)
             assert second.returncode == 2
             assert f"in use by process {pid}" in second.stderr

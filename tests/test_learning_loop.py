@@ -142,3 +142,28 @@ def test_a_checkpoint_from_before_the_selection_records_still_resumes(tmp_path):
     assert len(old) < len(a)
     np.savez(tmp_path / "checkpoint.npz", **old)
     assert len(resume(tmp_path, progress=False).learner.replay) > 0
+
+
+def test_learn_on_a_directory_holding_another_run_refuses_naming_what_differs(tmp_path, capsys):
+    from gollum.cli import main
+
+    run = tmp_path / "run"
+    assert main(["learn", "--episodes", "3", "--seed", "1", "--out", str(run)]) == 0
+    before = (run / "records.csv").read_text()
+    code = main(["learn", "--episodes", "5", "--seed", "9", "--set", "tau=0.3", "--out", str(run)])
+    err = capsys.readouterr().err
+    assert code == 2 and "gollum resume" in err
+    assert "seed" in err and "network.tau" in err and "schedule.episodes" in err
+    assert (run / "records.csv").read_text() == before, "nothing of the old run changed"
+
+
+def test_an_edited_config_is_refused_on_resume_naming_the_fields(tmp_path):
+    run = start(RunConfig(Schedule.constant(Condition(), 6), seed=3), tmp_path / "run")
+    advance(run, until=3, progress=False)
+    run.close()
+    path = tmp_path / "run" / "config.json"
+    config = json.loads(path.read_text())
+    config["seed"], config["learner"]["primary_lr"] = 99, 0.3
+    path.write_text(json.dumps(config))
+    with pytest.raises(RunError, match=r"learner\.primary_lr, seed"):
+        reopen(tmp_path / "run")

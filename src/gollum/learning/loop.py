@@ -308,7 +308,27 @@ def checkpoint_arrays(run: Run) -> dict[str, np.ndarray]:
     meta = {k: v for k, v in state.items() if not isinstance(v, np.ndarray)}
     arrays["env/meta"] = np.array(json.dumps(meta))
     arrays["obs"] = run.obs
+    arrays["config"] = np.array(json.dumps(_settings(run.config)))
     return {k: np.array(v, copy=True) for k, v in arrays.items()}
+
+
+def _settings(config: RunConfig) -> dict[str, Any]:
+    """What defines the run in ``config`` (its JSON without the software
+    versions, which may differ between the start and a resume)."""
+    return {k: v for k, v in config.to_json().items() if k != "software"}
+
+
+def differences(a: RunConfig | dict[str, Any], b: RunConfig | dict[str, Any]) -> list[str]:
+    """The settings (dotted names, ``learner.tau_sigma``) that differ between
+    two run configurations (or their :func:`_settings`)."""
+
+    def flat(d: Any, prefix: str = "") -> dict[str, Any]:  # noqa: ANN401 - a JSON value
+        if isinstance(d, dict):
+            return {k: v for key, x in d.items() for k, v in flat(x, f"{prefix}{key}.").items()}
+        return {prefix[:-1]: d}
+
+    fa, fb = (flat(_settings(x) if isinstance(x, RunConfig) else x) for x in (a, b))
+    return sorted(k for k in fa.keys() | fb.keys() if fa.get(k) != fb.get(k))
 
 
 def checkpoint(run: Run) -> Path:
@@ -408,6 +428,14 @@ def _restore(directory: Path, lock: RunLock) -> Run:
         ) from None
     if obs.shape != (net.n_feedback,) or not np.isfinite(obs).all():
         raise RunError(f"{path}: its observation is not {net.n_feedback} finite numbers")
+    if "config" in a:  # checkpoints of before it did not record their config
+        changed = differences(json.loads(str(a["config"])), config)
+        if changed:
+            raise RunError(
+                f"{directory / CONFIG} differs from the configuration its checkpoint was made "
+                f"with ({', '.join(changed)}); restore it, or start a new run with "
+                f"`gollum learn --config {directory / CONFIG} --out NEW_DIR`"
+            )
     keep_records(directory, learner.episode)
     evaluations = (
         Evaluations.load(directory).keep(learner.episode)
