@@ -406,3 +406,41 @@ def test_the_steps_into_a_skill_do_not_scale_its_template():
     np.testing.assert_allclose(
         net.params.W_O[0:4], np.broadcast_to(TEMPLATES[0], (4, F)), atol=1e-9
     )
+
+
+def _stale(net: GollumNetwork, skill: int, fb: np.ndarray, moved: np.ndarray) -> None:
+    """I' fitted while ``skill``'s template was at ``fb``; the template has
+    since moved to ``moved`` (it learned), I' not refitted."""
+    net.params.W_O[4 * skill : 4 * skill + 4] = fb
+    fit_selection(net.params, net.structure)
+    net.params.W_O[4 * skill : 4 * skill + 4] = moved
+
+
+def test_reuse_picks_the_nearest_holder_not_the_first():
+    net = chain([0, 1], seed=14)
+    fb = 0.9 * TEMPLATES[2] + 0.1 * TEMPLATES[0]
+    _stale(net, 1, fb, TEMPLATES[1])  # the stale I' sends fb to skill 1, which no longer holds it
+    net.params.W_Od[0:4] = net.params.W_Od[8:12] = 0.5  # skills 0 and 2 hold it; 2 is nearer
+    assert preferred_subnetwork(net, fb) == 1
+    assert holders(net, fb, 0.01).tolist() == [True, False, True]
+    net.reset(TEMPLATES[1])
+    leads(net, TEMPLATES[1], 60)
+    learner = GollumLearner(net, LearnerConfig(), seed=14)
+    record, _ = _episode(learner, fb, np.full(30, 0.1))
+    assert (record["growth/event"], record["growth/source"]) == ("reuse", 2)
+
+
+def test_the_paper_rule_decides_on_an_i_layer_retrained_on_todays_templates():
+    """Under the paper's rule the reused skill is the I layer's winner; with
+    an I' fitted before skill 1's template moved, the winner is stale and a
+    skill that holds the feedback would be grown again."""
+    from gollum.learning.profiles import profile
+
+    net = chain([0], seed=15)
+    moved = 0.25 * np.eye(F)[0] + 0.1 * np.eye(F)[1]
+    _stale(net, 1, TEMPLATES[1], moved)
+    assert preferred_subnetwork(net, moved) == 0
+    net.reset(TEMPLATES[0])
+    learner = GollumLearner(net, profile("paper").configs()[0], seed=15)
+    record, _ = _episode(learner, moved, np.full(30, -1.0))  # below every value: double mismatch
+    assert record["growth/event"] == "reuse" and net.n_subnetworks == 2
