@@ -183,6 +183,32 @@ def ablation_figures(runs: dict, images: Path) -> list[Path]:
     return out
 
 
+def _league(stats: dict[str, Any]) -> list[str]:
+    """The statistics block of one sequence as a table: IQM of the average
+    performance with its 95 % CI, and full − variant with its CI and the
+    verdict, in the sequence's reward and in speed."""
+    out = [
+        "\nIQM over seeds with stratified-bootstrap 95 % CIs (rliable); full − variant: the "
+        "difference of IQMs, its CI and the verdict (ahead only where the CI excludes 0).\n",
+        "| variant | IQM reward | full − variant (reward) | IQM speed (cm/s) | "
+        "full − variant (speed) |",
+        "|---|---|---|---|---|",
+    ]
+
+    def ci(x: dict[str, float], key: str, f: str) -> str:
+        return f"{x[key]:{f}} [{x['lo']:{f}}, {x['hi']:{f}}]"
+
+    for variant, row in stats.items():
+        gap = row.get("full_minus_this", {})
+        cells = [variant]
+        for metric, f in (("reward", ".3f"), ("speed", ".1f")):
+            cells.append(ci(row[metric], "iqm", f))
+            d = gap.get(metric)
+            cells.append(f"{ci(d, 'difference', '+' + f)} {d['verdict']}" if d else "")
+        out.append("| " + " | ".join([cells[0], cells[1], cells[2], cells[3], cells[4]]) + " |")
+    return out
+
+
 def _section(path: Path, out: list[str], title: str, intro: str, columns: list[str]) -> Any:  # noqa: ANN401
     """Start a section on the JSON at ``path``; its content, or None if absent."""
     if not path.exists():
@@ -342,7 +368,7 @@ def _continual(path: Path, out: list[str], images: Path) -> None:
     for experiment, block in d.items():
         if not isinstance(block, dict):
             continue
-        variants = {k: v for k, v in block.items() if k != "supplementary"}
+        variants = {k: v for k, v in block.items() if k not in ("supplementary", "statistics")}
         labels = next(iter(variants.values()))["per_seed"][0]["conditions"]
         out.append(f"\n### {experiment}\n")
         head = ["variant", "seeds", *(c for c, _ in CONTINUAL_COLUMNS.values())]
@@ -355,6 +381,8 @@ def _continual(path: Path, out: list[str], images: Path) -> None:
             ]
             speeds = [f"{row['final_speed_cm_s'][c]:.1f}" for c in labels]
             out.append(f"| {variant} | {row['seeds']} | " + " | ".join(cells + speeds) + " |")
+        if "statistics" in block:
+            out += _league(block["statistics"])
         if "supplementary" in block:
             t = block["supplementary"]
             out.append(
