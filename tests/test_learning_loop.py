@@ -167,3 +167,17 @@ def test_an_edited_config_is_refused_on_resume_naming_the_fields(tmp_path):
     path.write_text(json.dumps(config))
     with pytest.raises(RunError, match=r"learner\.primary_lr, seed"):
         reopen(tmp_path / "run")
+
+
+@pytest.mark.parametrize("episode", [-3, 99])
+def test_a_checkpoint_whose_episode_is_out_of_range_is_refused(tmp_path, episode):
+    run = start(RunConfig(Schedule.constant(Condition(), 6)), tmp_path / "run")
+    advance(run, until=3, progress=False)
+    run.close()
+    path = tmp_path / "run" / "checkpoint.npz"
+    with np.load(path) as f:
+        arrays = dict(f)
+    arrays["learner/episode"] = np.array(episode)
+    np.savez(path, **arrays)
+    with pytest.raises(RunError, match="episode count"):
+        reopen(tmp_path / "run")

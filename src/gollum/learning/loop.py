@@ -428,6 +428,11 @@ def _restore(directory: Path, lock: RunLock) -> Run:
         ) from None
     if obs.shape != (net.n_feedback,) or not np.isfinite(obs).all():
         raise RunError(f"{path}: its observation is not {net.n_feedback} finite numbers")
+    if not 0 <= learner.episode <= config.schedule.episodes:
+        raise RunError(
+            f"{path}: its episode count {learner.episode} is outside the run's 0…"
+            f"{config.schedule.episodes}; the run cannot be resumed, start it again"
+        )
     if "config" in a:  # checkpoints of before it did not record their config
         changed = differences(json.loads(str(a["config"])), config)
         if changed:
