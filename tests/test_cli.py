@@ -396,3 +396,24 @@ def test_results_refresh_only_the_benchmark_sections(tmp_path):
     assert text.endswith(pointer)
     (tmp_path / "empty.md").write_text("# nothing here\n")
     assert main([*args[:1], "--out", str(tmp_path / "empty.md"), *args[3:]]) == 2
+
+
+@pytest.mark.parametrize(
+    "argv, named",
+    [
+        (["compare", "--seeds", "0"], "--seeds"),
+        (["experiment", "flat", "--scale", "nan"], "--scale"),
+        (["learn", "--episodes", "-5"], "--episodes"),
+        (["experiment", "flat", "--workers", "0"], "--workers"),
+    ],
+)
+def test_bad_counts_and_scales_name_the_option_and_its_valid_form(argv, named, capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(argv)
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and named in err and ("whole number" in err or "> 0" in err)
+
+
+def test_an_empty_episode_range_is_one_clear_line(tmp_path, capsys):
+    assert main(["activity", str(tmp_path), "--episodes", "5:3"]) == 2
+    assert "A <= B" in capsys.readouterr().err

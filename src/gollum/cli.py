@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import sys
 from collections.abc import Sequence
@@ -44,6 +45,28 @@ def _configs(pairs: list[str], name: str) -> dict[str, Any]:
     except ValueError as e:
         raise ValueError(f"--set: {e}") from None
     return {"learner": learner, "network": net}
+
+
+def _count(text: str) -> int:
+    """An argparse type: a whole number >= 1 (seeds, episodes, workers)."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expects a whole number >= 1, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expects a whole number >= 1, got {text!r}")
+    return value
+
+
+def _scale(text: str) -> float:
+    """An argparse type: a finite factor > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expects a number > 0, got {text!r}") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"expects a finite number > 0, got {text!r}")
+    return value
 
 
 def _demo(args: argparse.Namespace) -> int:
@@ -474,8 +497,8 @@ def _activity(args: argparse.Namespace) -> int:
     from gollum.viz.activity import run_activity
 
     first, _, last = args.episodes.partition(":")
-    if not first.isdigit() or not (last or first).isdigit():
-        raise ValueError(f"--episodes expects A:B, got {args.episodes!r}")
+    if not first.isdigit() or not (last or first).isdigit() or int(last or first) < int(first):
+        raise ValueError(f"--episodes expects A:B with A <= B, got {args.episodes!r}")
     print(f"figure: {run_activity(args.run_dir, int(first), int(last or first))}")
     return 0
 
@@ -569,7 +592,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("demo", _demo, "learn to walk on the flat floor and write the report (make demo)")
     p.add_argument("--out", default="runs/demo", help="run directory (default: runs/demo)")
-    p.add_argument("--episodes", type=int, default=200, help="episodes (default: 200)")
+    p.add_argument("--episodes", type=_count, default=200, help="episodes (default: 200)")
     p.add_argument("--seed", type=int, default=0)
 
     p = cmd("learn", _learn, "one learning run on a chosen condition")
@@ -582,7 +605,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="speed",
         help="speed (progress, m/s) or cot (inverse cost of transport) (default: speed)",
     )
-    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--episodes", type=_count, default=200)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--runs", default="runs", help="parent of the run directory")
     p.add_argument("--out", help="run directory (default: runs/learn__<condition>__<seed>__<time>)")
@@ -609,10 +632,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("name", choices=EXPERIMENTS)
     p.add_argument("--ablation", choices=list(ABLATIONS), default="none")
-    p.add_argument("--seeds", type=int, default=1)
+    p.add_argument("--seeds", type=_count, default=1)
     p.add_argument(
         "--workers",
-        type=int,
+        type=_count,
         default=os.cpu_count() or 1,
         help="parallel processes (default: cores)",
     )
@@ -623,7 +646,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--scale",
-        type=float,
+        type=_scale,
         help="stretch every segment by this factor, keeping every condition (e.g. 0.1)",
     )
     p.add_argument("--runs", default="runs", help="where run directories go")
@@ -634,9 +657,9 @@ def build_parser() -> argparse.ArgumentParser:
     backend_args(p)
     env_arg(p)
     p.add_argument("--methods", default=all_methods)
-    p.add_argument("--seeds", type=int, default=5)
-    p.add_argument("--episodes", type=int, default=200)
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--seeds", type=_count, default=5)
+    p.add_argument("--episodes", type=_count, default=200)
+    p.add_argument("--workers", type=_count, default=os.cpu_count() or 1)
     p.add_argument("--out", default="runs/compare_flat.json")
     p.add_argument(
         "--settings", help="a gollum tune JSON: each tuned method runs its chosen settings"
@@ -650,8 +673,8 @@ def build_parser() -> argparse.ArgumentParser:
     env_arg(p)
     p.add_argument("--methods", default=all_methods)
     p.add_argument("--seeds", default="100,101", help="tuning seeds (not the comparison's 0…n−1)")
-    p.add_argument("--episodes", type=int, default=200)
-    p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--episodes", type=_count, default=200)
+    p.add_argument("--workers", type=_count, default=os.cpu_count() or 1)
     p.add_argument("--out", default="runs/tune_flat.json")
 
     p = cmd("activity", _activity, "neural-activity figure of a stretch of a recorded run")
@@ -722,7 +745,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = cmd("ros-learn", _ros_learn, "learn online on a robot over ROS (MORF's topics)")
     tensorboard_arg(p)
     p.add_argument("--out", required=True, help="run directory; given again, the run resumes")
-    p.add_argument("--episodes", type=int, default=200)
+    p.add_argument("--episodes", type=_count, default=200)
     p.add_argument("--seed", type=int, default=0)
 
     p = cmd("ros-run", _ros_run, "drive a robot over ROS with a trained network (no learning)")
@@ -746,8 +769,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--compare", action="store_true")
     p.add_argument("--controllers", help="gollum compare's controllers (default: OUT/controllers)")
     p.add_argument("--methods", default=all_methods)
-    p.add_argument("--seeds", type=int, default=5)
-    p.add_argument("--episodes", type=int, default=200, help="training budget of missing ones")
+    p.add_argument("--seeds", type=_count, default=5)
+    p.add_argument("--episodes", type=_count, default=200, help="training budget of missing ones")
     p.add_argument("--out", default="runs/interpret")
     p.add_argument("--env", help="the robot (default: the run's, else gollum/MORF-v0)")
 
