@@ -146,15 +146,23 @@ class RunConfig:
         )
 
 
+SHAPING = ("mujoco", "gymnasium", "numpy", "scipy")
+"""The libraries whose versions shape a run's numbers (the physics, the
+env wrappers, the numerics), recorded beside gollum's own."""
+
+
 @functools.cache
 def software() -> dict[str, str]:
-    """The package version and, in a git checkout, its commit (recorded in
-    ``config.json``; not read back: a config of another version still runs)."""
+    """The package version, the versions of :data:`SHAPING` and, in a git
+    checkout, its commit (recorded in ``config.json``; not read back: a
+    config of another version still runs)."""
     import subprocess
+    from importlib import metadata
 
     from gollum import __version__
 
     out = {"gollum": __version__}
+    out |= {name: metadata.version(name) for name in SHAPING}
     try:
         commit = subprocess.run(
             ["git", "rev-parse", "HEAD"],
