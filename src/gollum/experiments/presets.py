@@ -32,7 +32,7 @@ from typing import Any
 from gollum.envs import DEFAULT_ROBOT
 from gollum.envs.conditions import PRESETS, Schedule
 from gollum.learning import profiles
-from gollum.learning.config import PAPER_GROWTH, LearnerConfig
+from gollum.learning.config import LearnerConfig
 from gollum.learning.loop import RunConfig
 from gollum.learning.profiles import DEFAULT_PROFILE
 from gollum.network import NetworkConfig
@@ -45,7 +45,7 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "no-neurogenesis": {"neurogenesis": False},
     "no-supplementary": {"supplementary": False},
     "naive-init": {"transfer": "first"},
-    "paper-growth": {**PAPER_GROWTH, "transfer": "previous"},
+    "paper-growth": profiles.PAPER_RULE,
     "learned-tau": {"tau_sigma": 0.06},
     "sided-encoding": {"encoding": "sided"},
 }

@@ -20,14 +20,14 @@ initialisation, an ablation: the structure is the same either way).
 The default rule (``growth="novelty"``, measured in docs/learning.md): the
 observation mismatch as above, and then the episode's median feedback is
 held by some subnetwork's template (reuse the nearest holder, or nothing if
-it is the active one and the I layer selects it) or by none — then a subnetwork grows, whatever the
-value says. A reuse is made real: the learner retrains I' with the feedback
-as a sample of the reused skill, so the I layer selects the skill that was
-named (before, a reused skill the I layer did not select left the winner to
-run, and be retrained, on the condition). The paper's
-value test cannot see a conflict when the I layer sends a new condition to a
-weak skill (its V − V_δ is near zero, so no reward is "too low"), and that
-skill is then retrained on the conflicting condition. With
+it is the active one and the I layer selects it) or by none — then a
+subnetwork grows, whatever the value says. A reuse is made real: the learner
+retrains I' with the feedback as a sample of the reused skill, so the I
+layer selects the skill that was named (before, a reused skill the I layer
+did not select left the winner to run, and be retrained, on the condition).
+The paper's value test cannot see a conflict when the I layer sends a new
+condition to a weak skill (its V − V_δ is near zero, so no reward is "too
+low"), and that skill is then retrained on the conflicting condition. With
 ``transfer="helpful"`` the new subnetwork copies the previously active one
 only if it still earned a positive reward on the episode; otherwise it
 starts blank (:data:`BLANK`), standing, since a gait walking the wrong way
@@ -147,13 +147,12 @@ def same_novelty(net: GollumNetwork, fb: np.ndarray, pending: np.ndarray) -> boo
     return bool(np.linalg.norm(fb - pending) < np.linalg.norm(fb - o, axis=1).min())
 
 
-def nearest_holder(net: GollumNetwork, fb: np.ndarray, held: np.ndarray) -> int:
+def nearest_holder(net: GollumNetwork, fb: np.ndarray, held: np.ndarray, winner: int) -> int:
     """Of the subnetworks whose template holds ``fb`` (``held``), the one it
-    is nearest to, in units of each template's band (the I layer's winner
-    when it is among them: a tie goes to it)."""
+    is nearest to, in units of each template's band (a tie goes to the I
+    layer's ``winner``)."""
     o, band = templates(net)
     distance = np.where(held, (np.abs(fb - o) / band).max(axis=1), np.inf)
-    winner = preferred_subnetwork(net, fb)
     return winner if distance[winner] <= distance.min() else int(distance.argmin())
 
 
@@ -174,9 +173,10 @@ def decide(
         fb = novel_feedback(episode)
         held = holders(net, fb, cfg.mismatch_floor)
         if held.any():
-            best = nearest_holder(net, fb, held)
-            moved = best != active or best != preferred_subnetwork(net, fb)
-            return Decision("reuse" if moved else "none", best, test)
+            winner = preferred_subnetwork(net, fb)
+            best = nearest_holder(net, fb, held, winner)
+            kept = best == active == winner  # the active skill holds it and the I layer agrees
+            return Decision("none" if kept else "reuse", best, test)
         return _grow(net, active, test, cfg, episode)
     if not (cfg.neurogenesis and test.both):
         return Decision("none", active, test)

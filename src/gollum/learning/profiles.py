@@ -7,8 +7,8 @@ and recorded in ``config.json``; ``--set`` overrides apply on top of it.
 
 - ``gollum`` (the default): this project's mechanism (docs/learning.md):
   growth on novelty alone with two requests for the same novelty, reuse of
-  the I layer's winner only, helpful transfer, template anchors, every ring
-  linked with every other.
+  the nearest skill that holds the feedback (I' retrained to select it),
+  helpful transfer, template anchors, every ring linked with every other.
 - ``paper``: the mechanism as the paper writes it (§Neurogenesis, §Dual
   Layer Learning): the double mismatch (value AND observation), growth at
   once (patience 1), a copy of the previously active skill, links only from
@@ -27,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from gollum.learning.config import LearnerConfig
+from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.network import NetworkConfig
 
 DEFAULT_PROFILE = "gollum"
@@ -53,20 +53,22 @@ class Profile:
         return lc, nc
 
 
-_PAPER_GROWTH = {"growth": "paper", "growth_patience": 1, "transfer": "previous"}
+PAPER_RULE: dict[str, Any] = {**PAPER_GROWTH, "transfer": "previous"}
+"""The paper's growth rule: the double mismatch, at once, a copy of the
+previously active skill (also the ``paper-growth`` ablation)."""
 PROFILES: dict[str, Profile] = {
     p.name: p
     for p in (
         Profile(DEFAULT_PROFILE),
         Profile(
             "paper",
-            {**_PAPER_GROWTH, "template_anchor": 0, "return_mode": "horizon"},
+            {**PAPER_RULE, "template_anchor": 0, "return_mode": "horizon"},
             {"links": "tree", "basis_inhibition": "paper"},
         ),
         Profile(
             "authors-code",
             {
-                **_PAPER_GROWTH,
+                **PAPER_RULE,
                 "template_anchor": 0,
                 "primary_sigma": 0.03,
                 "primary_sigma_max": 0.05,
