@@ -15,6 +15,13 @@ Variants, ``--seeds`` seeds each:
   horizon return, the paper's basis shaping, no template anchors);
 - ``sided-encoding``: GOLLUM with W_M in the gait encoding per side
   (beyond the paper, :mod:`gollum.learning.encoding`);
+- ``ewc``, ``packnet``, ``rehearsal``: the continual-learning field's
+  methods on GOLLUM's one network and learner with neurogenesis off
+  (:mod:`gollum.learning.strategies`: EWC, Kirkpatrick et al. 2017, λ from
+  ``benchmarks/tune_strategies.py``; PackNet, Mallya & Lazebnik 2018, told
+  the condition at evaluation: a task-aware upper bound like ``isolated``;
+  CLEAR-style replay of earlier conditions, Rolnick et al. 2019);
+  ``no-neurogenesis`` is fine-tuning;
 - ``isolated``: an upper bound, a fresh GOLLUM per condition that learns only
   that condition's segments (it is told which condition it is); also the
   from-scratch reference of forward transfer;
@@ -65,6 +72,9 @@ ABLATION_OF = {
     "naive-init": "naive-init",
     "paper-growth": "paper-growth",
     "sided-encoding": "sided-encoding",
+    "ewc": "ewc",
+    "packnet": "packnet",
+    "rehearsal": "rehearsal",
 }
 PROFILE_OF = {"paper": "paper"}
 """Variants that are a named profile (with no ablation)."""

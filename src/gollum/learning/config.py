@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
+from gollum.learning.strategies import STRATEGIES
 from gollum.rewards import REWARDS, ReturnMode, RewardName
 
 PAPER_GROWTH: dict[str, Any] = {"growth": "paper", "growth_patience": 1}
@@ -105,6 +106,14 @@ class LearnerConfig:
             walks forward and backward but cannot turn on the spot.
             ``sided``: the gait encoding per side (the robot's ``sides``),
             so left and right legs may differ.
+        strategy: the continual-learning field's method on one network in
+            place of neurogenesis (:mod:`gollum.learning.strategies`):
+            ``none`` (GOLLUM's own, or fine-tuning without neurogenesis),
+            ``ewc``, ``packnet`` or ``rehearsal``; the last three need
+            ``neurogenesis=False``.
+        ewc_lambda: λ of EWC's penalty (its Fisher scaled to mean 1).
+        rehearsal_memory: episodes the rehearsal's reservoir keeps.
+        rehearsal_samples: of them, rehearsed by each update.
     """
 
     steps_per_episode: int = 30
@@ -148,6 +157,10 @@ class LearnerConfig:
     tau_min: float = 0.08
     tau_max: float = 0.5
     encoding: str = "joint"
+    strategy: str = "none"
+    ewc_lambda: float = 1.0
+    rehearsal_memory: int = 64
+    rehearsal_samples: int = 8
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -164,7 +177,7 @@ class LearnerConfig:
             "supplementary_sigma step_scale sigma_step_scale step_clip supplementary_step_clip "
             "advantage_clip "
             "value_lr value_iterations bound_lr observation_lr max_subnetworks growth_patience "
-            "growth_memory"
+            "growth_memory ewc_lambda rehearsal_memory rehearsal_samples"
         ).split()
         for name in positive:
             if not getattr(self, name) > 0:
@@ -205,10 +218,26 @@ class LearnerConfig:
         if self.encoding not in ENCODINGS:
             names = ", ".join(repr(e) for e in ENCODINGS[:-1]) + f" or {ENCODINGS[-1]!r}"
             raise ValueError(f"LearnerConfig.encoding must be {names}, got {self.encoding!r}")
+        self._check_strategy()
         if self.template_anchor < 0:
             raise ValueError("LearnerConfig.template_anchor must be >= 0 (0: no anchor)")
         if not 0 <= self.negative_advantage_scale <= 1:
             raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")
+
+    def _check_strategy(self) -> None:
+        if self.strategy not in STRATEGIES:
+            raise ValueError(
+                f"LearnerConfig.strategy must be one of {list(STRATEGIES)}, got {self.strategy!r}"
+            )
+        if self.strategy != "none" and self.neurogenesis:
+            raise ValueError(
+                f"LearnerConfig.strategy={self.strategy!r} runs on one network: "
+                "set neurogenesis=False"
+            )
+        if self.strategy == "packnet" and self.encoding != "joint":
+            raise ValueError(
+                "LearnerConfig.strategy='packnet' packs W_M entry by entry: use encoding='joint'"
+            )
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LearnerConfig:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import copy
 import json
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -163,7 +164,7 @@ class Evaluations:
 
 def evaluate_segment(
     evaluations: Evaluations,
-    network: GollumNetwork,
+    network_for: Callable[[int], GollumNetwork],
     directory: Path,
     episode: int,
     *,
@@ -173,11 +174,13 @@ def evaluate_segment(
     seed: int,
     commands: bool,
 ) -> None:
-    """Evaluate ``network`` on every condition at the end of a segment
-    (``episode`` episodes done), append the row and save."""
+    """Evaluate the network of each condition (``network_for(j)`` for the
+    j-th: the learner's own, or a task-aware strategy's for that condition)
+    on it at the end of a segment (``episode`` episodes done), append the
+    row and save."""
     row = [
-        frozen(network, c, reward_name, env_id, steps, seed, commands)
-        for c in evaluations.conditions
+        frozen(network_for(j), c, reward_name, env_id, steps, seed, commands)
+        for j, c in enumerate(evaluations.conditions)
     ]
     records = Records.load(directory) if (directory / RECORDS).exists() else None
     known: list[int | None] = (

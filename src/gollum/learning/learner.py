@@ -37,6 +37,7 @@ Ring health (:mod:`gollum.learning.health`) is recorded per episode.
 
 from __future__ import annotations
 
+import copy
 import json
 import math
 import warnings
@@ -46,7 +47,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.learning import critics
+from gollum.learning import critics, strategies
 from gollum.learning.anchors import TemplateAnchors
 from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution, supplementary_contribution
@@ -157,6 +158,7 @@ class GollumLearner:
         self._noise = (np.zeros_like(self.theta_M), np.zeros_like(self.theta_PM))
         self._eps_tau = np.zeros(network.n_subnetworks)  # τ' − τ of this episode
         self._memo: dict[int, Prepared] = {}  # id(episode) → what updates read of it
+        self.strategy = strategies.make(c, self.theta_M.shape, seed)
 
     def _fresh_anchors(self) -> TemplateAnchors:
         c, net = self.config, self.net
@@ -167,6 +169,26 @@ class GollumLearner:
     # ------------------------------------------------------------ episode
     def _cross(self) -> np.ndarray:
         return ~self.net.structure.same_subnetwork()
+
+    def set_task(self, task: int, tasks: int) -> None:
+        """The coming episodes are on condition ``task`` of ``tasks`` (the
+        schedule's distinct conditions in order): what a task-aware
+        strategy is told (:mod:`gollum.learning.strategies`; GOLLUM itself
+        never reads it)."""
+        if task == self.strategy.task:
+            return
+        replay = [self._prepared(e).motor for e in self.replay]
+        self.theta_M = self.strategy.set_task(task, tasks, self.theta_M, replay)
+        self.net.params.W_M[:] = self.theta_M
+
+    def network_for(self, task: int) -> GollumNetwork:
+        """The network condition ``task`` is evaluated with: the learner's,
+        or under a task-aware strategy a copy with that task's W_M."""
+        if not self.strategy.task_aware_evaluation:
+            return self.net
+        net = copy.deepcopy(self.net)
+        net.params.W_M[:] = self.strategy.weights_for(task, self.theta_M)
+        return net
 
     def begin_episode(self, fb: np.ndarray | None = None) -> None:
         """Explore: θ' = θ + ε with one draw ε ~ N(0, σ²) for the episode
@@ -181,13 +203,13 @@ class GollumLearner:
             )
             self._eps_tau = (tau - self.theta_tau)[:, 0]
             self.net.set_taus(tau[:, 0])
-        eps_m = self.primary.explore(self.sigma_M, self.rng)
+        eps_m = self.primary.explore(self.sigma_M, self.rng) * self.strategy.exploration()
         if self.encoding:
             eps_m = self.encoding.draw(eps_m)
         eps_pm = self.supplementary.explore(self.sigma_PM, self.rng) * self._cross()
         if not self.config.supplementary:
             eps_pm[:] = 0.0
-        self.net.params.W_M[:] = self.theta_M + eps_m
+        self.net.params.W_M[:] = self.strategy.running(self.theta_M) + eps_m
         self.net.params.W_PM[:] = self.theta_PM + eps_pm
         self._noise = (eps_m, eps_pm)
         self._trace = {"B": [], "raw": [], "M": [], "FB": [], "r": [], "S": [], "lead": []}
@@ -237,6 +259,7 @@ class GollumLearner:
         health = self.health.update(tr["lead"])
         self._trace = None
         self.replay.add(episode)
+        self.strategy.remember(episode, self.episode)
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
         if self.config.tau_sigma:
@@ -379,21 +402,25 @@ class GollumLearner:
     def _learn(self, newest: Episode) -> None:
         """Critics, then primary and supplementary PGPE on the replay."""
         c = self.config
-        samples = list(self.replay)
+        recent = list(self.replay)
+        older = self.strategy.rehearse(self.episode, len(recent))
+        samples = recent + older
         prepared = [self._prepared(e) for e in samples]
         self._memo = {id(e): x for e, x in zip(samples, prepared, strict=True)}
         self._fit_critics(prepared, self._selected_rows(newest))
         self.anchors.update(self.net.params, np.unique(newest.selected))
         advantages = self._advantages(prepared)
-        active_rows = prepared[-1].active
+        active_rows = self._prepared(newest).active
+        noise = [e.eps_M for e in recent] + [e.W_M - self.theta_M for e in older]
         primary = [
-            Sample(x.motor[0], x.motor[1], a, e.eps_M)
-            for e, x, a in zip(samples, prepared, advantages, strict=True)
+            Sample(x.motor[0], x.motor[1], a, eps)
+            for x, a, eps in zip(prepared, advantages, noise, strict=True)
         ]
-        mask_m = np.broadcast_to(active_rows[:, None], self.theta_M.shape)
+        mask_m = active_rows[:, None] & self.strategy.trainable()
         self.theta_M, self.sigma_M = self.primary.update(
             self.theta_M, self.sigma_M, primary, mask_m
         )
+        self.theta_M = self.strategy.after_update(self.theta_M)
         if self.encoding:
             self.theta_M, self.sigma_M = map(self.encoding.tie, (self.theta_M, self.sigma_M))
         if c.supplementary and self.net.n_subnetworks > 1:
@@ -493,6 +520,7 @@ class GollumLearner:
         }
         out.update({f"health/{k}": v for k, v in self.health.state_arrays().items()})
         out.update({f"anchors/{k}": v for k, v in self.anchors.state_arrays().items()})
+        out.update({f"strategy/{k}": v for k, v in self.strategy.state_arrays().items()})
         for i, e in enumerate(self.replay):
             out.update(e.arrays(f"replay/{i}/"))
         return out
@@ -514,6 +542,9 @@ class GollumLearner:
         self.health.load_state_arrays({k[7:]: v for k, v in a.items() if k.startswith("health/")})
         self.anchors = self._fresh_anchors()
         self.anchors.load_state_arrays({k[8:]: v for k, v in a.items() if k.startswith("anchors/")})
+        self.strategy.load_state_arrays(
+            {k[9:]: v for k, v in a.items() if k.startswith("strategy/")}
+        )
         self.replay = Replay(self.config.replay)
         for i in range(int(a["replay_size"])):
             self.replay.add(Episode.from_arrays(a, f"replay/{i}/"))

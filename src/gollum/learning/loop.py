@@ -35,6 +35,7 @@ from gollum.learning.evaluate import (
     EVALUATION,
     EVALUATION_STEPS,
     Evaluations,
+    distinct_conditions,
     evaluate_segment,
     segment_ends,
 )
@@ -273,6 +274,8 @@ def run_episode(run: Run) -> dict[str, Any]:
     condition = run.config.schedule.at(e)
     if condition != getattr(run.env, "condition", Condition()):
         run.env.set_condition(condition)
+    tasks = distinct_conditions(run.config.schedule)
+    run.learner.set_task(tasks.index(condition), len(tasks))
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
     learner.begin_episode(run.obs)
@@ -467,7 +470,7 @@ def _evaluate_if_due(run: Run) -> None:
     if cfg.evaluation_steps and due:
         evaluate_segment(
             run.evaluations,
-            run.learner.net,
+            run.learner.network_for,
             run.directory,
             run.episode,
             reward_name=cfg.learner.reward,

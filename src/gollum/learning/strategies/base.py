@@ -1,0 +1,100 @@
+"""What every continual-learning strategy can change in one learner (none: fine-tuning).
+
+GOLLUM keeps an old skill by growing a subnetwork for each new condition. The
+continual-learning field keeps old tasks inside one network instead; the
+strategies of this package are those methods, run on GOLLUM's own network and
+PGPE learner with neurogenesis off, so that only the continual mechanism
+differs between them and GOLLUM. This base class changes nothing: one network
+fine-tuned through the schedule (the paper's ``no-neurogenesis`` ablation).
+
+A strategy may be told which condition (task) each episode is on
+(:meth:`Strategy.set_task`, task-aware training, as EWC and PackNet assume);
+it may shape the exploration noise of W_M, the weights the network runs
+with, which weights an update may change, θ after each update, extra
+episodes each update learns on, and the weights each condition is
+evaluated with (task-aware evaluation).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+Factors = tuple[np.ndarray, np.ndarray]
+"""|∂M/∂W_M| ⊙ 𝓜 of one episode, factorised per step: rows (T × N), cols (T × N_a)."""
+
+
+class Strategy:
+    """Fine-tuning: one network, every weight learned on every condition.
+
+    Args:
+        shape: the shape of W_M, N × N_a (fixed: the strategies other than
+            this one run with neurogenesis off).
+        seed: seed of the strategy's own random draws.
+    """
+
+    task_aware_evaluation = False
+    """Whether :meth:`weights_for` depends on the task (told at evaluation)."""
+
+    def __init__(self, shape: tuple[int, int], seed: int = 0) -> None:
+        self.shape = shape
+        self.task = -1
+
+    @classmethod
+    def from_config(cls, config: Any, shape: tuple[int, int], seed: int) -> Strategy:  # noqa: ANN401
+        """The strategy with its constants from ``config`` (a LearnerConfig)."""
+        return cls(shape, seed)
+
+    def set_task(
+        self, task: int, tasks: int, theta: np.ndarray, replay: list[Factors]
+    ) -> np.ndarray:
+        """The coming episode is on ``task`` (of ``tasks``, the schedule's
+        distinct conditions in order of first appearance); θ after what the
+        strategy does at a change of task (``replay``: the motor gradient
+        factors of the episodes replayed at the end of the finished one)."""
+        if task != self.task and self.task >= 0:
+            theta = self.consolidate(theta, tasks, replay)
+        self.task = task
+        return theta
+
+    def consolidate(self, theta: np.ndarray, tasks: int, replay: list[Factors]) -> np.ndarray:
+        """What the strategy keeps of the task that just ended; θ after it."""
+        return theta
+
+    def exploration(self) -> np.ndarray | float:
+        """Multiplier of W_M's exploration noise (1: explore every weight)."""
+        return 1.0
+
+    def running(self, theta: np.ndarray) -> np.ndarray:
+        """The W_M the network runs with on the current task."""
+        return self.weights_for(self.task, theta)
+
+    def trainable(self) -> np.ndarray | bool:
+        """Which entries of W_M an update may change on the current task
+        (True: all, whatever the network's size)."""
+        return True
+
+    def after_update(self, theta: np.ndarray) -> np.ndarray:
+        """θ after each PGPE update's own step."""
+        return theta
+
+    def remember(self, episode: Any, number: int) -> None:  # noqa: ANN401 - a replay Episode
+        """See episode ``number`` (after it is played)."""
+
+    def rehearse(self, newest: int, recent: int) -> list[Any]:
+        """Older episodes each update learns on beside the replay (whose
+        ``recent`` episodes end with episode ``newest``)."""
+        return []
+
+    def weights_for(self, task: int, theta: np.ndarray) -> np.ndarray:
+        """The W_M that condition ``task`` is evaluated (and run) with."""
+        return theta
+
+    def state_arrays(self) -> dict[str, Any]:
+        """The strategy's state as named arrays (for the checkpoint)."""
+        return {"task": np.array(self.task)}
+
+    def load_state_arrays(self, a: dict[str, Any]) -> None:
+        """Inverse of :meth:`state_arrays`."""
+        self.task = int(a.get("task", -1))

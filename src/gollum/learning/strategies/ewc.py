@@ -1,0 +1,74 @@
+"""Elastic weight consolidation on W_M (Kirkpatrick et al., PNAS 2017).
+
+EWC keeps the weights an old task relied on near their values at its end,
+by the quadratic penalty (λ/2) Σ_i F_i (θ_i − θ*_i)², F the diagonal Fisher
+information of the policy on that task. Here the policy is the motor output
+M with Gaussian exploration around it, so F_ij = E_t[(∂M/∂W_M[i, j])²] (the
+Fisher information of a Gaussian's mean, up to its variance), estimated from
+the analytic gradient factors |∂M/∂W_M| ⊙ 𝓜 of the episodes the learner
+replays at the end of each task's segment, and scaled to mean 1 over its
+nonzero entries so that λ has the same meaning on every robot. Several tasks
+add up: Σ_k F_k (θ − θ*_k)² = F̄ (θ − θ̄)² + const with F̄ = Σ_k F_k and
+θ̄ = Σ_k F_k θ*_k / F̄ (the exact sum; Schwarz et al., ICML 2018, keep the
+same running form). The penalty acts through the PGPE update as its
+proximal step after each update, θ ← (θ + λ F̄ θ̄) / (1 + λ F̄): stable for
+any λ, and the exact minimiser of the penalty plus the squared distance to
+the PGPE step's θ.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from gollum.learning.strategies.base import Factors, Strategy
+
+
+def fisher(replay: list[Factors]) -> np.ndarray:
+    """Diagonal Fisher estimate E_t[(|∂M/∂W_M| ⊙ 𝓜)²] over the episodes'
+    steps, scaled to mean 1 over its nonzero entries (zeros: nothing)."""
+    rows = np.concatenate([r for r, _ in replay])
+    cols = np.concatenate([c for _, c in replay])
+    f = (rows**2).T @ (cols**2) / len(rows)
+    nonzero = f[f > 0]
+    return f / nonzero.mean() if nonzero.size else f
+
+
+class EWC(Strategy):
+    """EWC with strength ``lam`` (λ) on W_M (see module)."""
+
+    def __init__(self, shape: tuple[int, int], seed: int = 0, lam: float = 1.0) -> None:
+        super().__init__(shape, seed)
+        self.lam = lam
+        self.importance = np.zeros(shape)  # F̄
+        self.anchor = np.zeros(shape)  # θ̄
+
+    @classmethod
+    def from_config(cls, config: Any, shape: tuple[int, int], seed: int) -> EWC:  # noqa: ANN401
+        return cls(shape, seed, config.ewc_lambda)
+
+    def consolidate(self, theta: np.ndarray, tasks: int, replay: list[Factors]) -> np.ndarray:
+        """Add the finished task's Fisher and θ to F̄ and θ̄."""
+        if not replay:
+            return theta
+        f = fisher(replay)
+        total = self.importance + f
+        self.anchor = np.where(
+            total > 0, (self.importance * self.anchor + f * theta) / np.maximum(total, 1e-300), 0.0
+        )
+        self.importance = total
+        return theta
+
+    def after_update(self, theta: np.ndarray) -> np.ndarray:
+        """The penalty's proximal step: θ ← (θ + λF̄θ̄) / (1 + λF̄)."""
+        pull = self.lam * self.importance
+        return (theta + pull * self.anchor) / (1.0 + pull)
+
+    def state_arrays(self) -> dict[str, Any]:
+        return super().state_arrays() | {"importance": self.importance, "anchor": self.anchor}
+
+    def load_state_arrays(self, a: dict[str, Any]) -> None:
+        super().load_state_arrays(a)
+        self.importance = np.array(a["importance"], dtype=float)
+        self.anchor = np.array(a["anchor"], dtype=float)

@@ -1,0 +1,74 @@
+"""Replay of earlier conditions, CLEAR-style (Rolnick et al., NeurIPS 2019).
+
+CLEAR keeps a memory of past experience, sampled uniformly over everything
+seen (reservoir sampling, Vitter's algorithm R: task-agnostic, no task
+boundaries needed), and learns on it beside the new experience, half and
+half. Here the memory holds ``memory`` episodes and every update learns on
+``samples`` of them (not among the replay's recent ones) beside the
+learner's replay of the last N: the critics are fitted on them too (CLEAR's
+value cloning) and PGPE learns from them off-policy, an old episode's noise
+taken as its explored W_M − θ now (where that sample lies from the current
+search distribution's mean).
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+import numpy as np
+
+from gollum.learning.strategies.base import Strategy
+
+
+class Rehearsal(Strategy):
+    """A reservoir of ``memory`` episodes, ``samples`` of them rehearsed per update."""
+
+    def __init__(
+        self, shape: tuple[int, int], seed: int = 0, memory: int = 64, samples: int = 8
+    ) -> None:
+        super().__init__(shape, seed)
+        self.memory, self.samples = memory, samples
+        self.rng = np.random.default_rng([seed, 0x5EED])
+        self.kept: list[tuple[int, Any]] = []  # (episode number, Episode)
+        self.seen = 0
+
+    @classmethod
+    def from_config(cls, config: Any, shape: tuple[int, int], seed: int) -> Rehearsal:  # noqa: ANN401
+        return cls(shape, seed, config.rehearsal_memory, config.rehearsal_samples)
+
+    def remember(self, episode: Any, number: int) -> None:  # noqa: ANN401 - a replay Episode
+        """Algorithm R: the n-th episode replaces a random one with probability M/n."""
+        self.seen += 1
+        if len(self.kept) < self.memory:
+            self.kept.append((number, episode))
+            return
+        j = int(self.rng.integers(self.seen))
+        if j < self.memory:
+            self.kept[j] = (number, episode)
+
+    def rehearse(self, newest: int, recent: int) -> list[Any]:
+        """Up to ``samples`` remembered episodes older than the replay's."""
+        pool = [e for n, e in self.kept if n <= newest - recent]
+        if len(pool) <= self.samples:
+            return pool
+        return [pool[i] for i in sorted(self.rng.choice(len(pool), self.samples, replace=False))]
+
+    def state_arrays(self) -> dict[str, Any]:
+        out = super().state_arrays() | {
+            "seen": np.array(self.seen),
+            "numbers": np.array([n for n, _ in self.kept], dtype=int),
+            "rng": np.array(json.dumps(self.rng.bit_generator.state)),
+        }
+        for i, (_, e) in enumerate(self.kept):
+            out |= e.arrays(f"kept/{i}/")
+        return out
+
+    def load_state_arrays(self, a: dict[str, Any]) -> None:
+        from gollum.learning.replay import Episode
+
+        super().load_state_arrays(a)
+        self.seen = int(a["seen"])
+        numbers = np.atleast_1d(np.array(a["numbers"], dtype=int))
+        self.kept = [(int(n), Episode.from_arrays(a, f"kept/{i}/")) for i, n in enumerate(numbers)]
+        self.rng.bit_generator.state = json.loads(str(a["rng"]))
