@@ -1,18 +1,19 @@
 """The continual-learning strategies' own constants, tuned on the continual sequences.
 
 EWC's λ (Kirkpatrick et al., PNAS 2017) sets how hard old tasks' weights are
-held; no value carries over from supervised learning to this network and
-learner, so it is chosen here by the project's fair-tuning budget
+held, the rehearsal's β (CLEAR, Rolnick et al., NeurIPS 2019) how hard the
+behaviour of remembered episodes is cloned; no value carries over from deep
+networks to this network and learner, so each is chosen here by the project's fair-tuning budget
 (:mod:`gollum.experiments.tuning`: four trials, the default among them, on
 the tuning seeds 100 and 101, distinct from the league's seeds 0…4), on all
 five continual sequences of ``benchmarks/continual.py`` at their full
 length. A trial's score is its average frozen performance (the experiment's
 reward) scaled to [0, 1] between the worst and the best trial on the same
 sequence (mean over seeds), averaged over the sequences, so every sequence
-weighs the same; the best trial is
-``chosen`` (set it as ``LearnerConfig.ewc_lambda`` and rerun the league).
-PackNet's share (an equal share of the free weights per task) and the
-rehearsal's half-and-half mix are the published choices and are not tuned.
+weighs the same; the best trial is ``chosen`` (set it as the
+LearnerConfig default and rerun the league). PackNet's share (an equal
+share of the free weights per task) and the rehearsal's half-and-half mix
+and memory are the published choices and are not tuned.
 
 Runs are kept under ``--runs`` (resumed and reused as in continual.py).
 """
@@ -38,6 +39,7 @@ from gollum.runs import Records
 EXPERIMENTS = ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains")
 GRIDS: dict[str, tuple[str, tuple[float, ...]]] = {
     "ewc": ("ewc_lambda", (0.001, 0.01, 0.1, 1.0)),
+    "rehearsal": ("rehearsal_cloning", (0.0, 0.01, 0.1, 1.0)),
 }
 """Strategy → (its LearnerConfig constant, the four trials)."""
 
@@ -95,10 +97,12 @@ def main() -> None:
         __doc__, Path("benchmarks/results/tune_strategies.json"), seeds=None, episodes=None
     )
     parser.add_argument("--runs", type=Path, default=Path("runs/tune_strategies"))
+    parser.add_argument("--strategies", nargs="+", choices=list(GRIDS), default=list(GRIDS))
     args = parser.parse_args()
     todo = [
         (strategy, v, e, seed, str(args.runs))
         for strategy, (_, values) in GRIDS.items()
+        if strategy in args.strategies
         for v in values
         for e in EXPERIMENTS
         for seed in TUNING_SEEDS

@@ -114,6 +114,7 @@ class LearnerConfig:
         ewc_lambda: λ of EWC's penalty (its Fisher scaled to mean 1).
         rehearsal_memory: episodes the rehearsal's reservoir keeps.
         rehearsal_samples: of them, rehearsed by each update.
+        rehearsal_cloning: β of the rehearsal's behaviour cloning (0: none).
     """
 
     steps_per_episode: int = 30
@@ -161,6 +162,7 @@ class LearnerConfig:
     ewc_lambda: float = 1.0
     rehearsal_memory: int = 64
     rehearsal_samples: int = 8
+    rehearsal_cloning: float = 0.1
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -219,6 +221,8 @@ class LearnerConfig:
             names = ", ".join(repr(e) for e in ENCODINGS[:-1]) + f" or {ENCODINGS[-1]!r}"
             raise ValueError(f"LearnerConfig.encoding must be {names}, got {self.encoding!r}")
         self._check_strategy()
+        if self.rehearsal_cloning < 0:
+            raise ValueError("LearnerConfig.rehearsal_cloning must be >= 0 (0: no cloning)")
         if self.template_anchor < 0:
             raise ValueError("LearnerConfig.template_anchor must be >= 0 (0: no anchor)")
         if not 0 <= self.negative_advantage_scale <= 1:

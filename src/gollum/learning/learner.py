@@ -420,7 +420,8 @@ class GollumLearner:
         self.theta_M, self.sigma_M = self.primary.update(
             self.theta_M, self.sigma_M, primary, mask_m
         )
-        self.theta_M = self.strategy.after_update(self.theta_M)
+        rehearsed = [(e.W_M, x.motor) for e, x in zip(older, prepared[len(recent) :], strict=True)]
+        self.theta_M = self.strategy.after_update(self.theta_M, rehearsed)
         if self.encoding:
             self.theta_M, self.sigma_M = map(self.encoding.tie, (self.theta_M, self.sigma_M))
         if c.supplementary and self.net.n_subnetworks > 1:

@@ -23,6 +23,24 @@ import numpy as np
 
 Factors = tuple[np.ndarray, np.ndarray]
 """|∂M/∂W_M| ⊙ 𝓜 of one episode, factorised per step: rows (T × N), cols (T × N_a)."""
+Rehearsed = tuple[np.ndarray, Factors]
+"""A rehearsed episode as an update sees it: its explored W_M and its :data:`Factors`."""
+
+
+def fisher(replay: list[Factors]) -> np.ndarray:
+    """Diagonal Fisher estimate E_t[(|∂M/∂W_M| ⊙ 𝓜)²] over the episodes'
+    steps, scaled to mean 1 over its nonzero entries (zeros: nothing)."""
+    rows = np.concatenate([r for r, _ in replay])
+    cols = np.concatenate([c for _, c in replay])
+    f = (rows**2).T @ (cols**2) / len(rows)
+    nonzero = f[f > 0]
+    return f / nonzero.mean() if nonzero.size else f
+
+
+def proximal(theta: np.ndarray, pull: np.ndarray, anchor: np.ndarray) -> np.ndarray:
+    """The exact minimiser of ½‖θ' − θ‖² + ½ Σ pull ⊙ (θ' − anchor)²:
+    θ' = (θ + pull ⊙ anchor) / (1 + pull) (stable for any pull ≥ 0)."""
+    return (theta + pull * anchor) / (1.0 + pull)
 
 
 class Strategy:
@@ -75,8 +93,9 @@ class Strategy:
         (True: all, whatever the network's size)."""
         return True
 
-    def after_update(self, theta: np.ndarray) -> np.ndarray:
-        """θ after each PGPE update's own step."""
+    def after_update(self, theta: np.ndarray, rehearsed: list[Rehearsed]) -> np.ndarray:
+        """θ after each PGPE update's own step (``rehearsed``: the episodes
+        :meth:`rehearse` gave it)."""
         return theta
 
     def remember(self, episode: Any, number: int) -> None:  # noqa: ANN401 - a replay Episode

@@ -22,17 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.learning.strategies.base import Factors, Strategy
-
-
-def fisher(replay: list[Factors]) -> np.ndarray:
-    """Diagonal Fisher estimate E_t[(|∂M/∂W_M| ⊙ 𝓜)²] over the episodes'
-    steps, scaled to mean 1 over its nonzero entries (zeros: nothing)."""
-    rows = np.concatenate([r for r, _ in replay])
-    cols = np.concatenate([c for _, c in replay])
-    f = (rows**2).T @ (cols**2) / len(rows)
-    nonzero = f[f > 0]
-    return f / nonzero.mean() if nonzero.size else f
+from gollum.learning.strategies.base import Factors, Rehearsed, Strategy, fisher, proximal
 
 
 class EWC(Strategy):
@@ -60,10 +50,9 @@ class EWC(Strategy):
         self.importance = total
         return theta
 
-    def after_update(self, theta: np.ndarray) -> np.ndarray:
+    def after_update(self, theta: np.ndarray, rehearsed: list[Rehearsed]) -> np.ndarray:
         """The penalty's proximal step: θ ← (θ + λF̄θ̄) / (1 + λF̄)."""
-        pull = self.lam * self.importance
-        return (theta + pull * self.anchor) / (1.0 + pull)
+        return proximal(theta, self.lam * self.importance, self.anchor)
 
     def state_arrays(self) -> dict[str, Any]:
         return super().state_arrays() | {"importance": self.importance, "anchor": self.anchor}

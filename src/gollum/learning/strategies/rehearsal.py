@@ -3,12 +3,26 @@
 CLEAR keeps a memory of past experience, sampled uniformly over everything
 seen (reservoir sampling, Vitter's algorithm R: task-agnostic, no task
 boundaries needed), and learns on it beside the new experience, half and
-half. Here the memory holds ``memory`` episodes and every update learns on
-``samples`` of them (not among the replay's recent ones) beside the
-learner's replay of the last N: the critics are fitted on them too (CLEAR's
-value cloning) and PGPE learns from them off-policy, an old episode's noise
-taken as its explored W_M − θ now (where that sample lies from the current
-search distribution's mean).
+half, in two ways: off-policy reinforcement learning on the old experience
+(V-trace there) and behaviour cloning, a penalty on the policy's distance
+from the behaviour that produced it. Here the memory holds ``memory``
+episodes and every update rehearses ``samples`` of them (not among the
+replay's recent ones) beside the learner's replay of the last N:
+
+- the critics are fitted on them too (CLEAR's value cloning) and PGPE
+  learns from them off-policy, an old episode's noise taken as its
+  explored W_M − θ now (where that sample lies from the current search
+  distribution's mean);
+- behaviour cloning: with Gaussian exploration around the motor output,
+  the policy's KL divergence from an old episode's behaviour is, to second
+  order, Σ F_e (θ − W_e)² (F_e that episode's diagonal Fisher,
+  :func:`gollum.learning.strategies.base.fisher`, W_e its explored W_M), so
+  each update ends with the proximal step of β Σ_e F_e (θ − W_e)² / n over
+  the n rehearsed episodes (β = ``cloning``).
+
+The critic reads the bases only, which one ring shares across conditions,
+so it cannot tell the conditions' rewards apart: an old episode's advantage
+compares rewards of different conditions (CLEAR's critic sees the state).
 """
 
 from __future__ import annotations
@@ -18,24 +32,30 @@ from typing import Any
 
 import numpy as np
 
-from gollum.learning.strategies.base import Strategy
+from gollum.learning.strategies.base import Rehearsed, Strategy, fisher, proximal
 
 
 class Rehearsal(Strategy):
     """A reservoir of ``memory`` episodes, ``samples`` of them rehearsed per update."""
 
     def __init__(
-        self, shape: tuple[int, int], seed: int = 0, memory: int = 64, samples: int = 8
+        self,
+        shape: tuple[int, int],
+        seed: int = 0,
+        memory: int = 64,
+        samples: int = 8,
+        cloning: float = 1.0,
     ) -> None:
         super().__init__(shape, seed)
-        self.memory, self.samples = memory, samples
+        self.memory, self.samples, self.cloning = memory, samples, cloning
         self.rng = np.random.default_rng([seed, 0x5EED])
         self.kept: list[tuple[int, Any]] = []  # (episode number, Episode)
         self.seen = 0
 
     @classmethod
     def from_config(cls, config: Any, shape: tuple[int, int], seed: int) -> Rehearsal:  # noqa: ANN401
-        return cls(shape, seed, config.rehearsal_memory, config.rehearsal_samples)
+        c = config
+        return cls(shape, seed, c.rehearsal_memory, c.rehearsal_samples, c.rehearsal_cloning)
 
     def remember(self, episode: Any, number: int) -> None:  # noqa: ANN401 - a replay Episode
         """Algorithm R: the n-th episode replaces a random one with probability M/n."""
@@ -53,6 +73,17 @@ class Rehearsal(Strategy):
         if len(pool) <= self.samples:
             return pool
         return [pool[i] for i in sorted(self.rng.choice(len(pool), self.samples, replace=False))]
+
+    def after_update(self, theta: np.ndarray, rehearsed: list[Rehearsed]) -> np.ndarray:
+        """Behaviour cloning: the proximal step of β Σ_e F_e (θ − W_e)² / n
+        over the n rehearsed episodes (see module)."""
+        if not rehearsed or not self.cloning:
+            return theta
+        f = np.array([fisher([factors]) for _, factors in rehearsed])
+        w = np.array([w for w, _ in rehearsed])
+        total = f.sum(axis=0)
+        anchor = np.where(total > 0, (f * w).sum(axis=0) / np.maximum(total, 1e-300), 0.0)
+        return proximal(theta, self.cloning * total / len(rehearsed), anchor)
 
     def state_arrays(self) -> dict[str, Any]:
         out = super().state_arrays() | {

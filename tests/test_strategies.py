@@ -1,0 +1,177 @@
+"""The continual-learning field's strategies on GOLLUM's one network:
+EWC holds what an old task relied on, PackNet freezes and masks it per
+task, rehearsal keeps learning on old episodes; all resume exactly."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from gollum.envs.conditions import Condition, Schedule
+from gollum.learning.config import LearnerConfig
+from gollum.learning.learner import GollumLearner
+from gollum.learning.loop import RunConfig, advance, learn, resume, start
+from gollum.learning.strategies import STRATEGIES
+from gollum.learning.strategies.base import fisher
+from gollum.learning.strategies.rehearsal import Rehearsal
+from gollum.network import GollumNetwork, OutputSpec
+
+FB = np.array([0.2, 0.1])
+
+
+def learner(strategy="none", seed=0, **kw):
+    """A one-ring learner on a 4-joint network (neurogenesis off)."""
+    net = GollumNetwork(2, OutputSpec.uniform(4))
+    config = LearnerConfig(neurogenesis=False, strategy=strategy, primary_lr=4.0, **kw)
+    return GollumLearner(net, config, seed=seed)
+
+
+def play(l, sign, episodes=40):
+    """Episodes of the task 'drive joint 0 to sign × 1' (two signs conflict)."""
+    for _ in range(episodes):
+        l.begin_episode(FB)
+        for _ in range(30):
+            l.act(FB)
+            l.reward(-float((l.net.signals_M[0] - sign) ** 2))
+        l.end_episode()
+
+
+def task_reward(net, sign, steps=60):
+    """Mean reward of ``net`` (frozen) on the task of ``sign``."""
+    net.reset(FB)
+    return float(
+        np.mean([-(((net.step(FB), net.signals_M[0])[1] - sign) ** 2) for _ in range(steps)])
+    )
+
+
+def two_tasks(strategy, **kw):
+    l = learner(strategy, **kw)
+    l.set_task(0, 2)
+    play(l, +1.0)
+    after_a = l.theta_M.copy()
+    l.set_task(1, 2)
+    consolidated = l.theta_M.copy()
+    play(l, -1.0)
+    return l, after_a, consolidated
+
+
+def test_every_strategy_is_a_config_name_and_clear_errors_guard_them():
+    assert set(STRATEGIES) == {"none", "ewc", "packnet", "rehearsal"}
+    with pytest.raises(ValueError, match="strategy must be one of"):
+        LearnerConfig(neurogenesis=False, strategy="si")
+    with pytest.raises(ValueError, match="neurogenesis=False"):
+        LearnerConfig(strategy="ewc")
+    with pytest.raises(ValueError, match="encoding='joint'"):
+        LearnerConfig(neurogenesis=False, strategy="packnet", encoding="gait")
+
+
+def test_the_fisher_estimate_is_zero_where_the_output_does_not_depend_on_a_weight():
+    rows = np.array([[1.0, 0.0, 2.0], [3.0, 0.0, 1.0]])
+    cols = np.array([[1.0, 0.5], [1.0, 0.5]])
+    f = fisher([(rows, cols)])
+    assert np.all(f[1] == 0) and np.all(f[[0, 2]] > 0)
+    assert f[f > 0].mean() == pytest.approx(1.0)
+    assert f[0, 0] / f[0, 1] == pytest.approx(4.0)  # squared gradients: (1 / 0.5)²
+
+
+def test_fine_tuning_forgets_and_ewc_holds_the_first_task_in_proportion_to_lambda():
+    tuned, a_tuned, _ = two_tasks("none")
+    strong, a_strong, _ = two_tasks("ewc", ewc_lambda=100.0)
+    weak, a_weak, _ = two_tasks("ewc", ewc_lambda=1e-6)
+    np.testing.assert_array_equal(a_tuned, a_strong)  # the first task is learned alike
+    assert task_reward(tuned.net, +1) < task_reward(GollumNetworkOf(a_tuned), +1) - 0.05
+    moved = {
+        k: np.abs(l.theta_M - a).sum()
+        for k, (l, a) in {
+            "tuned": (tuned, a_tuned),
+            "strong": (strong, a_strong),
+            "weak": (weak, a_weak),
+        }.items()
+    }
+    assert moved["strong"] < 0.2 * moved["tuned"]
+    assert moved["weak"] == pytest.approx(moved["tuned"], rel=0.05)
+    assert task_reward(strong.net, +1) > task_reward(tuned.net, +1)
+
+
+def GollumNetworkOf(theta):  # noqa: N802 - a network with this W_M
+    net = GollumNetwork(2, OutputSpec.uniform(4))
+    net.params.W_M[:] = theta
+    return net
+
+
+def test_packnet_keeps_its_share_freezes_it_and_evaluates_each_task_with_its_own_weights():
+    l, after_a, packed = two_tasks("packnet")
+    owned = (packed != 0) & (after_a != 0)
+    assert owned.sum() == int(np.ceil(after_a.size / 2))  # an equal share of the free weights
+    kept = np.argsort(-np.abs(after_a), axis=None)[: owned.sum()]
+    assert set(np.flatnonzero(owned)) == set(kept)  # the largest in magnitude
+    np.testing.assert_array_equal(packed[~owned], 0.0)  # the rest freed at 0
+    np.testing.assert_array_equal(l.theta_M[owned], after_a[owned])  # frozen through task 1
+    assert np.abs(l.theta_M[~owned]).sum() > 0  # task 1 learned on the free ones
+    np.testing.assert_array_equal(l.network_for(0).params.W_M, np.where(owned, after_a, 0.0))
+    np.testing.assert_array_equal(l.network_for(1).params.W_M, l.theta_M)
+    assert task_reward(l.network_for(0), +1) > task_reward(GollumNetworkOf(0 * after_a), +1) + 0.1
+    # a return to a packed task runs its weights unexplored and learns nothing
+    l.set_task(0, 2)
+    before = l.theta_M.copy()
+    l.begin_episode(FB)
+    np.testing.assert_array_equal(l.net.params.W_M, np.where(owned, after_a, 0.0))
+    for _ in range(30):
+        l.act(FB)
+        l.reward(-1.0)
+    l.end_episode()
+    np.testing.assert_array_equal(l.theta_M, before)
+
+
+def test_rehearsal_keeps_a_uniform_memory_and_clones_what_it_remembers():
+    l, _, _ = two_tasks("rehearsal", rehearsal_memory=16, rehearsal_samples=8)
+    kept = l.strategy.state_arrays()["numbers"]
+    assert len(kept) == 16 and len(set(kept.tolist())) == 16
+    assert (kept < 40).any() and (kept >= 40).any()  # both tasks remembered
+    old = l.strategy.rehearse(l.episode - 1, 8)
+    assert 0 < len(old) <= 8
+    # the two tasks conflict: the best one network can do is between them
+    tuned, _, _ = two_tasks("none")
+    both = {n: task_reward(x.net, +1) + task_reward(x.net, -1) for n, x in (("r", l), ("t", tuned))}
+    assert both["r"] > both["t"] + 0.2
+    # cloning: a strong β pulls θ onto a remembered W_M where it has Fisher
+    w = np.full((4, 2), 0.5)
+    rows, cols = np.array([[1.0, 0.0, 1.0, 1.0]] * 3), np.ones((3, 2))
+    strong = Rehearsal((4, 2), cloning=1e6).after_update(np.zeros((4, 2)), [(w, (rows, cols))])
+    np.testing.assert_allclose(strong[[0, 2, 3]], 0.5, atol=1e-5)
+    np.testing.assert_array_equal(strong[1], 0.0)  # no Fisher: untouched
+    off = Rehearsal((4, 2), cloning=0.0).after_update(np.zeros((4, 2)), [(w, (rows, cols))])
+    np.testing.assert_array_equal(off, 0.0)
+
+
+@pytest.mark.parametrize("strategy", ["ewc", "packnet", "rehearsal"])
+def test_each_strategy_resumes_bit_for_bit_across_a_change_of_task(tmp_path, strategy):
+    schedule = Schedule(((0, Condition()), (4, Condition(slope_deg=10)), (8, Condition())), 11)
+    extra = {"rehearsal_memory": 4, "rehearsal_samples": 2} if strategy == "rehearsal" else {}
+    config = RunConfig(
+        schedule,
+        LearnerConfig(neurogenesis=False, strategy=strategy, **extra),
+        seed=2,
+        evaluation_steps=20,
+    )
+    learn(config, tmp_path / "whole", progress=False)
+    run = start(config, tmp_path / "split")
+    advance(run, until=6, progress=False)
+    run.close()
+    resume(tmp_path / "split", progress=False)
+    for name in ("records.csv", "evaluation.json"):
+        a, b = (tmp_path / d / name for d in ("whole", "split"))
+        if name == "records.csv":
+            strip = (
+                [
+                    [v for k, v in r.items() if not k.startswith("time/")]
+                    for r in csv.DictReader(a.open())
+                ],
+                [
+                    [v for k, v in r.items() if not k.startswith("time/")]
+                    for r in csv.DictReader(b.open())
+                ],
+            )
+            assert strip[0] == strip[1]
+        else:
+            assert a.read_text() == b.read_text()
