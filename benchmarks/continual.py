@@ -85,6 +85,9 @@ METRICS = (
     "average_performance",
     "forgetting",
     "forward_transfer",
+    "forward_transfer_difference",
+    "average_speed_cm_s",
+    "forgetting_speed",
     "selection_accuracy",
     "recovery",
     "growths",
@@ -171,13 +174,15 @@ def metrics(
         evaluations = Evaluations.load(d)
         records = Records.load(d)
     out = cl.run_metrics(evaluations, records, schedule)
-    transfers = []
+    transfers, gains = [], []
     for c in conditions[1:]:
         e_ref, r_ref = iso[c]
         auc_ref = cl.first_segment_auc(r_ref, cl.isolated_schedule(schedule, c), c)
         auc = auc_ref if records is None else cl.first_segment_auc(records, schedule, c)
         transfers.append(cl.forward_transfer(auc, auc_ref, e_ref.results[-1][0].reward))
+        gains.append(auc - auc_ref)
     out["forward_transfer"] = float(np.nanmean(transfers)) if transfers else float("nan")
+    out["forward_transfer_difference"] = float(np.mean(gains)) if gains else float("nan")
     out["matrix_reward"] = evaluations.matrix("reward").round(5).tolist()
     out["matrix_speed_cm_s"] = evaluations.matrix("speed_cm_s").round(2).tolist()
     out["conditions"] = [c.label for c in conditions]

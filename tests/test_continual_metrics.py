@@ -101,3 +101,28 @@ def test_isolated_runs_fill_the_sequence_matrix_in_order():
     m = cl.isolated_matrix(ABA, [A, B], {A: a, B: b}).matrix()
     np.testing.assert_array_equal(m[:, 0], [1.0, 1.0, 2.0])
     assert np.isnan(m[0, 1]) and m[1, 1] == m[2, 1] == 5.0
+
+
+def test_speed_versions_of_average_performance_and_forgetting_read_the_progress_matrix():
+    e = evaluations([[0.2, 0.0], [0.1, 0.3], [0.05, 0.3]])  # progress = 100 × reward
+    m = cl.run_metrics(e, None, ABA)
+    assert m["average_speed_cm_s"] == pytest.approx(100 * m["average_performance"])
+    assert m["forgetting_speed"] == pytest.approx(m["forgetting"])
+    assert m["forgetting"] == pytest.approx((0.75 + 0.0) / 2)  # A: 0.2 → 0.05; B kept
+
+
+def test_the_continual_results_show_every_method_s_matrix_and_the_league_figure(tmp_path):
+    from pathlib import Path
+
+    from gollum.experiments.results import benchmark_sections
+
+    bench = tmp_path / "benchmarks"
+    bench.mkdir()
+    repo = Path(__file__).parents[1] / "benchmarks" / "results" / "continual.json"
+    (bench / "continual.json").write_text(repo.read_text())
+    text = "\n".join(benchmark_sections(bench, tmp_path / "images"))
+    for sequence in ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains"):
+        assert f"images/continual_{sequence}.png" in text
+        assert (tmp_path / "images" / f"continual_{sequence}.png").stat().st_size > 10_000
+    assert "images/continual_league_reward.png" in text
+    assert "| forgetting (speed) | forward transfer | FT difference |" in text

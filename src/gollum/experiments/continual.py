@@ -18,6 +18,11 @@ condition (:mod:`gollum.learning.evaluate` writes the matrix to each run's
   ``isolated`` variant) and R_ref its final frozen reward — Continual World's
   (AUC − AUC_b) ÷ (1 − AUC_b) with the reference's final reward in place of
   the maximal success rate 1, since a reward has no fixed maximum;
+- ``average_speed_cm_s`` and ``forgetting_speed``: the same two in progress
+  (cm/s along the command) instead of the reward;
+- ``forward_transfer_difference`` (``benchmarks/continual.py``): AUC −
+  AUC_ref, the same comparison as a plain difference of mean training
+  rewards (steady where R_ref − AUC_ref is small and the ratio swings);
 - ``selection_accuracy``: share of evaluation steps on which the I layer
   selects the subnetwork that had learned the condition (active at the end
   of the last episode on it), over every evaluated cell with such a skill;
@@ -154,6 +159,10 @@ def run_metrics(
     out: dict[str, Any] = {
         "average_performance": average_performance(r),
         "forgetting": forgetting(r, schedule, evaluations.conditions),
+        "average_speed_cm_s": average_performance(evaluations.matrix("speed_cm_s")),
+        "forgetting_speed": forgetting(
+            evaluations.matrix("speed_cm_s"), schedule, evaluations.conditions
+        ),
         "selection_accuracy": selection_accuracy(evaluations),
         "final_speed_cm_s": {
             c.label: float(v)

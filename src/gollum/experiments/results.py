@@ -343,7 +343,9 @@ def _xai(path: Path, out: list[str], which: str) -> None:
 CONTINUAL_COLUMNS = {
     "average_performance": ("average R", "{:.4f}"),
     "forgetting": ("forgetting", "{:.0%}"),
+    "forgetting_speed": ("forgetting (speed)", "{:.0%}"),
     "forward_transfer": ("forward transfer", "{:.2f}"),
+    "forward_transfer_difference": ("FT difference", "{:+.4f}"),
     "selection_accuracy": ("selection", "{:.2f}"),
     "recovery": ("recovered ≤ 5 ep", "{:.0%}"),
     "growths": ("growths", "{:.1f}"),
@@ -353,8 +355,9 @@ CONTINUAL_COLUMNS = {
 
 def _continual(path: Path, out: list[str], images: Path) -> None:
     """The frozen-evaluation metrics of ``benchmarks/continual.py``, per
-    sequence: a table of the variants and the heatmaps of ``full`` and
-    ``no-neurogenesis``."""
+    sequence: a table of the variants, their statistics and one figure of
+    every variant's performance matrix; then the IQM ± CI of every variant
+    on every sequence (reward, speed)."""
     if not path.exists():
         return
     d = json.loads(path.read_text())
@@ -389,18 +392,20 @@ def _continual(path: Path, out: list[str], images: Path) -> None:
                 f"\nSupplementary learning: average R {t['full']:.4f} with, "
                 f"{t['no_supplementary']:.4f} without (Welch p {t['p_welch']:.2g})."
             )
-        for variant in ("full", "no-neurogenesis"):
-            if variant not in variants:
-                continue
-            rows = variants[variant]["per_seed"][0]["segments"]
-            f = plots.evaluation_figure(
-                np.array(variants[variant]["matrix_speed_cm_s"]),
-                rows,
-                labels,
-                images / f"continual_{experiment}_{variant}.png",
-                f"{experiment}, {variant} (mean over seeds)",
-            )
-            out.append(f"\n![{experiment} {variant}](images/{f.name})")
+        rows = variants["full" if "full" in variants else next(iter(variants))]["per_seed"][0]
+        f = plots.evaluation_grid(
+            {v: np.array(row["matrix_speed_cm_s"]) for v, row in variants.items()},
+            rows["segments"],
+            labels,
+            images / f"continual_{experiment}.png",
+            f"{experiment}: frozen progress after each segment (cm/s, mean over seeds)",
+        )
+        out.append(f"\n![{experiment}: every method's performance matrix](images/{f.name})")
+    stats = {e: b["statistics"] for e, b in d.items() if isinstance(b, dict) and "statistics" in b}
+    for metric in ("reward", "speed"):
+        if stats:
+            f = plots.league_figure(stats, images / f"continual_league_{metric}.png", metric)
+            out.append(f"\n![IQM ± 95 % CI per method and sequence ({metric})](images/{f.name})")
 
 
 def benchmark_sections(benchmarks: Path, images: Path) -> list[str]:

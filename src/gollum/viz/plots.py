@@ -246,6 +246,22 @@ def supplementary_matrix_figure(w_pm: np.ndarray, path: Path) -> Path:
     return save_figure(fig, path)
 
 
+def _heatmap(ax, m: np.ndarray, segments: list[str], conditions: list[str], bound: float):  # noqa: ANN001, ANN202
+    """Draw one frozen-evaluation matrix on ``ax``; the image, for a colorbar."""
+    im = ax.imshow(m, cmap="RdBu", vmin=-bound, vmax=bound, aspect="auto")
+    for (i, j), v in np.ndenumerate(m):
+        if np.isfinite(v):
+            ax.text(j, i, f"{v:.1f}", ha="center", va="center", fontsize=8)
+    ax.set_xticks(range(len(conditions)), conditions, rotation=30, ha="right", fontsize=8)
+    ax.set_yticks(range(len(segments)), segments, fontsize=8)
+    return im
+
+
+def _bound(matrices: list[np.ndarray]) -> float:
+    finite = [np.nanmax(np.abs(m)) for m in matrices if np.isfinite(m).any()]
+    return max(float(max(finite)) if finite else 1.0, 1e-9)
+
+
 def evaluation_figure(
     matrix: np.ndarray,
     segments: list[str],
@@ -257,17 +273,65 @@ def evaluation_figure(
     (progress in cm/s; rows: the segment after which the network was
     evaluated; columns: the condition it walked on)."""
     m = np.asarray(matrix, dtype=float)
-    bound = max(float(np.nanmax(np.abs(m))) if np.isfinite(m).any() else 1.0, 1e-9)
     fig, ax = plt.subplots(figsize=(1.4 * len(conditions) + 3.2, 0.42 * len(segments) + 1.8))
-    im = ax.imshow(m, cmap="RdBu", vmin=-bound, vmax=bound, aspect="auto")
-    for (i, j), v in np.ndenumerate(m):
-        if np.isfinite(v):
-            ax.text(j, i, f"{v:.1f}", ha="center", va="center", fontsize=8)
-    ax.set_xticks(range(len(conditions)), conditions, rotation=30, ha="right", fontsize=8)
-    ax.set_yticks(range(len(segments)), segments, fontsize=8)
+    im = _heatmap(ax, m, segments, conditions, _bound([m]))
     ax.set_xlabel("evaluated on (learning off)")
     ax.set_ylabel("after segment")
     if title:
         ax.set_title(title, fontsize=9)
     fig.colorbar(im, ax=ax, shrink=0.8, label="progress (cm/s)")
+    return save_figure(fig, path)
+
+
+def evaluation_grid(
+    matrices: dict[str, np.ndarray],
+    segments: list[str],
+    conditions: list[str],
+    path: Path,
+    title: str = "",
+) -> Path:
+    """Every method's frozen-evaluation matrix of one sequence side by side,
+    on one colour scale (progress in cm/s)."""
+    ms = {k: np.asarray(v, dtype=float) for k, v in matrices.items()}
+    cols = min(4, len(ms))
+    rows = -(-len(ms) // cols)
+    w, h = 1.1 * len(conditions) + 2.6, 0.36 * len(segments) + 1.6
+    fig, axes = plt.subplots(rows, cols, figsize=(w * cols, h * rows), squeeze=False)
+    bound = _bound(list(ms.values()))
+    for ax, (name, m) in zip(axes.flat, ms.items(), strict=False):
+        im = _heatmap(ax, m, segments, conditions, bound)
+        ax.set_title(name, fontsize=9)
+    for ax in axes.flat[len(ms) :]:
+        ax.axis("off")
+    if title:
+        fig.suptitle(title, fontsize=10)
+    fig.colorbar(im, ax=axes, shrink=0.6, label="progress (cm/s)")
+    fig.set_layout_engine("constrained")
+    try:
+        return write_figure(fig, path)
+    finally:
+        plt.close(fig)
+
+
+def league_figure(
+    statistics: dict[str, dict[str, Any]], path: Path, metric: str = "reward"
+) -> Path:
+    """IQM ± its 95 % CI of every method's average performance, one panel
+    per sequence (``statistics``: sequence → method → {metric: {iqm, lo, hi}})."""
+    fig, axes = plt.subplots(
+        1, len(statistics), figsize=(3.2 * len(statistics), 4.2), squeeze=False
+    )
+    for ax, (sequence, methods) in zip(axes[0], statistics.items(), strict=True):
+        names = list(methods)
+        iqm = np.array([methods[n][metric]["iqm"] for n in names])
+        lo = np.array([methods[n][metric]["lo"] for n in names])
+        hi = np.array([methods[n][metric]["hi"] for n in names])
+        y = np.arange(len(names))
+        colours = ["tab:red" if n == "full" else "tab:blue" for n in names]
+        ax.barh(y, iqm, color=colours, alpha=0.6)
+        ax.errorbar(iqm, y, xerr=[iqm - lo, hi - iqm], fmt="none", ecolor="k", capsize=2, lw=1)
+        ax.set_yticks(y, names, fontsize=8)
+        ax.invert_yaxis()
+        ax.set_title(sequence, fontsize=9)
+        ax.set_xlabel(f"IQM average performance ({metric})", fontsize=8)
     return save_figure(fig, path)
