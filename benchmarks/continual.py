@@ -18,7 +18,7 @@ Variants, ``--seeds`` seeds each:
 - ``ewc``, ``packnet``, ``rehearsal``: the continual-learning field's
   methods on GOLLUM's one network and learner with neurogenesis off
   (:mod:`gollum.learning.strategies`: EWC, Kirkpatrick et al. 2017, λ from
-  ``benchmarks/tune_strategies.py``; PackNet, Mallya & Lazebnik 2018, told
+  ``benchmarks/tune_continual.py``; PackNet, Mallya & Lazebnik 2018, told
   the condition at evaluation: a task-aware upper bound like ``isolated``;
   CLEAR-style replay of earlier conditions, Rolnick et al. 2019);
   ``no-neurogenesis`` is fine-tuning;
