@@ -417,3 +417,31 @@ def test_bad_counts_and_scales_name_the_option_and_its_valid_form(argv, named, c
 def test_an_empty_episode_range_is_one_clear_line(tmp_path, capsys):
     assert main(["activity", str(tmp_path), "--episodes", "5:3"]) == 2
     assert "A <= B" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "content, said",
+    [
+        ("[1, 2]", "expected a JSON object"),
+        ("garbage{", "not readable JSON"),
+        ('{"a": 1}', "schedule"),
+    ],
+)
+def test_a_bad_config_file_is_one_line_naming_the_file(tmp_path, capsys, content, said):
+    bad = tmp_path / "settings.json"
+    bad.write_text(content)
+    assert main(["learn", "--config", str(bad), "--out", str(tmp_path / "run")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(bad) in err[0] and said in err[0]
+    assert main(["learn", "--config", str(tmp_path / "none.json")]) == 2
+    assert "no such file" in capsys.readouterr().err
+
+
+def test_a_body_whose_observation_part_spans_several_signals_learns_and_reports(tmp_path):
+    """Pusher's observation_structure names a slice: each of its signals
+    gets its own name (tip_minus_object/0 …) in the records and figures."""
+    out = tmp_path / "pusher"
+    assert main(["learn", "--env", "gollum/Pusher-v0", "--episodes", "2", "--out", str(out)]) == 0
+    header = (out / "records.csv").read_text().splitlines()[0].split(",")
+    assert {f"obs/tip_minus_object/{i}/actual" for i in range(3)} <= set(header)
+    assert (out / "report.html").exists()

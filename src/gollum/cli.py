@@ -111,9 +111,13 @@ def _learn(args: argparse.Namespace) -> int:
         from gollum.runs import read_config
 
         path = Path(args.config)
-        config = RunConfig.from_json(
-            read_config(path.parent) if path.name == "config.json" else json.loads(path.read_text())
-        )
+        if not path.exists():
+            raise ValueError(f"{path}: no such file or run directory")
+        settings = read_config(path)  # a RunError naming the file
+        try:
+            config = RunConfig.from_json(settings)
+        except ValueError as e:
+            raise ValueError(f"{path}: {e}") from None
         condition = config.schedule.at(0)
     else:
         overrides = _configs(args.set, args.profile)
@@ -259,17 +263,17 @@ def _observation_names(target: Path, n: int) -> tuple[str, ...] | None:
     """The names of the ``n`` inputs the network reads: its run's env's
     observation parts (``observation_structure``; the default robot for a
     bare network file), with or without the command inputs; None if neither fits."""
-    from gollum.envs import make_env
+    from gollum.envs import feedback_names, make_env
 
     for commands in (False, True):
         try:
             env = make_env(_robot_of(target), commands=commands)
         except ValueError:  # a robot without command inputs
             continue
-        structure: dict[str, Any] = getattr(env, "observation_structure", {})
+        names = feedback_names(getattr(env, "observation_structure", {}), n)
         env.close()
-        if len(structure) == n and all(isinstance(i, int) for i in structure.values()):
-            return tuple(sorted(structure, key=lambda name: structure[name]))
+        if names:
+            return names
     return None
 
 

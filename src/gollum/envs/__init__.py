@@ -85,3 +85,18 @@ def make_env(
         if not kwargs or "argument" not in str(e):
             raise
         raise ValueError(f"{env_id} has no condition {sorted(kwargs)} ({e})") from None
+
+
+def feedback_names(structure: dict[str, Any], n: int) -> tuple[str, ...] | None:
+    """The names of an observation's ``n`` signals from an env's
+    ``observation_structure`` (name → index, or name → slice of several:
+    ``tip_minus_object/0`` …); None unless it names each signal once."""
+    names: list[str | None] = [None] * n
+    for name, where in structure.items():
+        indices = range(n)[where] if isinstance(where, slice) else [where]
+        for k, i in enumerate(indices):
+            if not (isinstance(i, int) and 0 <= i < n) or names[i] is not None:
+                return None
+            names[i] = name if isinstance(where, int) else f"{name}/{k}"
+    return tuple(names) if all(x is not None for x in names) else None  # type: ignore[return-value]
+

@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from gollum.atomic import write_npz
-from gollum.envs import DEFAULT_ROBOT, make_env, registered_id
+from gollum.envs import DEFAULT_ROBOT, feedback_names, make_env, registered_id
 from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.evaluate import (
@@ -252,7 +252,7 @@ def _learner(env: Any, net: GollumNetwork, config: RunConfig) -> GollumLearner: 
     """The run's learner, with the env's feedback names and leg groups
     (the env contract's optional ``observation_structure``, ``gait`` and
     ``sides``)."""
-    names = tuple(getattr(env, "observation_structure", {}) or ())
+    names = feedback_names(getattr(env, "observation_structure", {}) or {}, net.n_feedback)
     gait, sides = getattr(env, "gait", None), getattr(env, "sides", None)
     return GollumLearner(net, config.learner, config.seed, names or None, gait, sides)
 

@@ -128,7 +128,8 @@ def observation_figure(rec: Records, path: Path, sensors: tuple[str, ...] = ()) 
     """Every feedback signal with its prediction and band (Fig. b): the
     continuous sensors one panel each with their units, the 18
     motor-dysfunction flags together as one strip (dark = frozen)."""
-    all_names = tuple(k.split("/")[1] for k in rec.rows[0] if k.endswith("/actual"))
+    keys = [k for k in rec.rows[0] if k.startswith("obs/") and k.endswith("/actual")]
+    all_names = tuple(k.removeprefix("obs/").removesuffix("/actual") for k in keys)
     flags = [n for n in all_names if n.endswith("_dysfunction")]
     names = sensors or tuple(n for n in all_names if n not in flags)
     e = rec.column("episode")
