@@ -34,9 +34,9 @@ import numpy as np
 
 from gollum.atomic import write_json
 from gollum.envs.conditions import Condition, Schedule
+from gollum.envs.morf.ros_transport import local_core
 from gollum.experiments.backends import machine
 from gollum.experiments.summary import WINDOW
-from gollum.hardware.ros import local_core
 from gollum.hardware.run import ENV_ID
 from gollum.learning.loop import RunConfig, learn
 from gollum.runs import Records

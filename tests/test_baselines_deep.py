@@ -114,7 +114,7 @@ def test_ppo_and_droq_run_at_a_tiny_budget_and_their_saved_policies_replay(tmp_p
     activity) acts exactly as stable-baselines3's predict, within the limits;
     training leaves nothing in the temp directory."""
     from gollum.baselines import saved
-    from gollum.interpret.controllers import rollout
+    from gollum.experiments.methods import rollout
 
     scratch = tmp_path / "scratch"
     scratch.mkdir()
@@ -181,7 +181,7 @@ def _crafted_folder(folder, marker):
 def test_a_received_pickled_controller_is_refused_and_never_run(tmp_path, capsys):
     from gollum.baselines.saved import PickledControllerError
     from gollum.cli import main
-    from gollum.interpret.controllers import rollout
+    from gollum.experiments.methods import rollout
 
     marker = tmp_path / "pwned"
     folder = _crafted_folder(tmp_path / "ppo", marker)

@@ -15,7 +15,7 @@ import pytest
 
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.ros_sim import LoopStats
-from gollum.hardware.ros import local_core
+from gollum.envs.morf.ros_transport import local_core
 from gollum.runs import Records
 
 GOLLUM = [sys.executable, "-m", "gollum.cli"]
@@ -170,7 +170,7 @@ PUBLISHER = """
 import sys, time
 import numpy as np
 from gollum.envs.morf import constants as K
-from gollum.hardware.ros import Topics, init_node, messages, rospy
+from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy
 init_node("intruder")
 ros, m = rospy(), messages()
 pub = ros.Publisher(Topics().targets, m["JointState"], queue_size=1)

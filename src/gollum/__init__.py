@@ -9,16 +9,9 @@ docs/api.md is the guide.
 
 from __future__ import annotations
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("gollum-locomotion")
-except PackageNotFoundError:  # a source tree that is not installed
-    __version__ = "0+unknown"
-
-from gollum import envs  # noqa: E402, F401 - registers gollum/MORF-v0
-from gollum.envs.conditions import Condition, Schedule  # noqa: E402
-from gollum.learning import (  # noqa: E402
+from gollum import envs  # noqa: F401 - registers gollum/MORF-v0
+from gollum.envs.conditions import Condition, Schedule
+from gollum.learning import (
     GollumLearner,
     LearnerConfig,
     RunConfig,
@@ -26,7 +19,8 @@ from gollum.learning import (  # noqa: E402
     learn,
     resume,
 )
-from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, load, save  # noqa: E402
+from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, load, save
+from gollum.version import __version__
 
 __all__ = [
     "Condition",

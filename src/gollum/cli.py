@@ -189,8 +189,8 @@ def _logs(args: argparse.Namespace) -> Any:  # noqa: ANN401 - a gollum.logs.Logs
 
 
 def _resume(args: argparse.Namespace) -> int:
+    from gollum.experiments.report import write_report
     from gollum.learning.loop import resume
-    from gollum.viz.report import write_report
 
     log = _logs(args).open(Path(args.run_dir))
     try:
@@ -202,8 +202,8 @@ def _resume(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
+    from gollum.experiments.report import write_report
     from gollum.experiments.runner import aggregate, seed_dirs
-    from gollum.viz.report import write_report
 
     path = Path(args.run_dir)
     if not path.is_dir():
@@ -390,7 +390,7 @@ def _retime(args: argparse.Namespace) -> int:
 
 def _interpret(args: argparse.Namespace) -> int:
     if args.compare:
-        from gollum.interpret.compare import compare
+        from gollum.experiments.xai import compare
 
         result = compare(
             args.seeds,
@@ -409,8 +409,7 @@ def _interpret(args: argparse.Namespace) -> int:
         return 0
     if not args.target:
         raise ValueError("give a network, a run directory or a controller folder, or --compare")
-    from gollum.experiments.methods import GOLLUM, METHODS
-    from gollum.interpret.controllers import rollout
+    from gollum.experiments.methods import GOLLUM, METHODS, rollout
     from gollum.interpret.metrics import as_dict, evaluate
 
     p = Path(args.target)
@@ -518,9 +517,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--debug", action="store_true", help="show the Python traceback of an error"
     )
-    from gollum import __version__
     from gollum.experiments.methods import METHODS
     from gollum.rewards import REWARDS
+    from gollum.version import __version__
 
     all_methods = ",".join(METHODS)
     parser.add_argument("--version", action="version", version=f"gollum {__version__}")

@@ -9,6 +9,7 @@ import numpy as np
 
 from gollum.envs import make_env
 from gollum.envs.conditions import Condition, Schedule
+from gollum.experiments.report import write_report
 from gollum.experiments.runner import stamp
 from gollum.experiments.summary import summarise
 from gollum.learning.loop import RunConfig, learn
@@ -16,7 +17,6 @@ from gollum.network import load
 from gollum.network.examples import pitch_schedule, two_skill_network
 from gollum.runs import read_config
 from gollum.viz.activity import plot_activity, record
-from gollum.viz.report import write_report
 
 
 @dataclass(frozen=True)

@@ -147,3 +147,30 @@ def film_run(
     write_video(record_with_activity(env, net, seconds, obs), out, env.dt)
     env.close()
     return out
+
+
+def terrain_gallery(
+    path: str | Path, seconds: float = 1.0, size: tuple[int, int] = (320, 240)
+) -> Path:
+    """One still per terrain (MORF's scripted tripod gait after ``seconds``),
+    as a PNG grid."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from gollum.envs.terrains import TERRAINS
+    from gollum.viz.plots import save_figure
+
+    fig, axes = plt.subplots(2, 3, figsize=(12, 6.4))
+    for ax, name in zip(axes.ravel(), TERRAINS, strict=True):
+        env = make_env(
+            DEFAULT_ROBOT, Condition(name), render_mode="rgb_array", width=size[0], height=size[1]
+        )
+        obs, _ = env.reset(seed=0)
+        frames, _ = record_policy(env, fixed_policy("gait", env), seconds, obs)
+        env.close()
+        ax.imshow(frames[-1])
+        ax.set_title(name)
+        ax.axis("off")
+    return save_figure(fig, Path(path))

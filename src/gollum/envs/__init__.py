@@ -99,4 +99,3 @@ def feedback_names(structure: dict[str, Any], n: int) -> tuple[str, ...] | None:
                 return None
             names[i] = name if isinstance(where, int) else f"{name}/{k}"
     return tuple(names) if all(x is not None for x in names) else None  # type: ignore[return-value]
-

@@ -74,7 +74,7 @@ def train(
     ``settings`` override the method's defaults (GOLLUM: LearnerConfig
     fields and ``network``, a NetworkConfig; CPG-RBF: ``sigma0``, ``h``;
     PPO/DroQ: their settings dicts). ``save`` is a folder that receives the
-    trained controller (:func:`gollum.interpret.controllers.rollout` reads
+    trained controller (:func:`gollum.experiments.methods.rollout` reads
     it back).
     """
     return method(name).train(seed, episodes, save, dict(settings or {}), env_id)

@@ -24,6 +24,8 @@ from typing import Any
 import numpy as np
 
 from gollum.atomic import write_npz
+from gollum.envs import DEFAULT_ROBOT
+from gollum.interpret.controllers import Rollout, cpg_rbf_rollout, dnn_rollout, gollum_rollout
 
 Grid = dict[str | tuple[str, ...], tuple[Any, ...]]
 
@@ -132,24 +134,18 @@ def _train_deep(algorithm: str) -> Train:
 
 
 def _rollout_gollum(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollout
-    from gollum.interpret.controllers import gollum_rollout
-
     return gollum_rollout(folder / GOLLUM.controller, env_id=env_id)
 
 
 def _rollout_cpg_rbf(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollout
-    from gollum.interpret.controllers import cpg_rbf_rollout
-
     return cpg_rbf_rollout(*saved_cpg_rbf(folder), env_id=env_id)
 
 
 def _rollout_deep(algorithm: str) -> Callable[[Path, str], Any]:
-    def rollout(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollout
-        from gollum.interpret.controllers import dnn_rollout
-
+    def run(folder: Path, env_id: str) -> Any:  # noqa: ANN401 - a Rollout
         return dnn_rollout(folder, algorithm, env_id=env_id)
 
-    return rollout
+    return run
 
 
 GOLLUM = Method(
@@ -207,3 +203,16 @@ def method(name: str) -> Method:
         return METHODS[name]
     except KeyError:
         raise ValueError(f"unknown method {name!r}; choose from {list(METHODS)}") from None
+
+
+def rollout(name: str, folder: str | Path, env_id: str = DEFAULT_ROBOT) -> Rollout:
+    """The rollout of the controller of the method ``name`` saved in
+    ``folder`` by ``gollum compare`` (on the robot ``env_id``)."""
+    from gollum.baselines.saved import refuse_pickles
+
+    folder, m = Path(folder), method(name)
+    if not (folder / m.controller).exists():
+        refuse_pickles(folder)
+        raise FileNotFoundError(f"no {m.controller} in {folder} (write it with gollum compare)")
+    rollout_of: Rollout = m.rollout(folder, env_id)
+    return rollout_of

@@ -18,12 +18,12 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
+from gollum.experiments.report import write_report
 from gollum.experiments.summary import spread, summarise
 from gollum.learning.loop import RunConfig, finish
 from gollum.logs import NO_LOGS, Logs
 from gollum.runs import NETWORK, Records, read_config
 from gollum.viz.plots import learning_curves
-from gollum.viz.report import write_report
 
 
 def stamp() -> str:

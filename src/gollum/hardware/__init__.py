@@ -1,4 +1,6 @@
-"""From simulation to the robot: MORF over ROS 1 (docs/hardware.md).
+"""From simulation to the robot: learning and running MORF over ROS 1
+(docs/hardware.md); the ROS transport lives with MORF
+(:mod:`gollum.envs.morf.ros_transport`).
 
 ``gollum/MORF-ros-v0`` (:class:`gollum.envs.morf.ros.RosMorfEnv`) meets the
 env contract over ROS topics; ``gollum ros-sim`` serves the simulated MORF on

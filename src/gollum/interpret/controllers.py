@@ -133,17 +133,3 @@ def dnn_rollout(
         return env, step
 
     return lambda index: _walk(make, index, steps)
-
-
-def rollout(name: str, folder: str | Path, env_id: str = DEFAULT_ROBOT) -> Rollout:
-    """The rollout of the controller of the method ``name`` saved in
-    ``folder`` by ``gollum compare`` (on the robot ``env_id``)."""
-    from gollum.baselines.saved import refuse_pickles
-    from gollum.experiments.methods import method
-
-    folder, m = Path(folder), method(name)
-    if not (folder / m.controller).exists():
-        refuse_pickles(folder)
-        raise FileNotFoundError(f"no {m.controller} in {folder} (write it with gollum compare)")
-    rollout_of: Rollout = m.rollout(folder, env_id)
-    return rollout_of

@@ -160,7 +160,7 @@ def software() -> dict[str, str]:
     import subprocess
     from importlib import metadata
 
-    from gollum import __version__
+    from gollum.version import __version__
 
     out = {"gollum": __version__}
     out |= {name: metadata.version(name) for name in SHAPING}

@@ -9,8 +9,6 @@ from typing import Any
 import imageio.v2 as imageio
 import numpy as np
 
-from gollum.envs import DEFAULT_ROBOT
-
 Policy = Callable[[np.ndarray, float], np.ndarray]
 """(observation, time in s) → joint targets."""
 
@@ -47,37 +45,6 @@ def record_policy(
         progress += info["velocity"] * env.dt
         frames.append(env.render().copy())
     return frames, progress
-
-
-def terrain_gallery(
-    path: str | Path, seconds: float = 1.0, size: tuple[int, int] = (320, 240)
-) -> Path:
-    """One still per terrain (MORF's scripted tripod gait after ``seconds``),
-    as a PNG grid."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    from gollum.envs import make_env
-    from gollum.envs.conditions import Condition
-    from gollum.envs.terrains import TERRAINS
-    from gollum.sim import fixed_policy
-
-    fig, axes = plt.subplots(2, 3, figsize=(12, 6.4))
-    for ax, name in zip(axes.ravel(), TERRAINS, strict=True):
-        env = make_env(
-            DEFAULT_ROBOT, Condition(name), render_mode="rgb_array", width=size[0], height=size[1]
-        )
-        obs, _ = env.reset(seed=0)
-        frames, _ = record_policy(env, fixed_policy("gait", env), seconds, obs)
-        env.close()
-        ax.imshow(frames[-1])
-        ax.set_title(name)
-        ax.axis("off")
-    from gollum.viz.plots import save_figure
-
-    return save_figure(fig, Path(path))
 
 
 def activity_strip(history: np.ndarray, height: int, width: int) -> np.ndarray:

@@ -28,8 +28,8 @@ from gymnasium import spaces
 from gollum.envs.conditions import Condition
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import CONTROL_HZ, OBSERVATION_NAMES
+from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy, stamp_seconds
 from gollum.envs.morf.servo import electrical_power
-from gollum.hardware.ros import Topics, init_node, messages, rospy, stamp_seconds
 from gollum.rewards import reward_terms
 
 FALL_PITCH = 1.2

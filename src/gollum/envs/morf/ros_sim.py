@@ -1,5 +1,5 @@
 """``gollum ros-sim``: the simulated MORF as a ROS node, serving the topics a
-real MORF serves (:class:`gollum.hardware.ros.Topics`), in real time at 20 Hz
+real MORF serves (:class:`gollum.envs.morf.ros_transport.Topics`), in real time at 20 Hz
 (``rospy.Rate`` on the ROS clock), so the whole chain — robot, ROS, GOLLUM —
 runs on one machine.
 
@@ -32,7 +32,7 @@ from gollum.atomic import write_json
 from gollum.envs.conditions import Condition
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
-from gollum.hardware.ros import Topics, init_node, messages, rospy, stamp_seconds
+from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy, stamp_seconds
 
 
 def guard(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray | None, int]:

@@ -24,8 +24,7 @@ from scipy import stats
 from gollum.atomic import write_figure, write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import announce, controller_dir, progress, train
-from gollum.experiments.methods import METHODS, method
-from gollum.interpret.controllers import rollout
+from gollum.experiments.methods import METHODS, method, rollout
 from gollum.interpret.metrics import as_dict, evaluate
 
 FIELDS = ("sparsity", "tree_depth", "tree_nodes", "fidelity_mse", "fidelity_r2")

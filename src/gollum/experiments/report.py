@@ -7,13 +7,13 @@ import html
 import json
 from pathlib import Path
 
-from gollum import __version__
 from gollum.atomic import write_text
 from gollum.experiments.summary import summarise
 from gollum.learning.evaluate import EVALUATION, Evaluations
 from gollum.learning.loop import RunConfig
 from gollum.network.io import load
 from gollum.runs import Records, read_config
+from gollum.version import __version__
 from gollum.viz import plots
 
 
