@@ -41,8 +41,6 @@ import copy
 import json
 import math
 import warnings
-from dataclasses import dataclass
-from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -56,6 +54,7 @@ from gollum.learning.health import RingHealth
 from gollum.learning.neurogenesis import (
     BLANK,
     Decision,
+    Pending,
     band_of,
     decide,
     novel_feedback,
@@ -63,13 +62,11 @@ from gollum.learning.neurogenesis import (
     same_novelty,
 )
 from gollum.learning.pgpe import PGPE, Sample
-from gollum.learning.replay import Episode, Replay
-from gollum.network import gradients
+from gollum.learning.replay import Episode, Prepared, Replay
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
-from gollum.rewards import complete_steps, returns, reward_spec
 
 
 class GollumLearner:
@@ -588,81 +585,3 @@ class GollumLearner:
         values = np.stack([actual, predicted, predicted + band, predicted - band], axis=1)
         rec.update(zip(self._observation_keys, values.ravel().tolist(), strict=True))
         return rec
-
-
-@dataclass(frozen=True)
-class Pending:
-    """A request for growth not yet granted: how many requests for the same
-    novel feedback so far, that feedback (F,), and the episode of the last."""
-
-    count: int
-    feedback: np.ndarray
-    episode: int
-
-    @classmethod
-    def none(cls, n_feedback: int) -> Pending:
-        """No request pending."""
-        return cls(0, np.zeros(n_feedback), -1)
-
-    @classmethod
-    def of(cls, a: dict[str, Any], n_feedback: int) -> Pending:
-        """From checkpoint arrays; checkpoints from before the novelty was
-        kept (``pending`` only) or before patience start with none pending."""
-        if "pending_feedback" not in a:
-            return cls.none(n_feedback)
-        return cls(int(a["pending"]), np.array(a["pending_feedback"]), int(a["pending_episode"]))
-
-
-@dataclass(frozen=True)
-class Prepared:
-    """What the updates read of one replayed episode (T' complete steps):
-    the returns R, the normalised bases b̂ (and, for the critics, the
-    selected skill's own bases normalised among themselves), FB, the own
-    mask, the primary mask 𝓜's active rows and the primary gradient
-    factors |∇_{W_M}| ⊙ 𝓜."""
-
-    episode: Episode
-    r: np.ndarray
-    nb: np.ndarray
-    b_own: np.ndarray
-    fb: np.ndarray
-    own: np.ndarray
-    mask: np.ndarray
-    active: np.ndarray
-    motor: tuple[np.ndarray, np.ndarray]
-    gains: np.ndarray
-
-    @classmethod
-    def of(cls, e: Episode, c: LearnerConfig, gains: np.ndarray) -> Prepared:
-        t = complete_steps(len(e.r), c.return_mode, c.horizon, c.cut)
-        r = returns(e.r, c.return_mode, c.horizon, reward_spec(c.reward).with_min)[:t]
-        own = e.own()
-        mask = (e.B > c.mask_epsilon) & own  # 𝓜
-        nb = e.normalised_bases()
-        # the critics read the selected skill's bases normalised among
-        # themselves: on the ring's way into a skill its own bases carry only
-        # part of ΣB, and fitting b̂·W_O to the feedback there scaled its
-        # template up (a flat template's hue 0.58 → 0.62 on MORF)
-        b_own = e.B * own
-        b_own /= np.maximum(b_own.sum(axis=1, keepdims=True), 1e-9)
-        rows, cols = gradients.motor_gradient(e.raw[:t], e.M[:t], gains)
-        return cls(
-            e,
-            r,
-            nb[:t],
-            b_own[:t],
-            e.FB[:t],
-            own[:t],
-            mask[:t],
-            np.asarray(mask.any(axis=0)),
-            (rows * mask[:t], cols),
-            gains,
-        )
-
-    @cached_property
-    def premotor(self) -> tuple[np.ndarray, np.ndarray]:
-        """Factors of Σ_j |∂M_j/∂W_PM| ⊙ 𝓜 (supplementary learning; W_M is
-        the episode's explored one, so this too is computed once)."""
-        e, t = self.episode, len(self.r)
-        rows, cols = gradients.premotor_gradient(e.raw[:t], e.M[:t], e.B[:t], e.W_M, self.gains)
-        return rows, cols * self.mask

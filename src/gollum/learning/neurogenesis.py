@@ -41,7 +41,7 @@ condition (the learner warns once).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 
@@ -201,3 +201,26 @@ def _grow(
     if cfg.transfer == "helpful" and float(np.mean(episode.r)) <= 0:
         return Decision("grow", BLANK, test)
     return Decision("grow", active, test)
+
+
+@dataclass(frozen=True)
+class Pending:
+    """A request for growth not yet granted: how many requests for the same
+    novel feedback so far, that feedback (F,), and the episode of the last."""
+
+    count: int
+    feedback: np.ndarray
+    episode: int
+
+    @classmethod
+    def none(cls, n_feedback: int) -> Pending:
+        """No request pending."""
+        return cls(0, np.zeros(n_feedback), -1)
+
+    @classmethod
+    def of(cls, a: dict[str, Any], n_feedback: int) -> Pending:
+        """From checkpoint arrays; checkpoints from before the novelty was
+        kept (``pending`` only) or before patience start with none pending."""
+        if "pending_feedback" not in a:
+            return cls.none(n_feedback)
+        return cls(int(a["pending"]), np.array(a["pending_feedback"]), int(a["pending_episode"]))

@@ -1,4 +1,5 @@
-"""One episode's trace and the replay of the last N episodes."""
+"""One episode's trace, the replay of the last N episodes, and what the
+updates read of a replayed episode (:class:`Prepared`, computed once)."""
 
 from __future__ import annotations
 
@@ -8,8 +9,11 @@ from functools import cached_property
 
 import numpy as np
 
+from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution
+from gollum.network import gradients
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
+from gollum.rewards import complete_steps, returns, reward_spec
 
 
 @dataclass
@@ -114,3 +118,58 @@ class Replay:
 
     def __iter__(self):  # noqa: ANN204
         return iter(self.episodes)
+
+
+@dataclass(frozen=True)
+class Prepared:
+    """What the updates read of one replayed episode (T' complete steps):
+    the returns R, the normalised bases b̂ (and, for the critics, the
+    selected skill's own bases normalised among themselves), FB, the own
+    mask, the primary mask 𝓜's active rows and the primary gradient
+    factors |∇_{W_M}| ⊙ 𝓜."""
+
+    episode: Episode
+    r: np.ndarray
+    nb: np.ndarray
+    b_own: np.ndarray
+    fb: np.ndarray
+    own: np.ndarray
+    mask: np.ndarray
+    active: np.ndarray
+    motor: tuple[np.ndarray, np.ndarray]
+    gains: np.ndarray
+
+    @classmethod
+    def of(cls, e: Episode, c: LearnerConfig, gains: np.ndarray) -> Prepared:
+        t = complete_steps(len(e.r), c.return_mode, c.horizon, c.cut)
+        r = returns(e.r, c.return_mode, c.horizon, reward_spec(c.reward).with_min)[:t]
+        own = e.own()
+        mask = (e.B > c.mask_epsilon) & own  # 𝓜
+        nb = e.normalised_bases()
+        # the critics read the selected skill's bases normalised among
+        # themselves: on the ring's way into a skill its own bases carry only
+        # part of ΣB, and fitting b̂·W_O to the feedback there scaled its
+        # template up (a flat template's hue 0.58 → 0.62 on MORF)
+        b_own = e.B * own
+        b_own /= np.maximum(b_own.sum(axis=1, keepdims=True), 1e-9)
+        rows, cols = gradients.motor_gradient(e.raw[:t], e.M[:t], gains)
+        return cls(
+            e,
+            r,
+            nb[:t],
+            b_own[:t],
+            e.FB[:t],
+            own[:t],
+            mask[:t],
+            np.asarray(mask.any(axis=0)),
+            (rows * mask[:t], cols),
+            gains,
+        )
+
+    @cached_property
+    def premotor(self) -> tuple[np.ndarray, np.ndarray]:
+        """Factors of Σ_j |∂M_j/∂W_PM| ⊙ 𝓜 (supplementary learning; W_M is
+        the episode's explored one, so this too is computed once)."""
+        e, t = self.episode, len(self.r)
+        rows, cols = gradients.premotor_gradient(e.raw[:t], e.M[:t], e.B[:t], e.W_M, self.gains)
+        return rows, cols * self.mask
