@@ -26,9 +26,12 @@ def learner(strategy="none", seed=0, **kw):
     return GollumLearner(net, config, seed=seed)
 
 
-def play(l, sign, episodes=40):
-    """Episodes of the task 'drive joint 0 to sign × 1' (two signs conflict)."""
-    for _ in range(episodes):
+def play(l, sign, episodes=40, task=None, tasks=2):
+    """Episodes of the task 'drive joint 0 to sign × 1' (two signs conflict),
+    told to the learner as ``task`` (with the episodes left) when given."""
+    for k in range(episodes):
+        if task is not None:
+            l.set_task(task, tasks, episodes - k)
         l.begin_episode(FB)
         for _ in range(30):
             l.act(FB)
@@ -46,12 +49,11 @@ def task_reward(net, sign, steps=60):
 
 def two_tasks(strategy, **kw):
     l = learner(strategy, **kw)
-    l.set_task(0, 2)
-    play(l, +1.0)
+    play(l, +1.0, task=0)
     after_a = l.theta_M.copy()
-    l.set_task(1, 2)
+    play(l, -1.0, episodes=1, task=1)
     consolidated = l.theta_M.copy()
-    play(l, -1.0)
+    play(l, -1.0, episodes=39, task=1)
     return l, after_a, consolidated
 
 
@@ -99,23 +101,30 @@ def GollumNetworkOf(theta):  # noqa: N802 - a network with this W_M
     return net
 
 
-def test_packnet_keeps_its_share_freezes_it_and_evaluates_each_task_with_its_own_weights():
-    l, after_a, packed = two_tasks("packnet")
-    owned = (packed != 0) & (after_a != 0)
-    assert owned.sum() == int(np.ceil(after_a.size / 2))  # an equal share of the free weights
-    kept = np.argsort(-np.abs(after_a), axis=None)[: owned.sum()]
-    assert set(np.flatnonzero(owned)) == set(kept)  # the largest in magnitude
-    np.testing.assert_array_equal(packed[~owned], 0.0)  # the rest freed at 0
+def test_packnet_prunes_retrains_freezes_and_evaluates_each_task_with_its_own_weights():
+    l = learner("packnet", packnet_retrain=0.25)
+    play(l, +1.0, episodes=30, task=0)  # prunes with 0.25 × 40 = 10 episodes left
+    at_prune = l.theta_M.copy()
+    play(l, +1.0, episodes=1, task=0)
+    owned = l.theta_M != 0
+    assert owned.sum() == at_prune.size // 2  # an equal share of the free weights (2 tasks)
+    kept = np.argsort(-np.abs(at_prune), axis=None, kind="stable")[: owned.sum()]
+    assert set(np.flatnonzero(owned)) == set(kept)  # the largest in magnitude, the rest freed at 0
+    play(l, +1.0, episodes=9, task=0)  # retraining moves only the kept weights
+    after_a = l.theta_M.copy()
+    np.testing.assert_array_equal(after_a[~owned], 0.0)
+    assert np.abs(after_a[owned] - at_prune[owned]).sum() > 0
+    play(l, -1.0, task=1)
     np.testing.assert_array_equal(l.theta_M[owned], after_a[owned])  # frozen through task 1
     assert np.abs(l.theta_M[~owned]).sum() > 0  # task 1 learned on the free ones
-    np.testing.assert_array_equal(l.network_for(0).params.W_M, np.where(owned, after_a, 0.0))
+    np.testing.assert_array_equal(l.network_for(0).params.W_M, after_a)
     np.testing.assert_array_equal(l.network_for(1).params.W_M, l.theta_M)
     assert task_reward(l.network_for(0), +1) > task_reward(GollumNetworkOf(0 * after_a), +1) + 0.1
     # a return to a packed task runs its weights unexplored and learns nothing
-    l.set_task(0, 2)
+    l.set_task(0, 2, 5)
     before = l.theta_M.copy()
     l.begin_episode(FB)
-    np.testing.assert_array_equal(l.net.params.W_M, np.where(owned, after_a, 0.0))
+    np.testing.assert_array_equal(l.net.params.W_M, after_a)
     for _ in range(30):
         l.act(FB)
         l.reward(-1.0)

@@ -115,6 +115,8 @@ class LearnerConfig:
         rehearsal_memory: episodes the rehearsal's reservoir keeps.
         rehearsal_samples: of them, rehearsed by each update.
         rehearsal_cloning: β of the rehearsal's behaviour cloning (0: none).
+        packnet_retrain: share of a task's first segment PackNet retrains
+            its kept weights after pruning (the segment's last episodes).
     """
 
     steps_per_episode: int = 30
@@ -163,6 +165,7 @@ class LearnerConfig:
     rehearsal_memory: int = 64
     rehearsal_samples: int = 8
     rehearsal_cloning: float = 0.1
+    packnet_retrain: float = 0.2
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -221,6 +224,8 @@ class LearnerConfig:
             names = ", ".join(repr(e) for e in ENCODINGS[:-1]) + f" or {ENCODINGS[-1]!r}"
             raise ValueError(f"LearnerConfig.encoding must be {names}, got {self.encoding!r}")
         self._check_strategy()
+        if not 0 <= self.packnet_retrain < 1:
+            raise ValueError("LearnerConfig.packnet_retrain must be in [0, 1)")
         if self.rehearsal_cloning < 0:
             raise ValueError("LearnerConfig.rehearsal_cloning must be >= 0 (0: no cloning)")
         if self.template_anchor < 0:

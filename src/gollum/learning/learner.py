@@ -167,15 +167,14 @@ class GollumLearner:
     def _cross(self) -> np.ndarray:
         return ~self.net.structure.same_subnetwork()
 
-    def set_task(self, task: int, tasks: int) -> None:
-        """The coming episodes are on condition ``task`` of ``tasks`` (the
-        schedule's distinct conditions in order): what a task-aware
-        strategy is told (:mod:`gollum.learning.strategies`; GOLLUM itself
-        never reads it)."""
-        if task == self.strategy.task:
-            return
-        replay = [self._prepared(e).motor for e in self.replay]
-        self.theta_M = self.strategy.set_task(task, tasks, self.theta_M, replay)
+    def set_task(self, task: int, tasks: int, left: int = 1) -> None:
+        """The coming episode is on condition ``task`` of ``tasks`` (the
+        schedule's distinct conditions in order), ``left`` episodes before
+        its segment ends (this one included): what a task-aware strategy
+        is told (:mod:`gollum.learning.strategies`; GOLLUM itself never
+        reads it)."""
+        replay = lambda: [self._prepared(e).motor for e in self.replay]  # noqa: E731
+        self.theta_M = self.strategy.set_task(task, tasks, left, self.theta_M, replay)
         self.net.params.W_M[:] = self.theta_M
 
     def network_for(self, task: int) -> GollumNetwork:

@@ -275,7 +275,8 @@ def run_episode(run: Run) -> dict[str, Any]:
     if condition != getattr(run.env, "condition", Condition()):
         run.env.set_condition(condition)
     tasks = distinct_conditions(run.config.schedule)
-    run.learner.set_task(tasks.index(condition), len(tasks))
+    left = next(end for end in segment_ends(run.config.schedule) if end > e) - e
+    run.learner.set_task(tasks.index(condition), len(tasks), left)
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
     learner.begin_episode(run.obs)

@@ -17,6 +17,7 @@ evaluated with (task-aware evaluation).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -65,14 +66,21 @@ class Strategy:
         return cls(shape, seed)
 
     def set_task(
-        self, task: int, tasks: int, theta: np.ndarray, replay: list[Factors]
+        self,
+        task: int,
+        tasks: int,
+        left: int,
+        theta: np.ndarray,
+        replay: Callable[[], list[Factors]],
     ) -> np.ndarray:
         """The coming episode is on ``task`` (of ``tasks``, the schedule's
-        distinct conditions in order of first appearance); θ after what the
-        strategy does at a change of task (``replay``: the motor gradient
-        factors of the episodes replayed at the end of the finished one)."""
+        distinct conditions in order of first appearance), with ``left``
+        episodes left in its segment (this one included); θ after what the
+        strategy does then. At a change of task it consolidates the finished
+        one (``replay()``: the motor gradient factors of the episodes the
+        learner replayed at its end)."""
         if task != self.task and self.task >= 0:
-            theta = self.consolidate(theta, tasks, replay)
+            theta = self.consolidate(theta, tasks, replay())
         self.task = task
         return theta
 
