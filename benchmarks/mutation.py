@@ -12,11 +12,14 @@ is ``moved``: the code changed and the entry must follow it
 caught.
 
     python benchmarks/mutation.py [--only M1 M2 ...] [--json benchmarks/results/mutation.json]
+
+With ``--only``, the JSON keeps the other mutations' earlier results.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shutil
@@ -38,30 +41,35 @@ TESTS = (
     "tests/test_network_outputs.py",
     "tests/test_learning_loop.py",
     "tests/test_profiles.py",
+    "tests/test_strategies.py",
 )
 L = "src/gollum/learning/learner.py"
+R = "src/gollum/learning/replay.py"
 N = "src/gollum/learning/neurogenesis.py"
 C = "src/gollum/learning/critics.py"
 S = "src/gollum/network/structure.py"
 P = "src/gollum/network/control.py"
 H = "src/gollum/learning/health.py"
 CFG = "src/gollum/learning/config.py"
+EWC = "src/gollum/learning/strategies/ewc.py"
+PACK = "src/gollum/learning/strategies/packnet.py"
+REH = "src/gollum/learning/strategies/rehearsal.py"
 Edit = tuple[str, str, str]
 
 MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M1": (
         "primary mask 𝓜 without the per-step own mask",
-        [(L, "mask = (e.B > c.mask_epsilon) & own", "mask = (e.B > c.mask_epsilon)")],
+        [(R, "mask = (e.B > c.mask_epsilon) & own", "mask = (e.B > c.mask_epsilon)")],
     ),
     "M2": (
         "critics fitted on all bases (no own mask)",
-        [(L, "            b_own[:t],", "            nb[:t],")],
+        [(R, "            b_own[:t],", "            nb[:t],")],
     ),
     "M3": (
         "M1 and M2 together",
         [
-            (L, "mask = (e.B > c.mask_epsilon) & own", "mask = (e.B > c.mask_epsilon)"),
-            (L, "            b_own[:t],", "            nb[:t],"),
+            (R, "mask = (e.B > c.mask_epsilon) & own", "mask = (e.B > c.mask_epsilon)"),
+            (R, "            b_own[:t],", "            nb[:t],"),
         ],
     ),
     "M4": (
@@ -120,8 +128,8 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 L,
-                "mask_m = np.broadcast_to(active_rows[:, None], self.theta_M.shape)",
-                "mask_m = np.ones(self.theta_M.shape, dtype=bool)",
+                "mask_m = active_rows[:, None] & self.strategy.trainable()",
+                "mask_m = np.ones(self.theta_M.shape, dtype=bool) & self.strategy.trainable()",
             )
         ],
     ),
@@ -131,7 +139,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M14": (
         "supplementary per-step column mask removed",
-        [(L, "return rows, cols * self.mask", "return rows, cols")],
+        [(R, "return rows, cols * self.mask", "return rows, cols")],
     ),
     "M15": (
         "a reuse names a skill the I layer does not select (I' not routed to it)",
@@ -274,7 +282,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M37": (
         "critics read the own bases as a share of every basis (not among themselves)",
-        [(L, "        b_own /= np.maximum(b_own.sum(axis=1, keepdims=True), 1e-9)\n", "")],
+        [(R, "        b_own /= np.maximum(b_own.sum(axis=1, keepdims=True), 1e-9)\n", "")],
     ),
     "M32": (
         "links='tree' ignored (every ring linked with every other)",
@@ -289,6 +297,32 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M33": (
         "a tree's new ring hangs from the skill it copies, not the previously active one",
         [(L, "source, parent=active)", "source)")],
+    ),
+    "M38": (
+        "EWC's penalty never applied (fine-tuning under EWC's name)",
+        [(EWC, "return proximal(theta, self.lam * self.importance, self.anchor)", "return theta")],
+    ),
+    "M39": (
+        "PackNet's packed weights keep learning on a return to their task",
+        [
+            (
+                PACK,
+                "return np.zeros(self.shape, dtype=bool)\n        if self.task in self.pruned:",
+                "return np.ones(self.shape, dtype=bool)\n        if self.task in self.pruned:",
+            )
+        ],
+    ),
+    "M40": (
+        "PackNet evaluates every task with every weight (no task-aware mask)",
+        [(PACK, "        return np.where(visible, theta, 0.0)", "        return theta")],
+    ),
+    "M41": (
+        "rehearsal without behaviour cloning",
+        [(REH, "        if not rehearsed or not self.cloning:", "        if True:")],
+    ),
+    "M42": (
+        "rehearsal keeps the first episodes only (no reservoir replacement)",
+        [(REH, "        if j < self.memory:", "        if False:")],
     ),
 }
 
@@ -348,6 +382,12 @@ def main() -> None:
     caught = sum(r["result"] == "caught" for r in rows)
     print(f"caught {caught} of {len(rows)}")
     if args.json:
+        if args.only and args.json.exists():  # the other mutations' results are kept
+            fresh = {r["mutation"]: r for r in rows}
+            kept = json.loads(args.json.read_text())["mutations"]
+            rows = [fresh.pop(r["mutation"], r) for r in kept if r["mutation"] in MUTATIONS]
+            rows += list(fresh.values())
+            caught = sum(r["result"] == "caught" for r in rows)
         write_json(
             args.json,
             {"tests": list(TESTS), "caught": caught, "total": len(rows), "mutations": rows},
