@@ -61,7 +61,7 @@ class Search:
 SEARCHES = {
     "ewc": Search("ewc", tuple({"ewc_lambda": x} for x in (0.001, 0.01, 0.1, 1.0))),
     "rehearsal": Search(
-        "rehearsal", tuple({"rehearsal_cloning": x} for x in (0.1, 0.0, 0.01, 1.0))
+        "rehearsal", tuple({"rehearsal_cloning": x} for x in (0.001, 0.0, 0.0003, 0.003))
     ),
     "defaults": Search(
         "none",

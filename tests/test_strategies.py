@@ -133,13 +133,16 @@ def test_packnet_prunes_retrains_freezes_and_evaluates_each_task_with_its_own_we
 
 
 def test_rehearsal_keeps_a_uniform_memory_and_clones_what_it_remembers():
-    l, _, _ = two_tasks("rehearsal", rehearsal_memory=16, rehearsal_samples=8)
+    l, _, _ = two_tasks(
+        "rehearsal", rehearsal_memory=16, rehearsal_samples=8, rehearsal_cloning=1.0
+    )
     kept = l.strategy.state_arrays()["numbers"]
     assert len(kept) == 16 and len(set(kept.tolist())) == 16
     assert (kept < 40).any() and (kept >= 40).any()  # both tasks remembered
     old = l.strategy.rehearse(l.episode - 1, 8)
     assert 0 < len(old) <= 8
-    # the two tasks conflict: the best one network can do is between them
+    # the two tasks conflict: the best one network can do is between them,
+    # where strong cloning of both tasks' remembered behaviour holds it
     tuned, _, _ = two_tasks("none")
     both = {n: task_reward(x.net, +1) + task_reward(x.net, -1) for n, x in (("r", l), ("t", tuned))}
     assert both["r"] > both["t"] + 0.2

@@ -165,7 +165,7 @@ class LearnerConfig:
     ewc_lambda: float = 0.001
     rehearsal_memory: int = 64
     rehearsal_samples: int = 8
-    rehearsal_cloning: float = 0.1
+    rehearsal_cloning: float = 0.001
     packnet_retrain: float = 0.2
 
     def __post_init__(self) -> None:

@@ -61,7 +61,7 @@ from gollum.learning.neurogenesis import (
     preferred_subnetwork,
     same_novelty,
 )
-from gollum.learning.pgpe import PGPE, Sample
+from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
 from gollum.learning.replay import Episode, Prepared, Replay
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
@@ -341,11 +341,12 @@ class GollumLearner:
             hit = self._memo[id(e)] = Prepared.of(e, self.config, self.net.output.gains)
         return hit
 
-    def _advantages(self, prepared: list[Prepared]) -> list[np.ndarray]:
-        """A = (R − V) / rms(R − V), clipped, negatives scaled (the authors' code)."""
+    def _advantages(self, prepared: list[Prepared], scale: int) -> list[np.ndarray]:
+        """A = (R − V) / rms(R − V), clipped, negatives scaled (the authors'
+        code); the rms over the first ``scale`` episodes (the replay's)."""
         c = self.config
         gaps = [p.r - p.nb @ self.net.params.W_V for p in prepared]
-        rms = np.sqrt(np.mean(np.concatenate(gaps) ** 2)) + 1e-12
+        rms = np.sqrt(np.mean(np.concatenate(gaps[:scale]) ** 2)) + 1e-12
         out = []
         for g in gaps:
             a = np.clip(g / rms, -c.advantage_clip, c.advantage_clip)
@@ -403,14 +404,18 @@ class GollumLearner:
         samples = recent + older
         prepared = [self._prepared(e) for e in samples]
         self._memo = {id(e): x for e, x in zip(samples, prepared, strict=True)}
-        self._fit_critics(prepared, self._selected_rows(newest))
+        self._fit_critics(prepared[: len(recent)], self._selected_rows(newest))
         self.anchors.update(self.net.params, np.unique(newest.selected))
-        advantages = self._advantages(prepared)
+        advantages = self._advantages(prepared, len(recent))
         active_rows = self._prepared(newest).active
         noise = [e.eps_M for e in recent] + [e.W_M - self.theta_M for e in older]
+        rho = [1.0] * len(recent) + [
+            truncated_ratio(eps, e.eps_M, self.sigma_M)
+            for e, eps in zip(older, noise[len(recent) :], strict=True)
+        ]
         primary = [
-            Sample(x.motor[0], x.motor[1], a, eps)
-            for x, a, eps in zip(prepared, advantages, noise, strict=True)
+            Sample(x.motor[0], x.motor[1], w * a, eps)
+            for x, a, eps, w in zip(prepared, advantages, noise, rho, strict=True)
         ]
         mask_m = active_rows[:, None] & self.strategy.trainable()
         self.theta_M, self.sigma_M = self.primary.update(

@@ -68,3 +68,13 @@ class PGPE:
         theta = np.where(mask, theta + d_theta, theta)
         sigma = np.where(mask, np.clip(sigma + d_sigma, self.sigma_min, self.sigma_max), sigma)
         return theta, sigma
+
+
+def truncated_ratio(offset: np.ndarray, behaviour_offset: np.ndarray, sigma: np.ndarray) -> float:
+    """V-trace's truncated importance weight ρ = min(1, p(θ') / q(θ')) of a
+    sample θ' drawn by an older search distribution (Espeholt et al., ICML
+    2018; CLEAR uses it on replayed experience): p = N(θ, σ²) now, q = N(θ_old, σ²)
+    then (σ as now: an episode keeps its noise, not its σ); ``offset`` is
+    θ' − θ, ``behaviour_offset`` θ' − θ_old (the episode's ε)."""
+    log = -float(np.sum((offset**2 - behaviour_offset**2) / (2.0 * sigma**2)))
+    return float(np.exp(min(log, 0.0)))

@@ -9,10 +9,19 @@ from the behaviour that produced it. Here the memory holds ``memory``
 episodes and every update rehearses ``samples`` of them (not among the
 replay's recent ones) beside the learner's replay of the last N:
 
-- the critics are fitted on them too (CLEAR's value cloning) and PGPE
-  learns from them off-policy, an old episode's noise taken as its
+- PGPE learns from them off-policy, an old episode's noise taken as its
   explored W_M − θ now (where that sample lies from the current search
-  distribution's mean);
+  distribution's mean) and its advantage weighted by V-trace's truncated
+  importance weight min(1, p/q) (:func:`gollum.learning.pgpe.truncated_ratio`):
+  an episode explored around a θ far from today's weighs almost nothing
+  (without it, the far samples' large offsets dominated every update and
+  the rehearsal's average performance fell below zero on slopes);
+  their advantages are read from the critic and its scale fitted on the
+  replay's recent episodes alone: the critic reads the bases only, which
+  one ring shares across conditions, so it cannot tell the conditions'
+  rewards apart (CLEAR's critic sees the state), and fitting it on old
+  conditions' rewards too halved the rehearsal's average performance on
+  slopes (0.069 against 0.195, seed 100, half-length sequence);
 - behaviour cloning: with Gaussian exploration around the motor output,
   the policy's KL divergence from an old episode's behaviour is, to second
   order, Σ F_e (θ − W_e)² (F_e that episode's diagonal Fisher,
@@ -20,9 +29,10 @@ replay's recent ones) beside the learner's replay of the last N:
   each update ends with the proximal step of β Σ_e F_e (θ − W_e)² / n over
   the n rehearsed episodes (β = ``cloning``).
 
-The critic reads the bases only, which one ring shares across conditions,
-so it cannot tell the conditions' rewards apart: an old episode's advantage
-compares rewards of different conditions (CLEAR's critic sees the state).
+β is small (default 0.001; ``benchmarks/tune_continual.py`` tries 0, 0.0003,
+0.001 and 0.003): the pull acts at every update, and 0.01 already held θ
+near the memory's average (average performance 0.079 against 0.186 at
+0.001 on half-length slopes, seed 100).
 """
 
 from __future__ import annotations
