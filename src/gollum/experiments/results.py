@@ -406,6 +406,40 @@ def _continual(path: Path, out: list[str], images: Path) -> None:
         if stats:
             f = plots.league_figure(stats, images / f"continual_league_{metric}.png", metric)
             out.append(f"\n![IQM ± 95 % CI per method and sequence ({metric})](images/{f.name})")
+    out += _continual_world(d)
+
+
+CONTINUAL_WORLD = (
+    ("PackNet, CW20 (Wołczyk et al., NeurIPS 2021)", "0.80", "−0.003", "0.18"),
+    ("ClonEx-SAC, CW20 (Wołczyk et al., NeurIPS 2022)", "—", "—", "0.54"),
+)
+"""Continual World's records (success rates of Meta-World tasks, SAC-based), for scale."""
+
+
+def _continual_world(d: dict[str, Any]) -> list[str]:
+    """GOLLUM's average performance, forgetting and forward transfer per
+    sequence in Continual World's form, beside that benchmark's records."""
+    out = [
+        "\n### In Continual World's form\n",
+        "Continual World reports average success (0–1), forgetting as an absolute drop "
+        "of success and forward transfer as the normalised AUC gain; here average "
+        "performance is in each sequence's reward, forgetting relative to the best, "
+        "forward transfer the same AUC ratio against a run from scratch (docs/experiments.md). "
+        "The forms match, the scales do not: the records are for scale only.\n",
+        "| | average performance | forgetting | forward transfer |",
+        "|---|---|---|---|",
+    ]
+    for experiment, block in d.items():
+        row = block.get("full") if isinstance(block, dict) else None
+        if row:
+            cells = [
+                f"{row['average_performance']:.3f}",
+                f"{row['forgetting']:.3f}",
+                f"{row['forward_transfer']:.2f}",
+            ]
+            out.append(f"| GOLLUM, {experiment} | " + " | ".join(cells) + " |")
+    out += [f"| {name} | {a} | {f} | {t} |" for name, a, f, t in CONTINUAL_WORLD]
+    return out
 
 
 def benchmark_sections(benchmarks: Path, images: Path) -> list[str]:
