@@ -13,8 +13,9 @@ Variants, ``--seeds`` seeds each:
 - ``paper``: the paper's mechanism as written, the ``paper`` profile
   (:mod:`gollum.learning.profiles`: that growth rule, κ as a tree, the
   horizon return, the paper's basis shaping, no template anchors);
-- ``sided-encoding``: GOLLUM with W_M in the gait encoding per side
-  (beyond the paper, :mod:`gollum.learning.encoding`);
+- ``sided-encoding``, ``gait-encoding``: GOLLUM with W_M in the gait
+  encoding per side, or in the gait encoding (beyond the paper,
+  :mod:`gollum.learning.encoding`);
 - ``ewc``, ``packnet``, ``rehearsal``: the continual-learning field's
   methods on GOLLUM's one network and learner with neurogenesis off
   (:mod:`gollum.learning.strategies`: EWC, Kirkpatrick et al. 2017, λ from
@@ -72,6 +73,7 @@ ABLATION_OF = {
     "naive-init": "naive-init",
     "paper-growth": "paper-growth",
     "sided-encoding": "sided-encoding",
+    "gait-encoding": "gait-encoding",
     "ewc": "ewc",
     "packnet": "packnet",
     "rehearsal": "rehearsal",
