@@ -187,3 +187,14 @@ def test_each_strategy_resumes_bit_for_bit_across_a_change_of_task(tmp_path, str
             assert strip[0] == strip[1]
         else:
             assert a.read_text() == b.read_text()
+
+
+def test_the_truncated_importance_weight_is_one_near_and_vanishes_far():
+    from gollum.learning.pgpe import truncated_ratio
+
+    sigma = np.full((2, 2), 0.1)
+    eps = np.full((2, 2), 0.1)  # θ' − θ_old
+    assert truncated_ratio(eps * 0.5, eps, sigma) == 1.0  # closer to θ now: capped at 1
+    far = truncated_ratio(eps + 0.3, eps, sigma)
+    assert 0 < far < 1e-6
+    np.testing.assert_allclose(truncated_ratio(eps * 2, eps, sigma), np.exp(-4 * 3 * 0.01 / 0.02))
