@@ -157,6 +157,22 @@ def test_learn_on_a_directory_holding_another_run_refuses_naming_what_differs(tm
     assert (run / "records.csv").read_text() == before, "nothing of the old run changed"
 
 
+@pytest.mark.parametrize("stage", ["started", "finished"])
+def test_a_sweep_given_other_settings_refuses_the_run_it_would_reuse(tmp_path, stage):
+    """finish() on a directory holding a run of other settings (a sweep after
+    a default changed) refuses instead of reusing or resuming it."""
+    from gollum.learning.loop import finish
+
+    old = RunConfig(Schedule.constant(Condition(), 4), seed=3)
+    run = start(old, tmp_path / "run")
+    advance(run, until=2 if stage == "started" else None, progress=False)
+    run.close()
+    finish(old, tmp_path / "run", progress=False)  # the same settings: goes on (or nothing)
+    new = replace(old, learner=LearnerConfig(primary_lr=0.25))
+    with pytest.raises(RunError, match="learner.primary_lr"):
+        finish(new, tmp_path / "run", progress=False)
+
+
 def test_an_edited_config_is_refused_on_resume_naming_the_fields(tmp_path):
     run = start(RunConfig(Schedule.constant(Condition(), 6), seed=3), tmp_path / "run")
     advance(run, until=3, progress=False)

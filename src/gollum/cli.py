@@ -136,26 +136,9 @@ def _learn(args: argparse.Namespace) -> int:
         else Path(args.runs)
         / run_dir_name("learn", condition.label.replace(" ", "_"), args.seed, stamp())
     )
-    _refuse_another_run(directory, config)
     run_one(config, directory, logs=_logs(args))
     print(f"run: {directory}\nreport: {directory / 'report.html'}")
     return 0
-
-
-def _refuse_another_run(directory: Path, config: Any) -> None:  # noqa: ANN401 - a RunConfig
-    """``learn --out DIR`` on a directory holding a run of other settings
-    would go on with that run and silently ignore the new options: refuse."""
-    from gollum.learning.loop import RunConfig, differences
-    from gollum.runs import CONFIG, read_config
-
-    if not (directory / CONFIG).is_file():
-        return
-    changed = differences(RunConfig.from_json(read_config(directory)), config)
-    if changed:
-        raise ValueError(
-            f"{directory} holds a run with other settings ({', '.join(changed)}): resume it "
-            f"with `gollum resume {directory}`, or give another --out for the new run"
-        )
 
 
 def _experiment(args: argparse.Namespace) -> int:

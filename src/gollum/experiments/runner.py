@@ -20,7 +20,7 @@ from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
 from gollum.experiments.report import write_report
 from gollum.experiments.summary import spread, summarise
-from gollum.learning.loop import RunConfig, finish
+from gollum.learning.loop import RunConfig, finish, refuse_other_settings
 from gollum.logs import NO_LOGS, Logs
 from gollum.runs import NETWORK, Records, read_config
 from gollum.viz.plots import learning_curves
@@ -44,6 +44,7 @@ def run_one(
     — and write its summary, figures and report (and its records as
     TensorBoard scalars or a Weights & Biases run: :class:`gollum.logs.Logs`)."""
     if (directory / NETWORK).exists():
+        refuse_other_settings(config, directory)
         return directory
     log = logs.open(directory)
     try:

@@ -547,14 +547,36 @@ def finish(
 ) -> None:
     """Bring the run in ``directory`` to its end: nothing if it is finished
     (``network.npz``), :func:`resume` if it has a checkpoint, else
-    :func:`learn` ``config`` from scratch (a sweep given again after a stop)."""
+    :func:`learn` ``config`` from scratch (a sweep given again after a stop);
+    a directory holding a run of other settings is refused
+    (:func:`refuse_other_settings`)."""
     directory = Path(directory)
+    refuse_other_settings(config, directory)
     if (directory / NETWORK).exists():
         return
     if (directory / CHECKPOINT).exists():
         resume(directory, progress, on_record)
     else:
         learn(config, directory, progress, on_record)
+
+
+def refuse_other_settings(config: RunConfig, directory: Path) -> None:
+    """A :class:`RunError` if ``directory`` holds a run of other settings:
+    going on with it (or reusing its results) would silently ignore
+    ``config`` — a sweep after a default changed, ``learn --out`` with new
+    options."""
+    if not (directory / CONFIG).is_file():
+        return
+    try:
+        held = RunConfig.from_json(read_config(directory))
+    except ValueError as e:
+        raise RunError(f"{directory / CONFIG}: {e}") from None
+    changed = differences(held, config)
+    if changed:
+        raise RunError(
+            f"{directory} holds a run with other settings ({', '.join(changed)}): resume it "
+            f"with `gollum resume {directory}`, or give another directory for the new run"
+        )
 
 
 def resume(
