@@ -290,7 +290,9 @@ def table(result: dict[str, Any]) -> str:
         for variant, row in result.get(experiment, {}).items():
             if variant in ("supplementary", "statistics"):
                 continue
-            cells = "".join(f"{row[k]:13.3f}" if row[k] is not None else f"{'-':>13}" for k in keys)
+            cells = "".join(
+                f"{row[k]:13.3f}" if row.get(k) is not None else f"{'-':>13}" for k in keys
+            )
             lines.append(f"{experiment:<19}{variant:<17}{cells}")
     return "\n".join(lines)
 
