@@ -15,7 +15,8 @@ Variants, ``--seeds`` seeds each:
   horizon return, the paper's basis shaping, no template anchors);
 - ``sided-encoding``, ``gait-encoding``: GOLLUM with W_M in the gait
   encoding per side, or in the gait encoding (beyond the paper,
-  :mod:`gollum.learning.encoding`);
+  :mod:`gollum.learning.encoding`); ``gait-learned-tau``: the gait encoding
+  with learned τ (σ_τ 0.06), the best trial of the defaults search;
 - ``ewc``, ``packnet``, ``rehearsal``: the continual-learning field's
   methods on GOLLUM's one network and learner with neurogenesis off
   (:mod:`gollum.learning.strategies`: EWC, Kirkpatrick et al. 2017, λ from
@@ -74,6 +75,7 @@ ABLATION_OF = {
     "paper-growth": "paper-growth",
     "sided-encoding": "sided-encoding",
     "gait-encoding": "gait-encoding",
+    "gait-learned-tau": "gait-learned-tau",
     "ewc": "ewc",
     "packnet": "packnet",
     "rehearsal": "rehearsal",

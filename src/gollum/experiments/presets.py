@@ -22,7 +22,9 @@ learn its own walking frequency (τ explored with σ_τ = 0.06, within
 0.08–0.5; the default keeps the paper's fixed τ); ``sided-encoding``
 (beyond the paper) learns W_M in the gait encoding per side
 (:mod:`gollum.learning.encoding`; the default keeps one column per joint);
-``gait-encoding`` the gait encoding itself (both sides alike).
+``gait-encoding`` the gait encoding itself (both sides alike), and
+``gait-learned-tau`` with learned τ too (the defaults search's best,
+``benchmarks/tune_continual.py``).
 ``ewc``, ``packnet`` and ``rehearsal`` are the continual-learning field's
 methods on one network in place of neurogenesis
 (:mod:`gollum.learning.strategies`); ``no-neurogenesis`` is fine-tuning.
@@ -53,6 +55,7 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "learned-tau": {"tau_sigma": 0.06},
     "sided-encoding": {"encoding": "sided"},
     "gait-encoding": {"encoding": "gait"},
+    "gait-learned-tau": {"encoding": "gait", "tau_sigma": 0.06},
     "ewc": {"neurogenesis": False, "strategy": "ewc"},
     "packnet": {"neurogenesis": False, "strategy": "packnet"},
     "rehearsal": {"neurogenesis": False, "strategy": "rehearsal"},
