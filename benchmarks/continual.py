@@ -253,12 +253,18 @@ def summary(
     return out
 
 
+REFERENCES = ("full", "gait-learned-tau")
+"""The variants every other one is compared with: the default, and the
+defaults search's best (``benchmarks/tune_continual.py``)."""
+
+
 def league(result: dict[str, Any]) -> dict[str, Any]:
     """``result`` with, per experiment, ``statistics``: for every variant of
     at least 2 seeds the IQM of its average performance (the experiment's
     reward, and speed: the mean final frozen cm/s over the conditions) with
-    a stratified-bootstrap 95 % CI, and ``full`` against it: the difference
-    with its CI, P(full > variant), Welch's p and the verdict
+    a stratified-bootstrap 95 % CI, and each of :data:`REFERENCES` against
+    it (``<reference>_minus_this``): the difference with its CI,
+    P(reference > variant), Welch's p and the verdict
     (:mod:`gollum.experiments.statistics`)."""
     from gollum.experiments import statistics
 
@@ -275,10 +281,11 @@ def league(result: dict[str, Any]) -> dict[str, Any]:
         stats_block: dict[str, Any] = {}
         for variant, by in rows.items():
             stats_block[variant] = {k: statistics.iqm(x) for k, x in by.items()}
-            if variant != "full" and "full" in rows:
-                stats_block[variant]["full_minus_this"] = {
-                    k: statistics.difference(rows["full"][k], x) for k, x in by.items()
-                }
+            for ref in REFERENCES:
+                if variant != ref and ref in rows:
+                    stats_block[variant][f"{ref}_minus_this"] = {
+                        k: statistics.difference(rows[ref][k], x) for k, x in by.items()
+                    }
         if stats_block:
             block["statistics"] = stats_block
     return result

@@ -184,28 +184,41 @@ def ablation_figures(runs: dict, images: Path) -> list[Path]:
 
 
 def _league(stats: dict[str, Any]) -> list[str]:
-    """The statistics block of one sequence as a table: IQM of the average
-    performance with its 95 % CI, and full − variant with its CI and the
-    verdict, in the sequence's reward and in speed."""
-    out = [
-        "\nIQM over seeds with stratified-bootstrap 95 % CIs (rliable); full − variant: the "
-        "difference of IQMs, its CI and the verdict (ahead only where the CI excludes 0).\n",
-        "| variant | IQM reward | full − variant (reward) | IQM speed (cm/s) | "
-        "full − variant (speed) |",
-        "|---|---|---|---|---|",
-    ]
+    """The statistics block of one sequence as tables, one per reference
+    (``full``, and any other ``<reference>_minus_this``): IQM of the average
+    performance with its 95 % CI, and reference − variant with its CI and
+    the verdict, in the sequence's reward and in speed."""
+    refs = sorted(
+        {
+            k.removesuffix("_minus_this")
+            for row in stats.values()
+            for k in row
+            if k.endswith("_minus_this")
+        },
+        key=lambda r: (r != "full", r),
+    )
 
     def ci(x: dict[str, float], key: str, f: str) -> str:
         return f"{x[key]:{f}} [{x['lo']:{f}}, {x['hi']:{f}}]"
 
-    for variant, row in stats.items():
-        gap = row.get("full_minus_this", {})
-        cells = [variant]
-        for metric, f in (("reward", ".3f"), ("speed", ".1f")):
-            cells.append(ci(row[metric], "iqm", f))
-            d = gap.get(metric)
-            cells.append(f"{ci(d, 'difference', '+' + f)} {d['verdict']}" if d else "")
-        out.append("| " + " | ".join([cells[0], cells[1], cells[2], cells[3], cells[4]]) + " |")
+    out: list[str] = []
+    for ref in refs:
+        out += [
+            f"\nIQM over seeds with stratified-bootstrap 95 % CIs (rliable); {ref} − variant: "
+            "the difference of IQMs, its CI and the verdict (ahead only where the CI "
+            "excludes 0).\n",
+            f"| variant | IQM reward | {ref} − variant (reward) | IQM speed (cm/s) | "
+            f"{ref} − variant (speed) |",
+            "|---|---|---|---|---|",
+        ]
+        for variant, row in stats.items():
+            gap = row.get(f"{ref}_minus_this", {})
+            cells = [variant]
+            for metric, f in (("reward", ".3f"), ("speed", ".1f")):
+                cells.append(ci(row[metric], "iqm", f))
+                d = gap.get(metric)
+                cells.append(f"{ci(d, 'difference', '+' + f)} {d['verdict']}" if d else "")
+            out.append("| " + " | ".join(cells) + " |")
     return out
 
 
