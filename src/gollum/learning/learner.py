@@ -33,6 +33,14 @@ episode keeps its W_M, σ_M, W_PM columns, critics, templates and τ exactly
 (older replayed episodes of it do not move it).
 
 Ring health (:mod:`gollum.learning.health`) is recorded per episode.
+
+With ``LearnerConfig.strategy`` one of the continual-learning field's
+methods (:mod:`gollum.learning.strategies`, neurogenesis off) shapes the
+exploration, the weights run and updated, θ after each update, the older
+episodes rehearsed beside the replay (off-policy, each weighted by its
+truncated importance ratio; the critics and the advantage scale come from
+the replay's episodes alone) and the weights each condition is evaluated
+with; the loop tells it each episode's condition (:meth:`set_task`).
 """
 
 from __future__ import annotations
@@ -397,7 +405,8 @@ class GollumLearner:
         fit(p.W_Od, dev_o, c.bound_lr)
 
     def _learn(self, newest: Episode) -> None:
-        """Critics, then primary and supplementary PGPE on the replay."""
+        """Critics, then primary and supplementary PGPE on the replay (and
+        on the strategy's rehearsed episodes)."""
         c = self.config
         recent = list(self.replay)
         older = self.strategy.rehearse(self.episode, len(recent))
