@@ -98,4 +98,5 @@ def feedback_names(structure: dict[str, Any], n: int) -> tuple[str, ...] | None:
             if not (isinstance(i, int) and 0 <= i < n) or names[i] is not None:
                 return None
             names[i] = name if isinstance(where, int) else f"{name}/{k}"
-    return tuple(names) if all(x is not None for x in names) else None  # type: ignore[return-value]
+    named = [x for x in names if x is not None]
+    return tuple(named) if len(named) == n else None
