@@ -349,9 +349,10 @@ class GollumLearner:
             hit = self._memo[id(e)] = Prepared.of(e, self.config, self.net.output.gains)
         return hit
 
-    def _advantages(self, prepared: list[Prepared], scale: int) -> list[np.ndarray]:
+    def _advantages(self, prepared: list[Prepared], scale: int | None = None) -> list[np.ndarray]:
         """A = (R − V) / rms(R − V), clipped, negatives scaled (the authors'
-        code); the rms over the first ``scale`` episodes (the replay's)."""
+        code); the rms over the first ``scale`` episodes (the replay's; all
+        by default)."""
         c = self.config
         gaps = [p.r - p.nb @ self.net.params.W_V for p in prepared]
         rms = np.sqrt(np.mean(np.concatenate(gaps[:scale]) ** 2)) + 1e-12
