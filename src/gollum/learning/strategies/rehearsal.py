@@ -29,10 +29,12 @@ replay's recent ones) beside the learner's replay of the last N:
   each update ends with the proximal step of β Σ_e F_e (θ − W_e)² / n over
   the n rehearsed episodes (β = ``cloning``).
 
-β is small (default 0.001; ``benchmarks/tune_continual.py`` tries 0, 0.0003,
-0.001 and 0.003): the pull acts at every update, and 0.01 already held θ
-near the memory's average (average performance 0.079 against 0.186 at
-0.001 on half-length slopes, seed 100).
+β is small (default 0.001): the pull acts at every update, and 0.01
+already held θ near the memory's average (average performance 0.079
+against 0.186 at 0.001 on half-length slopes, seed 100).
+``benchmarks/tune_continual.py`` scores 0, 0.0003, 0.001 and 0.003 at
+0.375, 0.341, 0.598 and 0.630 (``benchmarks/results/tune_continual.json``);
+the league ran at 0.001, before that search ended.
 """
 
 from __future__ import annotations
