@@ -182,8 +182,10 @@ class GollumLearner:
         is told (:mod:`gollum.learning.strategies`; GOLLUM itself never
         reads it)."""
         replay = lambda: [self._prepared(e).motor for e in self.replay]  # noqa: E731
-        self.theta_M = self.strategy.set_task(task, tasks, left, self.theta_M, replay)
-        self.net.params.W_M[:] = self.theta_M
+        theta = self.strategy.set_task(task, tasks, left, self.theta_M, replay)
+        if theta is not self.theta_M:  # consolidated or pruned: the network runs the new θ
+            self.theta_M = theta
+            self.net.params.W_M[:] = theta
 
     def network_for(self, task: int) -> GollumNetwork:
         """The network condition ``task`` is evaluated with: the learner's,

@@ -18,9 +18,11 @@ from gollum.runs import Records  # noqa: E402
 
 
 def save_figure(fig, path: Path, **savefig: Any) -> Path:  # noqa: ANN001, ANN401
-    """Lay out, save as PNG atomically (creating folders, never through a
-    link) and close ``fig``."""
-    fig.tight_layout()
+    """Lay out (tightly, unless the figure has its own layout engine), save
+    as PNG atomically (creating folders, never through a link) and close
+    ``fig``."""
+    if fig.get_layout_engine() is None:
+        fig.tight_layout()
     try:
         return write_figure(fig, path, **savefig)
     finally:
@@ -308,10 +310,7 @@ def evaluation_grid(
         fig.suptitle(title, fontsize=10)
     fig.colorbar(im, ax=axes, shrink=0.6, label="progress (cm/s)")
     fig.set_layout_engine("constrained")
-    try:
-        return write_figure(fig, path)
-    finally:
-        plt.close(fig)
+    return save_figure(fig, path)
 
 
 def league_figure(
