@@ -13,6 +13,14 @@
   that were not refused.
 - ``concurrent_writers_refused``: a second ``gollum learn`` into a directory
   being written exits 2 naming the first one's PID.
+- ``attacks``: what others send (:mod:`gollum.attacks`), each class with the
+  cases tried and the ones that got through (goal 0): crafted controllers
+  that ran code, writes outside the run directory through links, imports
+  from ids in files, results lost to a second budget, silently misread
+  configs and checkpoints, non-finite numbers in written JSON, ROS messages
+  that killed the node or passed the joint limits (when ROS 1 is installed),
+  and fuzzing of demonstrations, results files and settings
+  (``--fuzz`` cases each; the settings get four times as many).
 """
 
 from __future__ import annotations
@@ -99,6 +107,28 @@ def second_writer_refused(tmp: Path) -> bool:
     return second.returncode == 2 and f"process {pid}" in second.stderr
 
 
+def attacks(cases: int, tmp: Path) -> dict:
+    """Every attack class of :mod:`gollum.attacks` (ROS only where installed)."""
+    import shutil
+
+    from gollum.attacks import ATTACKS, misread_runs
+
+    run = tmp / "finished"  # made by fuzz()
+    out = {}
+    tallies = {"silently misread configs and checkpoints": lambda: misread_runs(run, tmp / "m")}
+    for name, attack in ATTACKS.items():
+        if name.startswith("ROS") and not shutil.which("roscore"):
+            print(f"  {name}: not run (no roscore: make ros)", flush=True)
+            continue
+        n = 4 * cases if name == "fuzz: settings" else cases
+        tallies[name] = lambda a=attack, n=n, w=tmp / name.replace(" ", "_"): a(w, n)
+    for name, run_attack in tallies.items():
+        t = run_attack()
+        out[name] = {"tried": t.tried, "through": t.through, "examples": t.examples}
+        print(f"  {name}: {t.through} of {t.tried} got through", flush=True)
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path, help="write results here")
@@ -112,6 +142,8 @@ def main() -> None:
         f = fuzz(args.fuzz, tmp)
         nan = silent_nan()
         refused = second_writer_refused(tmp)
+        received = attacks(args.fuzz, tmp)
+    fuzzed = {k: v for k, v in received.items() if k.startswith("fuzz")}
     result = {
         "kills": {"tried": k["tried"], "survived": k["survived"], "mid_run": k["mid_run"]},
         "corrupted_checkpoints": k["corrupted"],
@@ -124,6 +156,10 @@ def main() -> None:
         "silent_nan_probes": nan,
         "nan_probes": len(NAN_PROBES),
         "concurrent_writers_refused": refused,
+        "attacks": received,
+        "attacks_through": sum(v["through"] for v in received.values()),
+        "received_fuzz_cases": sum(v["tried"] for v in fuzzed.values()),
+        "received_fuzz_tracebacks": sum(v["through"] for v in fuzzed.values()),
         "machine": machine(),
     }
     print(
@@ -135,6 +171,12 @@ def main() -> None:
         f"{f['changed_files']} files changed, {f['loaded']} loaded"
     )
     print(f"silent NaN: {len(nan)} of {len(NAN_PROBES)}; second writer refused: {refused}")
+    print(
+        f"received files and messages: {result['attacks_through']} of "
+        f"{sum(v['tried'] for v in received.values())} cases got through "
+        f"({result['received_fuzz_cases']} fuzz cases, "
+        f"{result['received_fuzz_tracebacks']} tracebacks)"
+    )
     if args.json:
         write_json(args.json, result)
 

@@ -1,6 +1,5 @@
 """DNN + PPO and DNN + DroQ: wrappers, DroQ's departures from SAC, tiny runs."""
 
-import json
 import tempfile
 
 import numpy as np
@@ -154,37 +153,14 @@ def test_the_deep_baselines_size_themselves_from_any_robot():
     assert len(droq(4, 0, steps=5, env_id="gollum/HalfCheetah-v0", utd=1, batch_size=8)[1]) == 4
 
 
-PAYLOAD = """
-import os
-class Payload:
-    def __reduce__(self):
-        return (os.system, ("touch {marker}",))
-"""
-
-
-def _crafted_folder(folder, marker):
-    """A controller folder of the old pickled layout whose pickles run a payload."""
-    import pickle
-    import zipfile
-
-    namespace = {}
-    exec(PAYLOAD.format(marker=marker), namespace)  # noqa: S102 - the test's own payload
-    payload = pickle.dumps(namespace["Payload"]())
-    folder.mkdir()
-    (folder / "vecnormalize.pkl").write_bytes(payload)
-    with zipfile.ZipFile(folder / "ppo.zip", "w") as z:
-        z.writestr("data", json.dumps({"policy_class": {":serialized:": payload.hex()}}))
-        z.writestr("policy.pth", payload)
-    return folder
-
-
 def test_a_received_pickled_controller_is_refused_and_never_run(tmp_path, capsys):
+    from gollum.attacks import crafted_controller
     from gollum.baselines.saved import PickledControllerError
     from gollum.cli import main
     from gollum.experiments.methods import rollout
 
     marker = tmp_path / "pwned"
-    folder = _crafted_folder(tmp_path / "ppo", marker)
+    folder = crafted_controller(tmp_path / "ppo", marker)
     with pytest.raises(PickledControllerError, match="convert-controller"):
         rollout("ppo", folder)
     assert main(["interpret", str(folder)]) == 2

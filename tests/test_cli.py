@@ -211,7 +211,7 @@ def test_tune_compare_and_interpret_at_a_tiny_budget(tmp_path):
     assert main(["interpret", str(tmp_path)]) == 2
 
 
-def test_interpret_compare_trains_and_rolls_out_on_the_robot_given(tmp_path):
+def test_interpret_compare_trains_and_rolls_out_on_the_robot_given(tmp_path, capsys):
     """--env reaches the XAI comparison: missing controllers are trained on
     that robot, and metrics of another robot are not kept as this one's."""
     from gollum.network import load
@@ -223,6 +223,11 @@ def test_interpret_compare_trains_and_rolls_out_on_the_robot_given(tmp_path):
     assert main([*argv, *amputated, "--methods", "gollum,cpg-rbf"]) == 0
     assert load(saved / "gollum_seed0" / "network.npz").output.n_joints == 12
     assert json.loads((xai / "xai_compare.json").read_text())["env_id"] == amputated[1]
+    assert main([*argv, "--methods", "cpg-rbf"]) == 2, "MORF's metrics over the amputated's"
+    assert "holds the XAI metrics of 1 seed(s) of 3 episodes on gollum/MORF-amputated-v0" in (
+        capsys.readouterr().err
+    )
+    argv[-1] = str(tmp_path / "xai_morf")
     assert main([*argv, "--methods", "cpg-rbf"]) == 2, "the amputated GOLLUM kept for MORF"
 
 

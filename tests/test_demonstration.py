@@ -161,6 +161,18 @@ def test_resampling_keeps_the_motion_and_holds_the_context():
     assert at.context[10, 0] == 0.0 and at.context[12, 0] == 1.0
 
 
+def test_times_in_milliseconds_are_refused_before_anything_is_allocated(tmp_path, capsys):
+    t = np.arange(0.0, 49_000.0, 10.0)  # a 49 s recording stamped in ms
+    demo = Demonstration(t, np.sin(t / 1000)[:, None], ("LF_TC",), env_id="gollum/MORF-v0")
+    with pytest.raises(ValueError, match=r"48990 s at 20 Hz .*\(were they in milliseconds\?\)"):
+        demo.at_rate(20)
+    save(demo, tmp_path / "ms.csv")
+    assert main(["imitate", str(tmp_path / "ms.csv"), "--out", str(tmp_path / "run")]) == 2
+    assert "were they in milliseconds?" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="positive and finite"):
+        demo.at_rate(float("nan"))
+
+
 def test_the_recorder_samples_the_robot_moved_by_a_script():
     env = gym.make("gollum/MORF-v0").unwrapped
     motion = Motion("gollum/MORF-v0", 1.0, ((WALK, 2), (MORF_WAVE, 1)))

@@ -129,6 +129,34 @@ def test_a_non_finite_reward_is_refused_before_anything_changes():
     learner.reward(0.0)  # the episode goes on
 
 
+def test_an_episode_of_implausible_readings_trains_nothing():
+    """``end_episode(learn=False)`` (the loop's answer to readings no robot
+    could make): recorded as skipped, θ and the replay as before it, and
+    learning goes on after it."""
+    from gollum.envs.morf.ros import implausible
+
+    net = GollumNetwork(1, OutputSpec.uniform(2))
+    learner = GollumLearner(net, LearnerConfig(), seed=0)
+    events, thetas, rng = [], [], np.random.default_rng(1)
+    for e in range(4):
+        learner.begin_episode(np.zeros(1))
+        for _ in range(30):
+            learner.act(np.zeros(1))
+            learner.reward(rng.normal() if e != 1 else 100.0)
+        events.append(learner.end_episode(learn=e != 1)["growth/event"])
+        thetas.append(net.params.W_M.copy())
+    assert events[1] == "skipped" and "skipped" not in events[:1] + events[2:]
+    np.testing.assert_array_equal(thetas[1], thetas[0])
+    assert len(learner.replay) == 3 and not np.allclose(thetas[3], thetas[1])
+    q, dq = np.zeros(18), np.zeros(18)
+    fine = (0.2, (1.0, 0.0, 0.0, 0.0), np.zeros(21), np.zeros(21), 0.05, (q, dq, dq))
+    assert implausible(*fine) == ""
+    assert "odometry velocity 5" in implausible(5.0, *fine[1:])
+    assert "unit quaternion" in implausible(0.2, (np.nan, 0, 0, 0), *fine[2:])
+    assert "pitch jump" in implausible(0.2, fine[1], np.r_[1.0, np.zeros(20)], *fine[3:])
+    assert "non-finite" in implausible(*fine[:5], (q, dq, np.full(18, np.inf)))
+
+
 @pytest.mark.parametrize("name", sorted(NAN_PROBES))
 def test_nothing_non_finite_passes_silently(name):
     with pytest.raises((ValueError, FloatingPointError), match="finite|NaN|shape"):
@@ -256,3 +284,52 @@ def test_a_killed_write_leaves_no_temporary_behind(finished_run, tmp_path):
     (d / "network.npz").unlink()
     reopen(d).close()
     assert not list(d.glob(".*.tmp"))
+
+
+def test_records_of_another_column_set_are_refused_before_anything_is_written(
+    finished_run, tmp_path, capsys
+):
+    """A run of an older gollum (records without a column this one writes)
+    is not resumed into a file of two widths: refused, checkpoint untouched."""
+    d = tmp_path / "older"
+    shutil.copytree(finished_run, d)
+    (d / "network.npz").unlink()
+    lines = (d / "records.csv").read_text().splitlines(keepends=True)
+    (d / "records.csv").write_text("".join(",".join(x.split(",")[:-1]) + "\n" for x in lines[:5]))
+    a = dict(np.load(d / "checkpoint.npz"))
+    a["learner/episode"] = np.array(4)
+    np.savez(d / "checkpoint.npz", **a)
+    before = {p.name: p.read_bytes() for p in (d / "records.csv", d / "checkpoint.npz")}
+    assert main(["resume", str(d)]) == 2
+    err = capsys.readouterr().err
+    assert "records.csv: its columns are not the ones this gollum records (missing: " in err
+    assert {p.name: p.read_bytes() for p in (d / "records.csv", d / "checkpoint.npz")} == before
+
+
+def test_a_run_killed_before_its_report_gets_it(finished_run, tmp_path):
+    from gollum.experiments.runner import run_one
+
+    d = tmp_path / "run"
+    shutil.copytree(finished_run, d)
+    for name in ("report.html", "summary.json"):
+        (d / name).unlink(missing_ok=True)
+    run_one(SHORT, d, progress=False)
+    assert (d / "report.html").is_file() and (d / "summary.json").is_file()
+
+
+def test_a_temporary_a_killed_writer_left_beside_a_results_file_is_removed(tmp_path):
+    from gollum.atomic import write_json
+
+    dead = subprocess.run(
+        [sys.executable, "-c", "import os; print(os.getpid())"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+    orphan = tmp_path / f".results.json.{dead}.abc.tmp"
+    live = tmp_path / f".results.json.{os.getpid()}.def.tmp"  # a writer still at work
+    other = tmp_path / f".other.json.{dead}.abc.tmp"
+    for p in (orphan, live, other):
+        p.write_text("half")
+    write_json(tmp_path / "results.json", {"a": 1})
+    assert not orphan.exists() and live.exists() and other.exists()

@@ -287,7 +287,8 @@ def test_gait_encoding_without_a_gait_is_the_joint_encoding_and_names_are_checke
     "field, value",
     [("primary_lr", float("inf")), ("step_clip", 1e400), ("mask_epsilon", float("nan")),
      ("mask_epsilon", -0.1), ("mismatch_floor", float("nan")), ("tau_max", float("inf")),
-     ("supplementary_sigma", float("nan"))],
+     ("supplementary_sigma", float("nan")), ("primary_lr", 1e300), ("steps_per_episode", 10**9),
+     ("advantage_clip", -1e300)],
 )  # fmt: skip
 def test_every_setting_out_of_its_range_is_refused_by_name(field, value):
     with pytest.raises(ValueError, match=f"LearnerConfig.{field}"):

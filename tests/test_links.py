@@ -3,16 +3,11 @@ run directory received from someone else may hold links to a victim file."""
 
 import pytest
 
+from gollum.attacks import LINKED_FOLDERS, LINKED_OUTPUTS, VICTIM
 from gollum.cli import main
 
-VICTIM = "precious contents\n"
 
-
-@pytest.mark.parametrize(
-    "name",
-    [".lock", "config.json", "records.csv", "checkpoint.npz", "network.npz", "report.html",
-     "summary.json", "evaluation.json", "figures/kappa.png"],
-)  # fmt: skip
+@pytest.mark.parametrize("name", LINKED_OUTPUTS)
 def test_a_link_in_the_run_directory_never_writes_its_target(tmp_path, name):
     victim = tmp_path / "victim.txt"
     victim.write_text(VICTIM)
@@ -24,7 +19,7 @@ def test_a_link_in_the_run_directory_never_writes_its_target(tmp_path, name):
     assert victim.read_text() == VICTIM
 
 
-@pytest.mark.parametrize("folder", ["activity", "figures"])
+@pytest.mark.parametrize("folder", LINKED_FOLDERS)
 def test_a_linked_folder_in_the_run_directory_receives_nothing(tmp_path, folder):
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()

@@ -69,8 +69,35 @@ def test_a_stopped_comparison_resumes_and_new_settings_rerun(tmp_path, monkeypat
     assert trained()[3:] == [(0, 4.0), (1, 4.0), (2, 4.0)], "other settings: every seed again"
     run_comparison(("constant",), 1, 3, 1, out, settings={"constant": {"speed": 4.0}}, rerun=True)
     assert trained()[6:] == [(0, 4.0)]
-    other_robot = run_comparison(("constant",), 1, 3, 1, out, env_id="gollum/Ant-v0")
+    held = out.read_text()
+    with pytest.raises(ValueError, match="holds results of 3 episodes on gollum/MORF-v0"):
+        run_comparison(("constant",), 1, 3, 1, out, env_id="gollum/Ant-v0")
+    with pytest.raises(ValueError, match="writing 4 episodes on gollum/MORF-v0 there"):
+        run_comparison(("constant",), 1, 4, 1, out)
+    assert out.read_text() == held and len(trained()) == 7, "refused before anything ran"
+    other_robot = run_comparison(
+        ("constant",), 1, 3, 1, tmp_path / "ant.json", env_id="gollum/Ant-v0"
+    )
     assert other_robot["env_id"] == "gollum/Ant-v0" and trained()[7:] == [(0, 3.0)]
+
+
+def test_a_search_of_another_budget_is_refused_never_dropped(tmp_path, monkeypatch):
+    from gollum.experiments.tuning import tune
+
+    def train(seed, episodes, save, settings, env_id):
+        return Episodes([settings["speed"]] * episodes, [1.0] * episodes)
+
+    toy = Method("constant", "Constant", "c.txt", train, None, {"speed": (3.0,)}, "—", 0.01)
+    monkeypatch.setitem(METHODS, "constant", toy)
+    out = tmp_path / "tune.json"
+    tune(("constant",), (100,), 3, 1, out)
+    held = out.read_text()
+    with pytest.raises(ValueError, match="holds results of 3 episodes"):
+        tune(("constant",), (100,), 5, 1, out)
+    out.with_name("list.json").write_text("[1, 2]")
+    with pytest.raises(ValueError, match="list.json: not a results file"):
+        tune(("constant",), (100,), 3, 1, out.with_name("list.json"))
+    assert out.read_text() == held
 
 
 def test_a_run_recorded_without_power_is_run_again(tmp_path, monkeypatch):

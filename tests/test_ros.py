@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from gollum.attacks import INTRUDER
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.ros_sim import LoopStats
 from gollum.envs.morf.ros_transport import local_core
@@ -166,24 +167,6 @@ def test_loop_statistics():
     assert out["latency_ms"]["p50"] == pytest.approx(1.5)
 
 
-PUBLISHER = """
-import sys, time
-import numpy as np
-from gollum.envs.morf import constants as K
-from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy
-init_node("intruder")
-ros, m = rospy(), messages()
-pub = ros.Publisher(Topics().targets, m["JointState"], queue_size=1)
-time.sleep(1.0)  # let the node connect
-for q in (np.full(18, np.nan), np.full(18, 1e9)):
-    msg = m["JointState"]()
-    msg.header.stamp = ros.get_rostime()
-    msg.name, msg.position = list(K.JOINTS), q.tolist()
-    pub.publish(msg)
-    time.sleep(0.5)
-"""
-
-
 def test_targets_from_anyone_are_guarded_and_never_crash_the_node(ros, tmp_path):
     """ROS 1 lets anything publish joint targets: a NaN message is dropped,
     1e9 rad is clipped to the joint limits, the node keeps running."""
@@ -191,7 +174,7 @@ def test_targets_from_anyone_are_guarded_and_never_crash_the_node(ros, tmp_path)
     sim = _sim(ros, stats)
     try:
         out = subprocess.run(
-            [sys.executable, "-c", PUBLISHER], env=ros, capture_output=True, text=True, timeout=60
+            [sys.executable, "-c", INTRUDER], env=ros, capture_output=True, text=True, timeout=60
         )
         assert out.returncode == 0, out.stderr
         assert sim.poll() is None, "the node died"
@@ -201,3 +184,46 @@ def test_targets_from_anyone_are_guarded_and_never_crash_the_node(ros, tmp_path)
     assert result["targets_dropped"] >= 1 and result["targets_clipped"] >= 18
     q = np.array(result["last_targets"])
     assert np.all(np.isfinite(q)) and np.all(q >= lo) and np.all(q <= hi)
+
+
+SPOOFER = """
+import time
+from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy
+init_node("spoofer")
+ros, m = rospy(), messages()
+pub = ros.Publisher(Topics().odometry, m["Odometry"], queue_size=1)
+time.sleep(1.0)  # let the learner connect
+end = time.monotonic() + 2.0
+while time.monotonic() < end:
+    msg = m["Odometry"]()
+    msg.twist.twist.linear.x = 5.0  # 5 m/s: twenty times MORF's walk
+    pub.publish(msg)
+    time.sleep(0.01)
+"""
+
+
+def test_sensor_readings_no_robot_could_make_are_not_learned_from(ros, tmp_path):
+    """ROS 1 lets anything publish odometry: a spoofed 5 m/s is flagged, the
+    episodes that saw it are recorded as skipped and train nothing."""
+    stats, run = tmp_path / "stats.json", tmp_path / "run"
+    sim = _sim(ros, stats)
+    try:
+        learner = _ros_learn(ros, run, 6, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        deadline = time.monotonic() + 60
+        while not (run / "records.csv").exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        spoof = subprocess.run(
+            [sys.executable, "-c", SPOOFER], env=ros, capture_output=True, text=True, timeout=60
+        )
+        _, err = learner.communicate(timeout=120)
+    finally:
+        learner.kill()
+        _stop(sim, stats)
+    assert spoof.returncode == 0, spoof.stderr
+    assert learner.returncode == 0, err
+    records = Records.load(run)
+    flagged = records.column("env/implausible")
+    events = records.text("growth/event")
+    assert flagged.sum() > 0, "the spoofed odometry was not flagged"
+    assert all((e == "skipped") == (f > 0) for e, f in zip(events, flagged, strict=True))
+    assert records.column("learn/speed_cm_s").max() < 100, "a spoofed speed was recorded"

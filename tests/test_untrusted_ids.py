@@ -1,50 +1,51 @@
 """Env ids read from files someone sent never import a module (Gymnasium
 imports ``module`` for an id ``module:Name-v0``)."""
 
+import os
 import subprocess
 import sys
 import textwrap
 
-SCRIPT = textwrap.dedent(
-    """
-    import json, sys
-    from pathlib import Path
-    from gollum.cli import main
-    from gollum.demonstration.demonstration import DemonstrationFileError, load
-    from gollum.envs.conditions import Condition, Schedule
-    from gollum.learning.loop import RunConfig
+from gollum.attacks import imports_from_files
 
-    d = Path(sys.argv[1])
-    (d / "pwn.py").write_text("import sys; sys.modules['__main__'].PWNED = True\\n")
-    sys.path.insert(0, str(d))
-    config = RunConfig(Schedule(((0, Condition()),), 2)).to_json()
-    config["env_id"] = "pwn:Fly-v0"
-    try:
-        RunConfig.from_json(config)
-        print("config accepted")
-    except ValueError as e:
-        print("config refused:", e)
-    (d / "run").mkdir()
-    (d / "run" / "config.json").write_text(json.dumps(config))
-    code = main(["explain", str(d / "run")])
-    print("explain exit", code)
-    (d / "demo.csv").write_text("# env: pwn:Fly-v0\\ntime,a\\n0,0\\n0.05,0\\n")
-    try:
-        load(d / "demo.csv")
-        print("demonstration accepted")
-    except DemonstrationFileError as e:
-        print("demonstration refused:", e)
-    print("imported" if "pwn" in sys.modules or globals().get("PWNED") else "never imported")
+
+def test_ids_from_files_never_import_a_module(tmp_path):
+    """A ``pwn.py`` beside a crafted config.json and demonstrations (``# env:
+    pwn:Fly-v0``) is never imported by any command that reads them."""
+    tally = imports_from_files(tmp_path)
+    assert tally.tried == 8 and tally.through == 0, tally.examples
+
+
+ROBOT = textwrap.dedent(
+    """
+    from pathlib import Path
+    import gymnasium as gym
+
+    Path(__file__).with_name("imported").write_text("yes")
+    gym.register("MyBot-v0", entry_point="gollum.envs.morf.env:MorfEnv")
     """
 )
 
 
-def test_ids_from_files_never_import_a_module(tmp_path):
-    out = subprocess.run(
-        [sys.executable, "-c", SCRIPT, str(tmp_path)], capture_output=True, text=True, timeout=120
-    )
-    text = out.stdout + out.stderr
-    assert "config refused:" in text and "pwn:Fly-v0" in text
-    assert "demonstration refused:" in text
-    assert "never imported" in text, text
-    assert "Traceback" not in text, text
+def test_a_users_own_robot_module_is_imported_only_when_allowed(tmp_path):
+    """An id typed with --env may import its module; the same id read back
+    from the run's config.json imports it only under --allow-import."""
+    (tmp_path / "mybot.py").write_text(ROBOT)
+    marker = tmp_path / "imported"
+
+    def gollum(*argv):
+        env = {**os.environ, "PYTHONPATH": str(tmp_path)}
+        cmd = [sys.executable, "-m", "gollum.cli", *argv]
+        return subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=env)
+
+    run = tmp_path / "run"
+    learned = gollum("learn", "--env", "mybot:MyBot-v0", "--episodes", "2", "--out", str(run))
+    assert learned.returncode == 0, learned.stderr
+    assert '"env_id": "mybot:MyBot-v0"' in (run / "config.json").read_text()
+    marker.unlink()
+    refused = gollum("resume", str(run))
+    assert refused.returncode == 2 and "`gollum --allow-import mybot`" in refused.stderr
+    assert not marker.exists(), "an id read from a file imported its module"
+    allowed = gollum("--allow-import", "mybot", "resume", str(run))
+    assert allowed.returncode == 0, allowed.stderr
+    assert marker.exists()

@@ -13,10 +13,12 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import glob
 import io
 import json
 import os
 import tempfile
+import zipfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO, Any
@@ -34,7 +36,10 @@ def _replace(path: Path, mode: str, write: Callable[[IO[Any]], object]) -> Path:
             f"{path.parent} is a symbolic link: refusing to write {path.name} through it "
             "(remove the link, or point the command at the folder itself)"
         )
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    _remove_orphans(path)
+    fd, tmp = tempfile.mkstemp(
+        dir=path.parent, prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp"
+    )
     try:
         with os.fdopen(fd, mode) as f:
             write(f)
@@ -46,6 +51,26 @@ def _replace(path: Path, mode: str, write: Callable[[IO[Any]], object]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def _remove_orphans(path: Path) -> None:
+    """Delete the temporaries of ``path`` (``.NAME.PID.*.tmp``) that a
+    writer killed mid-write left: those whose process no longer runs. A
+    live writer's temporary is left to it."""
+    for tmp in path.parent.glob(f".{glob.escape(path.name)}.*.tmp"):
+        pid = tmp.name[len(path.name) + 2 :].split(".", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            tmp.unlink(missing_ok=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True  # another user's process
+    return True
 
 
 @contextlib.contextmanager
@@ -124,4 +149,9 @@ def read_npz(path: Path, error: type[ValueError], what: str, advice: str = "") -
             return {k: data[k] for k in data.files}
     except Exception as e:  # noqa: BLE001 - see the docstring
         tail = f"; {advice}" if advice else ""
-        raise error(f"{path}: unreadable {what} ({type(e).__name__}: {e}){tail}") from None
+        why = f"{type(e).__name__}: {e}"
+        if "pickled" in str(e) or "Object arrays" in str(e):  # numpy's text invites unpickling
+            why = "not an .npz of plain arrays; pickles are never loaded, they can run code"
+        elif isinstance(e, zipfile.BadZipFile):
+            why = f"not an .npz file ({e})"
+        raise error(f"{path}: unreadable {what} ({why}){tail}") from None

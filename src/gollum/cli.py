@@ -500,6 +500,15 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument(
         "--debug", action="store_true", help="show the Python traceback of an error"
     )
+    parser.add_argument(
+        "--allow-import",
+        action="append",
+        default=[],
+        metavar="MODULE",
+        help="let env ids MODULE:Name-v0 read from files (a run's config.json, a "
+        "demonstration) import MODULE, which you trust; ids typed with --env may always "
+        "(repeatable; docs/reliability.md)",
+    )
     from gollum.experiments.methods import METHODS
     from gollum.rewards import REWARDS
     from gollum.version import __version__
@@ -791,10 +800,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _allow_imports(args: argparse.Namespace) -> None:
+    """The modules the user trusts: ``--allow-import``, and the module of an
+    id ``module:Name-v0`` typed with ``--env``."""
+    from gollum.envs import allow_import
+
+    typed = getattr(args, "env", None) or ""
+    module, sep, _ = typed.rpartition(":")
+    for m in [*args.allow_import, *([module] if sep else [])]:
+        allow_import(m)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``gollum`` console script."""
     args = build_parser().parse_args(argv)
     try:
+        _allow_imports(args)
         return int(args.func(args))
     except KeyboardInterrupt:
         print(

@@ -155,6 +155,8 @@ def append_record(directory: Path, record: dict[str, Any]) -> None:
     if path.is_symlink() or directory.is_symlink():
         raise RunError(f"{path}: a symbolic link; refusing to append records through it")
     new = not path.exists() or path.stat().st_size == 0
+    if not new:
+        _refuse_other_columns(path, list(row))
     fd = os.open(path, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW, 0o644)
     with os.fdopen(fd, "a", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(row))
@@ -162,6 +164,23 @@ def append_record(directory: Path, record: dict[str, Any]) -> None:
             writer.writeheader()
         writer.writerow(row)
         f.flush()
+
+
+def _refuse_other_columns(path: Path, columns: list[str]) -> None:
+    """A :class:`RunError` if ``path``'s header is not ``columns``: rows of
+    another width would make the file unreadable (a run of an older gollum
+    resumed by this one). Nothing is written."""
+    with open(path, newline="", errors="replace") as f:
+        header = next(csv.reader(f), [])
+    if header != columns:
+        missing = [c for c in columns if c not in header]
+        extra = [c for c in header if c not in columns]
+        raise RunError(
+            f"{path}: its columns are not the ones this gollum records (missing: "
+            f"{', '.join(missing) or 'none'}; not recorded any more: {', '.join(extra) or 'none'}"
+            f"{'' if missing or extra else '; in another order'}); it was written by another "
+            "version: finish it with that version, or start the run again in a new directory"
+        )
 
 
 def keep_records(directory: Path, episodes: int) -> None:

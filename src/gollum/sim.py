@@ -129,8 +129,12 @@ def film_run(
     from gollum.runs import read_config
 
     network = run_dir / "network.npz"
+    if not run_dir.is_dir():
+        raise FileNotFoundError(f"{run_dir}: no such run directory")
     if not network.exists():
-        raise FileNotFoundError(f"{run_dir}: no network.npz (is the run finished?)")
+        raise FileNotFoundError(
+            f"{run_dir}: no network.npz: the run is not finished (`gollum resume {run_dir}`)"
+        )
     config = RunConfig.from_json(read_config(run_dir))
     condition = config.schedule.at(config.schedule.episodes - 1)
     out = out or run_dir / "video.mp4"

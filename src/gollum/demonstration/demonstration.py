@@ -24,6 +24,10 @@ from gollum.envs import registered_id
 
 CONTEXT_PREFIX = "ctx:"
 ENV_LINE = "# env: "
+MAX_SAMPLES = 100_000
+"""The longest demonstration :meth:`Demonstration.at_rate` makes; a longer
+one is refused before anything is allocated (times given in milliseconds
+would otherwise ask for a thousand times the memory)."""
 
 
 class DemonstrationFileError(ValueError):
@@ -94,8 +98,15 @@ class Demonstration:
         """The demonstration resampled at ``hz`` from its first sample: joint
         angles linearly interpolated, context and labels held from the last
         sample at or before each new time."""
-        if hz <= 0:
-            raise ValueError(f"rate must be positive, got {hz}")
+        if not np.isfinite(hz) or hz <= 0:
+            raise ValueError(f"rate must be positive and finite, got {hz}")
+        duration = float(self.time[-1] - self.time[0])
+        if duration * hz > MAX_SAMPLES:
+            raise ValueError(
+                f"resampling {duration:g} s at {hz:g} Hz would make {duration * hz:.3g} samples, "
+                f"more than {MAX_SAMPLES} ({MAX_SAMPLES / 20 / 60:.0f} min at 20 Hz): "
+                "demonstration times are in seconds (were they in milliseconds?)"
+            )
         t = np.arange(self.time[0], self.time[-1] + 0.5 / hz, 1.0 / hz)
         t = t[t <= self.time[-1] + 1e-9]
         held = np.clip(np.searchsorted(self.time, t + 1e-9, side="right") - 1, 0, None)

@@ -46,18 +46,37 @@ def register_envs() -> None:
 register_envs()
 
 
+IMPORTABLE: set[str] = set()
+"""Modules the user allowed ids read from files to import (:func:`allow_import`)."""
+
+
+def allow_import(module: str) -> None:
+    """Let ids ``module:Name-v0`` read from files (a user's own robot in a
+    run's config.json) import ``module``, which the user trusts: ``gollum
+    --allow-import MODULE``, or an id ``module:Name-v0`` typed on the command
+    line; API users call this or import the module themselves."""
+    if not module or not all(part.isidentifier() for part in module.split(".")):
+        raise ValueError(f"--allow-import: {module!r} is not a Python module name")
+    IMPORTABLE.add(module)
+
+
 def registered_id(env_id: str, source: str) -> str:
-    """``env_id`` if it names an env already registered with Gymnasium; a
-    ``ValueError`` naming ``source`` otherwise. For ids read from files
-    (config.json, a demonstration's ``# env:`` line): Gymnasium imports the
-    module of an id ``module:Name-v0``, so an id from a file someone sent
-    could run code; only ids the user types (or passes to the API) may
-    import a module."""
-    if ":" in env_id or env_id not in registry:
+    """``env_id`` if it names an env already registered with Gymnasium, or
+    an id ``module:Name-v0`` whose module the user allowed
+    (:func:`allow_import`); a ``ValueError`` naming ``source`` otherwise.
+    For ids read from files (config.json, a demonstration's ``# env:``
+    line): Gymnasium imports the module of an id ``module:Name-v0``, so an id
+    from a file someone sent could run code; only ids the user types (or
+    passes to the API) may import a module."""
+    module, sep, _ = env_id.rpartition(":")
+    if sep and module in IMPORTABLE:
+        return env_id
+    if sep or env_id not in registry:
+        allow = f" or allow its module with `gollum --allow-import {module}`" if sep else ""
         raise ValueError(
             f"{source}: the env id {env_id!r} names no registered env; ids read from files "
             "never import a module (pass the id on the command line or to the API, after "
-            "importing the module that registers it)"
+            f"importing the module that registers it{allow})"
         )
     return env_id
 

@@ -14,7 +14,6 @@ cost of moving about", American Scientist 63(4).
 
 from __future__ import annotations
 
-import json
 import sys
 from collections import defaultdict
 from collections.abc import Callable, Iterator
@@ -28,7 +27,13 @@ from gollum.atomic import locked, write_json
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.experiments.backends import unordered
 from gollum.experiments.methods import METHODS, Episodes, method
-from gollum.experiments.summary import WINDOW, at_marks
+from gollum.experiments.summary import (
+    WINDOW,
+    at_marks,
+    read_results,
+    reading,
+    refuse_other_budget,
+)
 from gollum.rewards import cost_of_transport
 
 MARKS = (100, 200)
@@ -128,9 +133,10 @@ def run_comparison(
     settings = settings or {}
     for m in methods:
         method(m)  # a clear error for an unknown one
+    refuse_other_budget(out, episodes, env_id, DEFAULT_ROBOT)
     seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
     root = controllers or out.with_name(out.stem + "_controllers")
-    runs, kept = _previous(out, episodes, env_id)
+    runs, kept = previous_runs(out, episodes, env_id)
     anew = {m for m in methods if rerun or kept.get(m, {}) != settings.get(m, {})}
     for m in anew:
         runs[m] = {}
@@ -183,7 +189,7 @@ def _update(
     ``anew``, started again or at other settings, are replaced), under the
     file's lock; write it and return its summary."""
     with locked(out):
-        runs, kept = _previous(out, episodes, env_id)
+        runs, kept = previous_runs(out, episodes, env_id)
         for m in anew:
             runs[m] = {}
         for m, per_seed in fresh.items():
@@ -196,22 +202,24 @@ Runs = dict[str, dict[int, Episodes]]
 """method → seed → its run."""
 
 
-def _previous(out: Path, episodes: int, env_id: str) -> tuple[Runs, dict[str, dict[str, Any]]]:
+def previous_runs(out: Path, episodes: int, env_id: str) -> tuple[Runs, dict[str, dict[str, Any]]]:
     """Runs and settings of ``out`` of the same budget and robot, every
     method (empty rows for the others); a run written before power was
     recorded keeps an empty power curve."""
     runs: Runs = defaultdict(dict)
     kept: dict[str, dict[str, Any]] = {}
     if out.exists():
-        old = json.loads(out.read_text())
+        old = read_results(out)
         same = (old.get("episodes"), old.get("env_id", DEFAULT_ROBOT)) == (episodes, env_id)
-        if same and "curves" in old:
-            power = old.get("power_curves", {})
-            for m, per_seed in old["curves"].items():
-                runs[m] = {
-                    int(s): Episodes(v, power.get(m, {}).get(s, [])) for s, v in per_seed.items()
-                }
-                kept[m] = old.get("settings", {}).get(m, {})
+        with reading(out):
+            if same and "curves" in old:
+                power = old.get("power_curves", {})
+                for m, per_seed in old["curves"].items():
+                    runs[m] = {
+                        int(s): Episodes([float(x) for x in v], power.get(m, {}).get(s, []))
+                        for s, v in per_seed.items()
+                    }
+                    kept[m] = dict(old.get("settings", {}).get(m, {}))
     return runs, kept
 
 

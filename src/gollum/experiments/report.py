@@ -105,6 +105,10 @@ def _health(summary: dict) -> str:
     )
 
 
+REPORT = "report.html"
+"""A run's page; written last, so a run that has it has its summary and figures."""
+
+
 def write_report(run_dir: str | Path) -> Path:
     """Summary, figures and ``report.html`` for a run; return the HTML path."""
     run_dir = Path(run_dir)
@@ -124,4 +128,4 @@ Ring health: {_health(summary)}.</p>
 {images}
 <h2>Configuration</h2><pre>{config}</pre>
 <p><small>gollum {html.escape(__version__)}</small></p></body></html>"""
-    return write_text(run_dir / "report.html", page)
+    return write_text(run_dir / REPORT, page)

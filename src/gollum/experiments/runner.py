@@ -18,7 +18,7 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
-from gollum.experiments.report import write_report
+from gollum.experiments.report import REPORT, write_report
 from gollum.experiments.summary import spread, summarise
 from gollum.learning.loop import RunConfig, finish, refuse_other_settings
 from gollum.logs import NO_LOGS, Logs
@@ -42,9 +42,13 @@ def run_one(
     """Learn one run — or, in a directory that holds one, finish it: a
     finished run is left as it is, a started one resumes from its checkpoint
     — and write its summary, figures and report (and its records as
-    TensorBoard scalars or a Weights & Biases run: :class:`gollum.logs.Logs`)."""
+    TensorBoard scalars or a Weights & Biases run: :class:`gollum.logs.Logs`).
+    A run is finished only with its report: one killed after ``network.npz``
+    and before ``report.html`` gets its summary, figures and report now."""
     if (directory / NETWORK).exists():
         refuse_other_settings(config, directory)
+        if not (directory / REPORT).exists():
+            write_report(directory)
         return directory
     log = logs.open(directory)
     try:

@@ -4,7 +4,9 @@ marks every comparison reports."""
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+import json
+from collections.abc import Iterable, Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +17,46 @@ from gollum.runs import Records
 
 WINDOW = 10
 """Episodes averaged for a figure at an episode mark (or a segment's start or end)."""
+
+
+def read_results(path: Path) -> dict[str, Any]:
+    """The JSON object of the results file ``path`` (a comparison, a search,
+    a benchmark); a ``ValueError`` naming the file if it is not one."""
+    try:
+        value = json.loads(Path(path).read_text())
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise ValueError(f"{path}: not a readable results file ({e}); give another --out") from None
+    if not isinstance(value, dict):
+        raise ValueError(f"{path}: not a results file (a JSON object); give another --out")
+    return value
+
+
+@contextmanager
+def reading(path: Path) -> Iterator[None]:
+    """Turn what a results file of the wrong shape breaks (a missing key, a
+    list where a table was) into one ``ValueError`` naming the file."""
+    try:
+        yield
+    except (KeyError, TypeError, AttributeError, ValueError, IndexError) as e:
+        what = f"no {e}" if isinstance(e, KeyError) else str(e)
+        raise ValueError(
+            f"{path}: not a results file this gollum wrote ({what}); give another --out"
+        ) from None
+
+
+def refuse_other_budget(out: Path, episodes: int, env_id: str, default_env: str) -> None:
+    """Raise ``ValueError`` if the results file ``out`` holds results of
+    another budget or robot: writing this run's there would drop them. The
+    message names both and what to do (another ``--out``)."""
+    if not out.exists():
+        return
+    old = read_results(out)
+    held = (old.get("episodes"), old.get("env_id", default_env))
+    if held != (episodes, env_id):
+        raise ValueError(
+            f"{out} holds results of {held[0]} episodes on {held[1]}; writing {episodes} "
+            f"episodes on {env_id} there would drop them: give another --out (or move it away)"
+        )
 
 
 def spread(values: Sequence[float] | np.ndarray, digits: int | None = None) -> dict[str, float]:

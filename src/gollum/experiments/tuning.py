@@ -35,7 +35,7 @@ from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.backends import connect, unordered
 from gollum.experiments.compare import Job, announce, progress, run_job
 from gollum.experiments.methods import Episodes, method
-from gollum.experiments.summary import WINDOW
+from gollum.experiments.summary import WINDOW, read_results, reading, refuse_other_budget
 
 TUNING_SEEDS = (100, 101)
 
@@ -53,10 +53,12 @@ def trials(name: str) -> list[dict[str, Any]]:
     return [{k: v for part in point for k, v in part.items()} for point in itertools.product(*axes)]
 
 
-def _load(out: Path, episodes: int, env_id: str) -> dict[str, Any]:
+def load_search(out: Path, episodes: int, env_id: str) -> dict[str, Any]:
     if out.exists():
-        old = json.loads(out.read_text())
+        old = read_results(out)
         if old.get("episodes") == episodes and old.get("env_id", DEFAULT_ROBOT) == env_id:
+            with reading(out):
+                _check(old)
             return old
     return {"episodes": episodes, "window": WINDOW, "env_id": env_id, "methods": {}}
 
@@ -73,8 +75,10 @@ def tune(
 ) -> dict[str, Any]:
     """Run the grid of every method on ``seeds`` on the robot ``env_id``;
     write ``out`` after each run (on the local pool or Ray:
-    :mod:`gollum.experiments.backends`)."""
-    result = _load(out, episodes, env_id)
+    :mod:`gollum.experiments.backends`); a file ``out`` holding a search
+    of another budget or robot is refused, never overwritten."""
+    refuse_other_budget(out, episodes, env_id, DEFAULT_ROBOT)
+    result = load_search(out, episodes, env_id)
     jobs: list[Job] = []
     for m in methods:
         entry = result["methods"].setdefault(m, {"trials": []})
@@ -118,6 +122,14 @@ def tune(
     return result
 
 
+def _check(search: dict[str, Any]) -> None:
+    """Read what :func:`tune`, :func:`_merge` and :func:`_score` read, so a
+    file of another shape fails here (inside :func:`reading`)."""
+    for entry in search["methods"].values():
+        for t in entry["trials"]:
+            dict(t["settings"]), dict(t["last_speeds"]), dict(t.get("last_power_w", {}))
+
+
 def _trial(result: dict[str, Any], m: str, settings: dict[str, Any]) -> dict[str, Any]:
     """The trial of method ``m`` with ``settings``."""
     return next(t for t in result["methods"][m]["trials"] if t["settings"] == settings)
@@ -129,7 +141,7 @@ def _update(
     """Write ``result`` to ``out`` with what other searches wrote there since
     (:func:`_merge`), under the file's lock."""
     with locked(out):
-        _merge(result, _load(out, episodes, env_id))
+        _merge(result, load_search(out, episodes, env_id))
         _save(result, seeds, out)
 
 
@@ -224,8 +236,9 @@ def _score(result: dict[str, Any], seeds: tuple[int, ...]) -> None:
 
 def chosen_settings(path: Path) -> dict[str, dict[str, Any]]:
     """method → chosen settings of a tuning file (methods fully tuned only)."""
-    result = json.loads(Path(path).read_text())
-    return {m: e["chosen"] for m, e in result["methods"].items() if e.get("complete")}
+    result = read_results(path)
+    with reading(path):
+        return {m: dict(e["chosen"]) for m, e in result["methods"].items() if e.get("complete")}
 
 
 def table(result: dict[str, Any]) -> str:

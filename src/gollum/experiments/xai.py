@@ -14,7 +14,6 @@ retrained controller kind does not cost the rest again.
 
 from __future__ import annotations
 
-import json
 import warnings
 from pathlib import Path
 
@@ -25,6 +24,7 @@ from gollum.atomic import write_figure, write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import announce, controller_dir, progress, train
 from gollum.experiments.methods import METHODS, method, rollout
+from gollum.experiments.summary import read_results, reading
 from gollum.interpret.metrics import as_dict, evaluate
 
 FIELDS = ("sparsity", "tree_depth", "tree_nodes", "fidelity_mse", "fidelity_r2")
@@ -114,17 +114,24 @@ def compare(
 def _previous(
     path: Path, seeds: int, episodes: int, methods: tuple[str, ...], env_id: str
 ) -> tuple[dict, dict[str, str]]:
-    """Metrics and controller folders of ``path``'s methods not rerun now."""
+    """Metrics and controller folders of ``path``'s methods not rerun now; a
+    file of other seeds, budget or robot is refused (its metrics would be
+    dropped)."""
     if not path.exists():
         return {}, {}
-    old = json.loads(path.read_text())
-    same = (old.get("seeds"), old.get("episodes"), old.get("env_id", DEFAULT_ROBOT))
-    if same != (seeds, episodes, env_id):
-        return {}, {}
+    old = read_results(path)
+    held = (old.get("seeds"), old.get("episodes"), old.get("env_id", DEFAULT_ROBOT))
+    if held != (seeds, episodes, env_id):
+        raise ValueError(
+            f"{path} holds the XAI metrics of {held[0]} seed(s) of {held[1]} episodes on "
+            f"{held[2]}; writing {seeds} of {episodes} on {env_id} there would drop them: "
+            "give another --out (or move it away)"
+        )
     rerun = {METHODS[m].display for m in methods}
-    folders = old.get("controllers", {})
-    kept = {n: v for n, v in old["metrics"].items() if n not in rerun}
-    return kept, {n: folders[n] if isinstance(folders, dict) else folders for n in kept}
+    with reading(path):
+        folders = old.get("controllers", {})
+        kept = {n: v for n, v in old["metrics"].items() if n not in rerun}
+        return kept, {n: folders[n] if isinstance(folders, dict) else folders for n in kept}
 
 
 def _ttest(a: list[float], b: list[float]) -> float:

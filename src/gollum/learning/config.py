@@ -9,6 +9,9 @@ from typing import Any
 from gollum.learning.strategies import STRATEGIES
 from gollum.rewards import REWARDS, ReturnMode, RewardName
 
+LARGEST = 1e6
+"""No setting is larger in size: a rate, bound or count of 1e300 is a typo,
+and would overflow the update or never end the episode."""
 PAPER_GROWTH: dict[str, Any] = {"growth": "paper", "growth_patience": 1}
 """The growth constants of the paper (and of configs from before the novelty rule)."""
 ENCODINGS = ("joint", "gait", "sided")
@@ -173,6 +176,10 @@ class LearnerConfig:
             value = getattr(self, f.name)
             if isinstance(value, float) and not math.isfinite(value):
                 raise ValueError(f"LearnerConfig.{f.name} must be finite, got {value}")
+            if isinstance(value, int | float) and abs(value) > LARGEST:
+                raise ValueError(
+                    f"LearnerConfig.{f.name} must be at most {LARGEST:g} in size, got {value}"
+                )
         for name in ("mask_epsilon", "mismatch_floor"):
             if not 0 <= getattr(self, name) < 1:
                 raise ValueError(
@@ -192,8 +199,8 @@ class LearnerConfig:
             lo, s0, hi = (getattr(self, f"{prefix}_sigma{x}") for x in ("_min", "", "_max"))
             if not 0 < lo <= s0 <= hi:
                 raise ValueError(
-                    f"LearnerConfig.{prefix}_sigma must satisfy 0 < min <= sigma <= max, "
-                    f"got {lo}, {s0}, {hi}"
+                    f"LearnerConfig.{prefix}_sigma_min, {prefix}_sigma and {prefix}_sigma_max "
+                    f"must satisfy 0 < min <= sigma <= max, got {lo}, {s0}, {hi}"
                 )
         if self.tau_sigma < 0 or (self.tau_sigma and not 0 < self.tau_sigma_min <= self.tau_sigma):
             raise ValueError(

@@ -62,6 +62,7 @@ from gollum.learning.health import RingHealth
 from gollum.learning.neurogenesis import (
     BLANK,
     Decision,
+    Mismatch,
     Pending,
     band_of,
     decide,
@@ -244,8 +245,11 @@ class GollumLearner:
             raise ValueError(f"reward {r} at step {len(self._trace['r'])} is not finite")
         self._trace["r"].append(r)
 
-    def end_episode(self) -> dict[str, Any]:
-        """Learn from the replay (or grow); return the episode's record."""
+    def end_episode(self, learn: bool = True) -> dict[str, Any]:
+        """Learn from the replay (or grow); return the episode's record.
+        ``learn=False``: the episode's feedback was implausible (a sensor
+        message anyone could have sent): it is recorded (``growth/event`` =
+        ``skipped``) and trains, grows and is remembered for nothing."""
         tr = self._trace
         if tr is None or len(tr["r"]) != len(tr["B"]) or not tr["r"]:
             raise RuntimeError("each act() needs one reward() before end_episode()")
@@ -264,13 +268,15 @@ class GollumLearner:
         )
         health = self.health.update(tr["lead"])
         self._trace = None
-        self.replay.add(episode)
-        self.strategy.remember(episode, self.episode)
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
         if self.config.tau_sigma:
             self.net.set_taus(self.theta_tau[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
+        if not learn:
+            return self._skipped(episode, active, health)
+        self.replay.add(episode)
+        self.strategy.remember(episode, self.episode)
         asked = decide(self.net, episode, self._returns(episode), active, self.config)
         if asked.kind == "grow":  # I' may be stale: retrain it on today's templates, ask again
             self._fit_selection()
@@ -286,6 +292,15 @@ class GollumLearner:
         else:
             self._warn_cap(decision)
             self._finite_update(episode)
+        record["growth/n_subnetworks"] = self.net.n_subnetworks
+        self.episode += 1
+        return record
+
+    def _skipped(self, episode: Episode, active: int, health: dict[str, Any]) -> dict[str, Any]:
+        """The record of an episode not learned from (:meth:`end_episode`)."""
+        nothing = Mismatch(False, False, 0.0, 0.0)
+        record = self._record(episode, active, Decision("skipped", active, nothing))
+        record.update(health)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
         self.episode += 1
         return record

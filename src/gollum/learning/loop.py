@@ -131,20 +131,31 @@ class RunConfig:
 
     @classmethod
     def _from_json(cls, d: dict[str, Any]) -> RunConfig:
-        changes = tuple((int(e), Condition.from_dict(c)) for e, c in d["schedule"]["changes"])
+        changes = tuple(
+            (_typed(e, int, "a change's episode"), Condition.from_dict(c))
+            for e, c in d["schedule"]["changes"]
+        )
         net = dict(d["network"])
         net["constants"] = NeuronConstants(**net["constants"])
         return cls(
-            schedule=Schedule(changes, int(d["schedule"]["episodes"])),
+            schedule=Schedule(changes, _typed(d["schedule"]["episodes"], int, "episodes")),
             # a config from before the novelty rule ran the paper's: resume it so
             learner=LearnerConfig.from_dict({**PAPER_GROWTH, **d["learner"]}),
             network=NetworkConfig(**net),
-            seed=int(d["seed"]),
+            seed=_typed(d["seed"], int, "seed"),
             env_id=registered_id(str(d["env_id"]), "config.json"),
-            record_activity=bool(d.get("record_activity", False)),
-            evaluation_steps=int(d.get("evaluation_steps", 0)),
+            record_activity=_typed(d.get("record_activity", False), bool, "record_activity"),
+            evaluation_steps=_typed(d.get("evaluation_steps", 0), int, "evaluation_steps"),
             profile=str(d.get("profile", DEFAULT_PROFILE)),
         )
+
+
+def _typed(value: Any, kind: type, name: str) -> Any:  # noqa: ANN401 - a JSON value
+    """``value`` if it is a ``kind`` (a bool is no int, a string no bool:
+    ``"no"`` must not read as true); a ``TypeError`` naming ``name`` else."""
+    if isinstance(value, kind) and (kind is bool or not isinstance(value, bool)):
+        return value
+    raise TypeError(f"{name} must be {kind.__name__}, got {value!r}")
 
 
 SHAPING = ("mujoco", "gymnasium", "numpy", "scipy")
@@ -280,7 +291,7 @@ def run_episode(run: Run) -> dict[str, Any]:
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
     learner.begin_episode(run.obs)
-    speeds, powers, falls, carries, activity = [], [], 0, 0, []
+    speeds, powers, falls, carries, implausible, activity = [], [], 0, 0, 0, []
     for _ in range(cfg.steps_per_episode):
         q = learner.act(run.obs)
         if run.config.record_activity:
@@ -291,6 +302,7 @@ def run_episode(run: Run) -> dict[str, Any]:
         powers.append(total_power(info))
         falls += info.get("fell", False)
         carries += info.get("carried_back", False)
+        implausible += info.get("implausible", False)
     record = {
         "episode": e,
         "condition": condition.label,
@@ -303,9 +315,10 @@ def run_episode(run: Run) -> dict[str, Any]:
     if activity:
         arrays = {k: np.array([a[k] for a in activity]) for k in activity[0]}
         write_npz(run.directory / "activity" / f"episode_{e:05d}.npz", arrays, compressed=True)
-    record.update(learner.end_episode())
+    record.update(learner.end_episode(learn=not implausible))
     record["env/falls"] = falls
     record["env/carried_back"] = carries
+    record["env/implausible"] = implausible
     record["time/episode_s"] = time.perf_counter() - t0
     return record
 

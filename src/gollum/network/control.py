@@ -65,6 +65,10 @@ def winner(ip: np.ndarray, n_subnetworks: int) -> int:
     return int(np.argmax(ip.reshape(n_subnetworks, -1).mean(axis=1)))
 
 
+MAX_STEPS = 10_000
+"""The most steps of the warm-up and of the selection's low-pass (500 s at 20 Hz)."""
+
+
 @dataclass(frozen=True)
 class NetworkConfig:
     """Fixed hyper-parameters of the network.
@@ -97,6 +101,10 @@ class NetworkConfig:
     links: str = "all"
 
     def __post_init__(self) -> None:
+        for name in ("tau", "warmup_steps", "selection_smoothing"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"NetworkConfig.{name} must be a number, got {value!r}")
         if not 0.0 < self.tau < 1.0:
             raise ValueError(f"NetworkConfig.tau must be in (0, 1), got {self.tau}")
         if self.basis_inhibition not in ("paper", "code"):
@@ -106,11 +114,14 @@ class NetworkConfig:
             )
         if self.links not in ("all", "tree"):
             raise ValueError(f"NetworkConfig.links must be 'all' or 'tree', got {self.links!r}")
-        if self.warmup_steps < 0:
-            raise ValueError(f"NetworkConfig.warmup_steps must be >= 0, got {self.warmup_steps}")
-        if not (self.selection_smoothing == 0 or 1 <= self.selection_smoothing < float("inf")):
+        if not (isinstance(self.warmup_steps, int) and 0 <= self.warmup_steps <= MAX_STEPS):
             raise ValueError(
-                "NetworkConfig.selection_smoothing must be 0 (off) or >= 1 steps, "
+                f"NetworkConfig.warmup_steps must be a whole number in [0, {MAX_STEPS}], "
+                f"got {self.warmup_steps}"
+            )
+        if not (self.selection_smoothing == 0 or 1 <= self.selection_smoothing <= MAX_STEPS):
+            raise ValueError(
+                f"NetworkConfig.selection_smoothing must be 0 (off) or in [1, {MAX_STEPS}] steps, "
                 f"got {self.selection_smoothing}"
             )
 

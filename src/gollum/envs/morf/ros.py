@@ -36,6 +36,37 @@ FALL_PITCH = 1.2
 """|pitch| or |roll| (rad) past which the robot counts as fallen (cos 0.36)."""
 FIRST_SENSORS_S = 10.0
 """How long :meth:`RosMorfEnv.reset` waits for the robot's first messages."""
+MAX_SPEED = 1.0
+"""|odometry velocity| (m/s) MORF cannot reach: four times its fastest
+learned gait (≈ 0.25 m/s); a reading beyond it is implausible."""
+MAX_TILT_RATE = 10.0
+"""|pitch change| per second (rad/s) beyond which an IMU reading is
+implausible: a fall tips the body at a few rad/s."""
+
+
+def implausible(
+    velocity: float,
+    quaternion: tuple[float, ...],
+    obs: np.ndarray,
+    previous: np.ndarray,
+    dt: float,
+    joints: tuple[np.ndarray, ...],
+) -> str:
+    """Why the step's readings cannot be the robot's ('' when they can):
+    ROS 1 lets anyone publish on the robot's topics, so odometry, IMU and
+    joint states are checked against what MORF can do before a learning
+    step uses them."""
+    if not np.isfinite(velocity) or abs(velocity) > MAX_SPEED:
+        return f"odometry velocity {velocity:g} m/s (beyond ±{MAX_SPEED:g})"
+    if not np.isfinite(quaternion).all() or abs(np.linalg.norm(quaternion) - 1.0) > 0.1:
+        return "an IMU orientation that is not a unit quaternion"
+    if not np.isfinite(obs).all():
+        return "a non-finite IMU or terrain reading"
+    if abs(obs[0] - previous[0]) > MAX_TILT_RATE * dt:
+        return f"a pitch jump of {obs[0] - previous[0]:+.2f} rad in {dt:.3f} s"
+    if not all(np.isfinite(a).all() for a in joints):
+        return "joint states holding a non-finite value"
+    return ""
 
 
 class RosMorfEnv(gym.Env):
@@ -46,7 +77,10 @@ class RosMorfEnv(gym.Env):
     18 dysfunction flags — 0, the robot reports none over ROS —, the terrain's
     hue mean and sd). Info: ``velocity`` (odometry, m/s), ``power`` (the
     servo model's electrical power from the measured torque and velocity,
-    W), ``joint_position``, ``fell``, ``stale_s`` (seconds spent holding).
+    W), ``joint_position``, ``fell``, ``stale_s`` (seconds spent holding),
+    ``implausible`` (the step's readings failed :func:`implausible`: the
+    previous observation and zero speed are returned, and the loop does not
+    learn from the episode).
 
     Args:
         topics: the robot's topics (default: ``Topics.from_params()``).
@@ -94,6 +128,9 @@ class RosMorfEnv(gym.Env):
         self._answered = -np.inf
         self._last_targets = spec.offsets.copy()
         self.stale_s = 0.0
+        self.implausible_readings = 0
+        """Steps whose readings failed :func:`implausible`."""
+        self._obs = np.zeros(n)
         m = self._msg
         self._pub = self._ros.Publisher(
             self.topics.targets, m["JointState"], queue_size=1, tcp_nodelay=True
@@ -175,7 +212,12 @@ class RosMorfEnv(gym.Env):
                 "(or `gollum ros-sim`) running, and ROS_MASTER_URI set?"
             )
         self._answered = stamp_seconds(self._latest["joint_states"][0])
-        return self._observe(), {}
+        self._obs = self._observe()
+        if not np.isfinite(self._obs).all():
+            raise RuntimeError(
+                f"the first IMU or terrain message on {self.topics.imu} is not finite"
+            )
+        return self._obs, {}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         """Send the targets, wait for the answer; progress, power, events."""
@@ -189,12 +231,19 @@ class RosMorfEnv(gym.Env):
         self.publish(self._last_targets, self._latest["joint_states"][0].header.stamp)
         self._next_sensors()
         js = self._latest["joint_states"][0]
-        self._answered = stamp_seconds(js)
+        dt, self._answered = stamp_seconds(js) - self._answered, stamp_seconds(js)
         obs = self._observe()
         odometry = self._latest["odometry"][0]
         velocity = float(odometry.twist.twist.linear.x)
         q, dq, torque = self._joint_arrays(js)
         roll = self._roll()
+        why = implausible(velocity, self._quaternion(), obs, self._obs, dt, (q, dq, torque))
+        if why:  # not the robot's: the episode is not learned from (the loop skips it)
+            self.implausible_readings += 1
+            self._ros.logwarn_throttle(5.0, f"implausible readings ({why}): not learned from")
+            obs, velocity, roll, dq, torque = self._obs, 0.0, 0.0, 0 * dq, 0 * torque
+            q = np.nan_to_num(q)
+        self._obs = obs
         power = np.maximum(electrical_power(torque, dq), 0.0)
         info = {
             "velocity": velocity,
@@ -202,6 +251,7 @@ class RosMorfEnv(gym.Env):
             "joint_position": q,
             "fell": bool(abs(obs[0]) > FALL_PITCH or abs(roll) > FALL_PITCH),
             "stale_s": self.stale_s,
+            "implausible": bool(why),
             "reward_terms": reward_terms(K.PAPER_MASS, velocity, power),
         }
         return obs, velocity, False, False, info
