@@ -207,6 +207,14 @@ def _config_field(d, path, value):
     (d / "config.json").write_text(json.dumps(c))
 
 
+def _nan_speed(d):
+    lines = (d / "records.csv").read_text().splitlines(keepends=True)
+    column = lines[0].split(",").index("learn/speed_cm_s")
+    row = lines[3].split(",")
+    row[column] = "nan"
+    (d / "records.csv").write_text("".join([*lines[:3], ",".join(row), *lines[4:]]))
+
+
 PROBES = {
     "empty checkpoint": ("resume", lambda d: (d / "checkpoint.npz").write_bytes(b"")),
     "checkpoint without env/meta": ("resume", lambda d: _npz_without(d, "env/meta")),
@@ -220,6 +228,7 @@ PROBES = {
         ),
     ),
     "records empty": ("report", lambda d: (d / "records.csv").write_text("")),
+    "records with a NaN speed": ("report", lambda d: _nan_speed(d)),
     "records deleted before resume": ("resume", lambda d: (d / "records.csv").unlink()),
     "records shortened before resume": (
         "resume",
@@ -333,3 +342,20 @@ def test_a_temporary_a_killed_writer_left_beside_a_results_file_is_removed(tmp_p
         p.write_text("half")
     write_json(tmp_path / "results.json", {"a": 1})
     assert not orphan.exists() and live.exists() and other.exists()
+
+
+def test_a_full_disk_names_the_file_and_keeps_the_old_one(tmp_path, monkeypatch):
+    import errno
+
+    from gollum.atomic import write_json
+
+    path = write_json(tmp_path / "results.json", {"kept": True})
+
+    def full(fd):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(os, "fsync", full)
+    with pytest.raises(OSError, match=r"results.json: could not write it \(No space left"):
+        write_json(path, {"kept": False})
+    assert path.read_text() == '{\n  "kept": true\n}\n'
+    assert not list(tmp_path.glob(".*.tmp"))

@@ -1,5 +1,7 @@
 """Learning rules: PGPE, returns/advantages, critics, masks (paper §Dual Layer Learning)."""
 
+from dataclasses import fields
+
 import numpy as np
 import pytest
 
@@ -293,6 +295,17 @@ def test_gait_encoding_without_a_gait_is_the_joint_encoding_and_names_are_checke
 def test_every_setting_out_of_its_range_is_refused_by_name(field, value):
     with pytest.raises(ValueError, match=f"LearnerConfig.{field}"):
         LearnerConfig(**{field: value})
+
+
+NUMBERS = [f.name for f in fields(LearnerConfig) if type(f.default) in (int, float)]
+
+
+@pytest.mark.parametrize("value", [float("nan"), float("inf"), 1e300, -1e300])
+def test_every_number_of_the_learner_is_checked_by_name(value):
+    assert len(NUMBERS) > 30
+    for name in NUMBERS:
+        with pytest.raises(ValueError, match=name):
+            LearnerConfig(**{name: value})
 
 
 def test_json_the_project_writes_holds_no_nan(tmp_path):

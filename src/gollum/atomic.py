@@ -47,6 +47,10 @@ def _replace(path: Path, mode: str, write: Callable[[IO[Any]], object]) -> Path:
             os.fsync(f.fileno())
         os.chmod(tmp, 0o644)  # mkstemp makes 0600; these are ordinary data files
         os.replace(tmp, path)
+    except OSError as e:  # a full disk names no file by itself: say which, and what is kept
+        Path(tmp).unlink(missing_ok=True)
+        kept = "the old file is kept" if path.exists() else "nothing was written"
+        raise OSError(e.errno, f"{path}: could not write it ({e.strerror or e}); {kept}") from None
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise

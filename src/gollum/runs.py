@@ -257,11 +257,19 @@ class Records:
     def column(self, key: str) -> np.ndarray:
         """One numeric column over episodes."""
         try:
-            return np.array([float(r[key]) for r in self.rows])
+            values = np.array([float(r[key]) for r in self.rows])
         except KeyError:
             raise RunError(f"{self.path or RECORDS}: no column {key!r}") from None
         except (TypeError, ValueError):
             raise RunError(f"{self.path or RECORDS}: column {key!r} is not numeric") from None
+        bad = np.flatnonzero(~np.isfinite(values))
+        if bad.size:  # gollum never writes one: the file was edited or damaged
+            episodes = ", ".join(str(int(self.rows[i]["episode"])) for i in bad[:10])
+            raise RunError(
+                f"{self.path or RECORDS}: column {key!r} is not finite at episode(s) {episodes}"
+                f"{' …' if bad.size > 10 else ''}; restore the file or start the run again"
+            )
+        return values
 
     def matrix(self, key: str) -> np.ndarray:
         """A list-valued column (per-subnetwork shares), zero-padded: E × K."""
