@@ -26,6 +26,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import tempfile
 from pathlib import Path
 
@@ -121,7 +122,7 @@ def attacks(cases: int, tmp: Path) -> dict:
             print(f"  {name}: not run (no roscore: make ros)", flush=True)
             continue
         n = 4 * cases if name == "fuzz: settings" else cases
-        tallies[name] = lambda a=attack, n=n, w=tmp / name.replace(" ", "_"): a(w, n)
+        tallies[name] = functools.partial(attack, tmp / name.replace(" ", "_"), n)
     for name, run_attack in tallies.items():
         t = run_attack()
         out[name] = {"tried": t.tried, "through": t.through, "examples": t.examples}
