@@ -22,6 +22,7 @@ demo: $(STAMP)
 browser:
 	@command -v chromium >/dev/null 2>&1 || { \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing Debian's chromium (apt-get, as root) for the browser test of report.html"; \
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
 	  else echo "note: install Debian's chromium (apt-get install chromium) for the browser test"; fi; }
 
@@ -30,6 +31,7 @@ ROS_PACKAGES := ros-core python3-rospy python3-sensor-msgs python3-std-msgs pyth
 ros:
 	@{ command -v roscore >/dev/null 2>&1 && [ -d /usr/lib/python3/dist-packages/nav_msgs ]; } || { \
 	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    echo "installing ROS 1 from Debian (apt-get, as root: $(ROS_PACKAGES)) for the ROS tests"; \
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq \
 	      --no-install-recommends $(ROS_PACKAGES) >/dev/null; \
 	  else echo "note: install ROS 1 from Debian (apt-get install $(ROS_PACKAGES)) for the ROS tests"; fi; }

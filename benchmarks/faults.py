@@ -101,10 +101,12 @@ def silent_nan() -> list[str]:
 
 
 def second_writer_refused(tmp: Path) -> bool:
-    """Start a long ``gollum learn``; a second one into its directory must exit 2."""
+    """Start a long ``gollum learn``; a second one of the same settings into
+    its directory must exit 2 naming the first's PID (one of other settings
+    is refused before it reaches the lock: docs/reliability.md)."""
     run = tmp / "shared"
     with writing(run) as pid:
-        second = cli("learn", "--episodes", "5", "--out", str(run))
+        second = cli("learn", "--episodes", "400", "--out", str(run))
     return second.returncode == 2 and f"process {pid}" in second.stderr
 
 

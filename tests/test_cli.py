@@ -333,6 +333,12 @@ def test_tensorboard_gets_every_record_field_as_scalars(tmp_path):
     assert [e.step for e in events.Scalars("learn/speed_cm_s")] == [0, 1, 2, 3]
     expected = Records.load(run).column("learn/speed_cm_s")
     assert speed == pytest.approx(expected, rel=1e-6)
+    from tensorboard.plugins.hparams import plugin_data_pb2
+
+    content = events.SummaryMetadata("_hparams_/session_start_info").plugin_data.content
+    session = plugin_data_pb2.HParamsPluginData.FromString(content).session_start_info
+    assert session.hparams["seed"].number_value == 0
+    assert session.hparams["learner.encoding"].string_value == "joint"
 
 
 def _wandb_history(run_dir):

@@ -5,7 +5,7 @@ import json
 
 from gollum.experiments.compare import run_comparison
 from gollum.experiments.presets import default_config
-from gollum.experiments.runner import run_experiment
+from gollum.experiments.runner import run_dir_name, run_experiment
 from gollum.faults import records_without_times
 from gollum.learning.loop import advance, start
 from gollum.runs import NETWORK
@@ -46,7 +46,8 @@ def test_a_stopped_sweep_keeps_finished_runs_and_resumes_the_others(tmp_path):
     run_experiment("flat", seeds=1, workers=1, episodes=EPISODES, out=parent)
     done = _seed_dirs(parent)[0]
     finished_at = (done / NETWORK).stat().st_mtime_ns
-    half = start(default_config("flat", seed=1, episodes=EPISODES), parent / "flat__none__1__sweep")
+    config = default_config("flat", seed=1, episodes=EPISODES)
+    half = start(config, parent / run_dir_name("flat", "none", 1, "sweep", config.env_id))
     advance(half, until=3, progress=False)
     half.close()
     run_experiment("flat", seeds=3, workers=2, episodes=EPISODES, out=parent)

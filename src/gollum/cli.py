@@ -11,7 +11,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from gollum.envs import DEFAULT_ROBOT, registered_id
+from gollum.envs import DEFAULT_ROBOT, ENVS, registered_id
 
 
 def _overrides(pairs: list[str]) -> dict[str, Any]:
@@ -58,8 +58,8 @@ def _count(text: str) -> int:
     return value
 
 
-def _scale(text: str) -> float:
-    """An argparse type: a finite factor > 0."""
+def _positive(text: str) -> float:
+    """An argparse type: a finite number > 0 (a factor, seconds)."""
     try:
         value = float(text)
     except ValueError:
@@ -99,6 +99,25 @@ def _sim(args: argparse.Namespace) -> int:
     return 0
 
 
+CONFIG_DECIDES = (
+    "env", "terrain", "slope", "frozen", "lost", "direction", "reward", "episodes", "seed",
+    "record_activity", "profile", "set",
+)  # fmt: skip
+"""The options of ``learn`` that a ``--config`` decides instead."""
+
+
+def _refuse_with_config(args: argparse.Namespace) -> None:
+    """``learn --config`` repeats a run exactly: an option it would ignore is
+    an error naming it, not silently dropped."""
+    given = [d for d in CONFIG_DECIDES if getattr(args, d) != args.parser.get_default(d)]
+    if given:
+        names = ", ".join("--" + d.replace("_", "-") for d in given)
+        raise ValueError(
+            f"--config repeats the run it names exactly, so {names} cannot be given with it "
+            "(edit a copy of the config.json instead)"
+        )
+
+
 def _learn(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
@@ -110,6 +129,7 @@ def _learn(args: argparse.Namespace) -> int:
     if args.config:  # repeat a run exactly: its config.json
         from gollum.runs import read_config
 
+        _refuse_with_config(args)
         path = Path(args.config)
         if not path.exists():
             raise ValueError(f"{path}: no such file or run directory")
@@ -134,9 +154,11 @@ def _learn(args: argparse.Namespace) -> int:
         Path(args.out)
         if args.out
         else Path(args.runs)
-        / run_dir_name("learn", condition.label.replace(" ", "_"), args.seed, stamp())
+        / run_dir_name("learn", condition.label, config.seed, stamp(), config.env_id)
     )
     run_one(config, directory, logs=_logs(args))
+    final = json.loads((directory / "summary.json").read_text())["final_speed_cm_s"]
+    print(f"final speed {final:.2f} cm/s (mean of the last 10 episodes)")
     print(f"run: {directory}\nreport: {directory / 'report.html'}")
     return 0
 
@@ -175,7 +197,9 @@ def _resume(args: argparse.Namespace) -> int:
     from gollum.experiments.report import write_report
     from gollum.learning.loop import resume
 
-    log = _logs(args).open(Path(args.run_dir))
+    from gollum.runs import read_config
+
+    log = _logs(args).open(Path(args.run_dir), read_config(Path(args.run_dir)))
     try:
         run = resume(args.run_dir, on_record=log)
     finally:
@@ -185,20 +209,24 @@ def _resume(args: argparse.Namespace) -> int:
 
 
 def _report(args: argparse.Namespace) -> int:
-    from gollum.experiments.report import write_report
-    from gollum.experiments.runner import aggregate, seed_dirs
+    from gollum.experiments.runner import report_folder
 
     path = Path(args.run_dir)
     if not path.is_dir():
         raise ValueError(f"{path} is not a directory")
-    runs = seed_dirs(path)
+    for line in report_folder(path):
+        print(line)
+    return 0
+
+
+def _summary(args: argparse.Namespace) -> int:
+    from gollum.experiments.runner import seed_dirs
+    from gollum.experiments.summary import summary_table
+
+    runs = [r for target in args.runs for r in seed_dirs(Path(target))]
     if not runs:
-        raise ValueError(f"{path} holds no run (no records.csv)")
-    for run in runs:
-        print(f"report: {write_report(run)}")
-    if runs != [path]:
-        aggregate(path)
-        print(f"aggregate: {path / 'aggregate.json'}")
+        raise ValueError(f"no run (a folder with records.csv) in {', '.join(args.runs)}")
+    print(summary_table(runs))
     return 0
 
 
@@ -345,8 +373,9 @@ def _ros_learn(args: argparse.Namespace) -> int:
 
 def _ros_run(args: argparse.Namespace) -> int:
     from gollum.hardware.run import ros_run
+    from gollum.network import Policy
 
-    speed = ros_run(_network(args.network), args.seconds)
+    speed = ros_run(Policy.load(args.network), args.seconds)
     print(f"ran {args.seconds:.1f} s over ROS: {speed:.2f} cm/s")
     return 0
 
@@ -412,6 +441,12 @@ def _interpret(args: argparse.Namespace) -> int:
     trace = evaluate(rollout(method, folder, args.env or _robot_of(folder)))
     metrics = {k: float(v) for k, v in as_dict(trace).items()}
     print(_metrics_table({method: metrics}, str(p)))
+    from gollum.atomic import write_json
+
+    out = write_json(
+        Path(args.out) / "xai.json", {"controller": str(p), "method": method, **metrics}
+    )
+    print(f"written: {out}")
     return 0
 
 
@@ -436,6 +471,45 @@ def _metrics_table(rows: dict[str, dict[str, float]], note: str) -> str:
     return "\n".join(lines)
 
 
+EXTRAS = {
+    "baselines": ("torch", "stable_baselines3"),
+    "tensorboard": ("tensorboard", "tensorboardX"),
+    "ray": ("ray",),
+    "wandb": ("wandb",),
+    "stats": ("rliable", "arch", "pandas"),
+}
+"""The optional dependencies (pyproject.toml's extras) by the modules they bring."""
+SEED_HELP = "the random seed of the learner, its exploration and the robot's start"
+EPISODES_HELP = (
+    "episodes to learn; a GOLLUM episode is 30 control steps (1.5 s at 20 Hz) and one "
+    "learning update, with no reset in between (a Gymnasium episode runs from a reset to "
+    "termination)"
+)
+
+
+class _Help(argparse.HelpFormatter):
+    """Every option's help ends with its default, where it has one."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        d = action.default
+        empty = d is None or d is False or d in ([], "", argparse.SUPPRESS)
+        if action.option_strings and not empty and "default" not in text:
+            text += " (default: %(default)s)"
+        return text
+
+
+def _results_file(out: str, name: str) -> Path:
+    """``--out`` of a comparison or search: a ``.json`` file, or a folder
+    (existing, or a name without a suffix) that receives ``name``."""
+    path = Path(out)
+    if path.is_dir() or not path.suffix:
+        return path / name
+    if path.suffix != ".json":
+        raise ValueError(f"--out must be a .json file or a folder, got {out!r}")
+    return path
+
+
 def _compare(args: argparse.Namespace) -> int:
     from gollum.experiments.compare import run_comparison, table
     from gollum.experiments.tuning import chosen_settings
@@ -448,7 +522,7 @@ def _compare(args: argparse.Namespace) -> int:
         args.seeds,
         args.episodes,
         args.workers,
-        Path(args.out),
+        out := _results_file(args.out, "compare.json"),
         settings=settings,
         backend=args.backend,
         address=args.address,
@@ -456,7 +530,7 @@ def _compare(args: argparse.Namespace) -> int:
         rerun=args.rerun,
     )
     print(table(result))
-    print(f"written: {args.out} and {Path(args.out).with_suffix('.png')}")
+    print(f"written: {out} and {out.with_suffix('.png')}")
     return 0
 
 
@@ -469,13 +543,13 @@ def _tune(args: argparse.Namespace) -> int:
         seeds,
         args.episodes,
         args.workers,
-        Path(args.out),
+        out := _results_file(args.out, "tune.json"),
         args.backend,
         args.address,
         args.env,
     )
     print(table(result))
-    print(f"written: {args.out}")
+    print(f"written: {out}")
     return 0
 
 
@@ -518,8 +592,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     def cmd(name: str, func, text: str) -> argparse.ArgumentParser:  # noqa: ANN001
-        p = sub.add_parser(name, help=text, description=text)
-        p.set_defaults(func=func)
+        p = sub.add_parser(name, help=text, description=text, formatter_class=_Help)
+        p.set_defaults(func=func, parser=p)
         return p
 
     def condition_args(p: argparse.ArgumentParser) -> None:
@@ -548,8 +622,8 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument(
             "--env",
             default=DEFAULT_ROBOT,
-            help="the robot: gollum/MORF-v0 (default), gollum/MORF-amputated-v0, or any "
-            "registered env meeting the contract of docs/robots.md",
+            help=f"the robot: {', '.join(ENVS)}, or MODULE:ID of your own (a Gymnasium env "
+            "meeting the contract of docs/robots.md, registered by MODULE)",
         )
 
     def tensorboard_arg(p: argparse.ArgumentParser) -> None:
@@ -587,8 +661,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("demo", _demo, "learn to walk on the flat floor and write the report (make demo)")
     p.add_argument("--out", default="runs/demo", help="run directory (default: runs/demo)")
-    p.add_argument("--episodes", type=_count, default=200, help="episodes (default: 200)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--episodes", type=_count, default=200, help=EPISODES_HELP)
+    p.add_argument("--seed", type=int, default=0, help=SEED_HELP)
 
     p = cmd("learn", _learn, "one learning run on a chosen condition")
     tensorboard_arg(p)
@@ -600,14 +674,16 @@ def build_parser() -> argparse.ArgumentParser:
         default="speed",
         help="speed (progress, m/s) or cot (inverse cost of transport) (default: speed)",
     )
-    p.add_argument("--episodes", type=_count, default=200)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--episodes", type=_count, default=200, help=EPISODES_HELP)
+    p.add_argument("--seed", type=int, default=0, help=SEED_HELP)
     p.add_argument("--runs", default="runs", help="parent of the run directory")
-    p.add_argument("--out", help="run directory (default: runs/learn__<condition>__<seed>__<time>)")
+    p.add_argument(
+        "--out", help="run directory (default: RUNS/learn__<robot>__<condition>__<seed>__<time>)"
+    )
     p.add_argument(
         "--config",
         help="a run's config.json (or such a JSON file): repeat that run exactly; "
-        "the condition, episode, seed and --set options are then ignored",
+        "the condition, episode, seed, profile and --set options cannot be given with it",
     )
     p.add_argument(
         "--record-activity",
@@ -625,9 +701,14 @@ def build_parser() -> argparse.ArgumentParser:
         help="experiment directory; given again after a stop, finished runs are kept and "
         "started ones resume (default: RUNS/<experiment>__<ablation>__<time>)",
     )
-    p.add_argument("name", choices=EXPERIMENTS)
-    p.add_argument("--ablation", choices=list(ABLATIONS), default="none")
-    p.add_argument("--seeds", type=_count, default=1)
+    p.add_argument("name", choices=EXPERIMENTS, help="the experiment (docs/experiments.md)")
+    p.add_argument(
+        "--ablation",
+        choices=list(ABLATIONS),
+        default="none",
+        help="a variant of GOLLUM or a method of the field (docs/experiments.md)",
+    )
+    p.add_argument("--seeds", type=_count, default=1, help="seeds 0…N−1")
     p.add_argument(
         "--workers",
         type=_count,
@@ -641,7 +722,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--scale",
-        type=_scale,
+        type=_positive,
         help="stretch every segment by this factor, keeping every condition (e.g. 0.1)",
     )
     p.add_argument("--runs", default="runs", help="where run directories go")
@@ -651,11 +732,17 @@ def build_parser() -> argparse.ArgumentParser:
     p = cmd("compare", _compare, "GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ (flat floor)")
     backend_args(p)
     env_arg(p)
-    p.add_argument("--methods", default=all_methods)
-    p.add_argument("--seeds", type=_count, default=5)
-    p.add_argument("--episodes", type=_count, default=200)
-    p.add_argument("--workers", type=_count, default=os.cpu_count() or 1)
-    p.add_argument("--out", default="runs/compare_flat.json")
+    p.add_argument("--methods", default=all_methods, help="comma-separated methods")
+    p.add_argument("--seeds", type=_count, default=5, help="seeds 0…N−1")
+    p.add_argument("--episodes", type=_count, default=200, help=EPISODES_HELP)
+    p.add_argument(
+        "--workers", type=_count, default=os.cpu_count() or 1, help="runs at once (processes)"
+    )
+    p.add_argument(
+        "--out",
+        default="runs/compare_flat.json",
+        help="results JSON (a figure .png beside it), or a folder receiving compare.json",
+    )
     p.add_argument(
         "--settings", help="a gollum tune JSON: each tuned method runs its chosen settings"
     )
@@ -666,11 +753,15 @@ def build_parser() -> argparse.ArgumentParser:
     p = cmd("tune", _tune, "the same small grid search for every method (flat floor)")
     backend_args(p)
     env_arg(p)
-    p.add_argument("--methods", default=all_methods)
+    p.add_argument("--methods", default=all_methods, help="comma-separated methods")
     p.add_argument("--seeds", default="100,101", help="tuning seeds (not the comparison's 0…n−1)")
-    p.add_argument("--episodes", type=_count, default=200)
-    p.add_argument("--workers", type=_count, default=os.cpu_count() or 1)
-    p.add_argument("--out", default="runs/tune_flat.json")
+    p.add_argument("--episodes", type=_count, default=200, help=EPISODES_HELP)
+    p.add_argument(
+        "--workers", type=_count, default=os.cpu_count() or 1, help="runs at once (processes)"
+    )
+    p.add_argument(
+        "--out", default="runs/tune_flat.json", help="results JSON, or a folder receiving tune.json"
+    )
 
     p = cmd("activity", _activity, "neural-activity figure of a stretch of a recorded run")
     p.add_argument("run_dir")
@@ -678,14 +769,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("resume", _resume, "continue an interrupted run from its checkpoint")
     tensorboard_arg(p)
-    p.add_argument("run_dir")
+    p.add_argument("run_dir", help="the run directory")
 
     p = cmd("report", _report, "write summary, figures and report.html of a run or experiment")
-    p.add_argument("run_dir")
+    p.add_argument("run_dir", help="a run directory, or a folder of runs (an experiment)")
+
+    p = cmd("summary", _summary, "a table of runs: robot, speed at marks, power, growths")
+    p.add_argument(
+        "runs", nargs="+", help="run directories, or folders of runs (mean and CI of several)"
+    )
 
     p = cmd("video", _video, "film a run's trained network on its last condition")
-    p.add_argument("run_dir")
-    p.add_argument("--seconds", type=float, default=5.0)
+    p.add_argument("run_dir", help="a finished run directory")
+    p.add_argument("--seconds", type=_positive, default=5.0, help="length of the film (s)")
     p.add_argument("--out", help="video file (.mp4 or .gif; default RUN_DIR/video.mp4)")
     p.add_argument(
         "--activity",
@@ -720,7 +816,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="morf-showcase, pusher-showcase, or a .csv/.npz demonstration replayed as targets",
     )
     p.add_argument("--env", help="the robot (default: the motion's)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0, help=SEED_HELP)
     p.add_argument("--out", required=True, help="demonstration file (.csv or .npz)")
 
     p = cmd("imitate", _imitate, "fit GOLLUM to a demonstration, replay it and film it")
@@ -733,40 +829,47 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = cmd("ros-sim", _ros_sim, "the simulated MORF as a ROS node (real time, 20 Hz)")
     condition_args(p)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=int, default=0, help=SEED_HELP)
     p.add_argument("--seconds", type=float, help="stop after this much ROS time (default: never)")
     p.add_argument("--stats", help="write the control loop's jitter/latency/drops here (JSON)")
 
     p = cmd("ros-learn", _ros_learn, "learn online on a robot over ROS (MORF's topics)")
     tensorboard_arg(p)
     p.add_argument("--out", required=True, help="run directory; given again, the run resumes")
-    p.add_argument("--episodes", type=_count, default=200)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--episodes", type=_count, default=200, help=EPISODES_HELP)
+    p.add_argument("--seed", type=int, default=0, help=SEED_HELP)
 
     p = cmd("ros-run", _ros_run, "drive a robot over ROS with a trained network (no learning)")
     p.add_argument("network", help="network .npz or run directory")
-    p.add_argument("--seconds", type=float, default=10.0)
+    p.add_argument("--seconds", type=_positive, default=10.0, help="how long to drive (s)")
 
     p = cmd("merge", _merge, "add skills of another trained network, without training")
-    p.add_argument("base")
-    p.add_argument("other")
+    p.add_argument("base", help="network .npz or run directory to add skills to")
+    p.add_argument("other", help="network .npz or run directory giving the skills")
     p.add_argument("--skills", help="comma-separated skills of OTHER (default: all)")
     p.add_argument("--out", required=True, help="merged network .npz")
 
     p = cmd("retime", _retime, "change the walking frequency (tau) of a network")
-    p.add_argument("target")
-    p.add_argument("--tau", type=float, required=True)
+    p.add_argument("target", help="network .npz or run directory")
+    p.add_argument("--tau", type=float, required=True, help="the new τ, in (0, 1)")
     p.add_argument("--skill", type=int, help="retime only this skill (default: every skill)")
-    p.add_argument("--out", required=True)
+    p.add_argument("--out", required=True, help="retimed network .npz")
 
     p = cmd("interpret", _interpret, "XAI metrics of a controller, or --compare all methods")
     p.add_argument("target", nargs="?", help="network.npz, run dir, or a gollum compare folder")
-    p.add_argument("--compare", action="store_true")
+    p.add_argument(
+        "--compare", action="store_true", help="every method's controllers (trained if missing)"
+    )
     p.add_argument("--controllers", help="gollum compare's controllers (default: OUT/controllers)")
-    p.add_argument("--methods", default=all_methods)
-    p.add_argument("--seeds", type=_count, default=5)
+    p.add_argument("--methods", default=all_methods, help="comma-separated methods (--compare)")
+    p.add_argument("--seeds", type=_count, default=5, help="seeds 0…N−1 (--compare)")
     p.add_argument("--episodes", type=_count, default=200, help="training budget of missing ones")
-    p.add_argument("--out", default="runs/interpret")
+    p.add_argument(
+        "--out",
+        default="runs/interpret",
+        help="folder receiving the metrics: xai.json of one controller, xai_compare.json "
+        "and its figure with --compare",
+    )
     p.add_argument("--env", help="the robot (default: the run's, else gollum/MORF-v0)")
 
     p = cmd(
@@ -793,11 +896,26 @@ def build_parser() -> argparse.ArgumentParser:
         help="gait (the robot's scripted gait: MORF's tripod), stand, or a saved network .npz"
         " (default: gait)",
     )
-    p.add_argument("--seconds", type=float, default=5.0, help="duration (default: 5)")
+    p.add_argument("--seconds", type=_positive, default=5.0, help="duration (s)")
     p.add_argument("--video", help="write a .gif or .mp4 from the tracking camera")
-    p.add_argument("--width", type=int, default=480)
-    p.add_argument("--height", type=int, default=360)
+    p.add_argument("--width", type=int, default=480, help="video frame width (pixels)")
+    p.add_argument("--height", type=int, default=360, help="video frame height (pixels)")
     return parser
+
+
+def _extra_needed(e: Exception) -> str:
+    """For a missing optional dependency, the extra that brings it ('' else)."""
+    if not isinstance(e, ModuleNotFoundError):
+        return ""
+    named = e.name or str(e).partition("No module named '")[2].rstrip("'")  # lost in a pool
+    top = named.split(".")[0]
+    extra = next((x for x, modules in EXTRAS.items() if top in modules), None)
+    if extra is None:
+        return ""
+    return (
+        f"this needs {top}, of the {extra} extra: pip install 'gollum-locomotion[{extra}]' "
+        f"(or -e '.[{extra}]' in a clone)"
+    )
 
 
 def _allow_imports(args: argparse.Namespace) -> None:
@@ -828,6 +946,7 @@ def main(argv: Sequence[str] | None = None) -> int:
             raise
         known = isinstance(e, ValueError | OSError | RuntimeError | ArithmeticError)
         what = str(e) if known else f"{type(e).__name__}: {e} (run with --debug for details)"
+        what = _extra_needed(e) or what
         print(
             f"gollum: error: {what.splitlines()[0] if what else type(e).__name__}", file=sys.stderr
         )

@@ -5,8 +5,9 @@ Every numeric field of an episode's record becomes a scalar at step =
 episode (a list field, such as ``contrib/primary``, one scalar per entry:
 ``contrib/primary/0``, …); text fields (the condition, the growth event)
 stay in ``records.csv``. TensorBoard: one event file per run in
-``DIR/<run name>/`` (SB3's convention), through ``torch.utils.tensorboard``
-(the ``tensorboard`` extra). Weights & Biases: one run per run directory,
+``DIR/<run name>/`` (SB3's convention), through tensorboardX (the
+``tensorboard`` extra; no torch needed), with the run's configuration as
+TensorBoard hyper-parameters (every setting a column of the HPARAMS tab). Weights & Biases: one run per run directory,
 named after it, its files in ``<run dir>/wandb/``, offline unless
 ``WANDB_MODE`` says otherwise (``wandb sync`` uploads it later; the
 ``wandb`` extra).
@@ -46,12 +47,35 @@ def _require(module: str, extra: str) -> Any:  # noqa: ANN401 - a module
         ) from None
 
 
-class TensorBoard:
-    """Write each record passed to it (an ``on_record`` callback)."""
+def hyperparameters(config: dict[str, Any]) -> dict[str, bool | str | float | int]:
+    """A run's configuration (its config.json) flattened to the dotted
+    names and plain values TensorBoard's hyper-parameters take."""
+    out: dict[str, bool | str | float | int] = {}
+    for key, value in config.items():
+        if key == "software":
+            continue
+        if isinstance(value, dict):
+            out.update({f"{key}.{k}": v for k, v in hyperparameters(value).items()})
+        elif isinstance(value, bool | str | int | float):
+            out[key] = value
+        else:  # the schedule's changes, a list
+            out[key] = str(value)
+    return out
 
-    def __init__(self, log_dir: str | Path) -> None:
-        writer = _require("torch.utils.tensorboard", "tensorboard").SummaryWriter
-        self.writer = writer(str(log_dir))
+
+class TensorBoard:
+    """Write each record passed to it (an ``on_record`` callback), after the
+    run's configuration as hyper-parameters."""
+
+    def __init__(self, log_dir: str | Path, config: dict[str, Any] | None = None) -> None:
+        tbx = _require("tensorboardX", "tensorboard")
+        self.writer = tbx.SummaryWriter(str(log_dir))
+        if config:
+            from tensorboardX.summary import hparams
+
+            file_writer = self.writer._get_file_writer()
+            for summary in hparams(hyperparameters(config), {"learn/speed_cm_s": 0.0}):
+                file_writer.add_summary(summary)
 
     def __call__(self, record: dict[str, Any]) -> None:
         step = int(record["episode"])
@@ -96,11 +120,12 @@ class Logs:
     tensorboard: str | None = None
     wandb: str | None = None
 
-    def open(self, run_dir: Path) -> Sinks:
-        """The sinks of one run (call with each record, close at the end)."""
+    def open(self, run_dir: Path, config: dict[str, Any] | None = None) -> Sinks:
+        """The sinks of one run of ``config`` (its config.json; call with each
+        record, close at the end)."""
         sinks: list[Any] = []
         if self.tensorboard:
-            sinks.append(TensorBoard(Path(self.tensorboard) / run_dir.resolve().name))
+            sinks.append(TensorBoard(Path(self.tensorboard) / run_dir.resolve().name, config))
         if self.wandb:
             run_dir.mkdir(parents=True, exist_ok=True)
             sinks.append(Wandb(self.wandb, run_dir))

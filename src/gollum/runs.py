@@ -254,6 +254,24 @@ class Records:
     def __len__(self) -> int:
         return len(self.rows)
 
+    def frame(self) -> Any:  # noqa: ANN401 - a pandas DataFrame
+        """The records as a pandas DataFrame, one row per episode, with no
+        JSON in a cell: a list column (one value per skill, ``contrib/…``)
+        becomes the columns ``name/0``, ``name/1``, … (empty where a skill
+        did not exist yet). Needs pandas."""
+        import pandas as pd
+
+        flat = []
+        for row in self.rows:
+            out: dict[str, Any] = {}
+            for k, v in row.items():
+                if isinstance(v, list):
+                    out.update({f"{k}/{i}": x for i, x in enumerate(v)})
+                else:
+                    out[k] = v
+            flat.append(out)
+        return pd.DataFrame(flat)
+
     def column(self, key: str) -> np.ndarray:
         """One numeric column over episodes."""
         try:

@@ -97,17 +97,16 @@ def simulate(
     if seconds <= 0:
         raise ValueError(f"seconds must be positive, got {seconds}")
     check_frame_size(size)
-    from gollum.network import load
+    from gollum.network import Policy
 
-    net = None if policy in FIXED else load(policy)
+    learned = None if policy in FIXED else Policy.load(policy)
     render = _render_options(size) if video else {}
-    env = robot(env_id, condition, net.n_feedback if net else None, **render)
+    env = robot(env_id, condition, learned.n_feedback if learned else None, **render)
     obs, _ = env.reset(seed=0)
-    if net is None:
+    if learned is None:
         act = fixed_policy(policy, env)
     else:
-        net.reset(obs)
-        act = lambda o, t: net.step(o)  # noqa: E731
+        act = lambda o, t: learned.act(o)  # noqa: E731
     if video:
         frames, progress = record_policy(env, act, seconds, obs)
         write_video(frames, video, env.dt)
@@ -141,14 +140,14 @@ def film_run(
     if not activity:
         simulate(condition, str(network), seconds, out, env_id=config.env_id)
         return out
-    from gollum.network import load
+    from gollum.network import Policy
     from gollum.viz.video import record_with_activity
 
-    net = load(network)
-    env = robot(config.env_id, condition, net.n_feedback, **_render_options((480, 360)))
+    learned = Policy.load(network)
+    env = robot(config.env_id, condition, learned.n_feedback, **_render_options((480, 360)))
     obs, _ = env.reset(seed=0)
-    net.reset(obs)
-    write_video(record_with_activity(env, net, seconds, obs), out, env.dt)
+    learned.reset(obs)
+    write_video(record_with_activity(env, learned, seconds, obs), out, env.dt)
     env.close()
     return out
 

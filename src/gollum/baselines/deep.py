@@ -4,7 +4,9 @@ budget; the networks are sized from the wrapped env's spaces.
 Settings and their sources (Stable-Baselines3 documentation; the GOLLUM paper's baseline settings):
 
 PPO (stable-baselines3): ``n_steps`` 300 (10 episodes per update, so 6 000
-steps give 20 updates, and the rollout divides the budget — §3.3),
+steps give 20 updates, and the rollout divides the budget — §3.3; a budget
+it does not divide trains to the next whole rollout and records its first
+``episodes``),
 ``batch_size`` 100, ``n_epochs`` 10, lr 3e-4 constant (the zoo's 2e-5 is for
 1e6 steps), γ 0.95 (1.5 s episodes), λ 0.95, clip 0.2, VecNormalize on
 observations and rewards (SB3 tips), ``log_std_init`` −1 (std ≈ 0.37 in
@@ -148,7 +150,7 @@ def ppo(
     )
     budget = episodes * steps
     _silent(model)
-    model.learn(total_timesteps=budget - budget % rollout or rollout)
+    model.learn(total_timesteps=-(-budget // rollout) * rollout)  # whole rollouts, budget met
     if save is not None:
         saved.save(save, "ppo", model, vec)
     return env.episodes(episodes)

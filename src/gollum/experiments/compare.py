@@ -34,6 +34,7 @@ from gollum.experiments.summary import (
     reading,
     refuse_other_budget,
 )
+from gollum.progress import bar as progress_bar
 from gollum.rewards import cost_of_transport
 
 MARKS = (100, 200)
@@ -56,9 +57,7 @@ def announce(methods: list[str], episodes: int, workers: int) -> None:
 def progress(results: Iterator[Any], total: int, label: Callable[[Any], str]) -> Iterator[Any]:
     """``results`` with a progress bar (time estimate included) and one line
     per finished run."""
-    from tqdm import tqdm
-
-    with tqdm(total=total, unit="run", dynamic_ncols=True) as bar:
+    with progress_bar(total, unit="run") as bar:
         for r in results:
             bar.write(label(r))
             bar.update(1)

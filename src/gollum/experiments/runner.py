@@ -9,7 +9,9 @@ directories and the aggregate (``aggregate.json``, ``learning_curve.png``).
 
 from __future__ import annotations
 
+import re
 import time
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +22,7 @@ from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
 from gollum.experiments.report import REPORT, write_report
 from gollum.experiments.summary import spread, summarise
-from gollum.learning.loop import RunConfig, finish, refuse_other_settings
+from gollum.learning.loop import RunConfig, differences, finish, refuse_other_settings
 from gollum.logs import NO_LOGS, Logs
 from gollum.runs import NETWORK, Records, read_config
 from gollum.viz.plots import learning_curves
@@ -31,9 +33,18 @@ def stamp() -> str:
     return time.strftime("%Y%m%d-%H%M%S")
 
 
-def run_dir_name(experiment: str, variant: str, seed: int, when: str) -> str:
-    """``{experiment}__{variant}__{seed}__{time}``."""
-    return f"{experiment}__{variant}__{seed}__{when}"
+def run_dir_name(experiment: str, variant: str, seed: int, when: str, env_id: str) -> str:
+    """``{experiment}__{robot}__{variant}__{seed}__{time}``, in ASCII
+    (``learn__MORF-v0__flat_10deg__0__20261221-131500``)."""
+    robot = env_id.rpartition("/")[2].rpartition(":")[2]
+    return "__".join(ascii_name(x) for x in (experiment, robot, variant, str(seed), when))
+
+
+def ascii_name(text: str) -> str:
+    """``text`` for a file name: ° as ``deg``, spaces as ``_``, and any other
+    character but letters, digits and ``.+-`` as ``-``."""
+    text = text.replace("°", "deg").replace(" ", "_")
+    return re.sub(r"[^A-Za-z0-9._+\-]", "-", text)
 
 
 def run_one(
@@ -50,7 +61,7 @@ def run_one(
         if not (directory / REPORT).exists():
             write_report(directory)
         return directory
-    log = logs.open(directory)
+    log = logs.open(directory, config.to_json())
     try:
         finish(config, directory, progress, log)
     finally:
@@ -70,9 +81,9 @@ def _worker(job: Job) -> str:
 
 def _watch(dirs: list[Path], total: int, pending: Any) -> None:  # noqa: ANN401
     """Progress over all seeds, from the records files as they grow."""
-    from tqdm import tqdm
+    from gollum.progress import bar as progress_bar
 
-    with tqdm(total=total, unit="ep", dynamic_ncols=True) as bar:
+    with progress_bar(total) as bar:
         while not pending.ready():
             done = sum(_episodes_done(d) for d in dirs)
             bar.update(done - bar.n)
@@ -121,10 +132,10 @@ def run_experiment(
     ]
     root = Path(root)
     if seeds == 1 and backend == "local" and out is None:
-        directory = root / run_dir_name(experiment, ablation, first_seed, when)
+        directory = root / run_dir_name(experiment, ablation, first_seed, when, configs[0].env_id)
         return run_one(configs[0], directory, True, logs)
     parent = Path(out) if out else root / f"{experiment}__{ablation}__{when}"
-    dirs = [parent / run_dir_name(experiment, ablation, c.seed, when) for c in configs]
+    dirs = [parent / run_dir_name(experiment, ablation, c.seed, when, c.env_id) for c in configs]
     jobs = [(c, str(d), logs) for c, d in zip(configs, dirs, strict=True)]
     pending = start_all(_worker, jobs, workers, backend, address)
     _watch(dirs, sum(c.schedule.episodes for c in configs), pending)
@@ -141,10 +152,39 @@ def seed_dirs(parent: str | Path) -> list[Path]:
     return sorted(p for p in parent.iterdir() if (p / "records.csv").exists())
 
 
-def aggregate(parent: str | Path) -> dict[str, Any]:
-    """Mean and min–max over seeds; writes ``aggregate.json`` and a figure."""
+def report_folder(path: Path) -> Iterator[str]:
+    """Reports of the run ``path``, or of every finished run below it (and
+    their aggregate when they are seeds of one experiment); a line for each
+    thing done or skipped."""
+    runs = seed_dirs(path)
+    if not runs:
+        raise ValueError(f"{path} holds no run (no records.csv)")
+    if runs == [path]:
+        yield f"report: {write_report(path)}"
+        return
+    finished = [r for r in runs if (r / NETWORK).exists()]
+    for r in sorted(set(runs) - set(finished)):
+        yield f"skipped: {r} (not finished; `gollum resume {r}`)"
+    for r in finished:
+        yield f"report: {write_report(r)}"
+    if len(finished) < 2:
+        return
+    configs = [read_config(r) for r in finished]
+    changed = {k for c in configs[1:] for k in differences(configs[0], c)}
+    differ = sorted(k for k in changed if k != "seed" and not k.startswith("software."))
+    if differ:
+        what = ", ".join(differ[:5])
+        yield f"no aggregate: the runs are not seeds of one experiment ({what} differ)"
+        return
+    aggregate(path, finished)
+    yield f"aggregate: {path / 'aggregate.json'}"
+
+
+def aggregate(parent: str | Path, runs: list[Path] | None = None) -> dict[str, Any]:
+    """Mean and min–max over seeds (``runs``, default: every run below
+    ``parent``); writes ``aggregate.json`` and a figure."""
     parent = Path(parent)
-    runs = seed_dirs(parent)
+    runs = seed_dirs(parent) if runs is None else runs
     summaries = [summarise(d) for d in runs]
     records = [Records.load(d) for d in runs]
     speed = np.array([r.column("learn/speed_cm_s") for r in records])

@@ -126,3 +126,48 @@ def summarise(run_dir: str | Path) -> dict[str, Any]:
         }
     write_json(Path(run_dir, "summary.json"), summary)
     return summary
+
+
+def headline(run_dir: Path) -> dict[str, Any]:
+    """The figures ``gollum summary`` shows of one run: robot, episodes,
+    speed at episodes 50 / 100 / 200 and at the end (cm/s, the mean of the
+    ``WINDOW`` episodes before), power then (W), skills grown, falls."""
+    from gollum.runs import read_config
+
+    rec = Records.load(run_dir)
+    speed, power = rec.column("learn/speed_cm_s"), rec.column("learn/power_w")
+    marks = [m for m in (50, 100, 200) if m <= len(rec)]
+    return {
+        "run": run_dir.name,
+        "robot": str(read_config(run_dir).get("env_id", "?")),
+        "episodes": len(rec),
+        **{f"cm/s@{m}": float(speed[m - WINDOW : m].mean()) for m in marks},
+        "cm/s final": float(speed[-WINDOW:].mean()),
+        "power_w": float(power[-WINDOW:].mean()),
+        "growths": sum(kind == "grow" for _, kind, _ in rec.growth()),
+        "falls": int(rec.column("env/falls").sum()),
+    }
+
+
+def summary_table(run_dirs: Sequence[Path]) -> str:
+    """:func:`headline` of every run as a text table; for several runs, a
+    last row with the mean and its 95 % confidence interval (Student's t)
+    of every figure the runs share."""
+    from scipy import stats
+
+    rows = [headline(Path(d)) for d in run_dirs]
+    keys = [k for k in rows[0] if all(k in r for r in rows)]
+    text = [list(map(str, keys))]
+    for r in rows:
+        text.append([f"{r[k]:.2f}" if isinstance(r[k], float) else str(r[k]) for k in keys])
+    if len(rows) > 1:
+        last = ["mean [95% CI]", "", ""]
+        for k in keys[3:]:
+            v = np.array([r[k] for r in rows], dtype=float)
+            half = stats.t.ppf(0.975, len(v) - 1) * v.std(ddof=1) / np.sqrt(len(v))
+            last.append(f"{v.mean():.2f} [{v.mean() - half:.2f}, {v.mean() + half:.2f}]")
+        text.append(last)
+    widths = [max(len(row[i]) for row in text) for i in range(len(keys))]
+    return "\n".join(
+        "  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)) for row in text
+    )

@@ -13,7 +13,7 @@ import numpy as np
 
 from gollum.envs.conditions import Condition, Schedule
 from gollum.logs import NO_LOGS, Logs
-from gollum.network import GollumNetwork
+from gollum.network import Policy
 
 ENV_ID = "gollum/MORF-ros-v0"
 
@@ -32,9 +32,9 @@ def ros_learn(directory: Path, episodes: int, seed: int = 0, logs: Logs = NO_LOG
         return run_one(config, directory, logs=logs)
 
 
-def ros_run(net: GollumNetwork, seconds: float) -> float:
-    """Drive the robot with ``net`` (frozen) for ``seconds``; its mean
-    progress (cm/s). Leaves it standing."""
+def ros_run(policy: Policy, seconds: float) -> float:
+    """Drive the robot with a learned ``policy`` (frozen) for ``seconds``;
+    its mean progress (cm/s). Leaves it standing."""
     import gymnasium as gym
 
     import gollum.envs  # noqa: F401 - registers the robots
@@ -44,11 +44,11 @@ def ros_run(net: GollumNetwork, seconds: float) -> float:
     env: Any = gym.make(ENV_ID).unwrapped
     with standing_on_exit():
         obs, _ = env.reset()
-        net.reset(obs)
+        policy.reset(obs)
         print(f"gollum: driving the robot for {seconds:g} s", file=sys.stderr, flush=True)
         speeds = []
         for _ in range(int(seconds / env.dt)):
-            obs, _, _, _, info = env.step(net.step(obs))
+            obs, _, _, _, info = env.step(policy.act(obs))
             speeds.append(info["velocity"])
     return 100.0 * float(np.mean(speeds))
 

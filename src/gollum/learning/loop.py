@@ -44,6 +44,7 @@ from gollum.learning.profiles import DEFAULT_PROFILE, profile
 from gollum.network import GollumNetwork, NetworkConfig
 from gollum.network.io import network_arrays, network_from_arrays, save
 from gollum.network.layers import NeuronConstants
+from gollum.progress import bar as progress_bar
 from gollum.rewards import reward, total_power
 from gollum.runs import (
     CHECKPOINT,
@@ -224,9 +225,11 @@ def start(config: RunConfig, directory: str | Path, network: GollumNetwork | Non
     ``network`` (copied) continues a trained controller, e.g. the flat-floor
     gait on a new condition; by default a fresh one-ring network sized from
     the env: its observation and its ``output_spec`` (joints, gains,
-    standing posture, limits).
+    standing posture, limits). The env, network and learner are made first:
+    a configuration they refuse leaves no directory behind.
     """
     directory = Path(directory)
+    env, obs, learner = _fresh(config, network)
     lock = RunLock(directory).acquire()
     try:
         if (directory / CHECKPOINT).exists():
@@ -235,13 +238,18 @@ def start(config: RunConfig, directory: str | Path, network: GollumNetwork | Non
             )
         remove_stale_temporaries(directory)
         write_config(directory, config.to_json())
-        return _fresh(config, directory, lock, network)
+        (directory / RECORDS).unlink(missing_ok=True)
+        (directory / EVALUATION).unlink(missing_ok=True)
+        return Run(config, directory, env, learner, obs, lock, Evaluations.empty(config.schedule))
     except BaseException:
         lock.release()
         raise
 
 
-def _fresh(config: RunConfig, directory: Path, lock: RunLock, network: GollumNetwork | None) -> Run:
+def _fresh(
+    config: RunConfig, network: GollumNetwork | None
+) -> tuple[Any, np.ndarray, GollumLearner]:
+    """The env (reset), its first observation and the learner of a new run."""
     env = _make_env(config)
     obs, _ = env.reset(seed=config.seed)
     if network is None:
@@ -254,9 +262,7 @@ def _fresh(config: RunConfig, directory: Path, lock: RunLock, network: GollumNet
         net = copy.deepcopy(network)
     learner = _learner(env, net, config)
     net.reset(obs)
-    (directory / RECORDS).unlink(missing_ok=True)
-    (directory / EVALUATION).unlink(missing_ok=True)
-    return Run(config, directory, env, learner, obs, lock, Evaluations.empty(config.schedule))
+    return env, obs, learner
 
 
 def _learner(env: Any, net: GollumNetwork, config: RunConfig) -> GollumLearner:  # noqa: ANN401
@@ -495,12 +501,6 @@ def _evaluate_if_due(run: Run) -> None:
         )
 
 
-def _progress(total: int, initial: int, enabled: bool) -> Any:
-    from tqdm import tqdm
-
-    return tqdm(total=total, initial=initial, disable=not enabled, unit="ep", dynamic_ncols=True)
-
-
 def advance(
     run: Run,
     until: int | None = None,
@@ -510,7 +510,7 @@ def advance(
     """Run episodes up to ``until`` (default: the schedule's end), writing a
     record and a checkpoint after each."""
     total = run.config.schedule.episodes if until is None else until
-    bar = _progress(run.config.schedule.episodes, run.episode, progress)
+    bar = progress_bar(run.config.schedule.episodes, run.episode, enabled=progress)
     writer = CheckpointWriter()
     try:
         while run.episode < total:
@@ -518,12 +518,12 @@ def advance(
             append_record(run.directory, record)
             writer.submit(run)
             _evaluate_if_due(run)
-            bar.update(1)
             bar.set_postfix(
                 speed=f"{record['learn/speed_cm_s']:.1f}cm/s",
                 skill=record["growth/active"],
                 K=record["growth/n_subnetworks"],
             )
+            bar.update(1)
             if on_record:
                 on_record(record)
     finally:

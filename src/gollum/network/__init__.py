@@ -6,6 +6,7 @@ from gollum.network.io import NetworkFileError, load, save
 from gollum.network.layers import NeuronConstants
 from gollum.network.output import OutputSpec
 from gollum.network.parameters import Parameters
+from gollum.network.policy import Policy
 from gollum.network.structure import NEURONS_PER_SUBNETWORK, Structure
 
 __all__ = [
@@ -17,6 +18,7 @@ __all__ = [
     "NeuronConstants",
     "OutputSpec",
     "Parameters",
+    "Policy",
     "Structure",
     "fit_selection",
     "load",

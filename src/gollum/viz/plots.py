@@ -71,10 +71,12 @@ def _curves(  # noqa: ANN001
         sm = np.array([np.convolve(r, kernel, mode="valid") for r in runs])
         x = np.arange(sm.shape[1]) + smooth
         band = ", min–max over seeds" if len(runs) > 1 else ""
-        ax.plot(x, sm.mean(axis=0), label=f"{name} (n={len(runs)}{band})")
+        line = ax.plot(x, sm.mean(axis=0), label=f"{name} (n={len(runs)}{band})")[0]
+        every = np.arange(runs.shape[1]) + 1  # episode e ends at e + 1
+        ax.plot(every, runs.mean(axis=0), color=line.get_color(), lw=0.6, alpha=0.35)
         ax.fill_between(x, sm.min(axis=0), sm.max(axis=0), alpha=0.2)
     _mark_changes(ax, changes)
-    ax.set_xlabel(f"episode (running mean of the last {smooth} episodes)")
+    ax.set_xlabel(f"episode (thin: each episode; thick: running mean of the last {smooth})")
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)  # condition labels sit above the axes
@@ -132,8 +134,9 @@ def observation_figure(rec: Records, path: Path, sensors: tuple[str, ...] = ()) 
     motor-dysfunction flags together as one strip (dark = frozen)."""
     keys = [k for k in rec.rows[0] if k.startswith("obs/") and k.endswith("/actual")]
     all_names = tuple(k.removeprefix("obs/").removesuffix("/actual") for k in keys)
-    flags = [n for n in all_names if n.endswith("_dysfunction")]
-    names = sensors or tuple(n for n in all_names if n not in flags)
+    every_flag = [n for n in all_names if n.endswith("_dysfunction")]
+    names = sensors or tuple(n for n in all_names if n not in every_flag)
+    flags = [n for n in every_flag if rec.column(f"obs/{n}/actual").any()]  # motors ever frozen
     e = rec.column("episode")
     rows = len(names) + bool(flags)
     fig, axes = plt.subplots(rows, 1, figsize=(9, 1.9 * rows), sharex=True)
@@ -243,6 +246,8 @@ def supplementary_matrix_figure(w_pm: np.ndarray, path: Path) -> Path:
         ax.text(
             j, i, f"{v:.2f}", ha="center", va="center", fontsize=7, color="w" if v < 0.5 else "k"
         )
+    ax.set_xticks(range(k), [str(i) for i in range(k)])
+    ax.set_yticks(range(k), [str(i) for i in range(k)])
     ax.set_xlabel("active skill (bases B)")
     ax.set_ylabel("patterns used (PM)")
     fig.colorbar(im, ax=ax, shrink=0.8)
@@ -253,8 +258,9 @@ def _heatmap(ax, m: np.ndarray, segments: list[str], conditions: list[str], boun
     """Draw one frozen-evaluation matrix on ``ax``; the image, for a colorbar."""
     im = ax.imshow(m, cmap="RdBu", vmin=-bound, vmax=bound, aspect="auto")
     for (i, j), v in np.ndenumerate(m):
-        if np.isfinite(v):
-            ax.text(j, i, f"{v:.1f}", ha="center", va="center", fontsize=8)
+        if np.isfinite(v):  # light text on the dark ends of the scale
+            colour = "white" if abs(v) > 0.6 * bound else "black"
+            ax.text(j, i, f"{v:.1f}", ha="center", va="center", fontsize=8, color=colour)
     ax.set_xticks(range(len(conditions)), conditions, rotation=30, ha="right", fontsize=8)
     ax.set_yticks(range(len(segments)), segments, fontsize=8)
     return im

@@ -60,7 +60,7 @@ def activity_strip(history: np.ndarray, height: int, width: int) -> np.ndarray:
 
 def record_with_activity(
     env: Any,  # noqa: ANN401 - any robot env made with render_mode="rgb_array"
-    net: Any,  # noqa: ANN401 - a GollumNetwork
+    policy: Any,  # noqa: ANN401 - a gollum.network.Policy
     seconds: float,
     obs: np.ndarray,
     window: int = 40,
@@ -70,10 +70,11 @@ def record_with_activity(
     env's current state and observation ``obs``."""
     if env.render_mode != "rgb_array":
         raise ValueError("record_with_activity needs render_mode='rgb_array'")
+    net = policy.network
     history: list[np.ndarray] = [np.zeros(2 * net.n_neurons)] * window
     frames = []
     for _ in range(int(seconds / env.dt)):
-        obs = env.step(net.step(obs))[0]
+        obs = env.step(policy.act(obs))[0]
         history = history[1:] + [np.concatenate([net.C, net.B])]
         robot = env.render()
         strip = activity_strip(np.array(history), robot.shape[0], robot.shape[1] // 2)
