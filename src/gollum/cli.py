@@ -196,7 +196,6 @@ def _logs(args: argparse.Namespace) -> Any:  # noqa: ANN401 - a gollum.logs.Logs
 def _resume(args: argparse.Namespace) -> int:
     from gollum.experiments.report import write_report
     from gollum.learning.loop import resume
-
     from gollum.runs import read_config
 
     log = _logs(args).open(Path(args.run_dir), read_config(Path(args.run_dir)))
