@@ -8,9 +8,9 @@ stay in ``records.csv``. TensorBoard: one event file per run in
 ``DIR/<run name>/`` (SB3's convention), through tensorboardX (the
 ``tensorboard`` extra; no torch needed), with the run's configuration as
 TensorBoard hyper-parameters (every setting a column of the HPARAMS tab).
-Weights & Biases: one run per run directory, named after it, its files in ``<run dir>/wandb/``, offline unless
-``WANDB_MODE`` says otherwise (``wandb sync`` uploads it later; the
-``wandb`` extra).
+Weights & Biases: one run per run directory, named after it, its files in
+``<run dir>/wandb/``, offline unless ``WANDB_MODE`` says otherwise (``wandb
+sync`` uploads it later; the ``wandb`` extra).
 """
 
 from __future__ import annotations
