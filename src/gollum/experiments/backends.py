@@ -163,5 +163,21 @@ def sweep_parser(
 
 
 def machine() -> str:
-    """The machine a benchmark ran on, as its JSON records it ("x86_64, 2 cores")."""
-    return f"{platform.machine()}, {os.cpu_count()} cores"
+    """The machine and software a benchmark ran on, as its JSON records it:
+    ``x86_64, 2 cores; gollum 0.1.0 (commit …), mujoco 4.0.1, …`` (the
+    libraries of :data:`gollum.learning.loop.SHAPING` and those that shape
+    the baselines and statistics, where installed)."""
+    from importlib import metadata
+
+    from gollum.learning.loop import software
+
+    versions = dict(software())
+    for name in ("stable-baselines3", "torch", "scikit-learn", "rliable"):
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            continue
+    commit = versions.pop("git_commit", "")[:12]
+    gollum = f"gollum {versions.pop('gollum')}" + (f" (commit {commit})" if commit else "")
+    libraries = ", ".join(f"{k} {v}" for k, v in versions.items())
+    return f"{platform.machine()}, {os.cpu_count()} cores; {gollum}, {libraries}"

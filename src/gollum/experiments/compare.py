@@ -25,7 +25,7 @@ from scipy import stats
 
 from gollum.atomic import locked, write_json
 from gollum.envs import DEFAULT_ROBOT, make_env
-from gollum.experiments.backends import unordered
+from gollum.experiments.backends import machine, unordered
 from gollum.experiments.methods import METHODS, Episodes, method
 from gollum.experiments.summary import (
     WINDOW,
@@ -249,6 +249,7 @@ def _write(
     }
     result["settings"] = {m: settings.get(m, {}) for m in runs}
     result["env_id"] = env_id
+    result["machine"] = machine()
     write_json(out, result)
     figure(speed, power, float(mass or 0.0), episodes, out.with_suffix(".png"))
     return result

@@ -32,7 +32,7 @@ import numpy as np
 
 from gollum.atomic import locked, write_json
 from gollum.envs import DEFAULT_ROBOT
-from gollum.experiments.backends import connect, unordered
+from gollum.experiments.backends import connect, machine, unordered
 from gollum.experiments.compare import Job, announce, progress, run_job
 from gollum.experiments.methods import Episodes, method
 from gollum.experiments.summary import WINDOW, read_results, reading, refuse_other_budget
@@ -207,6 +207,7 @@ def on_ray_tune(
 
 def _save(result: dict[str, Any], seeds: tuple[int, ...], out: Path) -> None:
     _score(result, seeds)
+    result["machine"] = machine()
     write_json(out, result)
 
 
