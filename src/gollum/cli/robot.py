@@ -1,0 +1,110 @@
+"""Driving a robot: sim (fixed policies or a network), and MORF over ROS:
+ros-sim, ros-learn, ros-run.
+
+Each command's arguments sit right above its handler; the handler parses
+and calls one library function (docs/developer.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Any
+
+from gollum.cli import common
+
+
+def _add_sim(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
+    p = common.command(
+        sub, "sim", _sim, "drive a robot with a fixed policy or a network, optionally filmed"
+    )
+    common.env_arg(p)
+    common.condition_args(p)
+    p.add_argument(
+        "--policy",
+        default="gait",
+        help="gait (the robot's scripted gait: MORF's tripod), stand, or a saved network .npz"
+        " (default: gait)",
+    )
+    p.add_argument("--seconds", type=common.positive, default=5.0, help="duration (s)")
+    p.add_argument("--video", help="write a .gif or .mp4 from the tracking camera")
+    p.add_argument("--width", type=int, default=480, help="video frame width (pixels)")
+    p.add_argument("--height", type=int, default=360, help="video frame height (pixels)")
+
+
+def _sim(args: argparse.Namespace) -> int:
+    from gollum.sim import simulate
+
+    condition = common.condition(args)
+    video = Path(args.video) if args.video else None
+    size = (args.width, args.height)
+    result = simulate(condition, args.policy, args.seconds, video, size, args.env)
+    print(f"{condition.label}: {result.speed_cm_s:.1f} cm/s over {result.seconds:g} s")
+    if result.video:
+        print(f"video: {result.video}")
+    return 0
+
+
+def _add_ros_sim(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
+    p = common.command(
+        sub, "ros-sim", _ros_sim, "the simulated MORF as a ROS node (real time, 20 Hz)"
+    )
+    common.condition_args(p)
+    p.add_argument("--seed", type=int, default=0, help=common.SEED_HELP)
+    p.add_argument("--seconds", type=float, help="stop after this much ROS time (default: never)")
+    p.add_argument("--stats", help="write the control loop's jitter/latency/drops here (JSON)")
+
+
+def _ros_sim(args: argparse.Namespace) -> int:
+    from gollum.envs.morf.ros_sim import serve
+
+    stats = Path(args.stats) if args.stats else None
+    out = serve(common.condition(args), args.seed, seconds=args.seconds, stats=stats)
+    print(
+        f"served {out['steps']} commands; jitter p99 {out['jitter_ms']['p99']:.2f} ms, "
+        f"latency p99 {out['latency_ms']['p99']:.2f} ms, dropped {out['dropped']}"
+    )
+    return 0
+
+
+def _add_ros_learn(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
+    p = common.command(
+        sub, "ros-learn", _ros_learn, "learn online on a robot over ROS (MORF's topics)"
+    )
+    common.tensorboard_arg(p)
+    p.add_argument("--out", required=True, help="run directory; given again, the run resumes")
+    p.add_argument("--episodes", type=common.count, default=200, help=common.EPISODES_HELP)
+    p.add_argument("--seed", type=int, default=0, help=common.SEED_HELP)
+
+
+def _ros_learn(args: argparse.Namespace) -> int:
+    from gollum.hardware.run import ros_learn
+
+    directory = ros_learn(Path(args.out), args.episodes, args.seed, common.logs(args))
+    print(f"run: {directory}\nreport: {directory / 'report.html'}")
+    return 0
+
+
+def _add_ros_run(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
+    p = common.command(
+        sub, "ros-run", _ros_run, "drive a robot over ROS with a trained network (no learning)"
+    )
+    p.add_argument("network", help="network .npz or run directory")
+    p.add_argument("--seconds", type=common.positive, default=10.0, help="how long to drive (s)")
+
+
+def _ros_run(args: argparse.Namespace) -> int:
+    from gollum.hardware.run import ros_run
+    from gollum.network import Policy
+
+    speed = ros_run(Policy.load(args.network), args.seconds)
+    print(f"ran {args.seconds:.1f} s over ROS: {speed:.2f} cm/s")
+    return 0
+
+
+def add(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
+    """Register the commands of this module."""
+    _add_sim(sub)
+    _add_ros_sim(sub)
+    _add_ros_learn(sub)
+    _add_ros_run(sub)
