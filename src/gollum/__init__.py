@@ -9,32 +9,35 @@ docs/api.md is the guide.
 
 from __future__ import annotations
 
-from gollum import envs  # noqa: F401 - registers gollum/MORF-v0
-from gollum.envs.conditions import Condition, Schedule
-from gollum.learning import (
-    GollumLearner,
-    LearnerConfig,
-    RunConfig,
-    frozen,
-    learn,
-    resume,
-)
-from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, load, save
-from gollum.version import __version__
+import importlib
+from typing import Any
 
-__all__ = [
-    "Condition",
-    "GollumLearner",
-    "GollumNetwork",
-    "LearnerConfig",
-    "NetworkConfig",
-    "OutputSpec",
-    "RunConfig",
-    "Schedule",
-    "__version__",
-    "frozen",
-    "learn",
-    "load",
-    "resume",
-    "save",
-]
+from gollum import envs  # noqa: F401 - registers gollum/MORF-v0 (only Gymnasium is imported)
+from gollum.version import __version__ as __version__
+
+EXPORTS = {
+    "Condition": "gollum.envs.conditions",
+    "Schedule": "gollum.envs.conditions",
+    "GollumLearner": "gollum.learning",
+    "LearnerConfig": "gollum.learning",
+    "RunConfig": "gollum.learning",
+    "frozen": "gollum.learning",
+    "learn": "gollum.learning",
+    "resume": "gollum.learning",
+    "GollumNetwork": "gollum.network",
+    "NetworkConfig": "gollum.network",
+    "OutputSpec": "gollum.network",
+    "Policy": "gollum.network",
+    "load": "gollum.network",
+    "save": "gollum.network",
+}
+"""The names a user meets first, each imported from its module when first
+used (PEP 562), so ``import gollum`` and the ``gollum`` command start fast."""
+
+__all__ = sorted([*EXPORTS, "__version__"])
+
+
+def __getattr__(name: str) -> Any:  # noqa: ANN401 - whichever object is exported
+    if name not in EXPORTS:
+        raise AttributeError(f"module 'gollum' has no attribute {name!r}")
+    return getattr(importlib.import_module(EXPORTS[name]), name)

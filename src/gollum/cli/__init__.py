@@ -11,12 +11,16 @@ from collections.abc import Sequence
 
 from gollum.cli import demonstration, methods, networks, robot, runs
 
-COMMANDS = (runs, methods, networks, demonstration, robot)
-"""The modules of commands, in the order ``gollum --help`` lists them."""
+COMMANDS = tuple(
+    c for module in (runs, methods, networks, demonstration, robot) for c in module.COMMANDS
+)
+"""Every command, in the order ``gollum --help`` lists them."""
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser of every subcommand."""
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser; of the subcommands, only those ``argv``
+    (default: ``sys.argv``) names get their arguments, so each command's
+    imports are its own and ``gollum --help`` and ``--version`` start fast."""
     from gollum.version import __version__
 
     parser = argparse.ArgumentParser(
@@ -37,8 +41,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"gollum {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    for module in COMMANDS:
-        module.add(sub)
+    given = set(sys.argv[1:] if argv is None else argv)
+    for command in COMMANDS:
+        command.add(sub, with_arguments=command.name in given)
     return parser
 
 
@@ -80,7 +85,7 @@ def _allow_imports(args: argparse.Namespace) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``gollum`` console script."""
-    args = build_parser().parse_args(argv)
+    args = build_parser(argv).parse_args(argv)
     try:
         _allow_imports(args)
         return int(args.func(args))

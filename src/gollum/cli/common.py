@@ -7,6 +7,8 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -123,11 +125,23 @@ class Help(argparse.HelpFormatter):
         return text
 
 
-def command(sub: Any, name: str, func: Any, text: str) -> argparse.ArgumentParser:  # noqa: ANN401
-    """A subcommand ``name`` run by ``func``, its help ``text``."""
-    p = sub.add_parser(name, help=text, description=text, formatter_class=Help)
-    p.set_defaults(func=func, parser=p)
-    return p
+@dataclass(frozen=True)
+class Command:
+    """A subcommand: its name, its handler (parsed arguments → exit status),
+    its one-line help, and the function that adds its arguments (called only
+    for the command given, so ``gollum --help`` imports none of them)."""
+
+    name: str
+    run: Callable[[argparse.Namespace], int]
+    text: str
+    arguments: Callable[[argparse.ArgumentParser], None]
+
+    def add(self, sub: Any, with_arguments: bool) -> None:  # noqa: ANN401 - argparse's
+        """Register on ``sub`` (argparse's subparsers), with its arguments or not."""
+        p = sub.add_parser(self.name, help=self.text, description=self.text, formatter_class=Help)
+        p.set_defaults(func=self.run, parser=p)
+        if with_arguments:
+            self.arguments(p)
 
 
 def all_methods() -> str:

@@ -13,13 +13,7 @@ from typing import Any
 from gollum.cli import common
 
 
-def _add_demo_record(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub,
-        "demo-record",
-        _demo_record,
-        "record a demonstration: a robot's joint states while a scripted motion moves it",
-    )
+def _demo_record_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--motion",
         required=True,
@@ -55,10 +49,7 @@ def _demo_record(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_imitate(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "imitate", _imitate, "fit GOLLUM to a demonstration, replay it and film it"
-    )
+def _imitate_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("demo", help="demonstration file (.csv or .npz)")
     p.add_argument("--out", required=True, help="run directory")
     p.add_argument("--env", help="the robot (default: the one the demonstration names)")
@@ -86,7 +77,18 @@ def _imitate(args: argparse.Namespace) -> int:
     return 0
 
 
-def add(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    """Register the commands of this module."""
-    _add_demo_record(sub)
-    _add_imitate(sub)
+COMMANDS = (
+    common.Command(
+        "demo-record",
+        _demo_record,
+        "record a demonstration: a robot's joint states while a scripted motion moves it",
+        _demo_record_arguments,
+    ),
+    common.Command(
+        "imitate",
+        _imitate,
+        "fit GOLLUM to a demonstration, replay it and film it",
+        _imitate_arguments,
+    ),
+)
+"""This module's commands, in the order ``gollum --help`` lists them."""

@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import os
 from pathlib import Path
-from typing import Any
 
 from gollum.cli import common
 from gollum.envs import DEFAULT_ROBOT
@@ -35,10 +34,7 @@ def _metrics_table(rows: dict[str, dict[str, float]], note: str) -> str:
     return "\n".join(lines)
 
 
-def _add_compare(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "compare", _compare, "GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ (flat floor)"
-    )
+def _compare_arguments(p: argparse.ArgumentParser) -> None:
     common.backend_args(p)
     common.env_arg(p)
     p.add_argument("--methods", default=common.all_methods(), help="comma-separated methods")
@@ -84,10 +80,7 @@ def _compare(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_tune(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "tune", _tune, "the same small grid search for every method (flat floor)"
-    )
+def _tune_arguments(p: argparse.ArgumentParser) -> None:
     common.backend_args(p)
     common.env_arg(p)
     p.add_argument("--methods", default=common.all_methods(), help="comma-separated methods")
@@ -120,10 +113,7 @@ def _tune(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_interpret(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "interpret", _interpret, "XAI metrics of a controller, or --compare all methods"
-    )
+def _interpret_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("target", nargs="?", help="network.npz, run dir, or a gollum compare folder")
     p.add_argument(
         "--compare", action="store_true", help="every method's controllers (trained if missing)"
@@ -195,13 +185,7 @@ def _interpret(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_convert_controller(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub,
-        "convert-controller",
-        _convert_controller,
-        "rewrite a PPO/DroQ controller folder of an older gollum (pickles) without pickles",
-    )
+def _convert_controller_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "folder", help="a controller folder holding ppo.zip (+ vecnormalize.pkl) or droq.zip"
     )
@@ -225,9 +209,27 @@ def _convert_controller(args: argparse.Namespace) -> int:
     return 0
 
 
-def add(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    """Register the commands of this module."""
-    _add_compare(sub)
-    _add_tune(sub)
-    _add_interpret(sub)
-    _add_convert_controller(sub)
+COMMANDS = (
+    common.Command(
+        "compare",
+        _compare,
+        "GOLLUM vs CPG-RBF + PI^BB, DNN + PPO, DNN + DroQ (flat floor)",
+        _compare_arguments,
+    ),
+    common.Command(
+        "tune", _tune, "the same small grid search for every method (flat floor)", _tune_arguments
+    ),
+    common.Command(
+        "interpret",
+        _interpret,
+        "XAI metrics of a controller, or --compare all methods",
+        _interpret_arguments,
+    ),
+    common.Command(
+        "convert-controller",
+        _convert_controller,
+        "rewrite a PPO/DroQ controller folder of an older gollum (pickles) without pickles",
+        _convert_controller_arguments,
+    ),
+)
+"""This module's commands, in the order ``gollum --help`` lists them."""

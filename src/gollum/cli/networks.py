@@ -9,7 +9,6 @@ from __future__ import annotations
 import argparse
 import json
 from pathlib import Path
-from typing import Any
 
 from gollum.cli import common
 
@@ -32,10 +31,7 @@ def _observation_names(target: Path, n: int) -> tuple[str, ...] | None:
     return None
 
 
-def _add_explain(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "explain", _explain, "behaviour model (JSON, DOT, figure) of a network or run"
-    )
+def _explain_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("target", help="network .npz or run directory")
     p.add_argument("--out", help="output directory (default: <run>/explain)")
 
@@ -59,10 +55,7 @@ def _explain(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_merge(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "merge", _merge, "add skills of another trained network, without training"
-    )
+def _merge_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("base", help="network .npz or run directory to add skills to")
     p.add_argument("other", help="network .npz or run directory giving the skills")
     p.add_argument("--skills", help="comma-separated skills of OTHER (default: all)")
@@ -79,8 +72,7 @@ def _merge(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_retime(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(sub, "retime", _retime, "change the walking frequency (tau) of a network")
+def _retime_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("target", help="network .npz or run directory")
     p.add_argument("--tau", type=float, required=True, help="the new τ, in (0, 1)")
     p.add_argument("--skill", type=int, help="retime only this skill (default: every skill)")
@@ -97,8 +89,18 @@ def _retime(args: argparse.Namespace) -> int:
     return 0
 
 
-def add(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    """Register the commands of this module."""
-    _add_explain(sub)
-    _add_merge(sub)
-    _add_retime(sub)
+COMMANDS = (
+    common.Command(
+        "explain",
+        _explain,
+        "behaviour model (JSON, DOT, figure) of a network or run",
+        _explain_arguments,
+    ),
+    common.Command(
+        "merge", _merge, "add skills of another trained network, without training", _merge_arguments
+    ),
+    common.Command(
+        "retime", _retime, "change the walking frequency (tau) of a network", _retime_arguments
+    ),
+)
+"""This module's commands, in the order ``gollum --help`` lists them."""

@@ -9,15 +9,11 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import Any
 
 from gollum.cli import common
 
 
-def _add_sim(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "sim", _sim, "drive a robot with a fixed policy or a network, optionally filmed"
-    )
+def _sim_arguments(p: argparse.ArgumentParser) -> None:
     common.env_arg(p)
     common.condition_args(p)
     p.add_argument(
@@ -45,10 +41,7 @@ def _sim(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_ros_sim(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "ros-sim", _ros_sim, "the simulated MORF as a ROS node (real time, 20 Hz)"
-    )
+def _ros_sim_arguments(p: argparse.ArgumentParser) -> None:
     common.condition_args(p)
     p.add_argument("--seed", type=int, default=0, help=common.SEED_HELP)
     p.add_argument("--seconds", type=float, help="stop after this much ROS time (default: never)")
@@ -67,10 +60,7 @@ def _ros_sim(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_ros_learn(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "ros-learn", _ros_learn, "learn online on a robot over ROS (MORF's topics)"
-    )
+def _ros_learn_arguments(p: argparse.ArgumentParser) -> None:
     common.tensorboard_arg(p)
     p.add_argument("--out", required=True, help="run directory; given again, the run resumes")
     p.add_argument("--episodes", type=common.count, default=200, help=common.EPISODES_HELP)
@@ -85,10 +75,7 @@ def _ros_learn(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_ros_run(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "ros-run", _ros_run, "drive a robot over ROS with a trained network (no learning)"
-    )
+def _ros_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("network", help="network .npz or run directory")
     p.add_argument("--seconds", type=common.positive, default=10.0, help="how long to drive (s)")
 
@@ -102,9 +89,30 @@ def _ros_run(args: argparse.Namespace) -> int:
     return 0
 
 
-def add(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    """Register the commands of this module."""
-    _add_sim(sub)
-    _add_ros_sim(sub)
-    _add_ros_learn(sub)
-    _add_ros_run(sub)
+COMMANDS = (
+    common.Command(
+        "sim",
+        _sim,
+        "drive a robot with a fixed policy or a network, optionally filmed",
+        _sim_arguments,
+    ),
+    common.Command(
+        "ros-sim",
+        _ros_sim,
+        "the simulated MORF as a ROS node (real time, 20 Hz)",
+        _ros_sim_arguments,
+    ),
+    common.Command(
+        "ros-learn",
+        _ros_learn,
+        "learn online on a robot over ROS (MORF's topics)",
+        _ros_learn_arguments,
+    ),
+    common.Command(
+        "ros-run",
+        _ros_run,
+        "drive a robot over ROS with a trained network (no learning)",
+        _ros_run_arguments,
+    ),
+)
+"""This module's commands, in the order ``gollum --help`` lists them."""

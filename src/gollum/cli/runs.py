@@ -10,15 +10,11 @@ import argparse
 import json
 import os
 from pathlib import Path
-from typing import Any
 
 from gollum.cli import common
 
 
-def _add_demo(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "demo", _demo, "learn to walk on the flat floor and write the report (make demo)"
-    )
+def _demo_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--out", default="runs/demo", help="run directory (default: runs/demo)")
     p.add_argument("--episodes", type=common.count, default=200, help=common.EPISODES_HELP)
     p.add_argument("--seed", type=int, default=0, help=common.SEED_HELP)
@@ -51,10 +47,9 @@ def _refuse_with_config(args: argparse.Namespace) -> None:
         )
 
 
-def _add_learn(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
+def _learn_arguments(p: argparse.ArgumentParser) -> None:
     from gollum.rewards import REWARDS
 
-    p = common.command(sub, "learn", _learn, "one learning run on a chosen condition")
     common.tensorboard_arg(p)
     common.env_arg(p)
     common.condition_args(p)
@@ -128,10 +123,9 @@ def _learn(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_experiment(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
+def _experiment_arguments(p: argparse.ArgumentParser) -> None:
     from gollum.experiments.presets import ABLATIONS, EXPERIMENTS
 
-    p = common.command(sub, "experiment", _experiment, "one of the paper's experiments, over seeds")
     common.tensorboard_arg(p)
     common.env_arg(p)
     common.backend_args(p)
@@ -193,8 +187,7 @@ def _experiment(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_resume(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(sub, "resume", _resume, "continue an interrupted run from its checkpoint")
+def _resume_arguments(p: argparse.ArgumentParser) -> None:
     common.tensorboard_arg(p)
     p.add_argument("run_dir", help="the run directory")
 
@@ -213,10 +206,7 @@ def _resume(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_report(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "report", _report, "write summary, figures and report.html of a run or experiment"
-    )
+def _report_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("run_dir", help="a run directory, or a folder of runs (an experiment)")
 
 
@@ -231,10 +221,7 @@ def _report(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_summary(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "summary", _summary, "a table of runs: robot, speed at marks, power, growths"
-    )
+def _summary_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "runs", nargs="+", help="run directories, or folders of runs (mean and CI of several)"
     )
@@ -251,8 +238,7 @@ def _summary(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_video(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(sub, "video", _video, "film a run's trained network on its last condition")
+def _video_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("run_dir", help="a finished run directory")
     p.add_argument("--seconds", type=common.positive, default=5.0, help="length of the film (s)")
     p.add_argument("--out", help="video file (.mp4 or .gif; default RUN_DIR/video.mp4)")
@@ -271,10 +257,7 @@ def _video(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_activity(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "activity", _activity, "neural-activity figure of a stretch of a recorded run"
-    )
+def _activity_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("run_dir")
     p.add_argument("--episodes", required=True, help="A:B, e.g. 150:152")
 
@@ -289,10 +272,7 @@ def _activity(args: argparse.Namespace) -> int:
     return 0
 
 
-def _add_results(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    p = common.command(
-        sub, "results", _results, "the results table (paper's claims vs this project)"
-    )
+def _results_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--runs", default="runs", help="directory holding experiment directories")
     p.add_argument("--out", help="markdown file to write (default: RUNS/results.md)")
     p.add_argument(
@@ -319,14 +299,49 @@ def _results(args: argparse.Namespace) -> int:
     return 0
 
 
-def add(sub: Any) -> None:  # noqa: ANN401 - argparse's subparsers
-    """Register the commands of this module."""
-    _add_demo(sub)
-    _add_learn(sub)
-    _add_experiment(sub)
-    _add_resume(sub)
-    _add_report(sub)
-    _add_summary(sub)
-    _add_video(sub)
-    _add_activity(sub)
-    _add_results(sub)
+COMMANDS = (
+    common.Command(
+        "demo",
+        _demo,
+        "learn to walk on the flat floor and write the report (make demo)",
+        _demo_arguments,
+    ),
+    common.Command("learn", _learn, "one learning run on a chosen condition", _learn_arguments),
+    common.Command(
+        "experiment",
+        _experiment,
+        "one of the paper's experiments, over seeds",
+        _experiment_arguments,
+    ),
+    common.Command(
+        "resume", _resume, "continue an interrupted run from its checkpoint", _resume_arguments
+    ),
+    common.Command(
+        "report",
+        _report,
+        "write summary, figures and report.html of a run or experiment",
+        _report_arguments,
+    ),
+    common.Command(
+        "summary",
+        _summary,
+        "a table of runs: robot, speed at marks, power, growths",
+        _summary_arguments,
+    ),
+    common.Command(
+        "video", _video, "film a run's trained network on its last condition", _video_arguments
+    ),
+    common.Command(
+        "activity",
+        _activity,
+        "neural-activity figure of a stretch of a recorded run",
+        _activity_arguments,
+    ),
+    common.Command(
+        "results",
+        _results,
+        "the results table (paper's claims vs this project)",
+        _results_arguments,
+    ),
+)
+"""This module's commands, in the order ``gollum --help`` lists them."""
