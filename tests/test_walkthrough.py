@@ -144,3 +144,16 @@ def test_progress_in_a_log_is_plain_lines(capsys):
     lines = capsys.readouterr().err.splitlines()
     assert len(lines) == 10 and lines[-1].startswith("20/20 ep (100 %)")
     assert "s left" in lines[0] and lines[-1].endswith("speed=19cm/s")
+
+
+def test_tensorboard_logs_every_method_of_a_comparison_with_sb3s_own(tmp_path):
+    from tensorboard.backend.event_processing.event_multiplexer import EventMultiplexer
+
+    board = tmp_path / "tb"
+    argv = ["compare", "--methods", "cpg-rbf,ppo", "--seeds", "1", "--episodes", "10"]
+    assert main([*argv, "--workers", "1", "--out", str(tmp_path), "--tensorboard", str(board)]) == 0
+    runs = EventMultiplexer().AddRunsFromDirectory(str(board))
+    runs.Reload()
+    tags = {name: set(t["scalars"]) for name, t in runs.Runs().items()}
+    assert "learn/speed_cm_s" in tags["cpg-rbf_seed0"] and "learn/speed_cm_s" in tags["ppo_seed0"]
+    assert "time/fps" in tags["ppo_seed0"], tags  # SB3's own logger (train/* from its 2nd rollout)

@@ -97,13 +97,17 @@ def _target_entropy(value: float | None, env: gym.Env) -> float:
     return float(value) if value is not None else -float(np.prod(env.action_space.shape or ())) / 2
 
 
-def _silent(model: Any) -> None:  # noqa: ANN401 - a stable-baselines3 algorithm
-    """Give ``model`` a logger that writes nothing: without one,
-    stable-baselines3's ``learn`` makes an empty ``SB3-<date>`` folder in the
-    temp directory on every call (``configure`` with no folder)."""
-    from stable_baselines3.common.logger import Logger
+def _logger(model: Any, log_dir: Path | None) -> None:  # noqa: ANN401 - an SB3 algorithm
+    """Give ``model`` stable-baselines3's own TensorBoard logger in
+    ``log_dir``, or one that writes nothing: without one, SB3's ``learn``
+    makes an empty ``SB3-<date>`` folder in the temp directory on every call
+    (``configure`` with no folder)."""
+    from stable_baselines3.common.logger import Logger, configure
 
-    model.set_logger(Logger(folder=None, output_formats=[]))
+    if log_dir is None:
+        model.set_logger(Logger(folder=None, output_formats=[]))
+    else:
+        model.set_logger(configure(str(log_dir), ["tensorboard"]))
 
 
 def ppo(
@@ -112,6 +116,7 @@ def ppo(
     steps: int = 30,
     save: Path | None = None,
     env_id: str = DEFAULT_ROBOT,
+    log_dir: Path | None = None,
     **overrides: Any,  # noqa: ANN401
 ) -> tuple[list[float], list[float]]:
     """Train DNN + PPO for ``episodes`` × ``steps``; per-episode speeds
@@ -119,7 +124,8 @@ def ppo(
 
     ``overrides`` replace entries of :data:`PPO_SETTINGS`; ``save`` is a
     folder that receives the policy and its observation normalisation
-    (:mod:`gollum.baselines.saved`: no pickles).
+    (:mod:`gollum.baselines.saved`: no pickles); ``log_dir`` receives SB3's
+    own TensorBoard logs (losses, entropy, …).
     """
     import torch
     from stable_baselines3 import PPO
@@ -149,7 +155,7 @@ def ppo(
         policy_kwargs={"log_std_init": s["log_std_init"]},
     )
     budget = episodes * steps
-    _silent(model)
+    _logger(model, log_dir)
     model.learn(total_timesteps=-(-budget // rollout) * rollout)  # whole rollouts, budget met
     if save is not None:
         saved.save(save, "ppo", model, vec)
@@ -162,13 +168,15 @@ def droq(
     steps: int = 30,
     save: Path | None = None,
     env_id: str = DEFAULT_ROBOT,
+    log_dir: Path | None = None,
     **overrides: Any,  # noqa: ANN401
 ) -> tuple[list[float], list[float]]:
     """Train DNN + DroQ for ``episodes`` × ``steps``; per-episode speeds
     (cm/s) and powers (W).
 
     ``overrides`` replace entries of :data:`DROQ_SETTINGS`; ``save`` is a
-    folder that receives the policy (:mod:`gollum.baselines.saved`).
+    folder that receives the policy (:mod:`gollum.baselines.saved`);
+    ``log_dir`` receives SB3's own TensorBoard logs.
     """
     import torch
 
@@ -195,7 +203,7 @@ def droq(
         verbose=0,
         policy_kwargs={"net_arch": [256, 256], "dropout_rate": s["dropout_rate"]},
     )
-    _silent(model)
+    _logger(model, log_dir)
     model.learn(total_timesteps=episodes * steps)
     if save is not None:
         saved.save(save, "droq", model)

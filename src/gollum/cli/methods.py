@@ -54,6 +54,12 @@ def _compare_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--rerun", action="store_true", help="run again the seeds OUT already holds (else kept)"
     )
+    p.add_argument(
+        "--tensorboard",
+        metavar="DIR",
+        help="also log each run to TensorBoard in DIR/<method>_seed<seed>: speed and power per "
+        "episode, and PPO's and DroQ's own SB3 logs (needs the tensorboard extra)",
+    )
 
 
 def _compare(args: argparse.Namespace) -> int:
@@ -74,6 +80,7 @@ def _compare(args: argparse.Namespace) -> int:
         address=args.address,
         env_id=args.env,
         rerun=args.rerun,
+        tensorboard=Path(args.tensorboard) if args.tensorboard else None,
     )
     print(table(result))
     print(f"written: {out} and {out.with_suffix('.png')}")

@@ -14,6 +14,7 @@ cost of moving about", American Scientist 63(4).
 
 from __future__ import annotations
 
+import inspect
 import sys
 from collections import defaultdict
 from collections.abc import Callable, Iterator
@@ -71,6 +72,7 @@ def train(
     save: Path | None = None,
     settings: dict[str, Any] | None = None,
     env_id: str = DEFAULT_ROBOT,
+    log_dir: Path | None = None,
 ) -> Episodes:
     """Per-episode forward speed (cm/s) and power (W) of one training run of
     the method ``name`` on ``env_id`` (:mod:`gollum.experiments.methods`).
@@ -79,18 +81,34 @@ def train(
     fields and ``network``, a NetworkConfig; CPG-RBF: ``sigma0``, ``h``;
     PPO/DroQ: their settings dicts). ``save`` is a folder that receives the
     trained controller (:func:`gollum.experiments.methods.rollout` reads
-    it back).
+    it back). ``log_dir`` receives TensorBoard logs: every method's speed and
+    power per episode, and the method's own logs where its training takes a
+    ``log_dir`` (PPO's and DroQ's SB3 logs).
     """
-    return method(name).train(seed, episodes, save, dict(settings or {}), env_id)
+    m, settings = method(name), dict(settings or {})
+    own_logs = log_dir and "log_dir" in inspect.signature(m.train).parameters  # PPO, DroQ
+    e = m.train(
+        seed, episodes, save, settings, env_id, **({"log_dir": log_dir} if own_logs else {})
+    )
+    if log_dir:
+        from gollum.logs import TensorBoard
+
+        run = {"method": name, "seed": seed, "env_id": env_id, "settings": settings}
+        board = TensorBoard(log_dir, run)
+        for i, (v, w) in enumerate(zip(e.speed_cm_s, e.power_w, strict=False)):
+            board({"episode": i, "learn/speed_cm_s": v, "learn/power_w": w})
+        board.close()
+    return e
 
 
-Job = tuple[str, int, int, "Path | None", dict[str, Any], str]
-"""(method, seed, episodes, where to save the controller, settings, env id)."""
+Job = tuple[str, int, int, "Path | None", dict[str, Any], str, "Path | None"]
+"""(method, seed, episodes, where to save the controller, settings, env id,
+where to write TensorBoard logs)."""
 
 
 def run_job(args: Job) -> tuple[str, int, Episodes]:
-    name, seed, episodes, save, settings, env_id = args
-    return name, seed, train(name, seed, episodes, save, settings, env_id)
+    name, seed, episodes, save, settings, env_id, log_dir = args
+    return name, seed, train(name, seed, episodes, save, settings, env_id, log_dir)
 
 
 def controller_dir(root: Path, method: str, seed: int) -> Path:
@@ -110,6 +128,7 @@ def run_comparison(
     address: str | None = None,
     env_id: str = DEFAULT_ROBOT,
     rerun: bool = False,
+    tensorboard: Path | None = None,
 ) -> dict[str, Any]:
     """Run every (method, seed) on the robot ``env_id``; write ``out`` (JSON)
     and a figure beside it after each run.
@@ -127,7 +146,9 @@ def run_comparison(
     one ``out`` at once (other methods, or other seeds of one method at the
     same settings): each finished run is merged into the file as it is then,
     under its lock (:func:`gollum.atomic.locked`).
-    ``backend``/``address``: the local pool or Ray (:mod:`gollum.experiments.backends`).
+    ``backend``/``address``: the local pool or Ray (:mod:`gollum.experiments.backends`);
+    ``tensorboard``: a folder receiving each run's TensorBoard logs in
+    ``<method>_seed<seed>/`` (:func:`train`).
     """
     settings = settings or {}
     for m in methods:
@@ -145,7 +166,15 @@ def run_comparison(
         m: [s for s in seed_list if s not in runs[m] or not runs[m][s].power_w] for m in methods
     }
     jobs: list[Job] = [
-        (m, s, episodes, controller_dir(root, m, s), settings.get(m, {}), env_id)
+        (
+            m,
+            s,
+            episodes,
+            controller_dir(root, m, s),
+            settings.get(m, {}),
+            env_id,
+            controller_dir(tensorboard, m, s) if tensorboard else None,
+        )
         for m in slowest_first
         for s in todo[m]
     ]

@@ -41,7 +41,8 @@ class Episodes:
 
 Train = Callable[[int, int, "Path | None", dict[str, Any], str], Episodes]
 """(seed, episodes, folder to save the controller or None, settings, env id)
-→ its :class:`Episodes`."""
+→ its :class:`Episodes`; a training that also takes ``log_dir`` writes its
+own TensorBoard logs there (:func:`gollum.experiments.compare.train`)."""
 
 
 @dataclass(frozen=True)
@@ -122,12 +123,17 @@ def saved_cpg_rbf(folder: Path) -> tuple[np.ndarray, int]:
 
 def _train_deep(algorithm: str) -> Train:
     def train(
-        seed: int, episodes: int, save: Path | None, settings: dict[str, Any], env_id: str
+        seed: int,
+        episodes: int,
+        save: Path | None,
+        settings: dict[str, Any],
+        env_id: str,
+        log_dir: Path | None = None,
     ) -> Episodes:
         from gollum.baselines import deep
 
         run: Callable[..., tuple[list[float], list[float]]] = getattr(deep, algorithm)
-        return Episodes(*run(episodes, seed, save=save, env_id=env_id, **settings))
+        return Episodes(*run(episodes, seed, save=save, env_id=env_id, log_dir=log_dir, **settings))
 
     train.__doc__ = f"DNN + {algorithm.upper()} (gollum.baselines.deep.{algorithm})."
     return train

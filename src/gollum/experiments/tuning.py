@@ -89,7 +89,7 @@ def tune(
         ]
         for t in entry["trials"]:
             jobs += [
-                (m, s, episodes, None, t["settings"], env_id)
+                (m, s, episodes, None, t["settings"], env_id, None)
                 for s in seeds
                 if str(s) not in t["last_speeds"] or str(s) not in t.get("last_power_w", {})
             ]
