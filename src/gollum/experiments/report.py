@@ -53,7 +53,7 @@ def evaluation_heatmap(run_dir: Path, path: Path) -> Path:
 
 CAPTIONS = {
     "learning_curve": "Forward speed per episode (thin) and its running mean over 10 "
-    "episodes; condition changes marked",
+    "episodes (thick); condition changes marked",
     "value": "Return, value prediction V and its lower bound V − Vδ: growth fires when the "
     "return leaves the bound while the observation leaves its band",
     "observation": "Feedback, its prediction O and the band O ± Oδ",

@@ -72,11 +72,16 @@ def _curves(  # noqa: ANN001
         x = np.arange(sm.shape[1]) + smooth
         band = ", min–max over seeds" if len(runs) > 1 else ""
         line = ax.plot(x, sm.mean(axis=0), label=f"{name} (n={len(runs)}{band})")[0]
-        every = np.arange(runs.shape[1]) + 1  # episode e ends at e + 1
-        ax.plot(every, runs.mean(axis=0), color=line.get_color(), lw=0.6, alpha=0.35)
-        ax.fill_between(x, sm.min(axis=0), sm.max(axis=0), alpha=0.2)
+        if len(runs) == 1:  # thin: each episode
+            every = np.arange(runs.shape[1]) + 1  # episode e ends at e + 1
+            ax.plot(every, runs[0], color=line.get_color(), lw=0.6, alpha=0.35)
+        else:  # thin: each seed
+            ax.plot(x, sm.T, color=line.get_color(), lw=0.5, alpha=0.35)
+            ax.fill_between(x, sm.min(axis=0), sm.max(axis=0), alpha=0.15)
     _mark_changes(ax, changes)
-    ax.set_xlabel(f"episode (thin: each episode; thick: running mean of the last {smooth})")
+    ax.set_xlabel(
+        f"episode (thick: running mean of the last {smooth}; thin: each episode, or each seed)"
+    )
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)  # condition labels sit above the axes
