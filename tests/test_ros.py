@@ -192,7 +192,9 @@ from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy
 init_node("spoofer")
 ros, m = rospy(), messages()
 pub = ros.Publisher(Topics().odometry, m["Odometry"], queue_size=1)
-time.sleep(1.0)  # let the learner connect
+deadline = time.monotonic() + 20.0
+while pub.get_num_connections() == 0 and time.monotonic() < deadline:  # the learner
+    time.sleep(0.05)
 end = time.monotonic() + 2.0
 while time.monotonic() < end:
     msg = m["Odometry"]()

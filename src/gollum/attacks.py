@@ -381,7 +381,10 @@ INTRUDER = textwrap.dedent(
     init_node("intruder")
     ros, m = rospy(), messages()
     pub = ros.Publisher(Topics().targets, m["JointState"], queue_size=1)
-    time.sleep(1.0)  # let the node connect
+    deadline = time.monotonic() + 20.0
+    while pub.get_num_connections() == 0 and time.monotonic() < deadline:
+        time.sleep(0.05)  # a message sent before the node is connected is lost
+    time.sleep(0.5)
     names = list(K.JOINTS)
     for position, joints in [
         (np.full(18, np.nan), names), (np.full(18, np.inf), names), (np.full(18, 1e9), names),
