@@ -36,13 +36,13 @@ from gollum.atomic import write_json
 from gollum.envs.conditions import Condition, Schedule
 from gollum.experiments.backends import machine
 from gollum.faults import (
-    MUTATIONS,
     NAN_PROBES,
     READERS,
     cli,
     kill_and_resume,
     mutate,
     probe,
+    random_damage,
     writing,
 )
 from gollum.learning.loop import RunConfig, learn
@@ -72,12 +72,7 @@ def fuzz(cases_per_file: int, tmp: Path, seed: int = 0) -> dict:
     out = {"fuzz_cases": 0, "tracebacks": 0, "changed_files": 0, "loaded": 0, "examples": []}
     for target in READERS:
         for _ in range(cases_per_file):
-            how = (
-                str(rng.choice(MUTATIONS)),
-                float(rng.random()),
-                int(rng.integers(1, 64)),
-                rng.bytes(int(rng.integers(1, 32))),
-            )
+            how = random_damage(rng)
             p = probe(run, tmp / "work", target, lambda data, how=how: mutate(data, *how))
             out["fuzz_cases"] += 1
             out["loaded"] += p.outcome == "loaded"

@@ -36,7 +36,7 @@ from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import previous_runs, run_comparison
 from gollum.experiments.methods import rollout
 from gollum.experiments.tuning import chosen_settings, load_search, tune
-from gollum.faults import MUTATIONS, mutate
+from gollum.faults import mutate, random_damage
 from gollum.learning.config import LARGEST, LearnerConfig
 from gollum.learning.loop import RunConfig, reopen
 from gollum.learning.profiles import profile
@@ -454,12 +454,7 @@ def _fuzz(
     for name, data in files.items():
         path = work / name
         for _ in range(cases):
-            how = (
-                str(rng.choice(MUTATIONS)),
-                float(rng.random()),
-                int(rng.integers(1, 64)),
-                rng.bytes(int(rng.integers(1, 32))),
-            )
+            how = random_damage(rng)
             path.write_bytes(mutate(data, *how))
             try:
                 read(path)

@@ -160,6 +160,21 @@ def mutate(data: bytes, kind: str, position: float, length: int, payload: bytes)
     raise ValueError(f"unknown mutation {kind!r}; choose one of {MUTATIONS}")
 
 
+Damage = tuple[str, float, int, bytes]
+"""How :func:`mutate` damages a file: kind, position, length, payload."""
+
+
+def random_damage(rng: np.random.Generator) -> Damage:
+    """One random way to damage a file (the fuzzing of run files and of
+    what others send, :mod:`gollum.attacks`)."""
+    return (
+        str(rng.choice(MUTATIONS)),
+        float(rng.random()),
+        int(rng.integers(1, 64)),
+        rng.bytes(int(rng.integers(1, 32))),
+    )
+
+
 READERS: dict[str, tuple[str, Callable[[Path], object]]] = {
     "checkpoint": (CHECKPOINT, lambda d: reopen(d).close()),
     "network": (NETWORK, lambda d: load(d / NETWORK)),
