@@ -143,7 +143,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M15": (
         "a reuse names a skill the I layer does not select (I' not routed to it)",
-        [(L, "        self._route(decision, episode)\n", "")],
+        [(L, "            self._route(decision, episode)\n", "")],
     ),
     "M16": (
         "templates ignored: grow on any observation mismatch",
@@ -275,8 +275,8 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 L,
-                "            self._fit_selection()\n            asked = decide(",
-                "            asked = decide(",
+                "                self._fit_selection()\n                asked = decide(",
+                "                asked = decide(",
             )
         ],
     ),

@@ -36,7 +36,6 @@ def _replace(path: Path, mode: str, write: Callable[[IO[Any]], object]) -> Path:
             f"{path.parent} is a symbolic link: refusing to write {path.name} through it "
             "(remove the link, or point the command at the folder itself)"
         )
-    _remove_orphans(path)
     fd, tmp = tempfile.mkstemp(
         dir=path.parent, prefix=f".{path.name}.{os.getpid()}.", suffix=".tmp"
     )
@@ -131,6 +130,7 @@ def write_json(path: Path, value: Any, indent: int = 2) -> Path:  # noqa: ANN401
     has no NaN or infinity: a non-finite number is written as ``null`` (an
     undefined metric), so every file parses with a strict JSON reader."""
     text = json.dumps(finite(value), indent=indent, allow_nan=False)
+    _remove_orphans(path)  # results files: a killed writer's temporary goes with the next write
     return write_text(path, text + "\n")
 
 

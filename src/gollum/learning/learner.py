@@ -273,34 +273,26 @@ class GollumLearner:
         if self.config.tau_sigma:
             self.net.set_taus(self.theta_tau[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
-        if not learn:
-            return self._skipped(episode, active, health)
-        self.replay.add(episode)
-        self.strategy.remember(episode, self.episode)
-        asked = decide(self.net, episode, self._returns(episode), active, self.config)
-        if asked.kind == "grow":  # I' may be stale: retrain it on today's templates, ask again
-            self._fit_selection()
+        if learn:
+            self.replay.add(episode)
+            self.strategy.remember(episode, self.episode)
             asked = decide(self.net, episode, self._returns(episode), active, self.config)
-        decision = self._patient(asked, episode)
-        self._route(decision, episode)
+            if asked.kind == "grow":  # I' may be stale: retrain it on today's templates, ask again
+                self._fit_selection()
+                asked = decide(self.net, episode, self._returns(episode), active, self.config)
+            decision = self._patient(asked, episode)
+            self._route(decision, episode)
+        else:  # implausible feedback: recorded, learned from for nothing
+            asked = decision = Decision("skipped", active, Mismatch(False, False, 0.0, 0.0))
         record = self._record(episode, active, decision)
         record.update(health)
         if decision.kind == "grow":
             self._grow(decision.subnetwork, episode, active)
         elif asked.kind == "grow":  # waiting to grow: the foreign episode trains nothing
             self.replay.drop_newest()
-        else:
+        elif learn:
             self._warn_cap(decision)
             self._finite_update(episode)
-        record["growth/n_subnetworks"] = self.net.n_subnetworks
-        self.episode += 1
-        return record
-
-    def _skipped(self, episode: Episode, active: int, health: dict[str, Any]) -> dict[str, Any]:
-        """The record of an episode not learned from (:meth:`end_episode`)."""
-        nothing = Mismatch(False, False, 0.0, 0.0)
-        record = self._record(episode, active, Decision("skipped", active, nothing))
-        record.update(health)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
         self.episode += 1
         return record
