@@ -320,12 +320,29 @@ def test_import_gollum_registers_the_env_gymnasium_style():
     import subprocess
     import sys
 
+    for imports in ("import gymnasium as gym, gollum", "import gollum; import gymnasium as gym"):
+        code = f"{imports}; gym.register_envs(gollum); print(gym.make('gollum/MORF-v0').spec.id)"
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+        assert out.stdout.strip() == "gollum/MORF-v0", (imports, out.stderr)
+
+
+def test_the_command_starts_without_the_heavy_libraries():
+    """``gollum --version`` and the parser import neither Gymnasium (whose
+    import registers the envs once it happens), SciPy, Matplotlib nor
+    torch: each is imported where it is used, so the command starts fast."""
+    import subprocess
+    import sys
+
     code = (
-        "import gymnasium as gym, gollum; gym.register_envs(gollum); "
-        "env = gym.make('gollum/MORF-v0'); print(env.spec.id)"
+        "import sys, contextlib, io, gollum.cli\n"
+        "with contextlib.suppress(SystemExit), contextlib.redirect_stdout(io.StringIO()):\n"
+        "    gollum.cli.main(['--version'])\n"
+        "gollum.cli.build_parser()\n"
+        "print(sorted({m.split('.')[0] for m in sys.modules} & "
+        "{'gymnasium', 'scipy', 'matplotlib', 'torch', 'mujoco'}))"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "gollum/MORF-v0"
+    assert out.stdout.strip() == "[]"
 
 
 def test_a_scaled_schedule_keeps_every_condition_in_order():

@@ -12,7 +12,7 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from gollum import envs  # noqa: F401 - registers gollum/MORF-v0 (only Gymnasium is imported)
+from gollum import envs  # noqa: F401 - registers gollum/MORF-v0 once Gymnasium is imported
 from gollum.version import __version__ as __version__
 
 EXPORTS = {

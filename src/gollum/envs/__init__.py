@@ -5,14 +5,16 @@ arm ``gollum/Pusher-v0``, and MORF over ROS ``gollum/MORF-ros-v0`` (docs/hardwar
 
 from __future__ import annotations
 
+import importlib.abc
+import importlib.machinery
 import os
+import sys
+from collections.abc import Sequence
+from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
 # Headless rendering by default: EGL (Mesa llvmpipe or a GPU) unless the user chose.
 os.environ.setdefault("MUJOCO_GL", "egl")
-
-import gymnasium as gym  # noqa: E402
-from gymnasium.envs.registration import register, registry  # noqa: E402
 
 if TYPE_CHECKING:
     from gollum.envs.conditions import Condition
@@ -38,12 +40,44 @@ ENVS = {
 
 def register_envs() -> None:
     """Register the GOLLUM environments with Gymnasium (idempotent)."""
+    from gymnasium.envs.registration import register, registry
+
     for env_id, entry_point in ENVS.items():
         if env_id not in registry:
             register(id=env_id, entry_point=entry_point, max_episode_steps=MAX_EPISODE_STEPS)
 
 
-register_envs()
+class RegisterWithGymnasium(importlib.abc.MetaPathFinder):
+    """Registers the GOLLUM environments the moment Gymnasium is imported,
+    so ``import gollum`` (and the ``gollum`` command's ``--help``) does not
+    pay Gymnasium's import (≈ 0.4 s) until something uses it, while
+    ``import gollum, gymnasium; gymnasium.make("gollum/MORF-v0")`` works in
+    either order. It wraps only the loading of the ``gymnasium`` package
+    itself, once, and then leaves ``sys.meta_path``."""
+
+    def find_spec(
+        self, fullname: str, path: Sequence[str] | None = None, target: ModuleType | None = None
+    ) -> importlib.machinery.ModuleSpec | None:
+        if fullname != "gymnasium":
+            return None
+        sys.meta_path.remove(self)
+        spec = importlib.machinery.PathFinder.find_spec(fullname, path)
+        if spec is None or spec.loader is None:
+            return spec
+        load = spec.loader.exec_module
+
+        def exec_module(module: ModuleType) -> None:
+            load(module)
+            register_envs()
+
+        spec.loader.exec_module = exec_module  # type: ignore[method-assign]
+        return spec
+
+
+if "gymnasium" in sys.modules:
+    register_envs()
+else:
+    sys.meta_path.insert(0, RegisterWithGymnasium())
 
 
 IMPORTABLE: set[str] = set()
@@ -68,6 +102,8 @@ def registered_id(env_id: str, source: str) -> str:
     line): Gymnasium imports the module of an id ``module:Name-v0``, so an id
     from a file someone sent could run code; only ids the user types (or
     passes to the API) may import a module."""
+    from gymnasium.envs.registration import registry
+
     module, sep, _ = env_id.rpartition(":")
     if sep and module in IMPORTABLE:
         return env_id
@@ -93,6 +129,8 @@ def make_env(
     Only the condition's fields that differ from the level floor walking
     forward are passed, so a robot without conditions takes none; one that
     lacks a field it is given is a clear error."""
+    import gymnasium as gym
+
     from gollum.envs.conditions import Condition
 
     level = Condition().to_dict()

@@ -58,7 +58,6 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-from matplotlib.colors import hsv_to_rgb, rgb_to_hsv
 
 CELL = 0.01
 """Height-field and texture resolution (m per cell / pixel)."""
@@ -300,6 +299,8 @@ def texture(terrain: Terrain, seed: int = 0) -> np.ndarray:
     hue = terrain.hue + terrain.hue_spread * (0.8 * blotch + 0.6 * fine)
     sat = np.clip(terrain.saturation + 0.03 * fine, 0.25, 1)  # low saturation: ill-defined hue
     val = np.clip(terrain.value + 0.06 * blotch, 0, 1)
+    from matplotlib.colors import hsv_to_rgb  # on use: keeps `gollum --help` fast
+
     rgb = (hsv_to_rgb(np.stack([hue % 1.0, sat, val], axis=-1)) * 255).round().astype(np.uint8)
     rgb.setflags(write=False)
     return rgb
@@ -315,6 +316,8 @@ class GroundCamera:
     """
 
     def __init__(self, rgb: np.ndarray) -> None:
+        from matplotlib.colors import rgb_to_hsv
+
         hue = rgb_to_hsv(rgb.astype(float) / 255.0)[..., 0]
         self.hue = hue
         self._sum = np.pad(hue, ((1, 0), (1, 0))).cumsum(0).cumsum(1)

@@ -13,7 +13,6 @@ so that the I layer selects the reused skill for it.
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import minimize
 
 from gollum.network.layers import sigmoid
 from gollum.network.parameters import Parameters
@@ -49,6 +48,8 @@ def fit_selection(
     """Retrain W_Ip, b_Ip in place on the templates W_O (and on ``evidence``:
     subnetwork → a feedback vector it must be selected for); return the
     final loss."""
+    from scipy.optimize import minimize  # on use: scipy.optimize costs ≈ 1 s to import
+
     x, y = params.W_O, selection_targets(structure)
     for k, fb in (evidence or {}).items():
         rows = structure.neurons(k)
