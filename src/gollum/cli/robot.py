@@ -1,5 +1,5 @@
 """Driving a robot: sim (fixed policies or a network), and MORF over ROS:
-ros-sim, ros-learn, ros-run.
+ros-sim, ros-link, ros-learn, ros-run.
 
 Each command's arguments sit right above its handler; the handler parses
 and calls one library function (docs/developer.md).
@@ -46,17 +46,66 @@ def _ros_sim_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help=common.SEED_HELP)
     p.add_argument("--seconds", type=float, help="stop after this much ROS time (default: never)")
     p.add_argument("--stats", help="write the control loop's jitter/latency/drops here (JSON)")
+    p.add_argument(
+        "--namespace",
+        default="",
+        help="serve the robot's topics under this namespace (/robot: /robot/morf/imu …), for "
+        "`gollum ros-link` to relay (default: MORF's own topics)",
+    )
 
 
 def _ros_sim(args: argparse.Namespace) -> int:
     from gollum.envs.morf.ros_sim import serve
 
     stats = Path(args.stats) if args.stats else None
-    out = serve(common.condition(args), args.seed, seconds=args.seconds, stats=stats)
+    out = serve(
+        common.condition(args),
+        args.seed,
+        seconds=args.seconds,
+        stats=stats,
+        namespace=args.namespace,
+    )
     print(
         f"served {out['steps']} commands; jitter p99 {out['jitter_ms']['p99']:.2f} ms, "
         f"latency p99 {out['latency_ms']['p99']:.2f} ms, dropped {out['dropped']}"
     )
+    return 0
+
+
+def _ros_link_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--profile",
+        choices=("loopback", "wifi", "poor"),
+        help="a measured link: loopback (none), wifi (20 ± 10 ms, 1 %% loss), poor (50 ± 25 "
+        "ms, 5 %% loss); --delay-ms, --jitter-ms and --loss override it",
+    )
+    p.add_argument("--delay-ms", type=float, help="mean one-way delay (ms)")
+    p.add_argument("--jitter-ms", type=float, help="its standard deviation (ms)")
+    p.add_argument("--loss", type=float, help="probability a message is lost")
+    p.add_argument(
+        "--namespace", default="/robot", help="where the robot serves its topics (default: /robot)"
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the drawn delays and losses")
+    p.add_argument("--stats", help="write what was relayed, lost and reordered here (JSON)")
+
+
+def _ros_link(args: argparse.Namespace) -> int:
+    from dataclasses import replace
+
+    from gollum.envs.morf.ros_link import LINKS, Link, serve_link
+
+    given = {"delay_ms": args.delay_ms, "jitter_ms": args.jitter_ms, "loss": args.loss}
+    link = replace(
+        LINKS[args.profile] if args.profile else Link(),
+        **{k: v for k, v in given.items() if v is not None},
+    )
+    stats = Path(args.stats) if args.stats else None
+    out = serve_link(link, args.namespace, args.seed, stats)
+    for topic, n in out["topics"].items():
+        print(
+            f"{topic}: {n['delivered']} of {n['sent']} relayed, {n['lost']} lost, "
+            f"{n['reordered']} reordered"
+        )
     return 0
 
 
@@ -101,6 +150,12 @@ COMMANDS = (
         _ros_sim,
         "the simulated MORF as a ROS node (real time, 20 Hz)",
         _ros_sim_arguments,
+    ),
+    common.Command(
+        "ros-link",
+        _ros_link,
+        "an emulated network link (delay, jitter, loss) between the learner and a robot",
+        _ros_link_arguments,
     ),
     common.Command(
         "ros-learn",

@@ -71,7 +71,7 @@ from gollum.learning.neurogenesis import (
     same_novelty,
 )
 from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
-from gollum.learning.replay import Episode, Prepared, Replay
+from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
@@ -236,14 +236,18 @@ class GollumLearner:
         tr["lead"].append(lead)
         return q
 
-    def reward(self, r: float) -> None:
-        """The reward of the last step."""
+    def reward(self, r: float, fresh: bool = True) -> None:
+        """The reward of the last step; ``fresh=False``: the feedback its
+        command answered was stale (a robot link's delay beyond its bound),
+        so the step trains no skill (:data:`gollum.learning.replay.NO_SKILL`)."""
         if self._trace is None:
             raise RuntimeError("call begin_episode() before reward()")
         r = float(r)
         if not math.isfinite(r):
             raise ValueError(f"reward {r} at step {len(self._trace['r'])} is not finite")
         self._trace["r"].append(r)
+        if not fresh:
+            self._trace["S"][-1] = NO_SKILL
 
     def end_episode(self, learn: bool = True) -> dict[str, Any]:
         """Learn from the replay (or grow); return the episode's record.
@@ -424,7 +428,7 @@ class GollumLearner:
         prepared = [self._prepared(e) for e in samples]
         self._memo = {id(e): x for e, x in zip(samples, prepared, strict=True)}
         self._fit_critics(prepared[: len(recent)], self._selected_rows(newest))
-        self.anchors.update(self.net.params, np.unique(newest.selected))
+        self.anchors.update(self.net.params, newest.skills())
         advantages = self._advantages(prepared, len(recent))
         active_rows = self._prepared(newest).active
         noise = [e.eps_M for e in recent] + [e.W_M - self.theta_M for e in older]
@@ -461,7 +465,7 @@ class GollumLearner:
     def _selected_rows(self, e: Episode) -> np.ndarray:
         """Neurons of the subnetworks the I layer selected in episode ``e``, (N,)."""
         sub = np.arange(self.net.n_neurons) // NEURONS_PER_SUBNETWORK
-        return np.isin(sub, np.unique(e.selected))
+        return np.isin(sub, e.skills())
 
     def _learn_tau(
         self,

@@ -297,13 +297,15 @@ def run_episode(run: Run) -> dict[str, Any]:
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
     learner.begin_episode(run.obs)
-    speeds, powers, falls, carries, implausible, activity = [], [], 0, 0, 0, []
+    speeds, powers, falls, carries, implausible, activity, links = [], [], 0, 0, 0, [], []
     for _ in range(cfg.steps_per_episode):
         q = learner.act(run.obs)
         if run.config.record_activity:
             activity.append(learner.net.signals)
         run.obs, _, _, _, info = run.env.step(q)
-        learner.reward(reward(cfg.reward, info))
+        learner.reward(reward(cfg.reward, info), fresh=not info.get("stale", False))
+        if "age_s" in info:
+            links.append(info)
         speeds.append(info["velocity"])
         powers.append(total_power(info))
         falls += info.get("fell", False)
@@ -325,8 +327,26 @@ def run_episode(run: Run) -> dict[str, Any]:
     record["env/falls"] = falls
     record["env/carried_back"] = carries
     record["env/implausible"] = implausible
+    record.update(link_record(links))
     record["time/episode_s"] = time.perf_counter() - t0
     return record
+
+
+def link_record(infos: list[dict[str, Any]]) -> dict[str, float]:
+    """A robot link's episode (the steps of an env reporting ``age_s``, as
+    over ROS; nothing otherwise): the feedback's mean and largest age when
+    its command left (ms), the steps whose age passed the link's bound
+    (``stale``: they trained no skill) and the readings that arrived older
+    than one already received (dropped)."""
+    if not infos:
+        return {}
+    ages = 1000.0 * np.array([i["age_s"] for i in infos])
+    return {
+        "ros/age_ms": float(ages.mean()),
+        "ros/age_max_ms": float(ages.max()),
+        "ros/stale_steps": sum(bool(i["stale"]) for i in infos),
+        "ros/readings_dropped": sum(int(i["readings_dropped"]) for i in infos),
+    }
 
 
 def checkpoint_arrays(run: Run) -> dict[str, np.ndarray]:

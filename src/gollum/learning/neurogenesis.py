@@ -85,7 +85,8 @@ class Decision:
 
 def settled(episode: Episode) -> np.ndarray:
     """Steps on which the ring runs in the subnetwork the I layer selects
-    (not on its way from one skill to another), shape (T,)."""
+    (not on its way from one skill to another, nor stale over a robot link:
+    :data:`gollum.learning.replay.NO_SKILL`), shape (T,)."""
     return primary_contribution(episode.B).argmax(axis=1) == episode.selected
 
 

@@ -15,6 +15,12 @@ from gollum.network import gradients
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
 from gollum.rewards import complete_steps, returns, reward_spec
 
+NO_SKILL = -1
+"""``Episode.selected`` of a step whose feedback was stale (older than the
+robot link's bound when its command left): the step trains no skill (its
+row of :meth:`Episode.own` is empty), while its reward still counts in the
+returns of the steps before it."""
+
 
 @dataclass
 class Episode:
@@ -29,7 +35,8 @@ class Episode:
         eps_M: exploration noise of W_M (θ' − θ), N × N_a.
         W_M: the explored W_M (θ'), N × N_a.
         eps_PM: exploration noise of W_PM, N × N (0 within subnetworks).
-        selected: the subnetwork S selected by the I layer at each step, T.
+        selected: the subnetwork S selected by the I layer at each step, T
+            (:data:`NO_SKILL` where the step's feedback was stale).
         eps_tau: exploration noise of each subnetwork's τ (τ' − τ), K
             (0 with τ fixed).
     """
@@ -71,6 +78,10 @@ class Episode:
     def _own(self) -> np.ndarray:
         sub = np.arange(self.n_neurons) // NEURONS_PER_SUBNETWORK
         return sub[None, :] == self.selected[:, None]
+
+    def skills(self) -> np.ndarray:
+        """The subnetworks the I layer selected on the episode's fresh steps."""
+        return np.unique(self.selected[self.selected != NO_SKILL])
 
     def arrays(self, prefix: str) -> dict[str, np.ndarray]:
         """Named arrays for a checkpoint."""

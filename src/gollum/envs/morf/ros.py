@@ -11,6 +11,15 @@ sensor reading it answers (the sensor-to-command latency is the network's
 compute, not a wait for a tick). A sensor that sends nothing for
 ``stale_periods`` periods holds the last targets (re-sent every period),
 pauses the step — and so learning — and says so on stderr until it is back.
+
+On a real link (Wi-Fi: delay, jitter, lost messages; ``gollum ros-link``
+emulates one) each target carries the stamp of the reading it answers, so
+the robot applies only targets no older than the last it applied; a reading
+older than one already received is dropped and counted; and each step
+reports the age of the feedback its command answered when the command left
+(``age_s``: ROS time now − the reading's stamp, so the robot's and the
+learner's clocks must agree, as for every ROS stamp). A step whose feedback
+is older than ``max_age_ms`` is ``stale``: the loop does not learn from it.
 """
 
 from __future__ import annotations
@@ -39,6 +48,9 @@ FIRST_SENSORS_S = 10.0
 MAX_SPEED = 1.0
 """|odometry velocity| (m/s) MORF cannot reach: four times its fastest
 learned gait (≈ 0.25 m/s); a reading beyond it is implausible."""
+MAX_AGE_MS = 100.0
+"""The default bound on a step's feedback age (two periods at 20 Hz): a
+command answering older feedback trains nothing (docs/hardware.md)."""
 MAX_TILT_RATE = 10.0
 """|pitch change| per second (rad/s) beyond which an IMU reading is
 implausible: a fall tips the body at a few rad/s."""
@@ -80,13 +92,19 @@ class RosMorfEnv(gym.Env):
     W), ``joint_position``, ``fell``, ``stale_s`` (seconds spent holding),
     ``implausible`` (the step's readings failed :func:`implausible`: the
     previous observation and zero speed are returned, and the loop does not
-    learn from the episode).
+    learn from the episode), ``age_s`` (the age of the feedback the step's
+    command answered when it left), ``stale`` (that age passed
+    ``max_age_ms``), ``readings_dropped`` (readings that arrived older than
+    one already received, since the last step).
 
     Args:
         topics: the robot's topics (default: ``Topics.from_params()``).
         rate_hz: control rate (default: the ROS parameter ``/gollum/rate_hz``,
             else the paper's 20 Hz).
         stale_periods: periods without a sensor message before holding.
+        max_age_ms: the feedback age beyond which a step is stale (default:
+            the ROS parameter ``/gollum/max_age_ms``, else
+            :data:`MAX_AGE_MS`).
         **condition: only the level floor walking forward: over ROS the
             condition is wherever the robot stands.
     """
@@ -104,6 +122,7 @@ class RosMorfEnv(gym.Env):
         topics: Topics | None = None,
         rate_hz: float | None = None,
         stale_periods: int = 3,
+        max_age_ms: float | None = None,
         **condition: Any,  # noqa: ANN401
     ) -> None:
         if {k: v for k, v in condition.items() if k != "commands"} or condition.get("commands"):
@@ -116,6 +135,11 @@ class RosMorfEnv(gym.Env):
             raise ValueError(f"the control rate must be positive, got {rate} Hz")
         self.period = 1.0 / rate
         self.stale_after = stale_periods * self.period
+        self.max_age = 1e-3 * (
+            max_age_ms or float(self._ros.get_param("/gollum/max_age_ms", MAX_AGE_MS))
+        )
+        if not self.max_age > 0:
+            raise ValueError(f"max_age_ms must be positive, got {1000 * self.max_age} ms")
         self.output_spec = K.output_spec()
         self.dt = self.period
         n = len(OBSERVATION_NAMES)
@@ -130,6 +154,10 @@ class RosMorfEnv(gym.Env):
         self.stale_s = 0.0
         self.implausible_readings = 0
         """Steps whose readings failed :func:`implausible`."""
+        self.readings_dropped = 0
+        """Readings that arrived older than one already received (a link reordered them)."""
+        self._reported = 0
+        self._sent: Any = None  # the stamp of the reading the last targets answered
         self._obs = np.zeros(n)
         m = self._msg
         self._pub = self._ros.Publisher(
@@ -147,13 +175,23 @@ class RosMorfEnv(gym.Env):
     # ------------------------------------------------------------ ROS side
     def _store(self, msg: Any, key: str) -> None:  # noqa: ANN401
         with self._fresh:
+            held = self._latest.get(key)
+            if (
+                held is not None
+                and hasattr(msg, "header")
+                and msg.header.stamp < held[0].header.stamp
+            ):
+                self.readings_dropped += 1  # overtaken on the link: the newer one stands
+                return
             self._latest[key] = (msg, time.monotonic())
             self._fresh.notify_all()
 
     def publish(self, targets: np.ndarray, stamp: Any = None) -> None:  # noqa: ANN401
-        """Send joint targets (by name), stamped with ``stamp`` (default now)."""
+        """Send joint targets (by name), stamped with ``stamp``: the reading
+        they answer (default: the one the last targets answered, else now;
+        the robot applies no targets older than the last it applied)."""
         msg = self._msg["JointState"]()
-        msg.header.stamp = stamp or self._ros.Time.now()
+        msg.header.stamp = stamp or self._sent or self._ros.Time.now()
         msg.name = list(self.output_spec.names)
         msg.position = [float(v) for v in targets]
         self._pub.publish(msg)
@@ -228,7 +266,9 @@ class RosMorfEnv(gym.Env):
                 f"action must be {spec.n_joints} finite joint targets, got shape {target.shape}"
             )
         self._last_targets = np.clip(target, spec.lower, spec.upper)
-        self.publish(self._last_targets, self._latest["joint_states"][0].header.stamp)
+        self._sent = self._latest["joint_states"][0].header.stamp
+        self.publish(self._last_targets, self._sent)
+        age = (self._ros.Time.now() - self._sent).to_sec()
         self._next_sensors()
         js = self._latest["joint_states"][0]
         dt, self._answered = stamp_seconds(js) - self._answered, stamp_seconds(js)
@@ -253,7 +293,11 @@ class RosMorfEnv(gym.Env):
             "stale_s": self.stale_s,
             "implausible": bool(why),
             "reward_terms": reward_terms(K.PAPER_MASS, velocity, power),
+            "age_s": age,
+            "stale": age > self.max_age,
+            "readings_dropped": self.readings_dropped - self._reported,
         }
+        self._reported = self.readings_dropped
         return obs, velocity, False, False, info
 
     def close(self) -> None:

@@ -9,7 +9,11 @@ states, IMU, odometry and terrain features stamped with the same time. It
 keeps what the loop looked like from the robot's side: the interval between
 commands (jitter), the time from a sensor stamp to the command answering it
 (latency), the sensor messages no command answered (dropped) and the last
-targets it was sent, written as JSON when it stops (``--stats``).
+targets it was sent, written as JSON when it stops (``--stats``). A target
+older than the last one applied (a link reordered them: each target is
+stamped with the reading it answers) is never applied, only counted
+(``targets_out_of_order``). ``namespace`` serves the topics under it
+(``/robot/morf/…``), for a relay (``gollum ros-link``) to stand between.
 
 ROS 1 has no authentication: anything on the network can publish joint
 targets. So every target message is guarded (:func:`guard`): a message
@@ -21,7 +25,6 @@ them; both are counted in the statistics (``targets_dropped``,
 
 from __future__ import annotations
 
-import signal
 import time
 from pathlib import Path
 from typing import Any
@@ -32,7 +35,14 @@ from gollum.atomic import write_json
 from gollum.envs.conditions import Condition
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import CONTROL_HZ, MorfEnv
-from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy, stamp_seconds
+from gollum.envs.morf.ros_transport import (
+    Topics,
+    init_node,
+    messages,
+    rospy,
+    stamp_seconds,
+    stop_on_sigterm,
+)
 
 
 def guard(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray | None, int]:
@@ -57,6 +67,9 @@ class LoopStats:
         self.commands: list[tuple[float, float, float]] = []
         self.dropped_targets = 0
         self.clipped_targets = 0
+        self.out_of_order_targets = 0
+        self.applied: list[float] = []
+        """The stamp (the reading it answers) of every target applied, in order."""
 
     def summary(self, period: float) -> dict[str, Any]:
         """p50/p95/p99 of |interval − period| between the commands answering two
@@ -81,6 +94,8 @@ class LoopStats:
             "steps": len(order),
             "targets_dropped": self.dropped_targets,
             "targets_clipped": self.clipped_targets,
+            "targets_out_of_order": self.out_of_order_targets,
+            "applied_out_of_order": int(np.count_nonzero(np.diff(self.applied) < 0)),
         }
 
 
@@ -94,22 +109,27 @@ def serve(
     topics: Topics | None = None,
     seconds: float | None = None,
     stats: Path | None = None,
+    namespace: str = "",
 ) -> dict[str, Any]:
     """Run the simulated MORF node until shut down (Ctrl-C or SIGTERM) or
     ``seconds`` of ROS time; return (and write to ``stats``) the loop
     statistics."""
-    signal.signal(signal.SIGTERM, _interrupt)
+    stop_on_sigterm()
     init_node("morf_sim")
     ros, m = rospy(), messages()
-    topics = topics or Topics.from_params()
+    topics = (topics or Topics.from_params()).under(namespace)
     env = MorfEnv(**condition.to_dict())
     env.reset(seed=seed)
     names = list(K.JOINTS)
-    target: dict[str, np.ndarray] = {"q": K.standing_pose()}
+    target: dict[str, Any] = {"q": K.standing_pose(), "answers": -np.inf}
     record = LoopStats()
     lower, upper = K.joint_limits()
 
     def on_targets(msg: Any) -> None:  # noqa: ANN401
+        stamp = stamp_seconds(msg)
+        if stamp < target["answers"]:  # overtaken on the link by a newer one: never applied
+            record.out_of_order_targets += 1
+            return
         index = {n: i for i, n in enumerate(msg.name)}
         if set(index) >= set(names) and len(msg.position) >= len(msg.name):
             q, clipped = guard(np.array([msg.position[index[n]] for n in names]), lower, upper)
@@ -118,9 +138,9 @@ def serve(
                 ros.logwarn("dropped a joint-target message holding a non-finite value")
                 return
             record.clipped_targets += clipped
-            target["q"] = q
+            target["q"], target["answers"] = q, stamp
+            record.applied.append(stamp)
         now = ros.get_rostime().to_sec()
-        stamp = stamp_seconds(msg)
         record.commands.append((time.monotonic(), now - stamp, round(stamp, 6)))
 
     pubs = {
@@ -153,10 +173,6 @@ def serve(
     if stats is not None:
         write_json(stats, out)
     return out
-
-
-def _interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt
 
 
 def _publish(pubs, m, env, obs, info, stamp, names) -> None:  # noqa: ANN001

@@ -93,6 +93,15 @@ class Topics:
         ros = rospy()
         return cls(**{f.name: ros.get_param(f"/gollum/{f.name}", f.default) for f in fields(cls)})
 
+    def under(self, namespace: str) -> Topics:
+        """The same topics under ``namespace`` (``/robot`` → ``/robot/morf/imu``):
+        where the robot serves them when a relay (``gollum ros-link``) stands
+        between it and the learner; the topics themselves for ``""``."""
+        if namespace and not namespace.startswith("/"):
+            raise ValueError(f"a ROS namespace starts with '/', got {namespace!r}")
+        prefix = namespace.rstrip("/")
+        return type(self)(**{f.name: prefix + getattr(self, f.name) for f in fields(self)})
+
 
 def init_node(name: str) -> None:
     """Start this process's ROS node once (later calls keep the first).
@@ -101,6 +110,16 @@ def init_node(name: str) -> None:
     ros = rospy()
     if not ros.core.is_initialized():
         ros.init_node(name, anonymous=True, disable_signals=True)
+
+
+def stop_on_sigterm() -> None:
+    """SIGTERM ends this node as Ctrl-C does (a ``KeyboardInterrupt``), so a
+    node stopped by its parent still writes what it measured."""
+
+    def interrupt(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, interrupt)
 
 
 def stamp_seconds(msg: Any) -> float:  # noqa: ANN401 - any stamped ROS message
