@@ -36,11 +36,15 @@ ros:
 	      --no-install-recommends $(ROS_PACKAGES) >/dev/null; \
 	  else echo "note: install ROS 1 from Debian (apt-get install $(ROS_PACKAGES)) for the ROS tests"; fi; }
 
+# on every core (pytest-xdist); a file's tests stay on one worker, sharing its roscore, Ray
+# session and finished runs
+TESTS := $(BIN)/python -m pytest -q -n auto --dist loadfile
+
 test: $(STAMP) browser ros
-	$(BIN)/python -m pytest -q
+	$(TESTS)
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not slow"
+	$(TESTS) -m "not slow"
 
 lint: $(STAMP)
 	$(BIN)/ruff check src tests benchmarks

@@ -99,7 +99,9 @@ def _running(pid):
 
 # -------------------------------------------------------------------- kills
 def test_ten_random_kills_resume_to_the_uninterrupted_records(tmp_path, finished_run):
-    config = RunConfig(Schedule(((0, Condition()), (200, Condition(slope_deg=10))), 600), seed=5)
+    # long enough that no kill lands after the end (ten kills of 0.5–2.5 s,
+    # each starting a fresh interpreter), with a change the resumed run meets
+    config = RunConfig(Schedule(((0, Condition()), (60, Condition(slope_deg=10))), 200), seed=5)
     report = kill_and_resume(config, tmp_path / "killed", kills=10, seed=1)
     assert report.tried == 10 and report.killed_mid_run == 10
     assert report.corrupted_checkpoints == 0 and report.identical
@@ -271,6 +273,9 @@ def test_every_bad_run_file_is_one_line_and_exit_2(name, finished_run, tmp_path,
         ["learn", "--set", "steps_per_episode=abc", "--episodes", "2"],
         ["sim", "--width", "10000", "--video", "x.mp4", "--seconds", "0.1"],
         ["sim", "--width", "0", "--video", "x.mp4", "--seconds", "0.1"],
+        ["ros-link", "--loss", "1.5"],
+        ["ros-link", "--profile", "wifi", "--delay-ms", "-5"],
+        ["ros-link", "--namespace", ""],
     ],
 )
 def test_bad_command_line_values_are_one_line_and_exit_2(argv, tmp_path, capsys, monkeypatch):

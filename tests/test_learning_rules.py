@@ -124,13 +124,41 @@ def test_critic_descent_converges_and_is_stable():
     np.testing.assert_allclose(w, [1, 2, 3, 4], atol=1e-6)
 
 
-def run_episodes(learner: GollumLearner, fb: np.ndarray, n: int, rng) -> None:
+def run_episodes(learner: GollumLearner, fb: np.ndarray, n: int, rng, fresh=True) -> None:
     for _ in range(n):
         learner.begin_episode(fb)
         for _ in range(learner.config.steps_per_episode):
             learner.act(fb)
-            learner.reward(float(rng.normal()))
+            learner.reward(float(rng.normal()), fresh=fresh)
         learner.end_episode()
+
+
+def test_steps_answering_stale_feedback_train_no_skill():
+    """Over a robot link, a step whose command answered feedback older than
+    the link's bound (``reward(r, fresh=False)``) trains nothing: episodes of
+    only such steps leave the motor and premotor weights, the critics and
+    the templates where they were; the same episodes fresh move them all."""
+
+    def learned(fresh: bool) -> dict[str, np.ndarray]:
+        net = two_skill_network()
+        learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=1)
+        net.reset(np.array([LEVEL]))
+        run_episodes(learner, np.array([LEVEL + 0.05]), 6, np.random.default_rng(0), fresh)
+        p = net.params
+        return {"M": learner.theta_M, "PM": learner.theta_PM, "V": p.W_V, "O": p.W_O}
+
+    net = two_skill_network()
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=1)
+    before = {
+        "M": learner.theta_M.copy(),
+        "PM": learner.theta_PM.copy(),
+        "V": net.params.W_V.copy(),
+        "O": net.params.W_O.copy(),
+    }
+    stale, fresh = learned(False), learned(True)
+    for k in before:
+        np.testing.assert_array_equal(stale[k], before[k], err_msg=k)
+        assert not np.array_equal(fresh[k], before[k]), k
 
 
 def test_no_forgetting_of_inactive_subnetworks():

@@ -229,3 +229,48 @@ def test_sensor_readings_no_robot_could_make_are_not_learned_from(ros, tmp_path)
     assert flagged.sum() > 0, "the spoofed odometry was not flagged"
     assert all((e == "skipped") == (f > 0) for e, f in zip(events, flagged, strict=True))
     assert records.column("learn/speed_cm_s").max() < 100, "a spoofed speed was recorded"
+
+
+def test_over_a_poor_link_no_target_is_applied_out_of_order_and_every_loss_is_counted(
+    ros, tmp_path
+):
+    """Through ``gollum ros-link --profile poor`` (50 ± 25 ms one way, 5 %
+    of the messages lost): the robot refuses the targets the link reordered
+    and applies the rest in order; the learner drops the readings the link
+    reordered, records the feedback's age, and a burst of loss longer than
+    the stale-sensor timeout (the relay stopped for 0.6 s) holds the robot
+    and pauses learning, the steps answering the stale feedback it left
+    behind training nothing (``ros/stale_steps``)."""
+    robot_stats, link_stats, run = tmp_path / "robot.json", tmp_path / "link.json", tmp_path / "run"
+    quiet = {"stdout": subprocess.DEVNULL}
+    sim = _spawn(ros, "ros-sim", "--namespace", "/robot", "--stats", str(robot_stats), **quiet)
+    link = _spawn(ros, "ros-link", "--profile", "poor", "--stats", str(link_stats), **quiet)
+    try:
+        learner = _ros_learn(ros, run, 8, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            if (run / "records.csv").exists() and len(Records.load(run).column("episode")) >= 3:
+                break
+            time.sleep(0.2)
+        link.send_signal(signal.SIGSTOP)  # every message lost for 0.6 s
+        time.sleep(0.6)
+        link.send_signal(signal.SIGCONT)
+        _, err = learner.communicate(timeout=300)
+    finally:
+        link.send_signal(signal.SIGCONT)
+        learner.kill()
+        _stop(link, link_stats)
+        robot = _stop(sim, robot_stats)
+    assert learner.returncode == 0, err
+    assert "holding the last targets, learning paused" in err and "is back" in err
+    records = Records.load(run)
+    assert list(records.column("episode")) == list(range(8))
+    assert 40 < np.median(records.column("ros/age_ms")) < 150  # 50 ms one way, and GOLLUM's step
+    assert records.column("ros/stale_steps").sum() > 0
+    assert records.column("ros/readings_dropped").sum() > 0
+    assert robot["applied_out_of_order"] == 0
+    topics = json.loads(link_stats.read_text())["topics"]
+    reordered = topics["/robot/morf/joint_targets"]["reordered"]
+    assert 0 < robot["targets_out_of_order"] <= reordered
+    for counts in topics.values():
+        assert counts["lost"] > 0 and counts["delivered"] + counts["lost"] <= counts["sent"]

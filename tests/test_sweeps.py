@@ -3,6 +3,8 @@ stopped sweep given its directory again keeps what finished and resumes the rest
 
 import json
 
+import pytest
+
 from gollum.experiments.compare import run_comparison
 from gollum.experiments.presets import default_config
 from gollum.experiments.runner import run_dir_name, run_experiment
@@ -13,13 +15,21 @@ from gollum.runs import NETWORK
 EPISODES = 6
 
 
+@pytest.fixture(scope="module")
+def ray():
+    """One Ray session for this file's tests (started by the first sweep that
+    asks for it, as `--backend ray` does), shut down after the last."""
+    import ray  # the ray extra, which `make test` installs
+
+    yield ray
+    ray.shutdown()
+
+
 def _seed_dirs(parent):
     return sorted(p for p in parent.iterdir() if (p / "records.csv").exists())
 
 
-def test_ray_gives_the_runs_and_comparisons_of_the_local_pool(tmp_path):
-    import ray  # the ray extra, which `make test` installs
-
+def test_ray_gives_the_runs_and_comparisons_of_the_local_pool(tmp_path, ray):
     def sweep(backend):
         parent = run_experiment(
             "flat", seeds=2, workers=2, episodes=EPISODES, out=tmp_path / backend, backend=backend
@@ -29,10 +39,7 @@ def test_ray_gives_the_runs_and_comparisons_of_the_local_pool(tmp_path):
         return _seed_dirs(parent), json.loads(out.read_text())["curves"]
 
     local_runs, local_curves = sweep("local")
-    try:
-        ray_runs, ray_curves = sweep("ray")
-    finally:
-        ray.shutdown()
+    ray_runs, ray_curves = sweep("ray")
     assert len(local_runs) == len(ray_runs) == 2
     for x, y in zip(local_runs, ray_runs, strict=True):
         assert records_without_times(x) == records_without_times(y)
@@ -56,17 +63,12 @@ def test_a_stopped_sweep_keeps_finished_runs_and_resumes_the_others(tmp_path):
         assert records_without_times(x) == records_without_times(y)
 
 
-def test_the_grid_on_ray_tune_scores_as_on_the_pool(tmp_path):
-    import ray
-
+def test_the_grid_on_ray_tune_scores_as_on_the_pool(tmp_path, ray):
     from gollum.experiments.tuning import tune
 
     budget = (("gollum", "cpg-rbf"), (100,), 6, 2)
     local = tune(*budget, out=tmp_path / "local.json")
-    try:
-        on_tune = tune(*budget, out=tmp_path / "ray.json", backend="ray")
-    finally:
-        ray.shutdown()
+    on_tune = tune(*budget, out=tmp_path / "ray.json", backend="ray")
     for m in ("gollum", "cpg-rbf"):
         a, b = local["methods"][m], on_tune["methods"][m]
         assert a["chosen"] == b["chosen"] and a["complete"] and b["complete"]
