@@ -1,7 +1,12 @@
-"""µs per GollumNetwork.step, with and without the motor gradient, vs K.
+"""µs per GollumNetwork.step, with and without the motor gradient, and ms and
+MB per learning update (``GollumLearner.end_episode``), vs K.
 
 Prints a table and writes JSON with keys ``us_per_step``,
-``us_per_step_with_grad`` (K → µs) and ``params_per_subnetwork``.
+``us_per_step_with_grad`` (K → µs), ``ms_per_update`` and
+``mb_per_update`` (the update's peak of new allocations, tracemalloc) and
+``params_per_subnetwork``. The update is timed on a network whose last
+skill is selected, after 30 steps, with the replay full (issue 38's goal:
+K = 256 ≤ 150 ms and ≤ 200 MB).
 Reference (issue): the authors' PyTorch network takes 260–425 µs per
 forward + backward step on one CPU thread; goal K = 4 step + gradient ≤ 26 µs
 and K = 256 at most 20× the cost of K = 16.
@@ -12,13 +17,17 @@ from __future__ import annotations
 import argparse
 import platform
 import time
+import tracemalloc
 from pathlib import Path
 
 import numpy as np
 
 from gollum.atomic import write_json
 from gollum.experiments.backends import machine
+from gollum.learning.config import LearnerConfig
+from gollum.learning.learner import GollumLearner
 from gollum.network import GollumNetwork, OutputSpec, gradients
+from gollum.network.classifier import fit_selection
 
 N_FEEDBACK, N_JOINTS = 21, 18
 KS = (1, 4, 16, 64, 256)
@@ -65,6 +74,35 @@ def time_per_step(net: GollumNetwork, grad: str, repeat: int) -> float:
     return best * 1e6
 
 
+def update_cost(k: int, episodes: int = 14) -> tuple[float, float]:
+    """Best ms of ``end_episode`` after each of ``episodes`` episodes (the
+    replay fills over the first 10), and its peak MB of new allocations.
+    Each skill has its own feedback template; the last one is met."""
+    rng = np.random.default_rng(0)
+    net = build(k)
+    net.params.W_O[:] = np.repeat(rng.normal(0, 1, (k, N_FEEDBACK)), 4, axis=0)
+    fit_selection(net.params, net.structure, max_iter=50)
+    fb = net.params.W_O[4 * (k - 1)].copy()
+    net.reset(fb)
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False, max_subnetworks=1024), seed=0)
+    times, peak = [], 0.0
+    for e in range(episodes):
+        learner.begin_episode(fb)
+        for _ in range(EPISODE):
+            learner.act(fb)
+            learner.reward(float(rng.normal()))
+        measure = e == episodes - 1
+        if measure:
+            tracemalloc.start()
+        t0 = time.perf_counter()
+        learner.end_episode()
+        times.append(time.perf_counter() - t0)
+        if measure:
+            peak = tracemalloc.get_traced_memory()[1] / 2**20
+            tracemalloc.stop()
+    return 1e3 * min(times[10:-1]), peak
+
+
 def params_per_subnetwork() -> dict[str, int]:
     """Non-zero-capable parameters one growth adds (W_PM cross entries excluded
     in ``sparse``: they are all zero until supplementary learning uses them)."""
@@ -85,14 +123,21 @@ def main() -> None:
     args = parser.parse_args()
     if args.repeat < EPISODE:
         parser.error(f"--repeat must be at least one episode ({EPISODE} steps)")
-    plain, grad, call = {}, {}, {}
-    print(f"{'K':>5} {'µs/step':>10} {'+grad (episode)':>16} {'+grad (per call)':>17}")
+    plain, grad, call, update, memory = {}, {}, {}, {}, {}
+    print(
+        f"{'K':>5} {'µs/step':>10} {'+grad (episode)':>16} {'+grad (per call)':>17} "
+        f"{'ms/update':>10} {'MB/update':>10}"
+    )
     for k in KS:
         net = build(k)
         plain[k] = time_per_step(net, "none", args.repeat)
         grad[k] = time_per_step(net, "episode", args.repeat)
         call[k] = time_per_step(net, "call", args.repeat)
-        print(f"{k:>5} {plain[k]:>10.1f} {grad[k]:>16.1f} {call[k]:>17.1f}")
+        update[k], memory[k] = update_cost(k)
+        print(
+            f"{k:>5} {plain[k]:>10.1f} {grad[k]:>16.1f} {call[k]:>17.1f} "
+            f"{update[k]:>10.2f} {memory[k]:>10.2f}"
+        )
     per_sub = params_per_subnetwork()
     ratio = grad[256] / grad[16]
     print(f"K=256 / K=16 (with grad): {ratio:.1f}x;  params per subnetwork: {per_sub}")
@@ -103,6 +148,8 @@ def main() -> None:
             "us_per_step_with_grad": {str(k): round(v, 2) for k, v in grad.items()},
             "us_per_step_with_grad_per_call": {str(k): round(v, 2) for k, v in call.items()},
             "ratio_k256_over_k16": round(ratio, 2),
+            "ms_per_update": {str(k): round(v, 3) for k, v in update.items()},
+            "mb_per_update": {str(k): round(v, 2) for k, v in memory.items()},
             "params_per_subnetwork": per_sub,
             "machine": machine(),
             "python": platform.python_version(),

@@ -347,3 +347,42 @@ def test_json_the_project_writes_holds_no_nan(tmp_path):
         "b": [1.0, None],
         "c": 2,
     }
+
+
+def test_a_grown_network_learns_on_its_active_skill_as_on_the_whole_matrix(monkeypatch):
+    """From ``SPARSE_FROM`` neurons on, the critics' curvature and the
+    supplementary PGPE update are computed on the active skill's neurons
+    only; the learner then reaches the numbers of the whole-matrix
+    computation (to rounding) on a network of 20 subnetworks."""
+    import gollum.learning.critics as critics_module
+    import gollum.learning.pgpe as pgpe_module
+    from gollum.network.classifier import fit_selection
+    from gollum.network.structure import SPARSE_FROM
+
+    def learned() -> dict[str, np.ndarray]:
+        rng = np.random.default_rng(0)
+        net = GollumNetwork(3, OutputSpec.uniform(4))
+        for k in range(1, 20):
+            net.grow(k - 1)
+        assert net.n_neurons >= SPARSE_FROM
+        net.params.W_O[:] = np.repeat(rng.normal(0, 1, (20, 3)), 4, axis=0)
+        fit_selection(net.params, net.structure, max_iter=50)
+        fb = net.params.W_O[4 * 7]
+        net.reset(fb)
+        learner = GollumLearner(net, LearnerConfig(neurogenesis=False, max_subnetworks=64), seed=0)
+        run_episodes(learner, fb, 4, rng)
+        p = net.params
+        return {
+            "M": learner.theta_M,
+            "PM": learner.theta_PM,
+            "sPM": learner.sigma_PM,
+            "V": p.W_V,
+            "O": p.W_O,
+        }
+
+    sparse = learned()
+    for module in (critics_module, pgpe_module):
+        monkeypatch.setattr(module, "SPARSE_FROM", 10**9)
+    whole = learned()
+    for k in sparse:
+        np.testing.assert_allclose(sparse[k], whole[k], rtol=1e-9, atol=1e-12, err_msg=k)

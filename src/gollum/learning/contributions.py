@@ -29,6 +29,6 @@ def primary_contribution(b: np.ndarray) -> np.ndarray:
 def supplementary_contribution(b: np.ndarray, w_pm: np.ndarray) -> np.ndarray:
     """Eq. supcontrib, T × K."""
     b = np.atleast_2d(b)
-    per_row = np.abs(w_pm[None, :, :] * b[:, None, :]).sum(axis=2)  # T × N: Σ_k |W[i,k] B_k|
+    per_row = np.abs(b) @ np.abs(w_pm).T  # T × N: Σ_k |W[i,k] B_k| = Σ_k |W[i,k]| |B_k|
     per = _per_subnetwork(per_row)
     return per / np.maximum(per.sum(axis=1, keepdims=True), 1e-12)

@@ -26,10 +26,19 @@ from __future__ import annotations
 
 import numpy as np
 
+from gollum.network.structure import SPARSE_FROM
+
 
 def curvature(b: np.ndarray) -> float:
     """λ_max(mean_t b bᵀ): gradient descent shrinks every error mode
-    monotonically for lr ≤ 1/(2 λ_max)."""
+    monotonically for lr ≤ 1/(2 λ_max). From :data:`SPARSE_FROM` bases on,
+    the eigenproblem is solved on the active bases only: the others' rows
+    and columns of bᵀb are 0, so λ_max is the same (the full N × N problem
+    took 0.34 s at N = 1 024)."""
+    if b.shape[1] >= SPARSE_FROM:
+        b = b[:, np.flatnonzero(b.any(axis=0))]
+    if not b.size:
+        return 0.0
     return float(np.linalg.eigvalsh(b.T @ b / len(b))[-1])
 
 

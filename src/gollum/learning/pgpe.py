@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gollum.network.structure import SPARSE_FROM
+
 
 @dataclass(frozen=True)
 class Sample:
@@ -56,17 +58,24 @@ class PGPE:
     def update(
         self, theta: np.ndarray, sigma: np.ndarray, samples: list[Sample], mask: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
-        """New (θ, σ) after Eqs. (rpg) and (rpg_sigma); untouched where 𝓜 = 0."""
-        d_theta = np.zeros_like(theta)
-        d_sigma = np.zeros_like(sigma)
+        """New (θ, σ) after Eqs. (rpg) and (rpg_sigma); untouched where 𝓜 = 0.
+        A parameter of :data:`SPARSE_FROM` columns or more (W_PM from 16
+        subnetworks on) is updated on the columns 𝓜 opens only (the active
+        skill's bases), not as an N × N computation per sample."""
+        cols = np.flatnonzero(mask.any(axis=0)) if theta.shape[1] >= SPARSE_FROM else slice(None)
+        th, sg, open_ = theta[:, cols], sigma[:, cols], mask[:, cols]
+        d_theta = np.zeros_like(th)
+        d_sigma = np.zeros_like(sg)
         for s in samples:
-            weight = s.rows.T @ (s.advantage[:, None] * s.cols)  # Σ_t |∇|[t] A[t]
-            d_theta += weight * s.noise / sigma**2
-            d_sigma += weight * (s.noise**2 - sigma**2) / sigma**3
+            weight = s.rows.T @ (s.advantage[:, None] * s.cols[:, cols])  # Σ_t |∇|[t] A[t]
+            noise = s.noise[:, cols]
+            d_theta += weight * noise / sg**2
+            d_sigma += weight * (noise**2 - sg**2) / sg**3
         d_theta = np.clip(self.lr * self.step_scale * d_theta, -self.step_clip, self.step_clip)
         d_sigma = self.lr * self.sigma_step_scale * d_sigma
-        theta = np.where(mask, theta + d_theta, theta)
-        sigma = np.where(mask, np.clip(sigma + d_sigma, self.sigma_min, self.sigma_max), sigma)
+        theta, sigma = theta.copy(), sigma.copy()
+        theta[:, cols] = np.where(open_, th + d_theta, th)
+        sigma[:, cols] = np.where(open_, np.clip(sg + d_sigma, self.sigma_min, self.sigma_max), sg)
         return theta, sigma
 
 

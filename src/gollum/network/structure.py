@@ -18,6 +18,12 @@ import numpy as np
 
 NEURONS_PER_SUBNETWORK = 4
 """Four actions per subnetwork: two for swing, two for stance (paper)."""
+SPARSE_FROM = 64
+"""From this many neurons on (16 subnetworks), the learner's N × N work
+(the critics' curvature, the supplementary PGPE update) is done on the
+active skill's neurons only, which gives the same numbers as the whole
+matrix to rounding; smaller networks, those of every committed result,
+keep the whole-matrix computation (docs/network.md, growth)."""
 
 
 def ring(n_subnetworks: int) -> np.ndarray:
