@@ -73,11 +73,17 @@ def _ros_sim(args: argparse.Namespace) -> int:
 
 
 def _ros_link_arguments(p: argparse.ArgumentParser) -> None:
+    from gollum.envs.morf.ros_link import LINKS
+
     p.add_argument(
         "--profile",
-        choices=("loopback", "wifi", "poor"),
-        help="a measured link: loopback (none), wifi (20 ± 10 ms, 1 %% loss), poor (50 ± 25 "
-        "ms, 5 %% loss); --delay-ms, --jitter-ms and --loss override it",
+        choices=tuple(LINKS),
+        help="a measured link: "
+        + ", ".join(
+            f"{name} ({link.delay_ms:g} ± {link.jitter_ms:g} ms, {100 * link.loss:g} %% lost)"
+            for name, link in LINKS.items()
+        )
+        + "; --delay-ms, --jitter-ms and --loss override it",
     )
     p.add_argument("--delay-ms", type=float, help="mean one-way delay (ms)")
     p.add_argument("--jitter-ms", type=float, help="its standard deviation (ms)")

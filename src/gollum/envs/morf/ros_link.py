@@ -77,8 +77,11 @@ LINKS = {
     "loopback": Link(),
     "wifi": Link(20.0, 10.0, 0.01),
     "poor": Link(50.0, 25.0, 0.05),
+    "bad": Link(100.0, 50.0, 0.10),
 }
-"""The link profiles the benchmark measures (``benchmarks/ros_link.py``)."""
+"""The link profiles the benchmark measures (``benchmarks/ros_link.py``):
+none, a Wi-Fi-like link, a poor one, and one beyond it (the edge of the
+budget, docs/hardware.md)."""
 
 
 class Relay:
