@@ -105,3 +105,15 @@ def test_explain_and_interpret_read_the_runs_robot(tmp_path, capsys):
     capsys.readouterr()
     assert main(["interpret", str(run)]) == 0
     assert "fidelity_r2" in capsys.readouterr().out
+
+
+def test_a_gymnasium_body_by_its_own_id_points_to_gollums_adapter(tmp_path, capsys):
+    """``--env Ant-v5`` (Gymnasium's id, no GOLLUM contract) is refused in
+    one line that names the adapter to use, before anything is written."""
+    from gollum.cli import main
+
+    out = tmp_path / "run"
+    assert main(["learn", "--env", "Ant-v5", "--episodes", "2", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--env gollum/Ant-v0" in err and "\n" not in err, err
+    assert not out.exists()

@@ -117,6 +117,13 @@ def registered_id(env_id: str, source: str) -> str:
     return env_id
 
 
+def adapter_of(env_id: str) -> str | None:
+    """GOLLUM's adapter of a Gymnasium body, by the body's name
+    (``Ant-v5`` → ``gollum/Ant-v0``), or None."""
+    name = env_id.rpartition("/")[2].rpartition("-v")[0]
+    return next((i for i in ENVS if i.removeprefix("gollum/").rpartition("-v")[0] == name), None)
+
+
 def make_env(
     env_id: str, condition: Condition | None = None, commands: bool = False, **options: Any
 ) -> Any:  # noqa: ANN401
