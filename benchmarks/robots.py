@@ -4,7 +4,10 @@ Robots: ``morf`` (``gollum/MORF-v0``, 18 joints), ``morf-amputated``
 (``gollum/MORF-amputated-v0``, 12 joints, the paper's supplementary robot)
 ``ant`` (``gollum/Ant-v0``: Gymnasium's Ant-v5 through a PD adapter, 8
 joints) and ``half-cheetah`` (``gollum/HalfCheetah-v0``, 6 joints, a rhythmic
-bound).
+bound); and Gymnasium's MuJoCo bodies by their own ids through the generic
+adapter (``gollum.envs.body``: joints, posture, PD gains, heading and falls
+derived from the model): ``ant-v5``, ``half-cheetah-v5``, ``swimmer-v5``,
+``hopper-v5``, ``walker2d-v5`` (``--robots`` picks some).
 Each method learns ``--episodes`` episodes (default 200) from scratch on
 each robot, ``--seeds`` seeds; CPG-RBF's indirect encoding follows the
 body's ``gait`` (MORF's tripods; the amputated body's diagonal pairs, a
@@ -32,6 +35,11 @@ ROBOTS = {
     "morf-amputated": "gollum/MORF-amputated-v0",
     "ant": "gollum/Ant-v0",
     "half-cheetah": "gollum/HalfCheetah-v0",
+    "ant-v5": "Ant-v5",
+    "half-cheetah-v5": "HalfCheetah-v5",
+    "swimmer-v5": "Swimmer-v5",
+    "hopper-v5": "Hopper-v5",
+    "walker2d-v5": "Walker2d-v5",
 }
 METHODS = ("gollum", "cpg-rbf")
 
@@ -50,10 +58,12 @@ def means(curves: list[list[float]]) -> dict[str, float]:
 
 def main() -> None:
     parser = sweep_parser(__doc__)
+    parser.add_argument("--robots", nargs="+", choices=list(ROBOTS), default=list(ROBOTS))
     args = parser.parse_args()
-    jobs = [(r, m, s, args.episodes) for r in ROBOTS for m in METHODS for s in range(args.seeds)]
+    robots = args.robots
+    jobs = [(r, m, s, args.episodes) for r in robots for m in METHODS for s in range(args.seeds)]
     curves: dict[str, dict[str, dict[int, list[float]]]] = {
-        r: {m: {} for m in METHODS} for r in ROBOTS
+        r: {m: {} for m in METHODS} for r in robots
     }
     for robot, method, seed, speeds in unordered(
         one_run, jobs, args.workers, args.backend, args.address
@@ -65,7 +75,7 @@ def main() -> None:
     }
     result: dict[str, Any] = {"speed_cm_s": {}, "per_seed": per_seed, "seeds": args.seeds}
     print(f"{'robot':<16}{'method':<10}" + "".join(f"{'ep ' + str(m):>10}" for m in MARKS))
-    for robot in ROBOTS:
+    for robot in robots:
         result["speed_cm_s"][robot] = {}
         for method in METHODS:
             runs = [curves[robot][method][s] for s in sorted(curves[robot][method])]

@@ -9,6 +9,10 @@ import pytest
 from gollum.faults import records_without_times
 from gollum.learning import resume, start
 from gollum.learning.loop import advance
+from gollum.runs import Records
+
+LOCOMOTION = ("Ant-v5", "HalfCheetah-v5", "Hopper-v5", "Walker2d-v5", "Swimmer-v5", "Humanoid-v5")
+"""Gymnasium's MuJoCo locomotion bodies."""
 
 GUIDE = Path(__file__).parents[1] / "docs" / "robots.md"
 
@@ -107,13 +111,43 @@ def test_explain_and_interpret_read_the_runs_robot(tmp_path, capsys):
     assert "fidelity_r2" in capsys.readouterr().out
 
 
-def test_a_gymnasium_body_by_its_own_id_points_to_gollums_adapter(tmp_path, capsys):
-    """``--env Ant-v5`` (Gymnasium's id, no GOLLUM contract) is refused in
-    one line that names the adapter to use, before anything is written."""
+@pytest.mark.parametrize("env_id", LOCOMOTION)
+def test_every_gymnasium_locomotion_body_learns_by_its_own_id_and_resumes_exactly(env_id, tmp_path):
+    """``--env Walker2d-v5`` as typed: the generic adapter drives the body
+    from its model (joints, ranges, posture, PD gains, heading, falls), a
+    run learns a few episodes and a resumed run gives the same records."""
+    from gollum.envs.conditions import Condition, Schedule
+    from gollum.learning import RunConfig
+
+    config = RunConfig(
+        Schedule.constant(Condition(), 4), seed=1, env_id=env_id, evaluation_steps=20
+    )
+    whole = tmp_path / "whole"
+    run = start(config, whole)
+    advance(run, progress=False)
+    run.close()
+    part = start(config, tmp_path / "part")
+    advance(part, until=2, progress=False)
+    part.close()
+    resume(tmp_path / "part", progress=False)
+    assert records_without_times(whole) == records_without_times(tmp_path / "part")
+    speeds = Records.load(whole).column("learn/speed_cm_s")
+    assert len(speeds) == 4 and np.isfinite(speeds).all()
+
+
+@pytest.mark.parametrize(
+    "env_id, reason",
+    [
+        ("Reacher-v5", "fixed base"),
+        ("InvertedPendulum-v5", "no actuator drives a hinge joint of a limb"),
+        ("CartPole-v1", "not a MuJoCo body"),
+    ],
+)
+def test_a_body_the_adapter_cannot_drive_is_refused_saying_why(env_id, reason, tmp_path, capsys):
     from gollum.cli import main
 
     out = tmp_path / "run"
-    assert main(["learn", "--env", "Ant-v5", "--episodes", "2", "--out", str(out)]) == 2
+    assert main(["learn", "--env", env_id, "--episodes", "2", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()
-    assert "--env gollum/Ant-v0" in err and "\n" not in err, err
+    assert reason in err and "\n" not in err, err
     assert not out.exists()

@@ -117,13 +117,6 @@ def registered_id(env_id: str, source: str) -> str:
     return env_id
 
 
-def adapter_of(env_id: str) -> str | None:
-    """GOLLUM's adapter of a Gymnasium body, by the body's name
-    (``Ant-v5`` → ``gollum/Ant-v0``), or None."""
-    name = env_id.rpartition("/")[2].rpartition("-v")[0]
-    return next((i for i in ENVS if i.removeprefix("gollum/").rpartition("-v")[0] == name), None)
-
-
 def make_env(
     env_id: str, condition: Condition | None = None, commands: bool = False, **options: Any
 ) -> Any:  # noqa: ANN401
@@ -144,11 +137,16 @@ def make_env(
     kwargs = {k: v for k, v in (condition or Condition()).to_dict().items() if v != level[k]}
     kwargs.update({"commands": True} if commands else {})
     try:
-        return gym.make(env_id, **kwargs, **options).unwrapped
+        env = gym.make(env_id, **kwargs, **options).unwrapped
     except TypeError as e:
         if not kwargs or "argument" not in str(e):
             raise
         raise ValueError(f"{env_id} has no condition {sorted(kwargs)} ({e})") from None
+    if getattr(env, "output_spec", None) is None and hasattr(env, "model"):
+        from gollum.envs.body import Body  # a Gymnasium MuJoCo body by its own id
+
+        return Body(env, env_id)
+    return env
 
 
 def feedback_names(structure: dict[str, Any], n: int) -> tuple[str, ...] | None:

@@ -32,23 +32,25 @@ def pd_track(
     data: Any,  # noqa: ANN401 - MjData
     target: np.ndarray,
     joints: tuple[np.ndarray, np.ndarray],
-    gains: tuple[float, float],
+    gains: tuple[Any, Any],
     substeps: int,
-    limit: float = 1.0,
+    limits: tuple[Any, Any] = (-1.0, 1.0),
+    actuators: Any = slice(None),  # noqa: ANN401 - indices or a slice
 ) -> np.ndarray:
     """Track joint ``target`` s with torque motors for ``substeps`` physics
-    steps: command = clip(kp (q* − q) − kd q̇, ±limit) on every step (motors in
-    the order of ``joints``' qpos and dof addresses). Returns the mean
-    mechanical power |τ q̇| per motor (W)."""
+    steps: command = clip(kp (q* − q) − kd q̇, limits) on every step (motors
+    ``actuators``, default all, in the order of ``joints``' qpos and dof
+    addresses; gains and limits a number or one per motor). Returns the
+    mean mechanical power |τ q̇| per motor (W)."""
     qadr, dadr = joints
-    kp, kd = gains
+    (kp, kd), (low, high) = gains, limits
     power = np.zeros(len(target))
     for _ in range(substeps):
-        data.ctrl[:] = np.clip(
-            kp * (target - data.qpos[qadr]) - kd * data.qvel[dadr], -limit, limit
+        data.ctrl[actuators] = np.clip(
+            kp * (target - data.qpos[qadr]) - kd * data.qvel[dadr], low, high
         )
         mujoco.mj_step(model, data)
-        power += np.abs(data.actuator_force * data.qvel[dadr])
+        power += np.abs(data.actuator_force[actuators] * data.qvel[dadr])
     return power / substeps
 
 

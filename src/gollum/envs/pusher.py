@@ -96,7 +96,7 @@ class PusherEnv(gym.Env):
             self._joints,
             (KP, KD),
             self._skip,
-            LIMIT,
+            (-LIMIT, LIMIT),
         )
         progress = (before - self._object_to_goal()) / self.dt
         info = {

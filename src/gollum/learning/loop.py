@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from gollum.atomic import write_npz
-from gollum.envs import DEFAULT_ROBOT, adapter_of, feedback_names, make_env, registered_id
+from gollum.envs import DEFAULT_ROBOT, feedback_names, make_env, registered_id
 from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.config import PAPER_GROWTH, LearnerConfig
 from gollum.learning.evaluate import (
@@ -278,11 +278,10 @@ def _output_spec(env: Any, env_id: str) -> Any:  # noqa: ANN401
     """The motor layer's spec from the env (the env contract, docs/robots.md)."""
     spec = getattr(env, "output_spec", None)
     if spec is None:
-        adapter = adapter_of(env_id)
-        hint = f"GOLLUM's adapter of it is --env {adapter}; " if adapter else ""
         raise ValueError(
-            f"{env_id} has no output_spec (joints, gains, standing posture, limits); {hint}"
-            "see docs/robots.md for what a robot env must provide"
+            f"{env_id} has no output_spec (joints, gains, standing posture, limits) and is not a "
+            "MuJoCo body GOLLUM's adapter can drive; see docs/robots.md for what a robot env "
+            "must provide"
         )
     return spec
 

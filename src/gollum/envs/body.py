@@ -1,0 +1,295 @@
+"""Any Gymnasium MuJoCo body by its own id (``gollum learn --env Walker2d-v5``):
+joint targets in, GOLLUM's env contract out (docs/robots.md), everything
+derived from the body's MuJoCo model.
+
+- **Joints**: every actuator that drives a hinge joint outside the body's
+  root, in actuator order; the targets' range is the joint's ``jnt_range``
+  (±π/2 where a joint is unlimited). A body with none (an arm on a fixed
+  base, a cart) is refused, saying why.
+- **Posture**: the model's ``qpos0``, clipped into each range.
+- **Tracking**: GOLLUM's 20 Hz targets are tracked on every physics step by
+  a PD law critically damped at :data:`BANDWIDTH_HZ`: τ = I ω² (q* − q) −
+  2 I ω q̇ with I the joint's inertia at ``qpos0`` (``dof_M0``), sent as
+  τ / gear within the actuator's ``ctrlrange``.
+- **Progress**: the root body's displacement per second along its heading
+  in the ground plane (a body that cannot turn — the planar ones —: along
+  +x, as Gymnasium's own reward).
+- **Feedback**: the root's pitch and roll (a free root), or the angles of
+  its hinge joints (a planar root: the torso's pitch of a cheetah or a
+  walker, the heading of a swimmer).
+- **Falls**: the env's own health test (``is_healthy``, where it has one):
+  an unhealthy body is set back on its feet, facing where it faced, where it
+  stood :data:`SET_BACK_S` before (``fell``): a person carrying a fallen
+  robot back. The fall's step reports the ground lost as negative progress,
+  so falling forward gains nothing.
+- Exact state for resume, ``mass`` from the model, ``joint_state()`` for
+  the DNN baselines. No conditions: the level floor, walking forward.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from gollum.envs.conditions import Condition
+from gollum.envs.physics import joint_state, pd_track, physics_state, restore_physics
+from gollum.network.output import OutputSpec
+from gollum.rewards import reward_terms
+
+CONTROL_DT = 0.05
+"""GOLLUM's control step (s): the paper's 20 Hz."""
+BANDWIDTH_HZ = 3.0
+"""The PD law's natural frequency: a joint follows a 1–2 Hz gait's targets
+while the 20 Hz steps between them are smoothed."""
+SET_BACK_S = 1.0
+"""How far back in time a fallen body is set down (s of its trail)."""
+UNLIMITED = np.pi / 2
+"""The target range (±rad) of a hinge joint the model leaves unlimited."""
+HINGE = int(mujoco.mjtJoint.mjJNT_HINGE)
+SLIDE = int(mujoco.mjtJoint.mjJNT_SLIDE)
+FREE = int(mujoco.mjtJoint.mjJNT_FREE)
+
+
+def root_joints(model: Any) -> range:  # noqa: ANN401 - MjModel
+    """The joints of the body's root (the world's first child)."""
+    return range(model.body_jntadr[1], model.body_jntadr[1] + model.body_jntnum[1])
+
+
+def horizontal(model: Any) -> np.ndarray:  # noqa: ANN401 - MjModel
+    """qpos addresses of the root's place in the ground plane: a free
+    joint's x and y, a horizontal slide's coordinate."""
+    addresses: list[int] = []
+    for j in root_joints(model):
+        adr = int(model.jnt_qposadr[j])
+        if model.jnt_type[j] == FREE:
+            addresses += [adr, adr + 1]
+        elif model.jnt_type[j] == SLIDE and abs(model.jnt_axis[j][2]) < 0.5:
+            addresses.append(adr)
+    return np.array(addresses, dtype=int)
+
+
+def driven(model: Any, env_id: str) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN401
+    """The actuators that drive a hinge joint outside the root, and those
+    joints; a ``ValueError`` saying why when there is none."""
+    roots = set(root_joints(model))
+    if not any(model.jnt_type[j] in (FREE, SLIDE) for j in roots):
+        raise ValueError(
+            f"{env_id}: its root neither floats nor slides (a fixed base): nothing to walk"
+        )
+    pairs = [
+        (a, int(model.actuator_trnid[a, 0]))
+        for a in range(model.nu)
+        if model.actuator_trntype[a] == int(mujoco.mjtTrn.mjTRN_JOINT)
+        and model.jnt_type[model.actuator_trnid[a, 0]] == HINGE
+        and model.actuator_trnid[a, 0] not in roots
+    ]
+    if not pairs:
+        raise ValueError(
+            f"{env_id}: no actuator drives a hinge joint of a limb: nothing to walk with"
+        )
+    actuators, joints = (np.array(x) for x in zip(*pairs, strict=True))
+    return actuators, joints
+
+
+class Body(gym.Env):
+    """A Gymnasium MuJoCo env (unwrapped) driven by joint targets.
+
+    Action: the driven joints' targets (rad). Observation: pitch and roll,
+    or the planar root's hinge angles (rad). Info: ``velocity`` (progress,
+    m/s), ``power`` (mechanical |τ q̇| per motor, W, mean over the step),
+    ``fell``.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
+
+    def __init__(self, sim: Any, env_id: str) -> None:  # noqa: ANN401 - a MujocoEnv
+        self.sim, self.env_id = sim, env_id
+        m = self.model = sim.model
+        self.data = sim.data
+        self._actuators, joints = driven(m, env_id)
+        self._joints = (m.jnt_qposadr[joints], m.jnt_dofadr[joints])
+        limited = m.jnt_limited[joints].astype(bool)
+        low = np.where(limited, m.jnt_range[joints, 0], -UNLIMITED)
+        high = np.where(limited, m.jnt_range[joints, 1], UNLIMITED)
+        posture = np.clip(m.qpos0[self._joints[0]], low, high)
+        names = tuple(m.joint(int(j)).name for j in joints)
+        self.output_spec = OutputSpec(names, np.ones(len(names)), posture, low, high)
+        self._substeps = max(1, round(CONTROL_DT / m.opt.timestep))
+        self.dt = self._substeps * float(m.opt.timestep)
+        self._gains, self._limits = self._pd(joints)
+        self.mass = float(m.body_subtreemass[0])
+        """The body's mass (kg, from the model), for the cost of transport."""
+        roots = list(root_joints(m))
+        self._free = any(m.jnt_type[j] == FREE for j in roots)
+        self._planar_hinges = [j for j in roots if m.jnt_type[j] == HINGE]
+        self._turns = self._free or any(abs(m.jnt_axis[j][2]) > 0.5 for j in self._planar_hinges)
+        names_fb = (
+            ("pitch", "roll") if self._free else tuple(m.joint(j).name for j in self._planar_hinges)
+        )
+        self.observation_structure = {name: i for i, name in enumerate(names_fb)}
+        self.observation_space = spaces.Box(-np.inf, np.inf, (len(names_fb),), dtype=np.float64)
+        self.action_space = spaces.Box(low, high, dtype=np.float64)
+        self.render_mode = sim.render_mode
+        self._heading = np.array([1.0, 0.0])
+        self._horizontal = horizontal(m)
+        """qpos addresses of the root's place in the ground plane."""
+        self._trail = np.zeros((round(SET_BACK_S / self.dt), len(self._horizontal)))
+        """The root's place at each of the last steps, oldest first."""
+
+    def _pd(
+        self, joints: np.ndarray
+    ) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+        """Command gains (per rad, per rad/s) and limits of the PD law."""
+        m, a = self.model, self._actuators
+        omega = 2 * np.pi * BANDWIDTH_HZ
+        inertia = m.dof_M0[self._joints[1]]
+        gear = m.actuator_gear[a, 0]
+        kp, kd = inertia * omega**2 / gear, 2 * inertia * omega / gear
+        limited = m.actuator_ctrllimited[a].astype(bool)
+        low = np.where(limited, m.actuator_ctrlrange[a, 0], -np.inf)
+        high = np.where(limited, m.actuator_ctrlrange[a, 1], np.inf)
+        return (kp, kd), (low, high)
+
+    # ------------------------------------------------------------ conditions
+    @property
+    def condition(self) -> Condition:
+        """Always the level floor."""
+        return Condition()
+
+    def set_condition(self, condition: Condition) -> None:
+        """Only the level floor (a clear error otherwise)."""
+        if condition != Condition():
+            raise ValueError(f"{self.env_id} has no conditions: only the level floor, forward")
+
+    # ------------------------------------------------------------ state
+    def get_state(self) -> dict[str, Any]:
+        """Physics and heading, to continue bit for bit."""
+        return {
+            "physics": physics_state(self.model, self.data),
+            "heading": self._heading.copy(),
+            "trail": self._trail.copy(),
+        }
+
+    def set_state_from(self, state: dict[str, Any]) -> None:
+        """Inverse of :meth:`get_state`."""
+        restore_physics(self.model, self.data, state["physics"])
+        self._heading = np.array(state["heading"], dtype=float)
+        self._trail = np.array(state["trail"], dtype=float)
+
+    # ------------------------------------------------------------ gym API
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """The env's own reset, then the joints at the posture."""
+        super().reset(seed=seed)
+        self.sim.reset(seed=seed)
+        self._stand()
+        self._trail[:] = self.data.qpos[self._horizontal]
+        return self._observe(), {}
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """PD-track the targets for one 20 Hz step; progress, power, fall."""
+        spec = self.output_spec
+        target = np.asarray(action, dtype=float)
+        if target.shape != (len(spec.names),) or not np.isfinite(target).all():
+            raise ValueError(
+                f"action must be {len(spec.names)} finite joint targets, got shape {target.shape}"
+            )
+        target = np.clip(target, spec.lower, spec.upper)
+        start = self._place()
+        power = pd_track(
+            self.model,
+            self.data,
+            target,
+            self._joints,
+            self._gains,
+            self._substeps,
+            self._limits,
+            self._actuators,
+        )
+        heading = self._heading
+        fell = not bool(getattr(self.sim, "is_healthy", True))
+        if fell:
+            self._stand(at=self._trail[0])
+        forward = float((self._place() - start) @ heading) / self.dt
+        self._heading = self._ground_heading()
+        self._trail = np.roll(self._trail, -1, axis=0)
+        self._trail[-1] = self.data.qpos[self._horizontal]
+        info = {
+            "velocity": forward,
+            "power": power,
+            "fell": fell,
+            "reward_terms": reward_terms(self.mass, forward, power),
+        }
+        return self._observe(), forward, False, False, info
+
+    def joint_state(self) -> np.ndarray:
+        """Joint angles and velocities (× 0.1), for the DNN baselines."""
+        return joint_state(self.data, self._joints)
+
+    def render(self) -> Any:  # noqa: ANN401
+        """The env's own renderer."""
+        return self.sim.render()
+
+    def close(self) -> None:
+        self.sim.close()
+
+    # ------------------------------------------------------------ helpers
+    def _stand(self, at: np.ndarray | None = None) -> None:
+        """Every joint at ``qpos0`` but the root's place (or ``at``) and
+        heading, the limbs at the posture, at rest."""
+        m, d = self.model, self.data
+        keep = {}
+        for j in root_joints(m):
+            adr = m.jnt_qposadr[j]
+            if m.jnt_type[j] == FREE:
+                keep[adr], keep[adr + 1] = d.qpos[adr], d.qpos[adr + 1]
+                w, x, y, z = d.qpos[adr + 3 : adr + 7]
+                yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+                d.qpos[adr + 3 : adr + 7] = (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
+                keep.update({adr + 3 + i: d.qpos[adr + 3 + i] for i in range(4)})
+            elif m.jnt_type[j] == SLIDE and abs(m.jnt_axis[j][2]) < 0.5:
+                keep[adr] = d.qpos[adr]  # a horizontal slide: where it got to
+            elif m.jnt_type[j] == HINGE and abs(m.jnt_axis[j][2]) > 0.5:
+                keep[adr] = d.qpos[adr]  # a heading
+        d.qpos[:] = m.qpos0
+        for adr, value in keep.items():
+            d.qpos[adr] = value
+        if at is not None:
+            d.qpos[self._horizontal] = at
+        d.qpos[self._joints[0]] = self.output_spec.offsets
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(m, d)
+        self._heading = self._ground_heading()
+
+    def _place(self) -> np.ndarray:
+        """The root's place in the ground plane from the state itself
+        (``xpos`` lags a physics step behind it after ``mj_step``)."""
+        m, q = self.model, self.data.qpos
+        place = np.zeros(2)
+        for j in root_joints(m):
+            adr = m.jnt_qposadr[j]
+            if m.jnt_type[j] == FREE:
+                place += q[adr : adr + 2]
+            elif m.jnt_type[j] == SLIDE:
+                place += m.jnt_axis[j][:2] * q[adr]
+        return place
+
+    def _ground_heading(self) -> np.ndarray:
+        """The root's forward axis in the ground plane (+x for a body that
+        cannot turn)."""
+        if not self._turns:
+            return np.array([1.0, 0.0])
+        forward = self.data.xmat[1].reshape(3, 3)[:2, 0]
+        norm = float(np.linalg.norm(forward))
+        return forward / norm if norm > 1e-6 else self._heading
+
+    def _observe(self) -> np.ndarray:
+        if self._free:
+            r = self.data.xmat[1].reshape(3, 3)
+            return np.array([np.arcsin(np.clip(-r[2, 0], -1.0, 1.0)), np.arctan2(r[2, 1], r[2, 2])])
+        return self.data.qpos[self.model.jnt_qposadr[self._planar_hinges]].copy()
