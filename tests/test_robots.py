@@ -26,6 +26,9 @@ def test_a_robot_of_thirty_lines_runs_and_resumes_exactly(tmp_path, monkeypatch)
     for i, code in enumerate(blocks):
         exec(compile(code, f"{GUIDE.name} block {i + 1}", "exec"), namespace)
     assert namespace["run"].learner.net.output.n_joints == 2
+    from gymnasium.utils.env_checker import check_env
+
+    check_env(namespace["Swimmer"](), skip_render_check=True)
     split = start(namespace["config"], tmp_path / "split")
     advance(split, until=1, progress=False)
     split.close()
