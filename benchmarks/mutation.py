@@ -42,6 +42,7 @@ TESTS = (
     "tests/test_learning_loop.py",
     "tests/test_profiles.py",
     "tests/test_strategies.py",
+    "tests/test_ros_link.py",
 )
 L = "src/gollum/learning/learner.py"
 R = "src/gollum/learning/replay.py"
@@ -54,6 +55,7 @@ CFG = "src/gollum/learning/config.py"
 EWC = "src/gollum/learning/strategies/ewc.py"
 PACK = "src/gollum/learning/strategies/packnet.py"
 REH = "src/gollum/learning/strategies/rehearsal.py"
+PGPE = "src/gollum/learning/pgpe.py"
 Edit = tuple[str, str, str]
 
 MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
@@ -323,6 +325,18 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M42": (
         "rehearsal keeps the first episodes only (no reservoir replacement)",
         [(REH, "        if j < self.memory:", "        if False:")],
+    ),
+    "M43": (
+        "a step answering stale feedback (a robot link's delay past its bound) still trains",
+        [(L, '            self._trace["S"][-1] = NO_SKILL', "            pass")],
+    ),
+    "M44": (
+        "over a link, each reward credited to the step that read it, not the one that caused it",
+        [(R, "    d = min(delay, len(r) - 1)", "    d = 0")],
+    ),
+    "M45": (
+        "a grown network's supplementary update on the rows 𝓜 opens, not its columns",
+        [(PGPE, "np.flatnonzero(mask.any(axis=0))", "np.flatnonzero(mask.any(axis=1))")],
     ),
 }
 
