@@ -331,10 +331,6 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [(L, '            self._trace["S"][-1] = NO_SKILL', "            pass")],
     ),
     "M44": (
-        "over a link, each reward credited to the step that read it, not the one that caused it",
-        [(R, "    d = min(delay, len(r) - 1)", "    d = 0")],
-    ),
-    "M45": (
         "a grown network's supplementary update on the rows 𝓜 opens, not its columns",
         [(PGPE, "np.flatnonzero(mask.any(axis=0))", "np.flatnonzero(mask.any(axis=1))")],
     ),

@@ -13,8 +13,6 @@ import pytest
 
 from gollum.envs.morf.ros_link import LINKS, Link, Relay
 from gollum.envs.morf.ros_transport import Topics
-from gollum.learning.loop import reward_delay
-from gollum.learning.replay import NO_SKILL, credited
 
 
 def test_a_link_draws_its_delay_and_loss():
@@ -94,19 +92,3 @@ def test_the_robot_serves_its_topics_under_a_namespace_for_the_relay():
     assert Topics().under("") == Topics()
     with pytest.raises(ValueError, match="starts with '/'"):
         Topics().under("robot")
-
-
-def test_over_a_link_each_step_is_credited_with_the_reward_its_command_caused():
-    """A command applied a round trip after its reading shows first in the
-    reading after that: with a 104 ms round trip (52 ms each way) at 50 ms
-    per step, the reward of step t + 2 is step t's; the last two steps'
-    effect falls in the next episode, so they train no skill."""
-    infos = [{"age_s": 0.052, "interval_s": 0.05}] * 30
-    assert reward_delay(infos) == 2
-    assert reward_delay([{"age_s": 0.007, "interval_s": 0.05}] * 30) == 0  # the loopback
-    assert reward_delay([]) == 0  # no link: in-process runs are unchanged
-    r, selected = credited(np.arange(5.0), np.zeros(5, dtype=int), 2)
-    assert r.tolist() == [2.0, 3.0, 4.0, 4.0, 4.0]
-    assert selected.tolist() == [0, 0, 0, NO_SKILL, NO_SKILL]
-    same = credited(np.arange(5.0), np.zeros(5, dtype=int), 0)
-    assert same[0].tolist() == [0.0, 1.0, 2.0, 3.0, 4.0] and same[1].tolist() == [0] * 5

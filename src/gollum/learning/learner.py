@@ -71,7 +71,7 @@ from gollum.learning.neurogenesis import (
     same_novelty,
 )
 from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
-from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay, credited
+from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
@@ -249,30 +249,25 @@ class GollumLearner:
         if not fresh:
             self._trace["S"][-1] = NO_SKILL
 
-    def end_episode(self, learn: bool = True, delay: int = 0) -> dict[str, Any]:
+    def end_episode(self, learn: bool = True) -> dict[str, Any]:
         """Learn from the replay (or grow); return the episode's record.
         ``learn=False``: the episode's feedback was implausible (a sensor
         message anyone could have sent): it is recorded (``growth/event`` =
-        ``skipped``) and trains, grows and is remembered for nothing.
-        ``delay``: the steps from a command to the first reward showing its
-        effect (a robot link's round trip: :func:`gollum.learning.loop.reward_delay`);
-        the rewards are credited that many steps back
-        (:func:`gollum.learning.replay.credited`)."""
+        ``skipped``) and trains, grows and is remembered for nothing."""
         tr = self._trace
         if tr is None or len(tr["r"]) != len(tr["B"]) or not tr["r"]:
             raise RuntimeError("each act() needs one reward() before end_episode()")
         eps_m, eps_pm = self._noise
-        r, selected = credited(np.array(tr["r"]), np.array(tr["S"], dtype=int), delay)
         episode = Episode(
             B=np.array(tr["B"]),
             raw=np.array(tr["raw"]),
             M=np.array(tr["M"]),
             FB=np.array(tr["FB"]),
-            r=r,
+            r=np.array(tr["r"]),
             eps_M=eps_m,
             W_M=self.net.params.W_M.copy(),
             eps_PM=eps_pm,
-            selected=selected,
+            selected=np.array(tr["S"], dtype=int),
             eps_tau=self._eps_tau.copy(),
         )
         health = self.health.update(tr["lead"])

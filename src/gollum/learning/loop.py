@@ -324,27 +324,13 @@ def run_episode(run: Run) -> dict[str, Any]:
     if activity:
         arrays = {k: np.array([a[k] for a in activity]) for k in activity[0]}
         write_npz(run.directory / "activity" / f"episode_{e:05d}.npz", arrays, compressed=True)
-    record.update(learner.end_episode(learn=not implausible, delay=reward_delay(links)))
+    record.update(learner.end_episode(learn=not implausible))
     record["env/falls"] = falls
     record["env/carried_back"] = carries
     record["env/implausible"] = implausible
     record.update(link_record(links))
     record["time/episode_s"] = time.perf_counter() - t0
     return record
-
-
-def reward_delay(infos: list[dict[str, Any]]) -> int:
-    """Steps from a command to the first reward showing its effect over a
-    robot link (0 without one): ⌊round trip / step interval⌋, the round trip
-    taken as twice the feedback's measured age when its command left (a
-    symmetric link) and the interval as the mean between the readings the
-    steps answered. A command applied a round trip after the reading it
-    answers shows first in the reading after that, while the reward of step
-    t is read one reading after t's."""
-    if not infos:
-        return 0
-    age = np.mean([i["age_s"] for i in infos])
-    return int(2.0 * age / max(float(np.mean([i["interval_s"] for i in infos])), 1e-9))
 
 
 def link_record(infos: list[dict[str, Any]]) -> dict[str, float]:
@@ -361,7 +347,6 @@ def link_record(infos: list[dict[str, Any]]) -> dict[str, float]:
         "ros/age_max_ms": float(ages.max()),
         "ros/stale_steps": sum(bool(i["stale"]) for i in infos),
         "ros/readings_dropped": sum(int(i["readings_dropped"]) for i in infos),
-        "ros/reward_delay_steps": reward_delay(infos),
     }
 
 

@@ -22,20 +22,6 @@ row of :meth:`Episode.own` is empty), while its reward still counts in the
 returns of the steps before it."""
 
 
-def credited(r: np.ndarray, selected: np.ndarray, delay: int) -> tuple[np.ndarray, np.ndarray]:
-    """Rewards ``r`` moved back by ``delay`` steps, so each step is credited
-    with the first reward that shows its command's effect (over a robot
-    link the effect arrives a round trip late); the last ``delay`` steps,
-    whose effect falls in the next episode, repeat the last reward in the
-    returns and train no skill (:data:`NO_SKILL` in ``selected``)."""
-    d = min(delay, len(r) - 1)
-    if d <= 0:
-        return r, selected
-    selected = selected.copy()
-    selected[len(selected) - d :] = NO_SKILL
-    return np.concatenate([r[d:], np.full(d, r[-1])]), selected
-
-
 @dataclass
 class Episode:
     """What the learner keeps of one episode (T steps, N neurons).

@@ -94,9 +94,8 @@ class RosMorfEnv(gym.Env):
     previous observation and zero speed are returned, and the loop does not
     learn from the episode), ``age_s`` (the age of the feedback the step's
     command answered when it left), ``stale`` (that age passed
-    ``max_age_ms``), ``interval_s`` (between the reading this step answered
-    and the one before), ``readings_dropped`` (readings that arrived older
-    than one already received, since the last step).
+    ``max_age_ms``), ``readings_dropped`` (readings that arrived older than
+    one already received, since the last step).
 
     Args:
         topics: the robot's topics (default: ``Topics.from_params()``).
@@ -295,7 +294,6 @@ class RosMorfEnv(gym.Env):
             "implausible": bool(why),
             "reward_terms": reward_terms(K.PAPER_MASS, velocity, power),
             "age_s": age,
-            "interval_s": dt,
             "stale": age > self.max_age,
             "readings_dropped": self.readings_dropped - self._reported,
         }
