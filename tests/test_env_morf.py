@@ -326,6 +326,31 @@ def test_import_gollum_registers_the_env_gymnasium_style():
         assert out.stdout.strip() == "gollum/MORF-v0", (imports, out.stderr)
 
 
+def test_threads_reaching_their_first_env_together_all_get_it():
+    """Gymnasium is imported on first use; a sweep's threads reach their
+    first env (or read a run's env id) at the same moment, and each gets
+    it, registered (a fresh interpreter, eight threads)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import threading\n"
+        "from gollum.envs import make_env, registered_id\n"
+        "errors = []\n"
+        "def first(i):\n"
+        "    try:\n"
+        "        registered_id('gollum/MORF-v0', 'x') if i % 2 else make_env('gollum/MORF-v0')\n"
+        "    except Exception as e:\n"
+        "        errors.append(repr(e))\n"
+        "threads = [threading.Thread(target=first, args=(i,)) for i in range(8)]\n"
+        "[t.start() for t in threads]\n"
+        "[t.join() for t in threads]\n"
+        "print(errors)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
 def test_the_command_starts_without_the_heavy_libraries():
     """``gollum --version`` and the parser import neither Gymnasium (whose
     import registers the envs once it happens), SciPy, Matplotlib nor

@@ -9,6 +9,7 @@ import importlib.abc
 import importlib.machinery
 import os
 import sys
+import threading
 from collections.abc import Sequence
 from types import ModuleType
 from typing import TYPE_CHECKING, Any
@@ -38,6 +39,21 @@ ENVS = {
 """The robots GOLLUM registers (docs/robots.md)."""
 
 
+_FIRST_IMPORT = threading.Lock()
+
+
+def gymnasium() -> ModuleType:
+    """Gymnasium with GOLLUM's robots registered. Its first import is made
+    under a lock: Gymnasium's modules import each other, and two threads
+    importing it at once for the first time get it half made (a sweep's
+    threads reach their first env together)."""
+    with _FIRST_IMPORT:
+        import gymnasium as gym
+
+        register_envs()
+    return gym
+
+
 def register_envs() -> None:
     """Register the GOLLUM environments with Gymnasium (idempotent)."""
     from gymnasium.envs.registration import register, registry
@@ -53,14 +69,15 @@ class RegisterWithGymnasium(importlib.abc.MetaPathFinder):
     pay Gymnasium's import (≈ 0.4 s) until something uses it, while
     ``import gollum, gymnasium; gymnasium.make("gollum/MORF-v0")`` works in
     either order. It wraps only the loading of the ``gymnasium`` package
-    itself, once, and then leaves ``sys.meta_path``."""
+    itself and leaves ``sys.meta_path`` once that ran. GOLLUM's own code
+    reaches Gymnasium through :func:`gymnasium`, which is safe from
+    threads."""
 
     def find_spec(
         self, fullname: str, path: Sequence[str] | None = None, target: ModuleType | None = None
     ) -> importlib.machinery.ModuleSpec | None:
         if fullname != "gymnasium":
             return None
-        sys.meta_path.remove(self)
         spec = importlib.machinery.PathFinder.find_spec(fullname, path)
         if spec is None or spec.loader is None:
             return spec
@@ -68,6 +85,8 @@ class RegisterWithGymnasium(importlib.abc.MetaPathFinder):
 
         def exec_module(module: ModuleType) -> None:
             load(module)
+            if self in sys.meta_path:  # a spec asked for and never loaded leaves it in place
+                sys.meta_path.remove(self)
             register_envs()
 
         spec.loader.exec_module = exec_module  # type: ignore[method-assign]
@@ -102,8 +121,7 @@ def registered_id(env_id: str, source: str) -> str:
     line): Gymnasium imports the module of an id ``module:Name-v0``, so an id
     from a file someone sent could run code; only ids the user types (or
     passes to the API) may import a module."""
-    from gymnasium.envs.registration import registry
-
+    registry = gymnasium().registry
     module, sep, _ = env_id.rpartition(":")
     if sep and module in IMPORTABLE:
         return env_id
@@ -129,10 +147,9 @@ def make_env(
     Only the condition's fields that differ from the level floor walking
     forward are passed, so a robot without conditions takes none; one that
     lacks a field it is given is a clear error."""
-    import gymnasium as gym
-
     from gollum.envs.conditions import Condition
 
+    gym = gymnasium()
     level = Condition().to_dict()
     kwargs = {k: v for k, v in (condition or Condition()).to_dict().items() if v != level[k]}
     kwargs.update({"commands": True} if commands else {})
