@@ -1,7 +1,9 @@
 """Simulated robots and conditions. Importing this registers ``gollum/MORF-v0``,
 ``gollum/MORF-amputated-v0``, MORF with the paper's simulated servos
 ``gollum/MORF-papersim-v0``, ``gollum/Ant-v0``, ``gollum/HalfCheetah-v0`` and the
-arm ``gollum/Pusher-v0``, and MORF over ROS ``gollum/MORF-ros-v0`` (docs/hardware.md)."""
+arm ``gollum/Pusher-v0``, and MORF over ROS ``gollum/MORF-ros-v0`` (docs/hardware.md)
+once Gymnasium is imported; any other Gymnasium MuJoCo body runs by its own id
+through :mod:`gollum.envs.body` (docs/robots.md)."""
 
 from __future__ import annotations
 
@@ -146,7 +148,9 @@ def make_env(
 
     Only the condition's fields that differ from the level floor walking
     forward are passed, so a robot without conditions takes none; one that
-    lacks a field it is given is a clear error."""
+    lacks a field it is given is a clear error. A MuJoCo env without GOLLUM's
+    contract (Gymnasium's ``Ant-v5`` …) comes through the generic adapter
+    :class:`gollum.envs.body.Body`."""
     from gollum.envs.conditions import Condition
 
     gym = gymnasium()
