@@ -198,6 +198,7 @@ while pub.get_num_connections() == 0 and time.monotonic() < deadline:  # the lea
 end = time.monotonic() + 2.0
 while time.monotonic() < end:
     msg = m["Odometry"]()
+    msg.header.stamp = ros.get_rostime()  # stamped now: older readings are dropped anyway
     msg.twist.twist.linear.x = 5.0  # 5 m/s: twenty times MORF's walk
     pub.publish(msg)
     time.sleep(0.01)
