@@ -124,26 +124,32 @@ def test_critic_descent_converges_and_is_stable():
     np.testing.assert_allclose(w, [1, 2, 3, 4], atol=1e-6)
 
 
-def run_episodes(learner: GollumLearner, fb: np.ndarray, n: int, rng, fresh=True) -> None:
+def run_episodes(learner: GollumLearner, fb: np.ndarray, n: int, rng, fresh=True) -> list[dict]:
+    records = []
     for _ in range(n):
         learner.begin_episode(fb)
         for _ in range(learner.config.steps_per_episode):
             learner.act(fb)
             learner.reward(float(rng.normal()), fresh=fresh)
-        learner.end_episode()
+        records.append(learner.end_episode())
+    return records
 
 
 def test_steps_answering_stale_feedback_train_no_skill():
     """Over a robot link, a step whose command answered feedback older than
     the link's bound (``reward(r, fresh=False)``) trains nothing: episodes of
     only such steps leave the motor and premotor weights, the critics and
-    the templates where they were; the same episodes fresh move them all."""
+    the templates where they were (recorded as skipped); the same episodes
+    fresh move them all."""
 
     def learned(fresh: bool) -> dict[str, np.ndarray]:
         net = two_skill_network()
         learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=1)
         net.reset(np.array([LEVEL]))
-        run_episodes(learner, np.array([LEVEL + 0.05]), 6, np.random.default_rng(0), fresh)
+        records = run_episodes(
+            learner, np.array([LEVEL + 0.05]), 6, np.random.default_rng(0), fresh
+        )
+        assert all((r["growth/event"] == "skipped") == (not fresh) for r in records)
         p = net.params
         return {"M": learner.theta_M, "PM": learner.theta_PM, "V": p.W_V, "O": p.W_O}
 

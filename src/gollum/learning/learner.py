@@ -253,7 +253,8 @@ class GollumLearner:
         """Learn from the replay (or grow); return the episode's record.
         ``learn=False``: the episode's feedback was implausible (a sensor
         message anyone could have sent): it is recorded (``growth/event`` =
-        ``skipped``) and trains, grows and is remembered for nothing."""
+        ``skipped``) and trains, grows and is remembered for nothing; so is an
+        episode whose every step answered stale feedback."""
         tr = self._trace
         if tr is None or len(tr["r"]) != len(tr["B"]) or not tr["r"]:
             raise RuntimeError("each act() needs one reward() before end_episode()")
@@ -277,6 +278,7 @@ class GollumLearner:
         if self.config.tau_sigma:
             self.net.set_taus(self.theta_tau[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
+        learn = learn and bool(episode.skills().size)  # every step stale: nothing to learn from
         if learn:
             self.replay.add(episode)
             self.strategy.remember(episode, self.episode)
