@@ -59,17 +59,21 @@ def root_joints(model: Any) -> range:  # noqa: ANN401 - MjModel
     return range(model.body_jntadr[1], model.body_jntadr[1] + model.body_jntnum[1])
 
 
-def horizontal(model: Any) -> np.ndarray:  # noqa: ANN401 - MjModel
-    """qpos addresses of the root's place in the ground plane: a free
-    joint's x and y, a horizontal slide's coordinate."""
+def horizontal(model: Any) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN401 - MjModel
+    """qpos addresses of the root's place in the ground plane (a free
+    joint's x and y, a horizontal slide's coordinate) and the 2 × n map
+    from them to that place (x, y)."""
     addresses: list[int] = []
+    axes: list[np.ndarray] = []
     for j in root_joints(model):
         adr = int(model.jnt_qposadr[j])
         if model.jnt_type[j] == FREE:
             addresses += [adr, adr + 1]
+            axes += [np.array([1.0, 0.0]), np.array([0.0, 1.0])]
         elif model.jnt_type[j] == SLIDE and abs(model.jnt_axis[j][2]) < 0.5:
             addresses.append(adr)
-    return np.array(addresses, dtype=int)
+            axes.append(np.array(model.jnt_axis[j][:2], dtype=float))
+    return np.array(addresses, dtype=int), np.array(axes).reshape(-1, 2).T
 
 
 def driven(model: Any, env_id: str) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN401
@@ -135,7 +139,7 @@ class Body(gym.Env):
         self.action_space = spaces.Box(low, high, dtype=np.float64)
         self.render_mode = sim.render_mode
         self._heading = np.array([1.0, 0.0])
-        self._horizontal = horizontal(m)
+        self._horizontal, self._to_ground = horizontal(m)
         """qpos addresses of the root's place in the ground plane."""
         self._trail = np.zeros((round(SET_BACK_S / self.dt), len(self._horizontal)))
         """The root's place at each of the last steps, oldest first."""
@@ -269,15 +273,7 @@ class Body(gym.Env):
     def _place(self) -> np.ndarray:
         """The root's place in the ground plane from the state itself
         (``xpos`` lags a physics step behind it after ``mj_step``)."""
-        m, q = self.model, self.data.qpos
-        place = np.zeros(2)
-        for j in root_joints(m):
-            adr = m.jnt_qposadr[j]
-            if m.jnt_type[j] == FREE:
-                place += q[adr : adr + 2]
-            elif m.jnt_type[j] == SLIDE:
-                place += m.jnt_axis[j][:2] * q[adr]
-        return place
+        return self._to_ground @ self.data.qpos[self._horizontal]
 
     def _ground_heading(self) -> np.ndarray:
         """The root's forward axis in the ground plane (+x for a body that

@@ -415,8 +415,9 @@ class CheckpointWriter:
         arrays = checkpoint_arrays(run)
         check_finite(run.directory, arrays)
         self.join()
-        self._thread = threading.Thread(target=self._write, args=(run.directory, arrays))
-        self._thread.start()
+        thread = threading.Thread(target=self._write, args=(run.directory, arrays))
+        thread.start()  # kept only once started: a Ctrl-C in between must not leave one to join
+        self._thread = thread
 
     def _write(self, directory: Path, arrays: dict[str, np.ndarray]) -> None:
         try:

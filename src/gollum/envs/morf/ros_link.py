@@ -100,10 +100,9 @@ class Relay:
         self.counts: dict[str, dict[str, int]] = {}
 
     def _count(self, topic: str, what: str) -> None:
-        counts = self.counts.setdefault(
-            topic, dict.fromkeys(("sent", "lost", "delivered", "reordered"), 0)
-        )
-        counts[what] += 1
+        if topic not in self.counts:
+            self.counts[topic] = dict.fromkeys(("sent", "lost", "delivered", "reordered"), 0)
+        self.counts[topic][what] += 1
 
     def send(self, msg: Any, to: tuple[str, Callable[[Any], None]]) -> None:  # noqa: ANN401
         """Take ``msg`` for ``to`` (a topic and its publish): due after a
