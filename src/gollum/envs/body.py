@@ -8,26 +8,33 @@ derived from the body's MuJoCo model.
   base, a cart) is refused, saying why.
 - **Posture**: the model's ``qpos0``, clipped into each range.
 - **Tracking**: GOLLUM's 20 Hz targets are tracked on every physics step by
-  a PD law critically damped at :data:`BANDWIDTH_HZ`: τ = I ω² (q* − q) −
-  2 I ω q̇ with I the joint's inertia at ``qpos0`` (``dof_M0``), sent as
-  τ / gear within the actuator's ``ctrlrange``.
+  a PD law, command = clip(kp (q* − q) − kd q̇, ``ctrlrange``), its
+  stiffness the larger of two needs (:func:`pd_gains`): to follow a gait
+  (a natural frequency of :data:`BANDWIDTH_HZ` on the joint's inertia at
+  ``qpos0``, ``dof_M0``) and to hold a load (the whole command for an error
+  of :data:`HOLD_SHARE` of the joint's range); damped critically.
 - **Progress**: the root body's displacement per second along its heading
   in the ground plane (a body that cannot turn — the planar ones —: along
   +x, as Gymnasium's own reward).
 - **Feedback**: the root's pitch and roll (a free root), or the angles of
   its hinge joints (a planar root: the torso's pitch of a cheetah or a
   walker, the heading of a swimmer).
-- **Falls**: the env's own health test (``is_healthy``, where it has one):
-  an unhealthy body is set back on its feet, facing where it faced, where it
-  stood :data:`SET_BACK_S` before (``fell``): a person carrying a fallen
-  robot back. The fall's step reports the ground lost as negative progress,
-  so falling forward gains nothing.
+- **Falls**: the env's own health test (``is_healthy``, where it has one;
+  else the root upside down): a fallen body is set back on its feet, facing
+  where it faced, where it stood :data:`SET_BACK_S` before (``fell``): a
+  person carrying a fallen robot back. The fall's step reports the ground
+  lost as negative progress, so falling forward gains nothing.
 - Exact state for resume, ``mass`` from the model, ``joint_state()`` for
-  the DNN baselines. No conditions: the level floor, walking forward.
+  the DNN baselines, what it derived in :attr:`Body.derived` (a run's
+  ``config.json``). No conditions: the level floor, walking forward.
+
+A documented adapter (``gollum/Ant-v0``, ``gollum/HalfCheetah-v0``) is this
+one with :class:`Settings` that fix what it would derive.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import gymnasium as gym
@@ -47,11 +54,57 @@ BANDWIDTH_HZ = 3.0
 while the 20 Hz steps between them are smoothed."""
 SET_BACK_S = 1.0
 """How far back in time a fallen body is set down (s of its trail)."""
+HOLD_SHARE = 0.25
+"""A joint's whole command answers an error of this share of its range."""
 UNLIMITED = np.pi / 2
 """The target range (±rad) of a hinge joint the model leaves unlimited."""
 HINGE = int(mujoco.mjtJoint.mjJNT_HINGE)
 SLIDE = int(mujoco.mjtJoint.mjJNT_SLIDE)
 FREE = int(mujoco.mjtJoint.mjJNT_FREE)
+
+
+@dataclass(frozen=True)
+class Settings:
+    """What a documented adapter fixes where the generic one derives.
+
+    Attributes:
+        gain: g, the motor layer's tanh slope on every joint.
+        posture: the standing joint targets (rad; None: ``qpos0``).
+        pd: kp and kd in command units per rad and per rad/s (None:
+            :func:`pd_gains`).
+        upright: the least cosine of the root's tilt from upright before
+            it counts as fallen (None: the env's ``is_healthy``, or 0 —
+            upside down — where it has none).
+        area: behind, ahead and half width (m) of a test area around the
+            start; a body that leaves it or turns more than 90° is carried
+            back to the start (``carried_back``; None: no area).
+    """
+
+    gain: float = 1.0
+    posture: tuple[float, ...] | None = None
+    pd: tuple[float, float] | None = None
+    upright: float | None = None
+    area: tuple[float, float, float] | None = None
+
+
+def pd_gains(
+    model: Any,  # noqa: ANN401 - MjModel
+    actuators: np.ndarray,
+    dofs: np.ndarray,
+    span: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Command gains (per rad, per rad/s) of each joint's PD law: the
+    stiffer of following a gait (natural frequency :data:`BANDWIDTH_HZ` on
+    the joint's inertia I at ``qpos0``, kp = I ω² / gear) and holding a
+    load (the whole command half-range c for an error of
+    :data:`HOLD_SHARE` of the joint's ``span``, kp = c / (share · span)),
+    damped critically (kd = 2 √(kp gear I) / gear)."""
+    inertia, gear = model.dof_M0[dofs], model.actuator_gear[actuators, 0]
+    limited = model.actuator_ctrllimited[actuators].astype(bool)
+    half = np.where(limited, np.diff(model.actuator_ctrlrange[actuators], axis=1)[:, 0] / 2, 1.0)
+    follow = inertia * (2 * np.pi * BANDWIDTH_HZ) ** 2 / gear
+    kp = np.maximum(follow, half / (HOLD_SHARE * span))
+    return kp, 2 * np.sqrt(kp * gear * inertia) / gear
 
 
 def root_joints(model: Any) -> range:  # noqa: ANN401 - MjModel
@@ -105,13 +158,13 @@ class Body(gym.Env):
     Action: the driven joints' targets (rad). Observation: pitch and roll,
     or the planar root's hinge angles (rad). Info: ``velocity`` (progress,
     m/s), ``power`` (mechanical |τ q̇| per motor, W, mean over the step),
-    ``fell``.
+    ``fell``, ``carried_back``.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
 
-    def __init__(self, sim: Any, env_id: str) -> None:  # noqa: ANN401 - a MujocoEnv
-        self.sim, self.env_id = sim, env_id
+    def __init__(self, sim: Any, env_id: str, settings: Settings = Settings()) -> None:  # noqa: ANN401
+        self.sim, self.env_id, self.settings = sim, env_id, settings
         m = self.model = sim.model
         self.data = sim.data
         self._actuators, joints = driven(m, env_id)
@@ -119,12 +172,18 @@ class Body(gym.Env):
         limited = m.jnt_limited[joints].astype(bool)
         low = np.where(limited, m.jnt_range[joints, 0], -UNLIMITED)
         high = np.where(limited, m.jnt_range[joints, 1], UNLIMITED)
-        posture = np.clip(m.qpos0[self._joints[0]], low, high)
+        stand = m.qpos0[self._joints[0]] if settings.posture is None else settings.posture
         names = tuple(m.joint(int(j)).name for j in joints)
-        self.output_spec = OutputSpec(names, np.ones(len(names)), posture, low, high)
+        gains = np.full(len(names), settings.gain)
+        self.output_spec = OutputSpec(names, gains, np.clip(stand, low, high), low, high)
         self._substeps = max(1, round(CONTROL_DT / m.opt.timestep))
         self.dt = self._substeps * float(m.opt.timestep)
-        self._gains, self._limits = self._pd(joints)
+        self._gains = settings.pd or pd_gains(m, self._actuators, self._joints[1], high - low)
+        ctrl = m.actuator_ctrllimited[self._actuators].astype(bool)
+        self._limits = (
+            np.where(ctrl, m.actuator_ctrlrange[self._actuators, 0], -np.inf),
+            np.where(ctrl, m.actuator_ctrlrange[self._actuators, 1], np.inf),
+        )
         self.mass = float(m.body_subtreemass[0])
         """The body's mass (kg, from the model), for the cost of transport."""
         roots = list(root_joints(m))
@@ -143,20 +202,35 @@ class Body(gym.Env):
         """qpos addresses of the root's place in the ground plane."""
         self._trail = np.zeros((round(SET_BACK_S / self.dt), len(self._horizontal)))
         """The root's place at each of the last steps, oldest first."""
+        self._start = np.zeros(len(self._horizontal) + 1)
+        """The root's place and heading (rad) at the reset (the test area's origin)."""
 
-    def _pd(
-        self, joints: np.ndarray
-    ) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
-        """Command gains (per rad, per rad/s) and limits of the PD law."""
-        m, a = self.model, self._actuators
-        omega = 2 * np.pi * BANDWIDTH_HZ
-        inertia = m.dof_M0[self._joints[1]]
-        gear = m.actuator_gear[a, 0]
-        kp, kd = inertia * omega**2 / gear, 2 * inertia * omega / gear
-        limited = m.actuator_ctrllimited[a].astype(bool)
-        low = np.where(limited, m.actuator_ctrlrange[a, 0], -np.inf)
-        high = np.where(limited, m.actuator_ctrlrange[a, 1], np.inf)
-        return (kp, kd), (low, high)
+    @property
+    def derived(self) -> dict[str, Any]:
+        """What this adapter derived or was set, JSON-ready (a run's config.json)."""
+        spec, (kp, kd) = self.output_spec, self._gains
+        health = "is_healthy" if self._health else f"upright cos >= {self._upright:g}"
+        return {
+            "joints": list(spec.names),
+            "range_rad": [spec.lower.tolist(), spec.upper.tolist()],
+            "posture_rad": spec.offsets.tolist(),
+            "gain": self.settings.gain,
+            "pd_per_rad": np.broadcast_to(kp, len(spec.names)).tolist(),
+            "pd_per_rad_s": np.broadcast_to(kd, len(spec.names)).tolist(),
+            "physics_steps_per_step": self._substeps,
+            "feedback": list(self.observation_structure),
+            "fall": health,
+            "area_m": None if self.settings.area is None else list(self.settings.area),
+        }
+
+    @property
+    def _health(self) -> bool:
+        """Whether falls are the env's own health test."""
+        return self.settings.upright is None and hasattr(self.sim, "is_healthy")
+
+    @property
+    def _upright(self) -> float:
+        return 0.0 if self.settings.upright is None else self.settings.upright
 
     # ------------------------------------------------------------ conditions
     @property
@@ -171,11 +245,12 @@ class Body(gym.Env):
 
     # ------------------------------------------------------------ state
     def get_state(self) -> dict[str, Any]:
-        """Physics and heading, to continue bit for bit."""
+        """Physics, heading, trail and start, to continue bit for bit."""
         return {
             "physics": physics_state(self.model, self.data),
             "heading": self._heading.copy(),
             "trail": self._trail.copy(),
+            "start": self._start.copy(),
         }
 
     def set_state_from(self, state: dict[str, Any]) -> None:
@@ -183,6 +258,7 @@ class Body(gym.Env):
         restore_physics(self.model, self.data, state["physics"])
         self._heading = np.array(state["heading"], dtype=float)
         self._trail = np.array(state["trail"], dtype=float)
+        self._start = np.array(state["start"], dtype=float)
 
     # ------------------------------------------------------------ gym API
     def reset(
@@ -193,10 +269,11 @@ class Body(gym.Env):
         self.sim.reset(seed=seed)
         self._stand()
         self._trail[:] = self.data.qpos[self._horizontal]
+        self._start = np.append(self.data.qpos[self._horizontal], self._yaw())
         return self._observe(), {}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        """PD-track the targets for one 20 Hz step; progress, power, fall."""
+        """PD-track the targets for one 20 Hz step; progress, power, events."""
         spec = self.output_spec
         target = np.asarray(action, dtype=float)
         if target.shape != (len(spec.names),) or not np.isfinite(target).all():
@@ -216,10 +293,13 @@ class Body(gym.Env):
             self._actuators,
         )
         heading = self._heading
-        fell = not bool(getattr(self.sim, "is_healthy", True))
+        fell = self._fallen()
         if fell:
             self._stand(at=self._trail[0])
         forward = float((self._place() - start) @ heading) / self.dt
+        outside = self._outside()
+        if outside:
+            self._stand(at=self._start[:-1], yaw=float(self._start[-1]))
         self._heading = self._ground_heading()
         self._trail = np.roll(self._trail, -1, axis=0)
         self._trail[-1] = self.data.qpos[self._horizontal]
@@ -227,6 +307,7 @@ class Body(gym.Env):
             "velocity": forward,
             "power": power,
             "fell": fell,
+            "carried_back": outside,
             "reward_terms": reward_terms(self.mass, forward, power),
         }
         return self._observe(), forward, False, False, info
@@ -243,9 +324,31 @@ class Body(gym.Env):
         self.sim.close()
 
     # ------------------------------------------------------------ helpers
-    def _stand(self, at: np.ndarray | None = None) -> None:
+    def _fallen(self) -> bool:
+        """The env's health test, or the root tilted past :attr:`Settings.upright`."""
+        if self._health:
+            return not bool(self.sim.is_healthy)
+        return bool(self.data.xmat[1, 8] < self._upright)
+
+    def _outside(self) -> bool:
+        """Out of the test area around the start, or turned more than 90°."""
+        if self.settings.area is None:
+            return False
+        behind, ahead, half = self.settings.area
+        yaw0 = float(self._start[-1])
+        x, y = self._place() - self._to_ground @ self._start[:-1]
+        along, across = x * np.cos(yaw0) + y * np.sin(yaw0), y * np.cos(yaw0) - x * np.sin(yaw0)
+        turned = abs(np.angle(np.exp(1j * (self._yaw() - yaw0)))) > np.pi / 2
+        return not (behind <= along <= ahead and abs(across) <= half) or bool(turned)
+
+    def _yaw(self) -> float:
+        """The root's heading angle in the ground plane (rad)."""
+        x, y = self._ground_heading()
+        return float(np.arctan2(y, x))
+
+    def _stand(self, at: np.ndarray | None = None, yaw: float | None = None) -> None:
         """Every joint at ``qpos0`` but the root's place (or ``at``) and
-        heading, the limbs at the posture, at rest."""
+        heading (or ``yaw``, a free root's), the limbs at the posture, at rest."""
         m, d = self.model, self.data
         keep = {}
         for j in root_joints(m):
@@ -253,8 +356,10 @@ class Body(gym.Env):
             if m.jnt_type[j] == FREE:
                 keep[adr], keep[adr + 1] = d.qpos[adr], d.qpos[adr + 1]
                 w, x, y, z = d.qpos[adr + 3 : adr + 7]
-                yaw = np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-                d.qpos[adr + 3 : adr + 7] = (np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2))
+                psi = (
+                    np.arctan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)) if yaw is None else yaw
+                )
+                d.qpos[adr + 3 : adr + 7] = (np.cos(psi / 2), 0.0, 0.0, np.sin(psi / 2))
                 keep.update({adr + 3 + i: d.qpos[adr + 3 + i] for i in range(4)})
             elif m.jnt_type[j] == SLIDE and abs(m.jnt_axis[j][2]) < 0.5:
                 keep[adr] = d.qpos[adr]  # a horizontal slide: where it got to

@@ -237,7 +237,7 @@ def start(config: RunConfig, directory: str | Path, network: GollumNetwork | Non
                 f"{directory} already holds a run; continue it with `gollum resume {directory}`"
             )
         remove_stale_temporaries(directory)
-        write_config(directory, config.to_json())
+        write_config(directory, config.to_json() | _derived(env))
         (directory / RECORDS).unlink(missing_ok=True)
         (directory / EVALUATION).unlink(missing_ok=True)
         return Run(config, directory, env, learner, obs, lock, Evaluations.empty(config.schedule))
@@ -272,6 +272,13 @@ def _learner(env: Any, net: GollumNetwork, config: RunConfig) -> GollumLearner: 
     names = feedback_names(getattr(env, "observation_structure", {}) or {}, net.n_feedback)
     gait, sides = getattr(env, "gait", None), getattr(env, "sides", None)
     return GollumLearner(net, config.learner, config.seed, names or None, gait, sides)
+
+
+def _derived(env: Any) -> dict[str, Any]:  # noqa: ANN401
+    """What the env's adapter derived from the body (``body`` in config.json,
+    not read back), where it says (:attr:`gollum.envs.body.Body.derived`)."""
+    derived = getattr(env, "derived", None)
+    return {} if derived is None else {"body": derived}
 
 
 def _output_spec(env: Any, env_id: str) -> Any:  # noqa: ANN401

@@ -95,12 +95,17 @@ def comparison_figure(
     method, as on the left; the mean a large marker)."""
     fig, (ax, ax_cot) = plt.subplots(1, 2, figsize=(12, 4), gridspec_kw={"width_ratios": (2.2, 1)})
     _curves(ax, speeds, [], "speed per gait cycle (cm/s)", 10)
+    plotted = 0
     for i, (name, (v, cot)) in enumerate(energy.items()):
         colour = f"C{list(speeds).index(name) if name in speeds else i}"
+        paid = np.asarray(cot) > 0  # a log axis: a run at no cost (standing still) is left out
+        v, cot = np.asarray(v)[paid], np.asarray(cot)[paid]
         ax_cot.scatter(cot, v, color=colour, alpha=0.5, s=18)
         if len(cot):
             ax_cot.scatter([np.mean(cot)], [np.mean(v)], color=colour, s=90, edgecolor="k")
-    ax_cot.set_xscale("log")
+        plotted += len(cot)
+    if plotted:
+        ax_cot.set_xscale("log")
     ax_cot.set_xlabel("cost of transport P / (m g v), last 10 episodes")
     ax_cot.set_ylabel("speed (cm/s)")
     ax_cot.grid(alpha=0.3, which="both")
