@@ -1,5 +1,6 @@
 """docs/robots.md's "bring your own robot" runs as written, and a run on it resumes."""
 
+import json
 import re
 from pathlib import Path
 
@@ -136,6 +137,57 @@ def test_every_gymnasium_locomotion_body_learns_by_its_own_id_and_resumes_exactl
     assert records_without_times(whole) == records_without_times(tmp_path / "part")
     speeds = Records.load(whole).column("learn/speed_cm_s")
     assert len(speeds) == 4 and np.isfinite(speeds).all()
+    body = json.loads((whole / "config.json").read_text())["body"]
+    n = run.learner.net.output.n_joints
+    assert len(body["joints"]) == len(body["pd_per_rad"]) == len(body["posture_rad"]) == n
+    unhealthy = env_id in ("Swimmer-v5", "HalfCheetah-v5")  # no health test: upside down
+    assert body["fall"] == ("upright cos >= 0" if unhealthy else "is_healthy")
+
+
+@pytest.mark.parametrize("env_id", LOCOMOTION)
+def test_the_derived_pd_law_follows_a_gait_and_answers_a_quarter_range_error_in_full(env_id):
+    """The generic adapter's stiffness: a joint off its target by a quarter
+    of its range gets the actuator's whole command (it holds a load), and no
+    joint is softer than a 3 Hz oscillator on its own inertia (it follows a
+    gait); damping is critical."""
+    from gollum.envs import make_env
+
+    env = make_env(env_id)
+    m, spec, body = env.model, env.output_spec, env.derived
+    actuators = [i for i in range(m.nu) if m.joint(int(m.actuator_trnid[i, 0])).name in spec.names]
+    kp, kd = np.array(body["pd_per_rad"]), np.array(body["pd_per_rad_s"])
+    half = np.diff(m.actuator_ctrlrange[actuators], axis=1)[:, 0] / 2
+    assert (kp * (spec.upper - spec.lower) / 4 >= half * (1 - 1e-9)).all()
+    dofs = [m.joint(name).dofadr[0] for name in spec.names]
+    inertia, gear = m.dof_M0[dofs], m.actuator_gear[actuators, 0]
+    assert (kp * gear >= inertia * (2 * np.pi * 3) ** 2 * (1 - 1e-9)).all()
+    np.testing.assert_allclose(kd * gear, 2 * np.sqrt(kp * gear * inertia))
+    env.close()
+
+
+def test_a_cheetah_on_its_back_falls_and_an_ant_that_leaves_the_area_is_carried_back():
+    """HalfCheetah-v5 has no health test: upside down is a fall, set back on
+    its feet; gollum/Ant-v0 keeps MORF's test area: past its front edge it is
+    carried back to the start."""
+    import mujoco
+
+    from gollum.envs import make_env
+
+    cheetah = make_env("HalfCheetah-v5")
+    cheetah.reset(seed=0)
+    cheetah.data.qpos[2] = np.pi  # rooty: on its back
+    mujoco.mj_forward(cheetah.model, cheetah.data)
+    *_, info = cheetah.step(cheetah.output_spec.offsets)
+    assert info["fell"] and cheetah.data.xmat[1, 8] > 0.9
+    ant = make_env("gollum/Ant-v0")
+    ant.reset(seed=0)
+    *_, info = ant.step(ant.output_spec.offsets)
+    assert not info["carried_back"]
+    ant.data.qpos[0] = 1.6  # past the area's front edge (1.5 m ahead)
+    mujoco.mj_forward(ant.model, ant.data)
+    *_, info = ant.step(ant.output_spec.offsets)
+    assert info["carried_back"] and abs(ant.data.qpos[0]) < 0.05
+    assert ant.derived["area_m"] == [-0.4, 1.5, 0.45]
 
 
 @pytest.mark.parametrize(
