@@ -31,16 +31,27 @@ def test_wrappers_keep_the_continual_protocol():
     np.testing.assert_allclose(q, K.standing_pose())
 
 
+def quiet(model):
+    """SB3's learn without a logger of one's own makes an empty SB3-<date>
+    folder in the temp directory on every call."""
+    from stable_baselines3.common.logger import Logger
+
+    model.set_logger(Logger(folder=None, output_formats=[]))
+    return model
+
+
 def make(gradient_steps=4):
-    return DroQ(
-        DroQPolicy,
-        baseline_env(),
-        learning_starts=10,
-        gradient_steps=gradient_steps,
-        policy_delay=gradient_steps,
-        seed=0,
-        device="cpu",
-        policy_kwargs={"net_arch": [32, 32], "dropout_rate": 0.01},
+    return quiet(
+        DroQ(
+            DroQPolicy,
+            baseline_env(),
+            learning_starts=10,
+            gradient_steps=gradient_steps,
+            policy_delay=gradient_steps,
+            seed=0,
+            device="cpu",
+            policy_kwargs={"net_arch": [32, 32], "dropout_rate": 0.01},
+        )
     )
 
 
@@ -180,7 +191,7 @@ def test_an_old_pickled_controller_converts_once_when_trusted(tmp_path):
     from gollum.cli import main
 
     vec = VecNormalize(DummyVecEnv([lambda: baseline_env()]))
-    model = PPO("MlpPolicy", vec, n_steps=60, batch_size=30, seed=0, device="cpu")
+    model = quiet(PPO("MlpPolicy", vec, n_steps=60, batch_size=30, seed=0, device="cpu"))
     model.learn(60)
     folder = tmp_path / "ppo"
     folder.mkdir()

@@ -9,6 +9,7 @@ import numpy as np
 
 from gollum.envs import make_env
 from gollum.envs.conditions import Condition, Schedule
+from gollum.envs.rollout import drive
 from gollum.experiments.report import write_report
 from gollum.experiments.runner import stamp
 from gollum.experiments.summary import summarise
@@ -62,8 +63,7 @@ def trained_activity(run_dir: Path, steps: int = 80) -> Path:
     obs, _ = env.reset(seed=0)
     net.reset(obs)
     rows = []
-    for _ in range(steps):
-        obs = env.step(net.step(obs))[0]
+    for _ in drive(env, net.step, obs, steps):
         rows.append(net.signals)
     signals = {k: np.array([r[k] for r in rows]) for k in rows[0]}
     signals["FB"] = signals["FB"][:, [0, 19, 20]]  # pitch, hue mean, hue std

@@ -13,6 +13,7 @@ import numpy as np
 import gollum.envs  # noqa: F401 - registers the robots
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.envs.conditions import Condition
+from gollum.envs.rollout import drive, timed
 from gollum.viz.video import Policy, record_policy, write_video
 
 
@@ -111,10 +112,8 @@ def simulate(
         frames, progress = record_policy(env, act, seconds, obs)
         write_video(frames, video, env.dt)
     else:
-        progress = 0.0
-        for i in range(int(seconds / env.dt)):
-            obs, _, _, _, info = env.step(act(obs, i * env.dt))
-            progress += info["velocity"] * env.dt
+        walked = drive(env, timed(act, env.dt), obs, int(seconds / env.dt))
+        progress = sum(info["velocity"] * env.dt for _, info in walked)
     env.close()
     return SimResult(seconds, float(np.asarray(progress)), video)
 

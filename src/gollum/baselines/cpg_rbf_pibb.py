@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from gollum.envs import DEFAULT_ROBOT, make_env
+from gollum.envs.rollout import drive
 from gollum.learning.evaluate import EVALUATION_STEPS, Evaluation, Evaluations, segment_ends
 from gollum.network.output import Gait, OutputSpec, gait_encoding
 from gollum.rewards import reward, total_power
@@ -187,9 +188,7 @@ def rollout(  # noqa: ANN001
     mean reward, the mean progress (m/s) and the mean power drawn (W, all
     motors)."""
     rewards, speeds, powers = [], [], []
-    obs = None
-    for _ in range(steps):
-        obs, _, _, _, info = env.step(controller.step(obs))
+    for _, info in drive(env, controller.step, None, steps):
         rewards.append(reward(reward_name, info))  # type: ignore[arg-type]
         speeds.append(info["velocity"])
         powers.append(total_power(info))

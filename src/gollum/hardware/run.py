@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from gollum.envs.conditions import Condition, Schedule
+from gollum.envs.rollout import drive
 from gollum.logs import NO_LOGS, Logs
 from gollum.network import Policy
 
@@ -46,10 +47,8 @@ def ros_run(policy: Policy, seconds: float) -> float:
         obs, _ = env.reset()
         policy.reset(obs)
         print(f"gollum: driving the robot for {seconds:g} s", file=sys.stderr, flush=True)
-        speeds = []
-        for _ in range(int(seconds / env.dt)):
-            obs, _, _, _, info = env.step(policy.act(obs))
-            speeds.append(info["velocity"])
+        walked = drive(env, policy.act, obs, int(seconds / env.dt))
+        speeds = [info["velocity"] for _, info in walked]
     return 100.0 * float(np.mean(speeds))
 
 

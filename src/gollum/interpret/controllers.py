@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from gollum.envs import DEFAULT_ROBOT, make_env
+from gollum.envs.rollout import drive
 from gollum.interpret.metrics import Trace, trace
 
 STEPS = 120
@@ -42,14 +43,15 @@ Step = Callable[[np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]
 def _walk(make: Callable[[], tuple[Any, Step]], index: int, steps: int) -> Trace:
     env, step = make()
     obs, _ = env.reset(seed=index)
-    for _ in range(index * OFFSET):
-        obs = env.step(step(obs)[2])[0]
-    rows = []
-    for _ in range(steps):
-        row = step(obs)
-        rows.append(row)
-        obs = env.step(row[2])[0]
-    return trace(rows)
+    rows: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = []
+
+    def act(o: np.ndarray) -> np.ndarray:
+        rows.append(step(o))
+        return rows[-1][2]
+
+    for _ in drive(env, act, obs, index * OFFSET + steps):
+        pass
+    return trace(rows[index * OFFSET :])
 
 
 def gollum_rollout(

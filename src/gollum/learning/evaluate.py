@@ -26,6 +26,7 @@ import numpy as np
 from gollum.atomic import write_text
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.envs.conditions import Condition, Schedule
+from gollum.envs.rollout import drive
 from gollum.network.control import GollumNetwork
 from gollum.rewards import RewardName, reward
 from gollum.runs import RECORDS, Records, RunError
@@ -63,8 +64,7 @@ def frozen(
         obs, _ = env.reset(seed=seed)
         net.reset(obs)
         rewards, speeds, chosen = [], [], np.zeros(net.n_subnetworks)
-        for _ in range(steps):
-            obs, _, _, _, info = env.step(net.step(obs))
+        for _, info in drive(env, net.step, obs, steps):
             rewards.append(reward(reward_name, info))
             speeds.append(info["velocity"])
             chosen[net.selected] += 1

@@ -9,6 +9,8 @@ from typing import Any
 import imageio.v2 as imageio
 import numpy as np
 
+from gollum.envs.rollout import drive, timed
+
 Policy = Callable[[np.ndarray, float], np.ndarray]
 """(observation, time in s) → joint targets."""
 
@@ -40,8 +42,7 @@ def record_policy(
     if env.render_mode != "rgb_array":
         raise ValueError("record_policy needs an env made with render_mode='rgb_array'")
     frames, progress = [env.render().copy()], 0.0
-    for i in range(int(seconds / env.dt)):
-        obs, _, _, _, info = env.step(policy(obs, i * env.dt))
+    for _, info in drive(env, timed(policy, env.dt), obs, int(seconds / env.dt)):
         progress += info["velocity"] * env.dt
         frames.append(env.render().copy())
     return frames, progress
@@ -73,8 +74,7 @@ def record_with_activity(
     net = policy.network
     history: list[np.ndarray] = [np.zeros(2 * net.n_neurons)] * window
     frames = []
-    for _ in range(int(seconds / env.dt)):
-        obs = env.step(policy.act(obs))[0]
+    for _ in drive(env, policy.act, obs, int(seconds / env.dt)):
         history = history[1:] + [np.concatenate([net.C, net.B])]
         robot = env.render()
         strip = activity_strip(np.array(history), robot.shape[0], robot.shape[1] // 2)
