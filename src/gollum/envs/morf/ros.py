@@ -51,6 +51,12 @@ learned gait (≈ 0.25 m/s); a reading beyond it is implausible."""
 MAX_AGE_MS = 100.0
 """The default bound on a step's feedback age (two periods at 20 Hz): a
 command answering older feedback trains nothing (docs/hardware.md)."""
+LATE_PERIODS = 1.2
+"""The longest a step waits for the next reading, in periods after its
+command left: on a link that loses or reorders readings the next step then
+goes with the newest reading it holds, so the gait keeps the robot's rhythm
+(waiting for the reading after a lost one stretches a step to two periods,
+and the gait's cycle with it; issue 39's poor link)."""
 MAX_TILT_RATE = 10.0
 """|pitch change| per second (rad/s) beyond which an IMU reading is
 implausible: a fall tips the body at a few rad/s."""
@@ -158,6 +164,7 @@ class RosMorfEnv(gym.Env):
         """Readings that arrived older than one already received (a link reordered them)."""
         self._reported = 0
         self._sent: Any = None  # the stamp of the reading the last targets answered
+        self._left = -np.inf  # when the last targets left (monotonic s)
         self._obs = np.zeros(n)
         m = self._msg
         self._pub = self._ros.Publisher(
@@ -217,10 +224,14 @@ class RosMorfEnv(gym.Env):
                 self._fresh.wait(left)
 
     def _next_sensors(self) -> None:
-        """Block until the robot's next joint states; hold while stale."""
+        """Block until the robot's next joint states, or :data:`LATE_PERIODS`
+        after the command left while the newest reading is fresh; hold while
+        stale."""
         after = self._answered + 0.8 * self.period
-        if self._wait(after, time.monotonic() + self.stale_after):
+        if self._wait(after, self._left + LATE_PERIODS * self.period):
             return
+        if time.monotonic() - self._latest["joint_states"][1] < self.stale_after:
+            return  # lost or overtaken: go on with the newest, in rhythm
         held = time.monotonic()
         print(
             f"gollum: no joint states on {self.topics.joint_states} for "
@@ -268,6 +279,7 @@ class RosMorfEnv(gym.Env):
         self._last_targets = np.clip(target, spec.lower, spec.upper)
         self._sent = self._latest["joint_states"][0].header.stamp
         self.publish(self._last_targets, self._sent)
+        self._left = time.monotonic()
         age = (self._ros.Time.now() - self._sent).to_sec()
         self._next_sensors()
         js = self._latest["joint_states"][0]
