@@ -165,11 +165,11 @@ def sweep_parser(
 def machine() -> str:
     """The machine and software a benchmark ran on, as its JSON records it:
     ``x86_64, 2 cores; gollum 0.1.0 (commit …), mujoco 4.0.1, …`` (the
-    libraries of :data:`gollum.learning.loop.SHAPING` and those that shape
+    libraries of :data:`gollum.learning.run_config.SHAPING` and those that shape
     the baselines and statistics, where installed)."""
     from importlib import metadata
 
-    from gollum.learning.loop import software
+    from gollum.learning.run_config import software
 
     versions = dict(software())
     for name in ("stable-baselines3", "torch", "scikit-learn", "rliable"):

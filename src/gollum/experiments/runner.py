@@ -22,7 +22,8 @@ from gollum.experiments.backends import start_all
 from gollum.experiments.presets import default_config
 from gollum.experiments.report import REPORT, write_report
 from gollum.experiments.summary import spread, summarise
-from gollum.learning.loop import RunConfig, differences, finish, refuse_other_settings
+from gollum.learning.loop import finish, refuse_other_settings
+from gollum.learning.run_config import RunConfig, differences
 from gollum.logs import NO_LOGS, Logs
 from gollum.runs import NETWORK, Records, read_config
 from gollum.viz.plots import learning_curves

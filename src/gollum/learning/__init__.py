@@ -4,7 +4,8 @@ Learning, §Subnetwork Neurogenesis)."""
 from gollum.learning.config import LearnerConfig
 from gollum.learning.evaluate import Evaluation, Evaluations, frozen
 from gollum.learning.learner import GollumLearner
-from gollum.learning.loop import Run, RunConfig, advance, learn, reopen, resume, start
+from gollum.learning.loop import Run, advance, learn, reopen, resume, start
+from gollum.learning.run_config import RunConfig
 
 __all__ = [
     "Evaluation",
