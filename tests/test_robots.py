@@ -12,8 +12,17 @@ from gollum.learning import resume, start
 from gollum.learning.loop import advance
 from gollum.runs import Records
 
-LOCOMOTION = ("Ant-v5", "HalfCheetah-v5", "Hopper-v5", "Walker2d-v5", "Swimmer-v5", "Humanoid-v5")
-"""Gymnasium's MuJoCo locomotion bodies."""
+LOCOMOTION = (
+    "Ant-v5",
+    "HalfCheetah-v5",
+    "Hopper-v5",
+    "Walker2d-v5",
+    "Swimmer-v5",
+    "Humanoid-v5",
+    "HumanoidStandup-v5",
+)
+"""Gymnasium's MuJoCo bodies with limbs on a free or sliding root (the rest
+of its MuJoCo ids are refused: test_a_body_the_adapter_cannot_drive…)."""
 
 GUIDE = Path(__file__).parents[1] / "docs" / "robots.md"
 
@@ -140,7 +149,7 @@ def test_every_gymnasium_locomotion_body_learns_by_its_own_id_and_resumes_exactl
     body = json.loads((whole / "config.json").read_text())["body"]
     n = run.learner.net.output.n_joints
     assert len(body["joints"]) == len(body["pd_per_rad"]) == len(body["posture_rad"]) == n
-    unhealthy = env_id in ("Swimmer-v5", "HalfCheetah-v5")  # no health test: upside down
+    unhealthy = env_id in ("Swimmer-v5", "HalfCheetah-v5", "HumanoidStandup-v5")  # no health test
     assert body["fall"] == ("upright cos >= 0" if unhealthy else "is_healthy")
 
 
@@ -194,7 +203,9 @@ def test_a_cheetah_on_its_back_falls_and_an_ant_that_leaves_the_area_is_carried_
     "env_id, reason",
     [
         ("Reacher-v5", "fixed base"),
+        ("Pusher-v5", "fixed base"),
         ("InvertedPendulum-v5", "no actuator drives a hinge joint of a limb"),
+        ("InvertedDoublePendulum-v5", "no actuator drives a hinge joint of a limb"),
         ("CartPole-v1", "not a MuJoCo body"),
     ],
 )
