@@ -225,9 +225,11 @@ class RosMorfEnv(gym.Env):
 
     def _next_sensors(self) -> None:
         """Block until the robot's next joint states, or :data:`LATE_PERIODS`
-        after the command left while the newest reading is fresh; hold while
-        stale."""
+        after the command left while the newest reading is fresh (and never
+        less than 0.8 of a period after it: the steps keep the robot's rate);
+        hold while stale."""
         after = self._answered + 0.8 * self.period
+        time.sleep(max(0.0, self._left + 0.8 * self.period - time.monotonic()))  # never faster
         if self._wait(after, self._left + LATE_PERIODS * self.period):
             return
         if time.monotonic() - self._latest["joint_states"][1] < self.stale_after:
