@@ -269,6 +269,7 @@ def test_over_a_poor_link_no_target_is_applied_out_of_order_and_every_loss_is_co
     assert 40 < np.median(records.column("ros/age_ms")) < 150  # 50 ms one way, and GOLLUM's step
     assert records.column("ros/stale_steps").sum() > 0
     assert records.column("ros/readings_dropped").sum() > 0
+    assert records.column("env/implausible").sum() == 0  # an honest robot, however late
     assert robot["applied_out_of_order"] == 0
     topics = json.loads(link_stats.read_text())["topics"]
     reordered = topics["/robot/morf/joint_targets"]["reordered"]

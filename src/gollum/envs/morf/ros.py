@@ -291,7 +291,10 @@ class RosMorfEnv(gym.Env):
         velocity = float(odometry.twist.twist.linear.x)
         q, dq, torque = self._joint_arrays(js)
         roll = self._roll()
-        why = implausible(velocity, self._quaternion(), obs, self._obs, dt, (q, dq, torque))
+        # a step that went on with the last joint states may still hold a newer IMU
+        # reading: it is at least a period after the last step's
+        span = max(dt, self.period)
+        why = implausible(velocity, self._quaternion(), obs, self._obs, span, (q, dq, torque))
         if why:  # not the robot's: the episode is not learned from (the loop skips it)
             self.implausible_readings += 1
             self._ros.logwarn_throttle(5.0, f"implausible readings ({why}): not learned from")
