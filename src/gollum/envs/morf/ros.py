@@ -8,7 +8,10 @@ next joint states — the first stamped at least 0.8 of a period after the
 ones answered, so the loop runs at ``rate_hz`` on the robot's ROS clock
 whatever rate the robot publishes at, and a command leaves right after the
 sensor reading it answers (the sensor-to-command latency is the network's
-compute, not a wait for a tick). A sensor that sends nothing for
+compute, not a wait for a tick). On a link that loses or reorders
+readings a step waits no longer than :data:`LATE_PERIODS` after its command
+left and goes on with the newest reading, so the gait keeps its rhythm. A
+sensor that sends nothing for
 ``stale_periods`` periods holds the last targets (re-sent every period),
 pauses the step — and so learning — and says so on stderr until it is back.
 
