@@ -270,6 +270,8 @@ def test_over_a_poor_link_no_target_is_applied_out_of_order_and_every_loss_is_co
     assert records.column("ros/stale_steps").sum() > 0
     assert records.column("ros/readings_dropped").sum() > 0
     assert records.column("env/implausible").sum() == 0  # an honest robot, however late
+    steady = np.median(records.column("time/episode_s")[3:]) / (30 * 0.05)  # 30 steps at 20 Hz
+    assert 0.9 < steady < 1.08, f"a lost or late reading stretched the steps: {steady:.2f}"
     assert robot["applied_out_of_order"] == 0
     topics = json.loads(link_stats.read_text())["topics"]
     reordered = topics["/robot/morf/joint_targets"]["reordered"]
