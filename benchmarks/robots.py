@@ -143,6 +143,18 @@ def print_table(summary: dict[str, Any], episodes: int) -> None:
             print(f"{robot:<17}{method:<9}{cells}{s['power_w']['iqm']:10.2f}  {learned}")
 
 
+def figure(summary: dict[str, Any], episodes: int, path: Path) -> Path:
+    """Each body's IQM speed at the last mark with its CI, per method."""
+    from gollum.viz.plots import league_figure
+
+    mark = str(last_mark(episodes))
+    panels = {
+        r: {m: s for m, s in row.items() if not m.startswith("gollum_vs")}
+        for r, row in summary.items()
+    }
+    return league_figure(panels, path, mark, f"IQM speed at episode {mark} (cm/s)", "gollum")
+
+
 def label(result: tuple[str, str, int, dict[str, list[float]]]) -> str:
     """One line per finished run."""
     robot, method, seed, curves = result
@@ -172,6 +184,7 @@ def main() -> None:
     print_table(result["summary"], args.episodes)
     if args.json:
         write_json(args.json, result)
+        figure(result["summary"], args.episodes, args.json.with_suffix(".png"))
 
 
 if __name__ == "__main__":

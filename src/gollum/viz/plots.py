@@ -330,10 +330,16 @@ def evaluation_grid(
 
 
 def league_figure(
-    statistics: dict[str, dict[str, Any]], path: Path, metric: str = "reward"
+    statistics: dict[str, dict[str, Any]],
+    path: Path,
+    metric: str = "reward",
+    xlabel: str | None = None,
+    ours: str = "full",
 ) -> Path:
     """IQM ± its 95 % CI of every method's average performance, one panel
-    per sequence (``statistics``: sequence → method → {metric: {iqm, lo, hi}})."""
+    per sequence (``statistics``: sequence → method → {metric: {iqm, lo, hi}};
+    the method ``ours`` in red; ``xlabel`` default: the average performance
+    in ``metric``). The robots benchmark draws its speeds with it too."""
     fig, axes = plt.subplots(
         1, len(statistics), figsize=(3.2 * len(statistics), 4.2), squeeze=False
     )
@@ -343,11 +349,11 @@ def league_figure(
         lo = np.array([methods[n][metric]["lo"] for n in names])
         hi = np.array([methods[n][metric]["hi"] for n in names])
         y = np.arange(len(names))
-        colours = ["tab:red" if n == "full" else "tab:blue" for n in names]
+        colours = ["tab:red" if n == ours else "tab:blue" for n in names]
         ax.barh(y, iqm, color=colours, alpha=0.6)
         ax.errorbar(iqm, y, xerr=[iqm - lo, hi - iqm], fmt="none", ecolor="k", capsize=2, lw=1)
         ax.set_yticks(y, names, fontsize=8)
         ax.invert_yaxis()
         ax.set_title(sequence, fontsize=9)
-        ax.set_xlabel(f"IQM average performance ({metric})", fontsize=8)
+        ax.set_xlabel(xlabel or f"IQM average performance ({metric})", fontsize=8)
     return save_figure(fig, path)
