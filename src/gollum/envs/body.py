@@ -87,21 +87,30 @@ class Settings:
     area: tuple[float, float, float] | None = None
 
 
+def command_limits(model: Any, actuators: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN401
+    """Each actuator's command range (``ctrlrange``; unbounded where the
+    model leaves it unlimited)."""
+    limited = model.actuator_ctrllimited[actuators].astype(bool)
+    low, high = model.actuator_ctrlrange[actuators].T
+    return np.where(limited, low, -np.inf), np.where(limited, high, np.inf)
+
+
 def pd_gains(
     model: Any,  # noqa: ANN401 - MjModel
     actuators: np.ndarray,
     dofs: np.ndarray,
     span: np.ndarray,
+    limits: tuple[np.ndarray, np.ndarray],
 ) -> tuple[np.ndarray, np.ndarray]:
     """Command gains (per rad, per rad/s) of each joint's PD law: the
     stiffer of following a gait (natural frequency :data:`BANDWIDTH_HZ` on
     the joint's inertia I at ``qpos0``, kp = I ω² / gear) and holding a
-    load (the whole command half-range c for an error of
-    :data:`HOLD_SHARE` of the joint's ``span``, kp = c / (share · span)),
-    damped critically (kd = 2 √(kp gear I) / gear)."""
+    load (the whole command half-range c of ``limits``, 1 where unbounded,
+    for an error of :data:`HOLD_SHARE` of the joint's ``span``, kp = c /
+    (share · span)), damped critically (kd = 2 √(kp gear I) / gear)."""
     inertia, gear = model.dof_M0[dofs], model.actuator_gear[actuators, 0]
-    limited = model.actuator_ctrllimited[actuators].astype(bool)
-    half = np.where(limited, np.diff(model.actuator_ctrlrange[actuators], axis=1)[:, 0] / 2, 1.0)
+    low, high = limits
+    half = np.where(np.isfinite(high - low), (high - low) / 2, 1.0)
     follow = inertia * (2 * np.pi * BANDWIDTH_HZ) ** 2 / gear
     kp = np.maximum(follow, half / (HOLD_SHARE * span))
     return kp, 2 * np.sqrt(kp * gear * inertia) / gear
@@ -178,12 +187,15 @@ class Body(gym.Env):
         self.output_spec = OutputSpec(names, gains, np.clip(stand, low, high), low, high)
         self._substeps = max(1, round(CONTROL_DT / m.opt.timestep))
         self.dt = self._substeps * float(m.opt.timestep)
-        self._gains = settings.pd or pd_gains(m, self._actuators, self._joints[1], high - low)
-        ctrl = m.actuator_ctrllimited[self._actuators].astype(bool)
-        self._limits = (
-            np.where(ctrl, m.actuator_ctrlrange[self._actuators, 0], -np.inf),
-            np.where(ctrl, m.actuator_ctrlrange[self._actuators, 1], np.inf),
+        self._limits = command_limits(m, self._actuators)
+        self._gains = settings.pd or pd_gains(
+            m, self._actuators, self._joints[1], high - low, self._limits
         )
+        self._health = settings.upright is None and hasattr(type(sim), "is_healthy")
+        """Falls are the env's own health test (a property: looked up on the
+        class, so deciding this does not run the test)."""
+        self._upright = 0.0 if settings.upright is None else settings.upright
+        """Else: the least cosine of the root's tilt from upright."""
         self.mass = float(m.body_subtreemass[0])
         """The body's mass (kg, from the model), for the cost of transport."""
         roots = list(root_joints(m))
@@ -222,15 +234,6 @@ class Body(gym.Env):
             "fall": health,
             "area_m": None if self.settings.area is None else list(self.settings.area),
         }
-
-    @property
-    def _health(self) -> bool:
-        """Whether falls are the env's own health test."""
-        return self.settings.upright is None and hasattr(self.sim, "is_healthy")
-
-    @property
-    def _upright(self) -> float:
-        return 0.0 if self.settings.upright is None else self.settings.upright
 
     # ------------------------------------------------------------ conditions
     @property
