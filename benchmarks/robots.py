@@ -22,8 +22,9 @@ IQM over seeds with its stratified-bootstrap 95 % CI (rliable's statistics,
 with its CI (ahead / level / behind), and whether each method learned
 (speed at the end ≥ 2 × the first 10 episodes' and > 0, the IQM's).
 
-Every finished run is written to ``--json`` at once, and a rerun with the
-same episodes resumes from it (runs of other robots or methods are kept).
+Every finished run is written to ``--json`` at once (the statistics once
+every run is in), and a rerun with the same episodes resumes from it (runs
+of other robots or methods are kept).
 JSON: ``runs`` (robot → method → seed → per-episode ``speed_cm_s`` and
 ``power_w``), ``summary`` (robot → method → mark → IQM and CI, ``power_w``,
 ``learned``; robot → ``gollum_vs_cpg-rbf``), ``episodes``, ``seeds``,
@@ -78,17 +79,18 @@ def summarise(runs: dict[str, dict[str, list[float]]], episodes: int) -> dict[st
     """IQMs with CIs at the marks, power at the last, and whether it learned."""
     speed = np.array([r["speed_cm_s"] for r in runs.values()])
     power = np.array([r["power_w"] for r in runs.values()])
-    marks = [m for m in MARKS if m <= episodes] or [episodes]
-    out: dict[str, Any] = {str(m): iqm(window(speed, m)) for m in marks}
+    reported = marks(episodes)
+    out: dict[str, Any] = {str(m): iqm(window(speed, m)) for m in reported}
     out["first"] = iqm(window(speed, WINDOW))
-    out["power_w"] = iqm(window(power, marks[-1]))
-    end, first = out[str(marks[-1])]["iqm"], out["first"]["iqm"]
+    out["power_w"] = iqm(window(power, reported[-1]))
+    end, first = out[str(reported[-1])]["iqm"], out["first"]["iqm"]
     out["learned"] = bool(end > 0 and end >= 2 * first)
     return out
 
 
-def last_mark(episodes: int) -> int:
-    return max([m for m in MARKS if m <= episodes] or [episodes])
+def marks(episodes: int) -> list[int]:
+    """The episodes reported: those of ``MARKS`` reached, else the last."""
+    return [m for m in MARKS if m <= episodes] or [episodes]
 
 
 def read_runs(path: Path | None, episodes: int) -> dict[str, Any]:
@@ -106,7 +108,7 @@ def report(runs: dict[str, Any], episodes: int, seeds: int) -> dict[str, Any]:
     for robot, by_method in runs.items():
         row = {m: summarise(r, episodes) for m, r in by_method.items() if len(r) >= min(seeds, 2)}
         if "gollum" in row and "cpg-rbf" in row:
-            mark = last_mark(episodes)
+            mark = marks(episodes)[-1]
             a, b = (
                 np.array([r["speed_cm_s"] for r in by_method[m].values()])
                 for m in ("gollum", "cpg-rbf")
@@ -124,20 +126,20 @@ def report(runs: dict[str, Any], episodes: int, seeds: int) -> dict[str, Any]:
 
 def print_table(summary: dict[str, Any], episodes: int) -> None:
     """IQM [95 % CI] per body and method at each mark, power, learned."""
-    marks = [str(m) for m in MARKS if m <= episodes] or [str(episodes)]
+    shown = [str(m) for m in marks(episodes)]
     print(
         f"{'body':<17}{'method':<9}"
-        + "".join(f"{'ep ' + m:>22}" for m in marks)
+        + "".join(f"{'ep ' + m:>22}" for m in shown)
         + f"{'power W':>10}  learned"
     )
     for robot, row in summary.items():
         for method, s in row.items():
             if method.startswith("gollum_vs"):
                 ci = f"{s['difference']:+.1f} [{s['lo']:+.1f}, {s['hi']:+.1f}]"
-                print(f"{'':<17}GOLLUM − CPG-RBF at {marks[-1]}: {ci} {s['verdict']}")
+                print(f"{'':<17}GOLLUM − CPG-RBF at {shown[-1]}: {ci} {s['verdict']}")
                 continue
             cells = "".join(
-                f"{s[m]['iqm']:8.1f} [{s[m]['lo']:5.1f},{s[m]['hi']:5.1f}]" for m in marks
+                f"{s[m]['iqm']:8.1f} [{s[m]['lo']:5.1f},{s[m]['hi']:5.1f}]" for m in shown
             )
             learned = "yes" if s["learned"] else "no"
             print(f"{robot:<17}{method:<9}{cells}{s['power_w']['iqm']:10.2f}  {learned}")
@@ -147,7 +149,7 @@ def figure(summary: dict[str, Any], episodes: int, path: Path) -> Path:
     """Each body's IQM speed at the last mark with its CI, per method."""
     from gollum.viz.plots import league_figure
 
-    mark = str(last_mark(episodes))
+    mark = str(marks(episodes)[-1])
     panels = {
         r: {m: s for m, s in row.items() if not m.startswith("gollum_vs")}
         for r, row in summary.items()
@@ -178,8 +180,8 @@ def main() -> None:
     results = unordered(one_run, jobs, args.workers, args.backend, args.address)
     for robot, method, seed, curves in progress(results, len(jobs), label):
         runs.setdefault(robot, {}).setdefault(method, {})[str(seed)] = curves
-        if args.json:
-            write_json(args.json, report(runs, args.episodes, args.seeds))
+        if args.json:  # resumable at once; the statistics once every run is in
+            write_json(args.json, {"runs": runs, "episodes": args.episodes, "seeds": args.seeds})
     result = report(runs, args.episodes, args.seeds)
     print_table(result["summary"], args.episodes)
     if args.json:
