@@ -315,24 +315,28 @@ def test_calibrated_conditions_stop_the_flat_gait_where_the_robot_stopped(tmp_pa
     assert ratio(Condition("thick_sponge")) < 0.25 and ratio(Condition("thin_mat")) < 0.35
 
 
-def test_import_gollum_registers_the_env_gymnasium_style():
-    """A fresh interpreter: ``import gollum`` alone is enough for gym.make."""
+def fresh_python(code: str) -> str:
+    """What a fresh interpreter running ``code`` prints (stripped); its
+    stderr in the failure if it fails."""
     import subprocess
     import sys
 
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return out.stdout.strip()
+
+
+def test_import_gollum_registers_the_env_gymnasium_style():
+    """A fresh interpreter: ``import gollum`` alone is enough for gym.make."""
     for imports in ("import gymnasium as gym, gollum", "import gollum; import gymnasium as gym"):
         code = f"{imports}; gym.register_envs(gollum); print(gym.make('gollum/MORF-v0').spec.id)"
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
-        assert out.stdout.strip() == "gollum/MORF-v0", (imports, out.stderr)
+        assert fresh_python(code) == "gollum/MORF-v0", imports
 
 
 def test_threads_reaching_their_first_env_together_all_get_it():
     """Gymnasium is imported on first use; a sweep's threads reach their
     first env (or read a run's env id) at the same moment, and each gets
     it, registered (a fresh interpreter, eight threads)."""
-    import subprocess
-    import sys
-
     code = (
         "import threading\n"
         "from gollum.envs import make_env, registered_id\n"
@@ -347,17 +351,13 @@ def test_threads_reaching_their_first_env_together_all_get_it():
         "[t.join() for t in threads]\n"
         "print(errors)"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
+    assert fresh_python(code) == "[]"
 
 
 def test_the_command_starts_without_the_heavy_libraries():
     """``gollum --version`` and the parser import neither Gymnasium (whose
     import registers the envs once it happens), SciPy, Matplotlib nor
     torch: each is imported where it is used, so the command starts fast."""
-    import subprocess
-    import sys
-
     code = (
         "import sys, contextlib, io, gollum.cli\n"
         "with contextlib.suppress(SystemExit), contextlib.redirect_stdout(io.StringIO()):\n"
@@ -366,8 +366,7 @@ def test_the_command_starts_without_the_heavy_libraries():
         "print(sorted({m.split('.')[0] for m in sys.modules} & "
         "{'gymnasium', 'scipy', 'matplotlib', 'torch', 'mujoco'}))"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "[]"
+    assert fresh_python(code) == "[]"
 
 
 def test_a_scaled_schedule_keeps_every_condition_in_order():
