@@ -13,16 +13,18 @@ Variants, ``--seeds`` seeds each:
 - ``paper``: the paper's mechanism as written, the ``paper`` profile
   (:mod:`gollum.learning.profiles`: that growth rule, κ as a tree, the
   horizon return, the paper's basis shaping, no template anchors);
-- ``sided-encoding``, ``gait-encoding``: GOLLUM with W_M in the gait
-  encoding per side, or in the gait encoding (beyond the paper,
-  :mod:`gollum.learning.encoding`); ``gait-learned-tau``: the gait encoding
-  with learned τ (σ_τ 0.06), the best trial of the defaults search;
+- ``fixed-tau``, ``sided-encoding``, ``paper-motor``: GOLLUM with the
+  paper's fixed τ, with W_M in the gait encoding per side, or with the
+  paper's motor layer (one W_M column per joint, τ fixed: the default
+  before the defaults search), in place of the default's gait encoding
+  with learned τ (:mod:`gollum.experiments.presets`);
 - ``ewc``, ``packnet``, ``rehearsal``: the continual-learning field's
   methods on GOLLUM's one network and learner with neurogenesis off
   (:mod:`gollum.learning.strategies`: EWC, Kirkpatrick et al. 2017, λ from
   ``benchmarks/tune_continual.py``; PackNet, Mallya & Lazebnik 2018, told
   the condition at evaluation: a task-aware upper bound like ``isolated``;
-  CLEAR-style replay of earlier conditions, Rolnick et al. 2019);
+  CLEAR-style replay of earlier conditions, Rolnick et al. 2019; PackNet on
+  the paper's motor layer, whose weights it can pack one by one);
   ``no-neurogenesis`` is fine-tuning;
 - ``isolated``: an upper bound, a fresh GOLLUM per condition that learns only
   that condition's segments (it is told which condition it is); also the
@@ -73,9 +75,9 @@ ABLATION_OF = {
     "no-supplementary": "no-supplementary",
     "naive-init": "naive-init",
     "paper-growth": "paper-growth",
+    "fixed-tau": "fixed-tau",
     "sided-encoding": "sided-encoding",
-    "gait-encoding": "gait-encoding",
-    "gait-learned-tau": "gait-learned-tau",
+    "paper-motor": "paper-motor",
     "ewc": "ewc",
     "packnet": "packnet",
     "rehearsal": "rehearsal",
@@ -83,8 +85,8 @@ ABLATION_OF = {
 PROFILE_OF = {"paper": "paper"}
 """Variants that are a named profile (with no ablation)."""
 VARIANTS = (*ABLATION_OF, *PROFILE_OF, "isolated", "cpg-rbf")
-FIRST = ("full", "no-neurogenesis", "isolated")
-"""Run first: the goals (``full`` against ``no-neurogenesis``) and the references."""
+FIRST = ("full", "isolated", "no-neurogenesis", "ewc", "rehearsal", "packnet", "cpg-rbf", "paper")
+"""Run first: GOLLUM, the references, and the methods it must beat."""
 METRICS = (
     "average_performance",
     "forgetting",
@@ -97,6 +99,8 @@ METRICS = (
     "growths",
     "reuses",
     "false_growths",
+    "stalled_episodes",
+    "deadlocks",
 )
 
 
@@ -253,9 +257,8 @@ def summary(
     return out
 
 
-REFERENCES = ("full", "gait-learned-tau")
-"""The variants every other one is compared with: the default, and the
-defaults search's best (``benchmarks/tune_continual.py``)."""
+REFERENCES = ("full",)
+"""The variants every other one is compared with: GOLLUM's defaults."""
 
 
 def league(result: dict[str, Any]) -> dict[str, Any]:

@@ -338,7 +338,7 @@ def test_tensorboard_gets_every_record_field_as_scalars(tmp_path):
     content = events.SummaryMetadata("_hparams_/session_start_info").plugin_data.content
     session = plugin_data_pb2.HParamsPluginData.FromString(content).session_start_info
     assert session.hparams["seed"].number_value == 0
-    assert session.hparams["learner.encoding"].string_value == "joint"
+    assert session.hparams["learner.encoding"].string_value == "gait"
 
 
 def _wandb_history(run_dir):

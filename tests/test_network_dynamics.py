@@ -151,3 +151,30 @@ def test_low_passed_selection_ignores_the_gait_pitch_swing():
     net, smoothed = runs[22.0]
     assert set(smoothed[200:]) == {1}
     assert set(_skills(net, np.full((200, 1), LEVEL))[-60:]) == {0}
+
+
+@pytest.mark.parametrize("held", [(1, 3), (1, 3, 7)])
+def test_a_deadlocked_c_layer_is_restarted_and_cycles_on(held):
+    """C neurons that κ does not link, held on by their self-excitation
+    (ring 0's second and fourth neurons; and the last of ring 1 as well),
+    block each other's way on: the network restarts the selected skill's
+    ring, counts it, and the ring cycles again."""
+    net = two_skill_network()
+    net.reset(np.array([LEVEL]))
+    n = net.n_neurons
+    state = np.zeros(3 * n)
+    state[list(held)] = 1.0
+    net.state = state
+    lead = run(net, 400, np.array([LEVEL]))["C"].argmax(axis=1)
+    assert net.deadlocks == 1
+    assert len(onsets(lead, 0)) > 5, "the ring must cycle after the restart"
+    assert set(lead[-100:]) == {0, 1, 2, 3}, "the selected skill (0, level) walks"
+
+
+def test_a_healthy_hand_over_is_not_a_deadlock():
+    net = two_skill_network()
+    net.reset(np.array([LEVEL]))
+    run(net, 2000, np.array([LEVEL]))
+    for theta in np.where(np.arange(1200) % 300 < 150, LEVEL, SLOPE):
+        net.step(np.array([theta]))
+    assert net.deadlocks == 0

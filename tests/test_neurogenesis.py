@@ -95,6 +95,7 @@ def test_reuses_an_existing_skill_whose_template_fits():
     e = episode_on(net, SLOPE)
     e.B[:] = 0.0
     e.B[:, 0:4] = 0.25  # the episode ran on skill 0 although the slope is back
+    e.selected[:] = 0  # (its feedback, low-passed, still selected skill 0)
     for cfg in (PAPER, CFG):
         d = decide(net, e, np.full(25, 0.2), active=0, cfg=cfg)
         assert (d.kind, d.subnetwork) == ("reuse", 1)
@@ -203,3 +204,16 @@ def test_a_skill_grown_blank_starts_from_standing():
     assert record["growth/source"] == BLANK and net.n_subnetworks == 2
     np.testing.assert_array_equal(learner.theta_M[4:8], 0.0)
     np.testing.assert_array_equal(net.params.W_V[4:8], 0.0)
+
+
+@pytest.mark.parametrize("rule", [CFG, PAPER])
+def test_an_episode_with_no_settled_step_is_no_mismatch(rule):
+    """Feedback far from the template and a value drop, but the ring never
+    ran in the selected skill (every step stale): no evidence, no growth."""
+    net = trained_single(0.0, 1.0)
+    e = episode_on(net, 0.3)
+    e.selected[:] = -1
+    r = np.full(25, 0.5)
+    test = mismatch(net, e, r, rule)
+    assert not (test.value or test.observation)
+    assert decide(net, e, r, 0, rule).kind == "none"

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from gollum.envs.conditions import Condition, Schedule
-from gollum.learning.config import LearnerConfig
+from gollum.learning.config import PAPER_MOTOR, LearnerConfig
 from gollum.learning.learner import GollumLearner
 from gollum.learning.loop import RunConfig, advance, learn, resume, start
 from gollum.learning.strategies import STRATEGIES
@@ -20,8 +20,10 @@ FB = np.array([0.2, 0.1])
 
 
 def learner(strategy="none", seed=0, **kw):
-    """A one-ring learner on a 4-joint network (neurogenesis off)."""
+    """A one-ring learner on a 4-joint network (neurogenesis off; PackNet on
+    the paper's motor layer, whose weights it packs one by one)."""
     net = GollumNetwork(2, OutputSpec.uniform(4))
+    kw = {**(PAPER_MOTOR if strategy == "packnet" else {}), **kw}
     config = LearnerConfig(neurogenesis=False, strategy=strategy, primary_lr=4.0, **kw)
     return GollumLearner(net, config, seed=seed)
 
@@ -159,7 +161,10 @@ def test_rehearsal_keeps_a_uniform_memory_and_clones_what_it_remembers():
 @pytest.mark.parametrize("strategy", ["ewc", "packnet", "rehearsal"])
 def test_each_strategy_resumes_bit_for_bit_across_a_change_of_task(tmp_path, strategy):
     schedule = Schedule(((0, Condition()), (4, Condition(slope_deg=10)), (8, Condition())), 11)
-    extra = {"rehearsal_memory": 4, "rehearsal_samples": 2} if strategy == "rehearsal" else {}
+    extra = {
+        "rehearsal": {"rehearsal_memory": 4, "rehearsal_samples": 2},
+        "packnet": PAPER_MOTOR,
+    }.get(strategy, {})
     config = RunConfig(
         schedule,
         LearnerConfig(neurogenesis=False, strategy=strategy, **extra),

@@ -272,6 +272,10 @@ class Records:
             flat.append(out)
         return pd.DataFrame(flat)
 
+    def has(self, key: str) -> bool:
+        """Whether the records have the column ``key``."""
+        return bool(self.rows) and key in self.rows[0]
+
     def column(self, key: str) -> np.ndarray:
         """One numeric column over episodes."""
         try:

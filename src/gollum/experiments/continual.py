@@ -32,6 +32,10 @@ condition (:mod:`gollum.learning.evaluate` writes the matrix to each run's
 - ``recovery``: over the segments returning to a condition met before, the
   share in which a training episode among the first 5 reaches 90 % of the
   condition's best frozen progress so far, with no growth in them;
+- ``stalled_episodes``, ``deadlocks``: the ring's health
+  (:mod:`gollum.learning.health`): episodes with a stalled step, and the
+  C-layer deadlocks the network restarted (absent from runs older than
+  the count);
 - ``final_speed_cm_s``: the final row's progress per condition.
 """
 
@@ -122,6 +126,18 @@ def growth_counts(records: Records, schedule: Schedule) -> dict[str, int]:
     }
 
 
+def ring_health(records: Records) -> dict[str, int]:
+    """Episodes with a stalled step, and C-layer deadlocks restarted, in one
+    run (each left out where the records lack its column: a CPG-RBF has no
+    ring, older runs no deadlock count)."""
+    out = {}
+    if records.has("health/stalled_steps"):
+        out["stalled_episodes"] = int((records.column("health/stalled_steps") > 0).sum())
+    if records.has("health/deadlocks"):
+        out["deadlocks"] = int(records.column("health/deadlocks").sum())
+    return out
+
+
 def recovery(records: Records, evaluations: Evaluations, schedule: Schedule) -> float:
     """Share of returns to a known condition recovered within 5 episodes
     without a growth (see module); NaN if the schedule never returns."""
@@ -172,7 +188,7 @@ def run_metrics(
         },
     }
     if records is not None:
-        out.update(growth_counts(records, schedule))
+        out.update(growth_counts(records, schedule) | ring_health(records))
         out["recovery"] = recovery(records, evaluations, schedule)
     return out
 

@@ -17,17 +17,20 @@ Ablations (paper): ``no-neurogenesis`` (one subnetwork forever),
 copy the first one instead of the previously active one); ``paper-growth``
 is the paper's growth rule (value AND observation mismatch, at once, always
 copying the previously active skill) in place of this project's
-(docs/learning.md); ``learned-tau`` (beyond the paper) lets every skill
-learn its own walking frequency (τ explored with σ_τ = 0.06, within
-0.08–0.5; the default keeps the paper's fixed τ); ``sided-encoding``
-(beyond the paper) learns W_M in the gait encoding per side
-(:mod:`gollum.learning.encoding`; the default keeps one column per joint);
-``gait-encoding`` the gait encoding itself (both sides alike), and
-``gait-learned-tau`` with learned τ too (the defaults search's best,
-``benchmarks/tune_continual.py``).
+(docs/learning.md). The default motor layer (beyond the paper: W_M in the
+gait encoding, :mod:`gollum.learning.encoding`, and each skill's τ learned
+with σ_τ 0.06 within 0.08–0.5, the defaults search's best,
+``benchmarks/tune_continual.py``) has four ablations: ``fixed-tau`` (the
+paper's fixed τ), ``joint-encoding`` (one W_M column per joint),
+``sided-encoding`` (the gait encoding per side, so left and right may
+differ) and ``paper-motor`` (both of the paper's: one column per joint and
+τ fixed, the default before the search).
 ``ewc``, ``packnet`` and ``rehearsal`` are the continual-learning field's
 methods on one network in place of neurogenesis
 (:mod:`gollum.learning.strategies`); ``no-neurogenesis`` is fine-tuning.
+PackNet prunes and freezes W_M entry by entry, which the gait encoding's
+shared weights do not allow, and one τ serves every task it packs: it runs
+on the paper's motor layer.
 """
 
 from __future__ import annotations
@@ -38,7 +41,7 @@ from typing import Any
 from gollum.envs import DEFAULT_ROBOT
 from gollum.envs.conditions import PRESETS, Schedule
 from gollum.learning import profiles
-from gollum.learning.config import LearnerConfig
+from gollum.learning.config import PAPER_MOTOR, LearnerConfig
 from gollum.learning.loop import RunConfig
 from gollum.learning.profiles import DEFAULT_PROFILE
 from gollum.network import NetworkConfig
@@ -52,12 +55,12 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "no-supplementary": {"supplementary": False},
     "naive-init": {"transfer": "first"},
     "paper-growth": profiles.PAPER_RULE,
-    "learned-tau": {"tau_sigma": 0.06},
+    "fixed-tau": {"tau_sigma": 0.0},
+    "joint-encoding": {"encoding": "joint"},
     "sided-encoding": {"encoding": "sided"},
-    "gait-encoding": {"encoding": "gait"},
-    "gait-learned-tau": {"encoding": "gait", "tau_sigma": 0.06},
+    "paper-motor": PAPER_MOTOR,
     "ewc": {"neurogenesis": False, "strategy": "ewc"},
-    "packnet": {"neurogenesis": False, "strategy": "packnet"},
+    "packnet": {"neurogenesis": False, "strategy": "packnet", **PAPER_MOTOR},
     "rehearsal": {"neurogenesis": False, "strategy": "rehearsal"},
 }
 

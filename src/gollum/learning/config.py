@@ -14,6 +14,9 @@ LARGEST = 1e6
 and would overflow the update or never end the episode."""
 PAPER_GROWTH: dict[str, Any] = {"growth": "paper", "growth_patience": 1}
 """The growth constants of the paper (and of configs from before the novelty rule)."""
+PAPER_MOTOR: dict[str, Any] = {"encoding": "joint", "tau_sigma": 0.0}
+"""The paper's motor layer: one W_M column per joint, τ fixed (and that of
+configs from before the gait encoding and learned τ were the default)."""
 ENCODINGS = ("joint", "gait", "sided")
 """The motor encodings of W_M (:attr:`LearnerConfig.encoding`)."""
 
@@ -87,7 +90,10 @@ class LearnerConfig:
         reset_each_episode: reset (warm up) the network at each episode start.
         max_subnetworks: growth stops here.
         tau_sigma: σ of each subnetwork's τ exploration, hence of its walking
-            frequency (beyond the paper; 0: τ fixed, the paper's). Learned by
+            frequency (beyond the paper; 0: τ fixed, the paper's; 0.06 and
+            the gait encoding: the best trial of the defaults search over
+            the five continual sequences and the flat floor,
+            benchmarks/tune_continual.py). Learned by
             the rule of Eq. (rpg) with |∇| = 1 on the steps the subnetwork
             owns (:meth:`GollumLearner._learn_tau`); σ starts here (its upper
             bound).
@@ -100,7 +106,7 @@ class LearnerConfig:
             no-load speed of 4.8 rad/s (ROBOTIS e-Manual, XM430-W350):
             faster than that its servos do not follow).
         encoding: ``joint`` (the paper: one W_M column per joint, learned
-            entry by entry) or ``gait`` (beyond the paper: the joints of a
+            entry by entry) or ``gait`` (the default, beyond the paper: the joints of a
             type share one column per ring, the second leg group of the
             robot's ``gait`` half a cycle late, as the CPG-RBF's indirect
             encoding; one column per joint on a robot without a ``gait``;
@@ -114,8 +120,9 @@ class LearnerConfig:
             ``none`` (GOLLUM's own, or fine-tuning without neurogenesis),
             ``ewc``, ``packnet`` or ``rehearsal``; the last three need
             ``neurogenesis=False``.
-        ewc_lambda: λ of EWC's penalty (its Fisher scaled to mean 1; 0.001 chosen
-            by benchmarks/tune_continual.py among 0.001, 0.01, 0.1 and 1).
+        ewc_lambda: λ of EWC's penalty (its Fisher scaled to mean 1; 0.01 chosen
+            by benchmarks/tune_continual.py among 0.001, 0.01, 0.1 and 1
+            under the default motor layer; 0.001 under the paper's).
         rehearsal_memory: episodes the rehearsal's reservoir keeps.
         rehearsal_samples: of them, rehearsed by each update.
         rehearsal_cloning: β of the rehearsal's behaviour cloning (0: none).
@@ -158,14 +165,14 @@ class LearnerConfig:
     transfer: str = "helpful"
     reset_each_episode: bool = False
     max_subnetworks: int = 64
-    tau_sigma: float = 0.0
+    tau_sigma: float = 0.06
     tau_sigma_min: float = 0.005
     tau_lr: float = 0.1
     tau_min: float = 0.08
     tau_max: float = 0.5
-    encoding: str = "joint"
+    encoding: str = "gait"
     strategy: str = "none"
-    ewc_lambda: float = 0.001
+    ewc_lambda: float = 0.01
     rehearsal_memory: int = 64
     rehearsal_samples: int = 8
     rehearsal_cloning: float = 0.001

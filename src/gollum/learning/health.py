@@ -1,7 +1,7 @@
 """Ring health: does the C ring keep cycling, and is every grown skill used?
 
-Two numbers per episode, recorded as ``health/stalled_steps`` and
-``health/never_active``:
+Three numbers per episode, recorded as ``health/stalled_steps``,
+``health/never_active`` and ``health/deadlocks``:
 
 - a *stalled step* is a control step on which the leading C neuron (argmax C)
   has led for more than one whole ring period (of the slowest subnetwork,
@@ -9,7 +9,9 @@ Two numbers per episode, recorded as ``health/stalled_steps`` and
   for a full gait cycle (a healthy ring changes its leading neuron every
   quarter period);
 - *never active* counts the grown subnetworks whose neurons have never led
-  the ring since they were grown.
+  the ring since they were grown;
+- *deadlocks* counts the C-layer deadlocks the network found and restarted
+  in the episode (:attr:`gollum.network.control.GollumNetwork.deadlocks`).
 
 Both were non-zero before the ring linking of
 :meth:`gollum.network.structure.Structure.grow`: growth from a later skill
@@ -36,6 +38,7 @@ class RingHealth:
         self.lead = -1
         self.dwell = 0
         self.ever_active = np.zeros(network.n_subnetworks, dtype=bool)
+        self.deadlocks = network.deadlocks
 
     def update(self, leads: list[int]) -> dict[str, Any]:
         """Account one episode's leading neurons; return its record fields."""
@@ -46,9 +49,11 @@ class RingHealth:
             self.lead = lead
             stalled += self.dwell > period
         self.ever_active[np.unique(np.array(leads) // NEURONS_PER_SUBNETWORK)] = True
+        deadlocks, self.deadlocks = self.net.deadlocks - self.deadlocks, self.net.deadlocks
         return {
             "health/stalled_steps": int(stalled),
             "health/never_active": int((~self.ever_active).sum()),
+            "health/deadlocks": int(deadlocks),
         }
 
     def grow(self) -> None:

@@ -92,10 +92,15 @@ def settled(episode: Episode) -> np.ndarray:
 
 def mismatch(net: GollumNetwork, episode: Episode, r: np.ndarray, cfg: LearnerConfig) -> Mismatch:
     """The double test on ``episode`` (returns ``r`` over its complete steps),
-    on its settled steps (all steps if none is settled)."""
+    on its settled steps. An episode with no settled step (the ring never
+    ran in the selected skill: a stalled or deadlocked C layer, or a robot
+    link that went stale) says nothing of any skill: no mismatch. Testing
+    all its steps instead grew a duplicate of the running skill each time
+    the ring stalled."""
     t = len(r)
     keep = settled(episode)[:t]
-    keep = keep if keep.any() else np.ones(t, dtype=bool)
+    if not keep.any():
+        return Mismatch(False, False, 0.0, 0.0)
     b, r, fb = episode.normalised_bases()[:t][keep], r[keep], episode.FB[:t][keep]
     p, eps, floor = net.params, net.config.constants.epsilon, cfg.mismatch_floor
     v = b @ p.W_V

@@ -8,15 +8,18 @@ and recorded in ``config.json``; ``--set`` overrides apply on top of it.
 - ``gollum`` (the default): this project's mechanism (docs/learning.md):
   growth on novelty alone with two requests for the same novelty, reuse of
   the nearest skill that holds the feedback (I' retrained to select it),
-  helpful transfer, template anchors, every ring linked with every other.
+  helpful transfer, template anchors, every ring linked with every other,
+  W_M in the gait encoding and each skill's τ learned.
 - ``paper``: the mechanism as the paper writes it (§Neurogenesis, §Dual
   Layer Learning): the double mismatch (value AND observation), growth at
   once (patience 1), a copy of the previously active skill, links only from
   that ring (κ reads as the paper's tree of skills), the paper's return over
-  a horizon H and its off-diagonal basis shaping, no template anchors.
+  a horizon H and its off-diagonal basis shaping, no template anchors, and
+  the paper's motor layer (:data:`gollum.learning.config.PAPER_MOTOR`: one W_M column per joint,
+  τ fixed).
 - ``authors-code``: where the authors' code differs from the paper, as
   documented per field in :class:`LearnerConfig`: the paper's growth rule,
-  returns as the mean reward to the episode's end, σ_M 0.03 in
+  the paper's motor layer, returns as the mean reward to the episode's end, σ_M 0.03 in
   [0.001, 0.05], supplementary lr 0.05 with σ 0.001 in [0.0001, 0.005] and
   clip 0.1, bound lr 1. κ grows as in this project (the authors' linking
   was not checked here).
@@ -27,7 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-from gollum.learning.config import PAPER_GROWTH, LearnerConfig
+from gollum.learning.config import PAPER_GROWTH, PAPER_MOTOR, LearnerConfig
 from gollum.network import NetworkConfig
 
 DEFAULT_PROFILE = "gollum"
@@ -62,13 +65,14 @@ PROFILES: dict[str, Profile] = {
         Profile(DEFAULT_PROFILE),
         Profile(
             "paper",
-            {**PAPER_RULE, "template_anchor": 0, "return_mode": "horizon"},
+            {**PAPER_RULE, **PAPER_MOTOR, "template_anchor": 0, "return_mode": "horizon"},
             {"links": "tree", "basis_inhibition": "paper"},
         ),
         Profile(
             "authors-code",
             {
                 **PAPER_RULE,
+                **PAPER_MOTOR,
                 "template_anchor": 0,
                 "primary_sigma": 0.03,
                 "primary_sigma_max": 0.05,

@@ -11,7 +11,7 @@ from typing import Any
 
 from gollum.envs import DEFAULT_ROBOT, registered_id
 from gollum.envs.conditions import Condition, Schedule
-from gollum.learning.config import PAPER_GROWTH, LearnerConfig
+from gollum.learning.config import PAPER_GROWTH, PAPER_MOTOR, LearnerConfig
 from gollum.learning.evaluate import EVALUATION_STEPS
 from gollum.learning.profiles import DEFAULT_PROFILE, profile
 from gollum.network import NetworkConfig
@@ -92,7 +92,7 @@ class RunConfig:
         return cls(
             schedule=Schedule(changes, _typed(d["schedule"]["episodes"], int, "episodes")),
             # a config from before the novelty rule ran the paper's: resume it so
-            learner=LearnerConfig.from_dict({**PAPER_GROWTH, **d["learner"]}),
+            learner=LearnerConfig.from_dict({**PAPER_GROWTH, **PAPER_MOTOR, **d["learner"]}),
             network=NetworkConfig(**net),
             seed=_typed(d["seed"], int, "seed"),
             env_id=registered_id(str(d["env_id"]), "config.json"),

@@ -158,6 +158,9 @@ class GollumNetwork:
         self.fb_bar = np.zeros(n_feedback)
         """FB̄, the low-passed feedback I' sees (NetworkConfig.selection_smoothing)."""
         self._selected = 0
+        self.deadlocks = 0
+        """How many times :meth:`step` has found the C layer deadlocked and
+        restarted it (:meth:`_deadlocked`)."""
         self._derive()
         self._clear_outputs()
 
@@ -309,11 +312,43 @@ class GollumNetwork:
         sigmoid(pre[:n], out=x[:n])
         np.minimum(np.maximum(pre[n : 2 * n], 0.0), 1.0, out=x[n : 2 * n])
         np.maximum(pre[2 * n :] + self._tau_s[k], 0.0, out=x[2 * n : 3 * n])
-        if np.maximum.reduce(x[:n]) < self._restart:
+        c = x[:n]
+        top = np.maximum.reduce(c)
+        if top < self._restart:
             x[0] = 1.0
+        elif np.add.reduce(c) - top > 0.5 and self._deadlocked():
+            self._unlock(k)
         self._fb = fb
         self._motor()
         return self._q
+
+    def _deadlocked(self) -> bool:
+        """Whether the C layer holds a state no transition leads out of:
+        more than two C neurons above ½, or two that κ does not link.
+
+        A healthy ring hands over from one neuron to its successor, so at
+        most two neurons, linked in κ, are on at once. With rings at
+        different τ a selection that flickers between skills in a hand-over
+        can leave neurons of several rings held on by their self-excitation,
+        each inhibiting the others' successors: the ring never advances
+        again (docs/network.md, the C-layer deadlock).
+        """
+        on = np.flatnonzero(self.C > 0.5)
+        if on.size != 2:
+            return bool(on.size > 2)
+        a, b = on
+        kappa = self.structure.kappa
+        return not (kappa[a, b] or kappa[b, a])
+
+    def _unlock(self, k: int) -> None:
+        """Restart a deadlocked C layer at the selected skill ``k``'s first
+        neuron (its stance onset), as the restart rule of Eq. (zpg) restarts
+        a silent one; counted in :attr:`deadlocks`."""
+        n = self._n
+        self._x[:n] = 0.0
+        self._x[2 * n : 3 * n] = 0.0
+        self._x[NEURONS_PER_SUBNETWORK * k] = 1.0
+        self.deadlocks += 1
 
     def _selection(self, fb: np.ndarray) -> np.ndarray:
         """I' = σ(W_Ip FB + b_Ip) (Eq. ip1), on FB̄ when smoothed."""
