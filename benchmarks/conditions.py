@@ -32,7 +32,7 @@ import numpy as np
 from gollum.atomic import write_json
 from gollum.envs.conditions import PAPER_CONDITIONS, Condition, Schedule
 from gollum.experiments.backends import machine, start_all, sweep_parser
-from gollum.learning.config import LearnerConfig
+from gollum.learning.config import PAPER_MOTOR, LearnerConfig
 from gollum.learning.evaluate import frozen
 from gollum.learning.loop import RunConfig, advance, learn, start
 from gollum.network.io import load, save
@@ -57,6 +57,10 @@ PAPER_AFTER = {
     "slope_10_rf2": 0.2,
 }
 """The paper's recoveries after learning on the condition (÷ flat reward)."""
+CALIBRATION = PAPER_MOTOR
+"""The learner the bands are calibrated with: the paper's motor layer, as
+the paper's robot learned it (the conditions are the simulator's physics;
+GOLLUM's default learner then meets them in benchmarks/continual.py)."""
 STEPS = 200
 """10 s of frozen walking at 20 Hz."""
 
@@ -66,7 +70,7 @@ def flat_network(seed: int, networks: Path) -> Path:
     path = networks / f"flat_seed{seed}.npz"
     if not path.exists():
         config = RunConfig(
-            Schedule.constant(Condition(), 200), LearnerConfig(reward="cot"), seed=seed
+            Schedule.constant(Condition(), 200), LearnerConfig(reward="cot", **CALIBRATION), seed=seed
         )
         with tempfile.TemporaryDirectory() as tmp:
             run = learn(config, tmp, progress=False)
@@ -97,7 +101,7 @@ def one_seed(args: tuple[int, Path, bool, list[str]]) -> dict[str, Any]:
 
 def learned_on(net: Any, condition: Condition, seed: int) -> float:  # noqa: ANN401
     """Frozen reward after 150 episodes of learning on ``condition`` from ``net``."""
-    config = RunConfig(Schedule.constant(condition, 150), LearnerConfig(reward="cot"), seed=seed)
+    config = RunConfig(Schedule.constant(condition, 150), LearnerConfig(reward="cot", **CALIBRATION), seed=seed)
     with tempfile.TemporaryDirectory() as tmp:
         run = start(config, tmp, network=net)
         try:

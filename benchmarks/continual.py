@@ -36,7 +36,12 @@ Every run evaluates its frozen controller at each segment end on every
 condition (5 s each); metrics: :mod:`gollum.experiments.continual`. Runs are
 kept under ``--runs`` (default ``runs/continual``): a rerun resumes the
 unfinished ones and reuses the finished, so results land as they finish
-(``--json`` is rewritten after every ten runs). ``--experiments NAME ...``
+(``--json`` is rewritten after every ten runs). Each run's row in the
+``--json`` file carries its seed and a fingerprint of its settings, and a
+later invocation counts a row whose fingerprint matches as finished even
+without its run directory: the league, hours long, goes on from the
+committed JSON on another machine or day (``--rerun`` runs them again,
+after a change of the code that keeps every setting). ``--experiments NAME ...``
 runs only those and keeps the others' results from the ``--json`` file
 (after a change that affects some sequences only); ``--variants NAME ...``
 runs only those variants (and the ``isolated`` references every metric
@@ -49,6 +54,7 @@ and ``seeds``; ``supplementary`` holds the Welch test of ``full`` against
 
 from __future__ import annotations
 
+import hashlib
 import json
 import time
 from dataclasses import replace
@@ -60,12 +66,14 @@ from scipy import stats
 
 from gollum.atomic import write_json
 from gollum.baselines.cpg_rbf_pibb import fine_tune
+from gollum.envs.conditions import Schedule
 from gollum.experiments import continual as cl
 from gollum.experiments.backends import machine, sweep_parser, unordered
 from gollum.experiments.presets import default_config
 from gollum.learning.evaluate import Evaluations, distinct_conditions
-from gollum.learning.loop import finish
+from gollum.learning.loop import RunConfig, finish
 from gollum.learning.profiles import DEFAULT_PROFILE
+from gollum.learning.run_config import settings
 from gollum.runs import NETWORK, Records
 
 EXPERIMENTS = ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains")
@@ -107,18 +115,34 @@ METRICS = (
 Job = tuple[str, str, int, int | None, str, float | None]
 
 
-def one_job(job: Job) -> tuple[str, str, int, float]:
-    """One run of the sweep (``condition`` set: one isolated condition)."""
-    experiment, variant, seed, condition, root, scale = job
-    t0 = time.perf_counter()
-    directory = run_dir(Path(root), experiment, variant, seed, condition)
-    config = default_config(
+def variant_config(experiment: str, variant: str, seed: int, scale: float | None) -> RunConfig:
+    """The run configuration of one ``variant`` run (of ``isolated``: the
+    sequence's, each condition then learned alone)."""
+    return default_config(
         experiment,
         ABLATION_OF.get(variant, "none"),
         seed,
         scale=scale,
         profile=PROFILE_OF.get(variant, DEFAULT_PROFILE),
     )
+
+
+def fingerprint(experiment: str, variant: str, seed: int, scale: float | None) -> str:
+    """What a row of the JSON was made with: a hash of the run's settings
+    (:func:`gollum.learning.run_config.settings`) and the variant. A kept
+    row counts as finished only while it matches; a change of the code
+    that keeps every setting needs ``--rerun``."""
+    config = settings(variant_config(experiment, variant, seed, scale))
+    text = json.dumps([variant, config], sort_keys=True)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def one_job(job: Job) -> tuple[str, str, int, float]:
+    """One run of the sweep (``condition`` set: one isolated condition)."""
+    experiment, variant, seed, condition, root, scale = job
+    t0 = time.perf_counter()
+    directory = run_dir(Path(root), experiment, variant, seed, condition)
+    config = variant_config(experiment, variant, seed, scale)
     if variant == "cpg-rbf":
         if not (directory / "evaluation.json").exists():
             fine_tune(config.schedule, config.learner.reward, seed, directory)
@@ -137,15 +161,30 @@ def run_dir(root: Path, experiment: str, variant: str, seed: int, condition: int
     return root / experiment / variant / leaf
 
 
+def kept_run(
+    kept: dict[str, Any] | None, experiment: str, variant: str, seed: int, scale: float | None
+) -> dict[str, Any] | None:
+    """The metrics of run ``seed`` kept in an earlier JSON, if it was made
+    with the settings this run would have (:func:`fingerprint`)."""
+    row = (kept or {}).get(experiment, {}).get(variant, {})
+    mark = fingerprint(experiment, variant, seed, scale)
+    for m in row.get("per_seed", []):
+        if m.get("seed") == seed and m.get("fingerprint") == mark:
+            return dict(m)
+    return None
+
+
 def jobs(
     seeds: int,
     root: Path,
     scale: float | None,
     experiments: tuple[str, ...] = EXPERIMENTS,
     variants: tuple[str, ...] = VARIANTS,
+    kept: dict[str, Any] | None = None,
 ) -> list[Job]:
     """Every run of the sweep's ``variants`` (with the ``isolated``
-    references); :data:`FIRST` first, then the rest."""
+    references) that ``kept`` does not hold yet; :data:`FIRST` first, then
+    the rest."""
     chosen = {*variants, "isolated"}
     order = [v for v in FIRST if v in chosen] + [v for v in VARIANTS if v in chosen - set(FIRST)]
     out = []
@@ -153,49 +192,103 @@ def jobs(
         for experiment in experiments:
             n = len(distinct_conditions(default_config(experiment).schedule))
             for seed in range(seeds):
+                if kept_run(kept, experiment, variant, seed, scale):
+                    continue
                 for c in range(n) if variant == "isolated" else [None]:
                     out.append((experiment, variant, seed, c, str(root), scale))
     return out
 
 
-def metrics(
-    root: Path, experiment: str, variant: str, seed: int, scale: float | None
+def references(
+    root: Path, experiment: str, seed: int, scale: float | None, kept: dict[str, Any] | None
 ) -> dict[str, Any] | None:
-    """The metrics of one finished run (None while it is not finished)."""
+    """The ``isolated`` run of ``seed``'s metrics, with per condition the
+    ``reference`` of forward transfer: the AUC of its first segment and its
+    final frozen reward (None while it is not finished)."""
     schedule = default_config(experiment, scale=scale).schedule
     conditions = distinct_conditions(schedule)
     iso = {}
     for j, c in enumerate(conditions):
         d = run_dir(root, experiment, "isolated", seed, j)
         if not (d / NETWORK).exists():
-            return None
+            return kept_run(kept, experiment, "isolated", seed, scale)
         iso[c] = (Evaluations.load(d), Records.load(d))
-    if variant == "isolated":
-        evaluations = cl.isolated_matrix(schedule, conditions, {c: e for c, (e, _) in iso.items()})
-        records = None
-    else:
-        d = run_dir(root, experiment, variant, seed, None)
-        if not (d / "evaluation.json").exists() or (
-            variant != "cpg-rbf" and not (d / NETWORK).exists()
-        ):
-            return None
-        evaluations = Evaluations.load(d)
-        records = Records.load(d)
-    out = cl.run_metrics(evaluations, records, schedule)
-    transfers, gains = [], []
-    for c in conditions[1:]:
-        e_ref, r_ref = iso[c]
-        auc_ref = cl.first_segment_auc(r_ref, cl.isolated_schedule(schedule, c), c)
-        auc = auc_ref if records is None else cl.first_segment_auc(records, schedule, c)
-        transfers.append(cl.forward_transfer(auc, auc_ref, e_ref.results[-1][0].reward))
-        gains.append(auc - auc_ref)
-    out["forward_transfer"] = float(np.nanmean(transfers)) if transfers else float("nan")
-    out["forward_transfer_difference"] = float(np.mean(gains)) if gains else float("nan")
+    evaluations = cl.isolated_matrix(schedule, conditions, {c: e for c, (e, _) in iso.items()})
+    out = described(cl.run_metrics(evaluations, None, schedule), evaluations, schedule)
+    out["reference"] = {
+        c.label: {
+            "auc": cl.first_segment_auc(r, cl.isolated_schedule(schedule, c), c),
+            "final": e.results[-1][0].reward,
+        }
+        for c, (e, r) in iso.items()
+    }
+    return out | transfer(out["reference"], {k: v["auc"] for k, v in out["reference"].items()})
+
+
+def transfer(reference: dict[str, Any], auc: dict[str, float]) -> dict[str, float]:
+    """Forward transfer, as a ratio and as a difference, of the first-segment
+    AUCs ``auc`` against the ``reference`` (every condition but the first)."""
+    labels = list(reference)[1:]
+    ratios = [
+        cl.forward_transfer(auc[c], reference[c]["auc"], reference[c]["final"]) for c in labels
+    ]
+    gains = [auc[c] - reference[c]["auc"] for c in labels]
+    return {
+        "forward_transfer": float(np.nanmean(ratios)) if ratios else float("nan"),
+        "forward_transfer_difference": float(np.mean(gains)) if gains else float("nan"),
+    }
+
+
+def described(out: dict[str, Any], evaluations: Evaluations, schedule: Schedule) -> dict[str, Any]:
+    """``out`` with the run's matrices and the labels of its rows and columns."""
     out["matrix_reward"] = evaluations.matrix("reward").round(5).tolist()
     out["matrix_speed_cm_s"] = evaluations.matrix("speed_cm_s").round(2).tolist()
-    out["conditions"] = [c.label for c in conditions]
+    out["conditions"] = [c.label for c in evaluations.conditions]
     out["segments"] = [f"{s.condition.label} (ep {s.end})" for s in cl.segments(schedule)]
     return out
+
+
+def metrics(
+    root: Path,
+    experiment: str,
+    variant: str,
+    seed: int,
+    scale: float | None,
+    kept: dict[str, Any] | None = None,
+) -> dict[str, Any] | None:
+    """The metrics of one finished run, from its run directory or else from
+    ``kept`` (None while it is not finished), marked with its seed and
+    :func:`fingerprint`."""
+    reference = references(root, experiment, seed, scale, kept)
+    if variant == "isolated" or reference is None:
+        out = reference
+    else:
+        out = variant_metrics(root, experiment, variant, seed, scale, reference["reference"])
+        out = out or kept_run(kept, experiment, variant, seed, scale)
+    if out is None:
+        return None
+    return out | {"seed": seed, "fingerprint": fingerprint(experiment, variant, seed, scale)}
+
+
+def variant_metrics(
+    root: Path,
+    experiment: str,
+    variant: str,
+    seed: int,
+    scale: float | None,
+    reference: dict[str, Any],
+) -> dict[str, Any] | None:
+    """The metrics of one finished run of ``variant`` in its run directory."""
+    d = run_dir(root, experiment, variant, seed, None)
+    if not (d / "evaluation.json").exists() or (
+        variant != "cpg-rbf" and not (d / NETWORK).exists()
+    ):
+        return None
+    schedule = default_config(experiment, scale=scale).schedule
+    evaluations, records = Evaluations.load(d), Records.load(d)
+    out = described(cl.run_metrics(evaluations, records, schedule), evaluations, schedule)
+    auc = {c.label: cl.first_segment_auc(records, schedule, c) for c in evaluations.conditions}
+    return out | transfer(reference, auc)
 
 
 def _mean(values: list[float]) -> float | None:
@@ -211,9 +304,10 @@ def summary(
     kept: dict[str, Any] | None = None,
     variants: tuple[str, ...] = VARIANTS,
 ) -> dict[str, Any]:
-    """Everything finished so far, aggregated over seeds; the other
+    """Everything finished so far (in ``root`` or, with matching settings,
+    in ``kept``, an earlier summary), aggregated over seeds; the other
     experiments' blocks, and the other variants' rows of these, come from
-    ``kept`` (an earlier summary)."""
+    ``kept`` as they are."""
     out: dict[str, Any] = {
         "seeds": seeds,
         "machine": machine(),
@@ -228,21 +322,10 @@ def summary(
                     block[variant] = earlier[variant]
                 continue
             per_seed = [
-                m for s in range(seeds) if (m := metrics(root, experiment, variant, s, scale))
+                m for s in range(seeds) if (m := metrics(root, experiment, variant, s, scale, kept))
             ]
-            if not per_seed:
-                continue
-            row: dict[str, Any] = {k: _mean([m.get(k) for m in per_seed]) for k in METRICS}
-            labels = per_seed[0]["conditions"]
-            row["final_speed_cm_s"] = {
-                c: _mean([m["final_speed_cm_s"][c] for m in per_seed]) for c in labels
-            }
-            row["matrix_speed_cm_s"] = (
-                np.nanmean([m["matrix_speed_cm_s"] for m in per_seed], axis=0).round(2).tolist()
-            )
-            row["seeds"] = len(per_seed)
-            row["per_seed"] = per_seed
-            block[variant] = row
+            if per_seed:
+                block[variant] = aggregate(per_seed)
         if "full" in block and "no-supplementary" in block:
             a = [m["average_performance"] for m in block["full"]["per_seed"]]
             b = [m["average_performance"] for m in block["no-supplementary"]["per_seed"]]
@@ -255,6 +338,23 @@ def summary(
         if block:
             out[experiment] = block
     return out
+
+
+def aggregate(per_seed: list[dict[str, Any]]) -> dict[str, Any]:
+    """One variant's row: every metric's mean over its finished seeds."""
+    row: dict[str, Any] = {k: _mean([m.get(k) for m in per_seed]) for k in METRICS}
+    labels = per_seed[0]["conditions"]
+    row["final_speed_cm_s"] = {
+        c: _mean([m["final_speed_cm_s"][c] for m in per_seed]) for c in labels
+    }
+    row["matrix_speed_cm_s"] = (
+        np.nanmean(np.array([m["matrix_speed_cm_s"] for m in per_seed], dtype=float), axis=0)
+        .round(2)
+        .tolist()
+    )
+    row["seeds"] = len(per_seed)
+    row["per_seed"] = per_seed
+    return row
 
 
 REFERENCES = ("full",)
@@ -328,13 +428,23 @@ def main() -> None:
         default=list(VARIANTS),
         help="run these (and the isolated references); the others' rows are kept",
     )
+    parser.add_argument(
+        "--rerun",
+        action="store_true",
+        help="run again the runs of these variants the --json file holds (after a change "
+        "of the code that keeps every setting)",
+    )
     args = parser.parse_args()
     experiments, variants = tuple(args.experiments), tuple(args.variants)
-    kept = None
-    if args.json and args.json.exists() and (experiments, variants) != (EXPERIMENTS, VARIANTS):
-        kept = json.loads(args.json.read_text())
+    kept = json.loads(args.json.read_text()) if args.json and args.json.exists() else None
+    if kept and args.rerun:
+        for experiment in experiments:
+            for variant in {*variants, "isolated"}:
+                kept.get(experiment, {}).pop(variant, None)
     todo = (
-        [] if args.summary_only else jobs(args.seeds, args.runs, args.scale, experiments, variants)
+        []
+        if args.summary_only
+        else jobs(args.seeds, args.runs, args.scale, experiments, variants, kept)
     )
     t0 = time.perf_counter()
     finished = unordered(one_job, todo, args.workers, args.backend, args.address) if todo else []

@@ -102,7 +102,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 N,
-                "keep = keep if keep.any() else np.ones(t, dtype=bool)",
+                "keep = settled(episode)[:t]",
                 "keep = np.ones(t, dtype=bool)",
             )
         ],
@@ -333,6 +333,32 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M44": (
         "a grown network's supplementary update on the rows 𝓜 opens, not its columns",
         [(PGPE, "np.flatnonzero(mask.any(axis=0))", "np.flatnonzero(mask.any(axis=1))")],
+    ),
+    "M45": (
+        "an episode with no settled step tested on all its steps (a stalled ring grows a duplicate)",
+        [
+            (
+                N,
+                "return Mismatch(False, False, 0.0, 0.0)",
+                "keep = np.ones(t, dtype=bool)",
+            )
+        ],
+    ),
+    "M46": (
+        "a deadlocked C layer left as it is (the ring never advances again)",
+        [(P, "elif np.add.reduce(c) - top > 0.5 and self._deadlocked():", "elif False:")],
+    ),
+    "M47": (
+        "two C neurons on at once taken for a hand-over whether or not κ links them",
+        [(P, "return not (kappa[a, b] or kappa[b, a])", "return False")],
+    ),
+    "M48": (
+        "a deadlock restarted at the first ring's first neuron, not the selected skill's",
+        [(P, "self._x[NEURONS_PER_SUBNETWORK * k] = 1.0", "self._x[0] = 1.0")],
+    ),
+    "M49": (
+        "the deadlocks not recorded per episode",
+        [(H, '"health/deadlocks": int(deadlocks),', '"health/deadlocks": 0,')],
     ),
 }
 

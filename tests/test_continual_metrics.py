@@ -126,3 +126,40 @@ def test_the_continual_results_show_every_method_s_matrix_and_the_league_figure(
         assert (tmp_path / "images" / f"continual_{sequence}.png").stat().st_size > 10_000
     assert "images/continual_league_reward.png" in text
     assert "| forgetting (speed) | forward transfer | FT difference |" in text
+
+
+def test_the_league_goes_on_from_its_json_without_the_run_directories(tmp_path):
+    """benchmarks/continual.py counts a row of its JSON as finished while its
+    settings' fingerprint matches: a second invocation on another runs
+    folder runs nothing and writes the same rows; a row whose fingerprint
+    no longer matches (settings changed) and ``--rerun`` run again."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    script = Path(__file__).parents[1] / "benchmarks" / "continual.py"
+    out = tmp_path / "league.json"
+
+    def league(runs, *extra):
+        args = ["--seeds", "1", "--workers", "1", "--scale", "0.02", "--experiments", "leg-loss"]
+        args += ["--variants", "full", "--runs", str(tmp_path / runs), "--json", str(out)]
+        done = subprocess.run(
+            [sys.executable, str(script), *args, *extra], capture_output=True, text=True
+        )
+        assert done.returncode == 0, done.stderr
+        return json.loads(out.read_text())["leg-loss"], (tmp_path / runs).exists()
+
+    first, ran = league("a")
+    assert ran and {"full", "isolated"} <= set(first)
+    assert first["full"]["per_seed"][0]["seed"] == 0
+    again, ran = league("b")
+    assert not ran and again == first
+    stale = json.loads(out.read_text())
+    stale["leg-loss"]["full"]["per_seed"][0]["fingerprint"] = "0" * 16
+    out.write_text(json.dumps(stale))
+    league("c")
+    assert (tmp_path / "c" / "leg-loss" / "full").exists()
+    assert not (tmp_path / "c" / "leg-loss" / "isolated").exists()
+    league("d", "--rerun")
+    assert (tmp_path / "d" / "leg-loss" / "isolated").exists()

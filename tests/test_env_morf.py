@@ -296,12 +296,15 @@ def test_calibrated_conditions_stop_the_flat_gait_where_the_robot_stopped(tmp_pa
     seed 0), frozen: it slides back down 25° (the paper: "beyond the robot
     capability"), still climbs 15°, keeps its reward on the rough paver
     ("the same gait works"), loses more of it on loose gravel and nearly all
-    of it in the thick sponge (its feet stuck) and on the thin mat."""
-    from gollum.learning.config import LearnerConfig
+    of it in the thick sponge (its feet stuck) and on the thin mat. The
+    learner is the one the conditions were calibrated with (the paper's
+    motor layer, benchmarks/conditions.py)."""
+    from gollum.learning.config import PAPER_MOTOR, LearnerConfig
     from gollum.learning.evaluate import frozen
     from gollum.learning.loop import RunConfig, learn
 
-    config = RunConfig(Schedule.constant(Condition(), 200), LearnerConfig(reward="cot"), seed=0)
+    learner = LearnerConfig(reward="cot", **PAPER_MOTOR)
+    config = RunConfig(Schedule.constant(Condition(), 200), learner, seed=0)
     net = learn(config, tmp_path, progress=False).learner.net
     flat = frozen(net, Condition(), "cot", steps=200)
 

@@ -229,9 +229,9 @@ def test_tau_is_learned_toward_better_rhythms_within_bounds_and_only_where_activ
     assert cfg.tau_sigma_min <= learner.sigma_tau.min() <= learner.sigma_tau.max() <= 0.05
 
 
-def test_tau_fixed_by_default_draws_nothing_and_changes_nothing():
+def test_tau_fixed_draws_nothing_and_changes_nothing():
     net = two_skill_network()
-    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=1)
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False, tau_sigma=0.0), seed=1)
     run_episodes(learner, np.array([LEVEL]), 5, np.random.default_rng(0))
     np.testing.assert_array_equal(net.taus, [0.18, 0.18])
 

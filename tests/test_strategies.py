@@ -20,10 +20,11 @@ FB = np.array([0.2, 0.1])
 
 
 def learner(strategy="none", seed=0, **kw):
-    """A one-ring learner on a 4-joint network (neurogenesis off; PackNet on
-    the paper's motor layer, whose weights it packs one by one)."""
+    """A one-ring learner on a 4-joint network (neurogenesis off; τ held,
+    the tasks are W_M's; PackNet on the paper's motor layer, whose weights
+    it packs one by one)."""
     net = GollumNetwork(2, OutputSpec.uniform(4))
-    kw = {**(PAPER_MOTOR if strategy == "packnet" else {}), **kw}
+    kw = {"tau_sigma": 0.0, **(PAPER_MOTOR if strategy == "packnet" else {}), **kw}
     config = LearnerConfig(neurogenesis=False, strategy=strategy, primary_lr=4.0, **kw)
     return GollumLearner(net, config, seed=seed)
 
