@@ -3,7 +3,9 @@
 Experiments: ``directions`` (forward → backward → forward → left → right →
 backward → forward, 150 episodes each, speed reward), ``leg-loss`` (intact →
 middle legs lost → intact → lost, 150 each, speed reward) and the paper's
-``slopes``, ``slopes-dysfunction`` and ``terrains`` (inverse CoT reward).
+``slopes``, ``slopes-dysfunction`` and ``terrains`` (inverse CoT reward), and
+``held-out`` (:mod:`gollum.experiments.presets`: designed after GOLLUM's
+defaults were chosen, on which no setting of any method was tuned).
 Variants, ``--seeds`` seeds each:
 
 - ``full``, ``no-neurogenesis``, ``no-supplementary``, ``naive-init``: GOLLUM
@@ -76,7 +78,7 @@ from gollum.learning.profiles import DEFAULT_PROFILE
 from gollum.learning.run_config import settings
 from gollum.runs import NETWORK, Records
 
-EXPERIMENTS = ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains")
+EXPERIMENTS = ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains", "held-out")
 ABLATION_OF = {
     "full": "none",
     "no-neurogenesis": "no-neurogenesis",

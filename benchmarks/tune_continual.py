@@ -23,11 +23,13 @@ on the flat floor, its final frozen reward), mean over seeds, scaled to
 averaged over the experiments, so every one weighs the same; the best trial
 is ``chosen`` (a LearnerConfig default is changed by hand, and every
 benchmark it affects rerun). Runs are kept under ``--runs`` (resumed and
-reused as in continual.py); the JSON is rewritten after every run.
+reused as in continual.py); the JSON is rewritten after every run, and
+keeps the results of the searches not named by ``--searches``.
 """
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -92,10 +94,14 @@ def one(job: Job) -> tuple[str, int, str, int, float]:
     return name, i, experiment, seed, float(m["average_performance"])
 
 
-def summary(scores: dict[tuple[str, int, str, int], float]) -> dict[str, Any]:
+def summary(
+    scores: dict[tuple[str, int, str, int], float], kept: dict[str, Any] | None = None
+) -> dict[str, Any]:
     """Per search: every trial's per-experiment mean over seeds, its score
-    (see module) and ``chosen`` (among the trials run on every experiment)."""
+    (see module) and ``chosen`` (among the trials run on every experiment);
+    the searches without a score here as ``kept`` (an earlier summary) has them."""
     out: dict[str, Any] = {"machine": machine(), "seeds": list(TUNING_SEEDS)}
+    out |= {k: v for k, v in (kept or {}).items() if k in SEARCHES}
     for name, search in SEARCHES.items():
         means: dict[int, dict[str, float]] = {}
         for i in range(len(search.trials)):
@@ -134,6 +140,10 @@ def main() -> None:
     parser.add_argument("--runs", type=Path, default=Path("runs/tune_continual"))
     parser.add_argument("--searches", nargs="+", choices=list(SEARCHES), default=list(SEARCHES))
     args = parser.parse_args()
+    kept = None
+    if args.json and args.json.exists():
+        earlier = json.loads(args.json.read_text())
+        kept = {k: v for k, v in earlier.items() if k in SEARCHES and k not in args.searches}
     todo = [
         (name, i, e, seed, str(args.runs))
         for name in args.searches
@@ -151,8 +161,8 @@ def main() -> None:
         what = f"{name} {label(SEARCHES[name].trials[i])} {e} seed {seed}"
         print(f"[{n}/{len(todo)}] {what}: {score:.3f} (ETA {eta / 60:.0f} min)", flush=True)
         if args.json:
-            write_json(args.json, summary(scores), indent=1)
-    result = summary(scores)
+            write_json(args.json, summary(scores, kept), indent=1)
+    result = summary(scores, kept)
     for name in args.searches:
         for t in result.get(name, {}).get("trials", []):
             print(f"{name} {label(t['settings'])}: score {t['score']:.3f}")

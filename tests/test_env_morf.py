@@ -429,3 +429,38 @@ def test_servo_profiles_datasheet_and_the_papers_simulator():
     assert speed < 1.8 * 1.1
     with pytest.raises(ValueError, match="unknown servo profile 'ideal'"):
         MorfEnv(servo="ideal")
+
+
+def test_the_held_out_sequence_mixes_what_the_others_keep_apart():
+    """``held-out`` (chosen after the defaults, tuned on nothing) mixes a
+    command, a ground and a fault within one condition, in segments of
+    lengths no other sequence has, and every one of its conditions walks."""
+    from gollum.envs.conditions import PRESETS
+    from gollum.experiments.continual import segments
+    from gollum.experiments.presets import default_config
+
+    held = default_config("held-out")
+    assert held.learner.reward == "speed"
+    parts = segments(held.schedule)
+    lengths = {s.end - s.start for s in parts}
+    others = {
+        s.end - s.start
+        for name, schedule in PRESETS.items()
+        if name not in ("held-out", "flat")
+        for s in segments(schedule)
+    }
+    assert lengths - others, "some segment length no other sequence has"
+    mixed = [
+        c
+        for c in (s.condition for s in parts)
+        if sum([c.terrain != "flat", c.slope_deg != 0, bool(c.frozen or c.legs_lost)]) >= 1
+        and (c.command != "forward" or c.frozen)
+    ]
+    assert len(mixed) >= 3
+    for s in parts:
+        env = MorfEnv(**s.condition.to_dict())
+        env.reset(seed=0)
+        for _ in range(5):
+            _, _, terminated, _, _ = env.step(np.zeros(env.action_space.shape))
+        assert not terminated
+        env.close()

@@ -211,6 +211,18 @@ PRESETS: dict[str, Schedule] = {
     "leg-loss": sequence(
         (Condition(), Condition(legs_lost=_MIDDLE), Condition(), Condition(legs_lost=_MIDDLE)), 150
     ),
+    # chosen after GOLLUM's defaults, on no setting: commands, grounds and
+    # faults mixed, in an order and with segment lengths no other sequence has
+    "held-out": Schedule(
+        (
+            (0, Condition("rough_paver")),
+            (110, Condition("thin_mat", command="backward")),
+            (230, Condition(slope_deg=15, frozen=_RF2)),
+            (320, Condition(legs_lost=_MIDDLE, command="right")),
+            (430, Condition("rough_paver")),
+        ),
+        540,
+    ),
 }
 
 

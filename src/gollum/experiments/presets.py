@@ -9,8 +9,11 @@ paper's ablations, as run configurations.
 | terrains            | flat → mat → sponge → mat → paver → incline → gravel | cot |
 | directions          | forward → backward → forward → left → right → backward → forward | speed |
 | leg-loss            | intact → middle legs lost → intact → lost     | speed  |
+| held-out            | rough paver → thin mat backward → 15° + RF2 frozen → middle legs lost, right → rough paver | speed |
 
-(150 episodes per segment in both.)
+(150 episodes per segment in directions and leg-loss; 110, 120, 90, 110,
+110 in ``held-out``, designed after GOLLUM's defaults were chosen and
+tuned on nothing: every method meets it untuned.)
 
 Ablations (paper): ``no-neurogenesis`` (one subnetwork forever),
 ``no-supplementary`` (W_PM never learned), ``naive-init`` (new subnetworks
@@ -47,8 +50,16 @@ from gollum.learning.profiles import DEFAULT_PROFILE
 from gollum.network import NetworkConfig
 from gollum.rewards import RewardName
 
-EXPERIMENTS = ("flat", "slopes", "slopes-dysfunction", "terrains", "directions", "leg-loss")
-SPEED_REWARD = ("flat", "directions", "leg-loss")
+EXPERIMENTS = (
+    "flat",
+    "slopes",
+    "slopes-dysfunction",
+    "terrains",
+    "directions",
+    "leg-loss",
+    "held-out",
+)
+SPEED_REWARD = ("flat", "directions", "leg-loss", "held-out")
 ABLATIONS: dict[str, dict[str, Any]] = {
     "none": {},
     "no-neurogenesis": {"neurogenesis": False},
