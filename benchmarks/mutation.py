@@ -335,7 +335,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [(PGPE, "np.flatnonzero(mask.any(axis=0))", "np.flatnonzero(mask.any(axis=1))")],
     ),
     "M45": (
-        "an episode with no settled step tested on all its steps (a stalled ring grows a duplicate)",
+        "an episode with no settled step tested on all its steps (a stall grows a duplicate)",
         [
             (
                 N,

@@ -9,7 +9,8 @@ paper's ablations, as run configurations.
 | terrains            | flat → mat → sponge → mat → paver → incline → gravel | cot |
 | directions          | forward → backward → forward → left → right → backward → forward | speed |
 | leg-loss            | intact → middle legs lost → intact → lost     | speed  |
-| held-out            | rough paver → thin mat backward → 15° + RF2 frozen → middle legs lost, right → rough paver | speed |
+| held-out            | rough paver → thin mat, backward → 15° + RF2  | speed  |
+|                     | frozen → middle legs lost, right → paver      |        |
 
 (150 episodes per segment in directions and leg-loss; 110, 120, 90, 110,
 110 in ``held-out``, designed after GOLLUM's defaults were chosen and
