@@ -356,6 +356,20 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         "a deadlock restarted at the first ring's first neuron, not the selected skill's",
         [(P, "self._x[NEURONS_PER_SUBNETWORK * k] = 1.0", "self._x[0] = 1.0")],
     ),
+    "M50": (
+        "EWC leaves a learned τ free (one ring's τ drifts to each new task)",
+        [(EWC, "return proximal(tau, self.lam * self.tau_importance, self.tau_anchor)", "return tau")],
+    ),
+    "M51": (
+        "the learner skips the strategy's step after each τ update",
+        [
+            (
+                L,
+                "tau = self.strategy.after_tau_update(np.clip(tau, c.tau_min, c.tau_max))",
+                "tau = np.clip(tau, c.tau_min, c.tau_max)",
+            )
+        ],
+    ),
     "M49": (
         "the deadlocks not recorded per episode",
         [(H, '"health/deadlocks": int(deadlocks),', '"health/deadlocks": 0,')],

@@ -204,3 +204,24 @@ def test_the_truncated_importance_weight_is_one_near_and_vanishes_far():
     far = truncated_ratio(eps + 0.3, eps, sigma)
     assert 0 < far < 1e-6
     np.testing.assert_allclose(truncated_ratio(eps * 2, eps, sigma), np.exp(-4 * 3 * 0.01 / 0.02))
+
+
+def test_ewc_holds_a_learned_tau_in_proportion_to_lambda():
+    """With τ learned, one ring's τ serves every task: EWC measures how much
+    the output depends on it (zero with τ fixed) and holds it as it holds W_M."""
+    fixed = learner("ewc")
+    play(fixed, +1.0, episodes=5, task=0)
+    np.testing.assert_array_equal(fixed.tau_sensitivity(list(fixed.replay)), 0.0)
+    moved = {}
+    for name, lam in (("tuned", None), ("strong", 100.0), ("weak", 1e-6)):
+        l = learner(
+            "none" if lam is None else "ewc", tau_sigma=0.06, **({"ewc_lambda": lam} if lam else {})
+        )
+        play(l, +1.0, task=0)
+        after_a = l.theta_tau.copy()
+        assert l.tau_sensitivity(list(l.replay))[0] > 0
+        play(l, -1.0, task=1)
+        moved[name] = float(np.abs(l.theta_tau - after_a).sum())
+    assert moved["tuned"] > 1e-3
+    assert moved["strong"] < 1e-3 * moved["tuned"]
+    assert moved["weak"] == pytest.approx(moved["tuned"], rel=0.05)

@@ -72,6 +72,7 @@ from gollum.learning.neurogenesis import (
 )
 from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
 from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay
+from gollum.learning.strategies import Replayed
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
@@ -182,11 +183,49 @@ class GollumLearner:
         its segment ends (this one included): what a task-aware strategy
         is told (:mod:`gollum.learning.strategies`; GOLLUM itself never
         reads it)."""
-        replay = lambda: [self._prepared(e).motor for e in self.replay]  # noqa: E731
-        theta = self.strategy.set_task(task, tasks, left, self.theta_M, replay)
+        theta = self.strategy.set_task(task, tasks, left, self.theta_M, self._replayed)
         if theta is not self.theta_M:  # consolidated or pruned: the network runs the new θ
             self.theta_M = theta
             self.net.params.W_M[:] = theta
+
+    def _replayed(self) -> Replayed:
+        """What the replay says of W_M and τ, for a strategy to consolidate."""
+        episodes = list(self.replay)
+        return Replayed(
+            [self._prepared(e).motor for e in episodes],
+            self.theta_tau[:, 0].copy(),
+            self.tau_sensitivity(episodes),
+        )
+
+    def tau_sensitivity(self, episodes: list[Episode], delta: float = 1e-3) -> np.ndarray:
+        """E_t[Σ_j (∂M_j/∂τ_k)²] per subnetwork k over ``episodes``' steps (K;
+        zeros with τ fixed): the frozen network (θ, no noise) walked from a
+        reset on each episode's feedback at τ_k ± ``delta``, central
+        differences of its motor output M. A τ change shifts the whole gait's
+        phase, so it is measured over the trajectory, not one step."""
+        k = self.net.n_subnetworks
+        out = np.zeros(k)
+        if not (self.config.tau_sigma and episodes):
+            return out
+        frozen = copy.deepcopy(self.net)
+        frozen.params.W_M[:] = self.strategy.running(self.theta_M)
+        frozen.params.W_PM[:] = self.theta_PM
+        steps = 0
+        for e in episodes:
+            paths = []
+            for sign in (1.0, -1.0):
+                taus = self.theta_tau[:, 0].copy()
+                for i in range(k):
+                    shifted = taus.copy()
+                    shifted[i] += sign * delta
+                    frozen.set_taus(shifted)
+                    frozen.reset(e.FB[0])
+                    paths.append(np.array([(frozen.step(fb), frozen.signals_M)[1] for fb in e.FB]))
+            for i in range(k):
+                d = (paths[i] - paths[k + i]) / (2 * delta)
+                out[i] += float((d**2).sum())
+            steps += len(e.FB)
+        return out / steps
 
     def network_for(self, task: int) -> GollumNetwork:
         """The network condition ``task`` is evaluated with: the learner's,
@@ -489,7 +528,8 @@ class GollumLearner:
             timing.append(Sample(share, np.ones((t, 1)), a, e.eps_tau[:, None]))
         mask = np.asarray(active_rows.reshape(-1, NEURONS_PER_SUBNETWORK).any(axis=1))[:, None]
         tau, self.sigma_tau = self.timing.update(self.theta_tau, self.sigma_tau, timing, mask)
-        self.theta_tau = np.where(mask, np.clip(tau, c.tau_min, c.tau_max), self.theta_tau)
+        tau = self.strategy.after_tau_update(np.clip(tau, c.tau_min, c.tau_max))
+        self.theta_tau = np.where(mask, tau, self.theta_tau)
 
     def _grow(self, source: int, newest: Episode, active: int) -> None:
         """Add a subnetwork copied from ``source`` (or, from :data:`BLANK`, a

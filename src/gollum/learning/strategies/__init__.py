@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from gollum.learning.strategies.base import Factors, Strategy
+from gollum.learning.strategies.base import Factors, Replayed, Strategy
 from gollum.learning.strategies.ewc import EWC
 from gollum.learning.strategies.packnet import PackNet
 from gollum.learning.strategies.rehearsal import Rehearsal
@@ -24,4 +24,4 @@ def make(config: Any, shape: tuple[int, int], seed: int) -> Strategy:  # noqa: A
     return STRATEGIES[config.strategy].from_config(config, shape, seed)
 
 
-__all__ = ["STRATEGIES", "Factors", "Strategy", "make"]
+__all__ = ["STRATEGIES", "Factors", "Replayed", "Strategy", "make"]

@@ -18,6 +18,7 @@ evaluated with (task-aware evaluation).
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -28,14 +29,35 @@ Rehearsed = tuple[np.ndarray, Factors]
 """A rehearsed episode as an update sees it: its explored W_M and its :data:`Factors`."""
 
 
-def fisher(replay: list[Factors]) -> np.ndarray:
-    """Diagonal Fisher estimate E_t[(|∂M/∂W_M| ⊙ 𝓜)²] over the episodes'
-    steps, scaled to mean 1 over its nonzero entries (zeros: nothing)."""
+@dataclass(frozen=True)
+class Replayed:
+    """What a finished task leaves for a strategy to consolidate: the motor
+    gradient factors of the episodes the learner replayed at its end, and
+    each subnetwork's τ with E_t[Σ_j (∂M_j/∂τ)²] over those episodes (K;
+    zeros with τ fixed: :meth:`gollum.learning.learner.GollumLearner.tau_sensitivity`)."""
+
+    motor: list[Factors]
+    tau: np.ndarray
+    tau_sensitivity: np.ndarray
+
+
+def raw_fisher(replay: list[Factors]) -> np.ndarray:
+    """Diagonal Fisher estimate E_t[(|∂M/∂W_M| ⊙ 𝓜)²] over the episodes' steps."""
     rows = np.concatenate([r for r, _ in replay])
     cols = np.concatenate([c for _, c in replay])
-    f = (rows**2).T @ (cols**2) / len(rows)
+    return (rows**2).T @ (cols**2) / len(rows)
+
+
+def fisher_scale(f: np.ndarray) -> float:
+    """The mean of a Fisher estimate's nonzero entries (1 if it has none)."""
     nonzero = f[f > 0]
-    return f / nonzero.mean() if nonzero.size else f
+    return float(nonzero.mean()) if nonzero.size else 1.0
+
+
+def fisher(replay: list[Factors]) -> np.ndarray:
+    """:func:`raw_fisher` scaled to mean 1 over its nonzero entries (zeros: nothing)."""
+    f = raw_fisher(replay)
+    return f / fisher_scale(f)
 
 
 def proximal(theta: np.ndarray, pull: np.ndarray, anchor: np.ndarray) -> np.ndarray:
@@ -71,22 +93,26 @@ class Strategy:
         tasks: int,
         left: int,
         theta: np.ndarray,
-        replay: Callable[[], list[Factors]],
+        replay: Callable[[], Replayed],
     ) -> np.ndarray:
         """The coming episode is on ``task`` (of ``tasks``, the schedule's
         distinct conditions in order of first appearance), with ``left``
         episodes left in its segment (this one included); θ after what the
         strategy does then. At a change of task it consolidates the finished
-        one (``replay()``: the motor gradient factors of the episodes the
-        learner replayed at its end)."""
+        one (``replay()``: what the episodes the learner replayed at its end
+        say of W_M and τ)."""
         if task != self.task and self.task >= 0:
             theta = self.consolidate(theta, tasks, replay())
         self.task = task
         return theta
 
-    def consolidate(self, theta: np.ndarray, tasks: int, replay: list[Factors]) -> np.ndarray:
+    def consolidate(self, theta: np.ndarray, tasks: int, replay: Replayed) -> np.ndarray:
         """What the strategy keeps of the task that just ended; θ after it."""
         return theta
+
+    def after_tau_update(self, tau: np.ndarray) -> np.ndarray:
+        """Each subnetwork's τ (K × 1) after each of its updates, when learned."""
+        return tau
 
     def exploration(self) -> np.ndarray | float:
         """Multiplier of W_M's exploration noise (1: explore every weight)."""

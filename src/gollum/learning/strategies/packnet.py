@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.learning.strategies.base import Factors, Strategy
+from gollum.learning.strategies.base import Replayed, Strategy
 
 FREE = -1
 
@@ -50,7 +50,7 @@ class PackNet(Strategy):
         tasks: int,
         left: int,
         theta: np.ndarray,
-        replay: Callable[[], list[Factors]],
+        replay: Callable[[], Replayed],
     ) -> np.ndarray:
         """Pack the finished task at a change; prune the current one when
         its retraining share of the segment is what is left."""
@@ -62,7 +62,7 @@ class PackNet(Strategy):
             theta = self._prune(theta, tasks)
         return theta
 
-    def consolidate(self, theta: np.ndarray, tasks: int, replay: list[Factors]) -> np.ndarray:
+    def consolidate(self, theta: np.ndarray, tasks: int, replay: Replayed) -> np.ndarray:
         """Freeze the finished task's weights (pruning first if its segment
         was too short to reach the pruning point)."""
         if self.task not in self.pruned:
