@@ -358,7 +358,13 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M50": (
         "EWC leaves a learned τ free (one ring's τ drifts to each new task)",
-        [(EWC, "return proximal(tau, self.lam * self.tau_importance, self.tau_anchor)", "return tau")],
+        [
+            (
+                EWC,
+                "return proximal(tau, self.lam * self.tau_importance, self.tau_anchor)",
+                "return tau",
+            )
+        ],
     ),
     "M51": (
         "the learner skips the strategy's step after each τ update",
