@@ -171,6 +171,34 @@ def test_a_deadlocked_c_layer_is_restarted_and_cycles_on(held):
     assert set(lead[-100:]) == {0, 1, 2, 3}, "the selected skill (0, level) walks"
 
 
+def test_a_deadlock_restarts_in_the_selected_skill_and_the_learner_records_it():
+    """With the slope skill (1) selected, the restart puts ring 1's first
+    neuron in the lead at once; the learner's record of that episode counts
+    the deadlock, the next episode's none."""
+    from gollum.learning.config import LearnerConfig
+    from gollum.learning.learner import GollumLearner
+
+    net = two_skill_network()
+    learner = GollumLearner(net, LearnerConfig(neurogenesis=False), seed=0)
+    fb = np.array([SLOPE])
+    learner.begin_episode(fb)
+    for _ in range(30):
+        learner.act(fb)
+        learner.reward(0.0)
+    state = np.zeros(3 * net.n_neurons)
+    state[[1, 3]] = 1.0
+    net.state = state
+    learner.act(fb)
+    assert net.deadlocks == 1 and int(np.argmax(net.C)) == 4
+    learner.reward(0.0)
+    assert learner.end_episode()["health/deadlocks"] == 1
+    learner.begin_episode(fb)
+    for _ in range(30):
+        learner.act(fb)
+        learner.reward(0.0)
+    assert learner.end_episode()["health/deadlocks"] == 0
+
+
 def test_a_healthy_hand_over_is_not_a_deadlock():
     net = two_skill_network()
     net.reset(np.array([LEVEL]))
