@@ -164,7 +164,7 @@ GOLLUM = Method(
     # learned (σ_τ 0.06, docs/learning.md), and its motor encoding, the
     # paper's one column per joint or the gait encoding (the CPG-RBF's
     # tripods, gollum.learning.encoding)
-    {"tau_sigma": (0.0, 0.06), "encoding": ("joint", "gait")},
+    {"tau_sigma": (0.06, 0.0), "encoding": ("gait", "joint")},
     "≈ 10",
     0.1,
 )
