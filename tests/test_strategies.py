@@ -3,6 +3,7 @@ EWC holds what an old task relied on, PackNet freezes and masks it per
 task, rehearsal keeps learning on old episodes; all resume exactly."""
 
 import csv
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -225,3 +226,19 @@ def test_ewc_holds_a_learned_tau_in_proportion_to_lambda():
     assert moved["tuned"] > 1e-3
     assert moved["strong"] < 1e-3 * moved["tuned"]
     assert moved["weak"] == pytest.approx(moved["tuned"], rel=0.05)
+
+
+def test_a_strategy_s_constants_belong_only_to_the_runs_that_use_it():
+    """A GOLLUM run does not depend on EWC's λ (a new default of it must not
+    block resuming a run or mark a league row stale); an EWC run does."""
+    from gollum.learning.run_config import differences
+
+    schedule = Schedule.constant(Condition(), 3)
+
+    def runs(**kw):
+        return [RunConfig(schedule, LearnerConfig(ewc_lambda=lam, **kw)) for lam in (0.001, 5.0)]
+
+    assert differences(*runs()) == []
+    assert differences(*runs(neurogenesis=False, strategy="ewc")) == ["learner.ewc_lambda"]
+    a, b = runs()
+    assert differences(a, replace(b, learner=replace(b.learner, rehearsal_cloning=0.5))) == []

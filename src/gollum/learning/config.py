@@ -120,9 +120,10 @@ class LearnerConfig:
             ``none`` (GOLLUM's own, or fine-tuning without neurogenesis),
             ``ewc``, ``packnet`` or ``rehearsal``; the last three need
             ``neurogenesis=False``.
-        ewc_lambda: λ of EWC's penalty (its Fisher scaled to mean 1; 0.01 chosen
-            by benchmarks/tune_continual.py among 0.001, 0.01, 0.1 and 1
-            under the default motor layer; 0.001 under the paper's).
+        ewc_lambda: λ of EWC's penalty (its Fisher scaled to mean 1; 0.001
+            chosen by benchmarks/tune_continual.py among 0.001, 0.01, 0.1
+            and 1, under the paper's motor layer and again under the
+            default one, with τ held).
         rehearsal_memory: episodes the rehearsal's reservoir keeps.
         rehearsal_samples: of them, rehearsed by each update.
         rehearsal_cloning: β of the rehearsal's behaviour cloning (0: none).
@@ -172,7 +173,7 @@ class LearnerConfig:
     tau_max: float = 0.5
     encoding: str = "gait"
     strategy: str = "none"
-    ewc_lambda: float = 0.01
+    ewc_lambda: float = 0.001
     rehearsal_memory: int = 64
     rehearsal_samples: int = 8
     rehearsal_cloning: float = 0.001

@@ -14,6 +14,7 @@ from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.config import PAPER_GROWTH, PAPER_MOTOR, LearnerConfig
 from gollum.learning.evaluate import EVALUATION_STEPS
 from gollum.learning.profiles import DEFAULT_PROFILE, profile
+from gollum.learning.strategies import STRATEGIES
 from gollum.network import NetworkConfig
 from gollum.network.layers import NeuronConstants
 
@@ -142,10 +143,20 @@ def software() -> dict[str, str]:
     return out
 
 
-def settings(config: RunConfig) -> dict[str, Any]:
-    """What defines the run in ``config`` (its JSON without the software
-    versions, which may differ between the start and a resume)."""
-    return {k: v for k, v in config.to_json().items() if k != "software"}
+def settings(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
+    """What defines the run in ``config`` (or its JSON): its JSON without the
+    software versions, which may differ between the start and a resume, and
+    without the constants of the continual-learning strategies it does not
+    use (:attr:`gollum.learning.strategies.Strategy.constants`: a default
+    of EWC's λ does not change a GOLLUM run)."""
+    d = config.to_json() if isinstance(config, RunConfig) else config
+    learner = dict(d["learner"])
+    used = learner.get("strategy", "none")
+    for name, strategy in STRATEGIES.items():
+        if name != used:
+            for field_name in strategy.constants:
+                learner.pop(field_name, None)
+    return {k: v for k, v in d.items() if k != "software"} | {"learner": learner}
 
 
 def differences(a: RunConfig | dict[str, Any], b: RunConfig | dict[str, Any]) -> list[str]:
@@ -157,5 +168,5 @@ def differences(a: RunConfig | dict[str, Any], b: RunConfig | dict[str, Any]) ->
             return {k: v for key, x in d.items() for k, v in flat(x, f"{prefix}{key}.").items()}
         return {prefix[:-1]: d}
 
-    fa, fb = (flat(settings(x) if isinstance(x, RunConfig) else x) for x in (a, b))
+    fa, fb = (flat(settings(x)) for x in (a, b))
     return sorted(k for k in fa.keys() | fb.keys() if fa.get(k) != fb.get(k))

@@ -77,6 +77,10 @@ class Strategy:
 
     task_aware_evaluation = False
     """Whether :meth:`weights_for` depends on the task (told at evaluation)."""
+    constants: tuple[str, ...] = ()
+    """The LearnerConfig fields the strategy is built with, in its
+    constructor's order after ``shape`` and ``seed`` (a run that does not
+    use the strategy does not depend on them)."""
 
     def __init__(self, shape: tuple[int, int], seed: int = 0) -> None:
         self.shape = shape
@@ -84,8 +88,8 @@ class Strategy:
 
     @classmethod
     def from_config(cls, config: Any, shape: tuple[int, int], seed: int) -> Strategy:  # noqa: ANN401
-        """The strategy with its constants from ``config`` (a LearnerConfig)."""
-        return cls(shape, seed)
+        """The strategy with its :attr:`constants` from ``config`` (a LearnerConfig)."""
+        return cls(shape, seed, *(getattr(config, name) for name in cls.constants))
 
     def set_task(
         self,

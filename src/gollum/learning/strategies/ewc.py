@@ -42,6 +42,8 @@ from gollum.learning.strategies.base import (
 class EWC(Strategy):
     """EWC with strength ``lam`` (λ) on W_M and τ (see module)."""
 
+    constants = ("ewc_lambda",)
+
     def __init__(self, shape: tuple[int, int], seed: int = 0, lam: float = 1.0) -> None:
         super().__init__(shape, seed)
         self.lam = lam
@@ -49,10 +51,6 @@ class EWC(Strategy):
         self.anchor = np.zeros(shape)  # θ̄
         self.tau_importance = np.zeros((1, 1))  # F̄ of τ (one ring)
         self.tau_anchor = np.zeros((1, 1))
-
-    @classmethod
-    def from_config(cls, config: Any, shape: tuple[int, int], seed: int) -> EWC:  # noqa: ANN401
-        return cls(shape, seed, config.ewc_lambda)
 
     def consolidate(self, theta: np.ndarray, tasks: int, replay: Replayed) -> np.ndarray:
         """Add the finished task's Fisher and θ (and τ's) to F̄ and θ̄."""

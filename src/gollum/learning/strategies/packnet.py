@@ -31,6 +31,7 @@ class PackNet(Strategy):
     """PackNet (see module): ``owner`` holds each W_M entry's task (or FREE)."""
 
     task_aware_evaluation = True
+    constants = ("packnet_retrain",)
 
     def __init__(self, shape: tuple[int, int], seed: int = 0, retrain: float = 0.2) -> None:
         super().__init__(shape, seed)
@@ -39,10 +40,6 @@ class PackNet(Strategy):
         self.pruned: set[int] = set()  # tasks that own their weights (retraining or frozen)
         self.packed: set[int] = set()  # tasks whose weights are frozen
         self.length = 0  # episodes of the current segment
-
-    @classmethod
-    def from_config(cls, config: Any, shape: tuple[int, int], seed: int) -> PackNet:  # noqa: ANN401
-        return cls(shape, seed, config.packnet_retrain)
 
     def set_task(
         self,

@@ -50,6 +50,8 @@ from gollum.learning.strategies.base import Rehearsed, Strategy, fisher, proxima
 class Rehearsal(Strategy):
     """A reservoir of ``memory`` episodes, ``samples`` of them rehearsed per update."""
 
+    constants = ("rehearsal_memory", "rehearsal_samples", "rehearsal_cloning")
+
     def __init__(
         self,
         shape: tuple[int, int],
@@ -63,11 +65,6 @@ class Rehearsal(Strategy):
         self.rng = np.random.default_rng([seed, 0x5EED])
         self.kept: list[tuple[int, Any]] = []  # (episode number, Episode)
         self.seen = 0
-
-    @classmethod
-    def from_config(cls, config: Any, shape: tuple[int, int], seed: int) -> Rehearsal:  # noqa: ANN401
-        c = config
-        return cls(shape, seed, c.rehearsal_memory, c.rehearsal_samples, c.rehearsal_cloning)
 
     def remember(self, episode: Any, number: int) -> None:  # noqa: ANN401 - a replay Episode
         """Algorithm R: the n-th episode replaces a random one with probability M/n."""
