@@ -13,7 +13,7 @@ Three numbers per episode, recorded as ``health/stalled_steps``,
 - *deadlocks* counts the C-layer deadlocks the network found and restarted
   in the episode (:attr:`gollum.network.control.GollumNetwork.deadlocks`).
 
-Both were non-zero before the ring linking of
+The first two were non-zero before the ring linking of
 :meth:`gollum.network.structure.Structure.grow`: growth from a later skill
 stalled the ring at that skill's third neuron, and grown skills were never
 entered.
