@@ -396,7 +396,12 @@ def _continual(path: Path, out: list[str], images: Path) -> None:
                 for k, (_, f) in CONTINUAL_COLUMNS.items()
             ]
             speeds = [f"{row['final_speed_cm_s'][c]:.1f}" for c in labels]
-            out.append(f"| {variant} | {row['seeds']} | " + " | ".join(cells + speeds) + " |")
+            name = f"{variant} †" if "carried" in row else variant
+            out.append(f"| {name} | {row['seeds']} | " + " | ".join(cells + speeds) + " |")
+        carried = [f"{v}: {row['carried']}" for v, row in variants.items() if "carried" in row]
+        if carried:
+            out.append("
+† kept from an earlier commit, " + "; ".join(carried) + ".")
         if "statistics" in block:
             out += _league(block["statistics"])
         if "supplementary" in block:
