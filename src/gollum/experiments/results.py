@@ -400,8 +400,7 @@ def _continual(path: Path, out: list[str], images: Path) -> None:
             out.append(f"| {name} | {row['seeds']} | " + " | ".join(cells + speeds) + " |")
         carried = [f"{v}: {row['carried']}" for v, row in variants.items() if "carried" in row]
         if carried:
-            out.append("
-† kept from an earlier commit, " + "; ".join(carried) + ".")
+            out.append("\n† kept from an earlier commit, " + "; ".join(carried) + ".")
         if "statistics" in block:
             out += _league(block["statistics"])
         if "supplementary" in block:
