@@ -363,6 +363,8 @@ CONTINUAL_COLUMNS = {
     "recovery": ("recovered ≤ 5 ep", "{:.0%}"),
     "growths": ("growths", "{:.1f}"),
     "false_growths": ("false growths", "{:.1f}"),
+    "stalled_episodes": ("stalled episodes", "{:.1f}"),
+    "deadlocks": ("deadlocks restarted", "{:.1f}"),
 }
 
 
