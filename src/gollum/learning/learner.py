@@ -194,7 +194,7 @@ class GollumLearner:
         return Replayed(
             [self._prepared(e).motor for e in episodes],
             self.theta_tau[:, 0].copy(),
-            self.tau_sensitivity(episodes),
+            lambda: self.tau_sensitivity(episodes),
         )
 
     def tau_sensitivity(self, episodes: list[Episode], delta: float = 1e-3) -> np.ndarray:
@@ -210,11 +210,10 @@ class GollumLearner:
         frozen = copy.deepcopy(self.net)
         frozen.params.W_M[:] = self.strategy.running(self.theta_M)
         frozen.params.W_PM[:] = self.theta_PM
-        steps = 0
+        taus, steps = self.theta_tau[:, 0], 0
         for e in episodes:
             paths = []
             for sign in (1.0, -1.0):
-                taus = self.theta_tau[:, 0].copy()
                 for i in range(k):
                     shifted = taus.copy()
                     shifted[i] += sign * delta

@@ -33,12 +33,13 @@ Rehearsed = tuple[np.ndarray, Factors]
 class Replayed:
     """What a finished task leaves for a strategy to consolidate: the motor
     gradient factors of the episodes the learner replayed at its end, and
-    each subnetwork's τ with E_t[Σ_j (∂M_j/∂τ)²] over those episodes (K;
+    each subnetwork's τ with, on demand (it walks the network again: only a
+    strategy that holds τ asks), E_t[Σ_j (∂M_j/∂τ)²] over those episodes (K;
     zeros with τ fixed: :meth:`gollum.learning.learner.GollumLearner.tau_sensitivity`)."""
 
     motor: list[Factors]
     tau: np.ndarray
-    tau_sensitivity: np.ndarray
+    tau_sensitivity: Callable[[], np.ndarray]
 
 
 def raw_fisher(replay: list[Factors]) -> np.ndarray:

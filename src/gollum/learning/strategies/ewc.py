@@ -59,7 +59,7 @@ class EWC(Strategy):
         f = raw_fisher(replay.motor)
         scale = fisher_scale(f)
         self.importance, self.anchor = _added(self.importance, self.anchor, f / scale, theta)
-        f_tau = replay.tau_sensitivity[:, None] / scale
+        f_tau = replay.tau_sensitivity()[:, None] / scale
         self.tau_importance, self.tau_anchor = _added(
             self.tau_importance, self.tau_anchor, f_tau, replay.tau[:, None]
         )
