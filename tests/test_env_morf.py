@@ -181,6 +181,23 @@ def test_fallen_robot_is_set_upright():
     assert env.data.xmat[env._trunk, 8] > 0.9
 
 
+@pytest.mark.parametrize("terrain", ["rough_paver", "gravel"])
+def test_a_foot_sunk_into_the_stones_is_set_back_on_them(terrain):
+    """MuJoCo's height-field contacts can pull a foot through the field's
+    top and hold it there: the env sets the robot back on the stones and
+    reports it (``sunk``); a walking tripod never sinks, and the gravel's
+    loose layer is meant to be sunk into."""
+    env = fresh(terrain=terrain)
+    _, infos = walk(env, 2.0)
+    assert not any(i["sunk"] for i in infos)
+    env.data.qpos[2] -= 0.03  # the trunk, and the feet with it, 3 cm into the ground
+    _, infos = walk(env, 1.0, gait=lambda t: K.standing_pose())
+    assert infos[0]["sunk"] == (terrain == "rough_paver")
+    assert not any(i["sunk"] for i in infos[1:])
+    if terrain == "rough_paver":
+        assert infos[-1]["pose"][2] > 0.05  # standing on the stones
+
+
 def test_condition_change_keeps_joint_state():
     env = fresh()
     walk(env, 0.5)

@@ -51,6 +51,34 @@ class Ground:
         r.setflags(write=False)
         return r
 
+    def sunk(self, points: np.ndarray) -> bool:
+        """Whether a point (rows of ground-frame x, y, z; a foot's centre)
+        lies below the lowest corner of its cell of a rigid height field.
+
+        Contact alone does not take a foot's centre there (the sphere
+        would overlap the stones by more than its radius); it gets there
+        when MuJoCo's
+        height-field collision, which meets a deep penetration with the
+        side faces of the field's triangular prisms instead of its top
+        (MuJoCo issue #2883, "the contacts we produce for deep penetrations
+        are nonsense" in mujoco_warp #831), pulls it in within one step and
+        then holds it by friction from every side. Measured on the rough
+        paver (terrains, ``full`` seed 4): the healthy gait's deepest foot
+        stayed ≥ 2.7 mm above that corner; one step took a foot from 8.7 mm
+        above to 1.3 mm below, and it kept sinking to 13 mm at 170 W, stuck
+        for 139 episodes. A loose layer (the gravel) is meant to be sunk into.
+        """
+        if self.relief is None or self.terrain.layer_top > 0.0:
+            return False
+        ny, nx = self.relief.shape  # samples spanning the arena, corner to corner
+        cols = np.floor((points[:, 0] - ARENA_X[0]) * (nx - 1) / (ARENA_X[1] - ARENA_X[0]))
+        rows = np.floor((points[:, 1] - ARENA_Y[0]) * (ny - 1) / (ARENA_Y[1] - ARENA_Y[0]))
+        inside = (rows >= 0) & (rows < ny - 1) & (cols >= 0) & (cols < nx - 1)
+        r, c = rows[inside].astype(int), cols[inside].astype(int)
+        h = self.relief
+        lowest = np.minimum.reduce([h[r, c], h[r + 1, c], h[r, c + 1], h[r + 1, c + 1]])
+        return bool(np.any(points[inside, 2] < lowest))
+
     def surface(self, s: float, y: float, radius: float = 0.25) -> float:
         """Highest ground point (in the ground frame) within ``radius`` of (s, y)."""
         if self.terrain.kind == "soft":

@@ -12,7 +12,8 @@ it is what renders) and read back by the ground camera of
 |                 | a resistive layer, k 1500 N/m                           |                   |
 | thick_sponge    | soft half-space 40 mm above a rigid plane (≈38 mm sink, | yellow            |
 |                 | friction 2); a resistive layer, k 600 N/m: feet stuck   |                   |
-| rough_paver     | height field: 20×10 cm stones ±3 mm, 8 mm joints 3 mm   | red-brown stones  |
+| rough_paver     | height field: 20×10 cm stones ±3 mm, 8 mm joints 3 mm,  | red-brown stones  |
+|                 | stiff contact (:data:`STONE`)                            |                   |
 | inclined_paver  | the paver tilted 15° up the walking direction, friction | grey-orange       |
 |                 | 0.6 (calibrated, see below)                             |                   |
 | gravel          | height field of random 1–3 cm stones, loose: friction   | mottled green-grey|
@@ -121,6 +122,15 @@ class Terrain:
         return self.thickness if self.kind == "soft" else self.layer
 
 
+STONE = (0.01, 1.0)
+"""The pavers' contact (time constant s, damping ratio): stone, the stiffest
+contact MuJoCo integrates stably at the 5 ms step (time constant ≥ 2 steps,
+MuJoCo documentation "solref"). At MuJoCo's default 0.02 s a learned gait's
+feet sank through the height field's top (:meth:`gollum.envs.ground.Ground.sunk`)
+in up to 68 of 600 steps (the ten final networks of the terrains' ``full``
+and ``ewc`` runs, 30 s each on the rough paver: 203 steps in all); at 0.01 s
+in 30 (and 13 of 6 000 on the inclined paver)."""
+
 SLOPE_BOARD_FRICTION = 0.75
 """Friction of the tilted platform of the slope conditions (the flat terrain
 at a slope ≠ 0). The paper's robot could not climb 25° ("beyond the robot
@@ -190,6 +200,7 @@ TERRAINS: dict[str, Terrain] = {
             "rough_paver",
             "hfield",
             0.9,
+            solref=STONE,
             relief="paver",
             hue=0.06,
             hue_spread=0.012,
@@ -200,6 +211,7 @@ TERRAINS: dict[str, Terrain] = {
             "inclined_paver",
             "hfield",
             0.6,
+            solref=STONE,
             relief="paver",
             incline_deg=15.0,
             hue=0.11,

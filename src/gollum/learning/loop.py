@@ -177,7 +177,8 @@ def run_episode(run: Run) -> dict[str, Any]:
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
     learner.begin_episode(run.obs)
-    speeds, powers, falls, carries, implausible, activity, links = [], [], 0, 0, 0, [], []
+    speeds, powers, activity, links = [], [], [], []
+    falls = carries = sunk = implausible = 0
     for _ in range(cfg.steps_per_episode):
         q = learner.act(run.obs)
         if run.config.record_activity:
@@ -190,6 +191,7 @@ def run_episode(run: Run) -> dict[str, Any]:
         powers.append(total_power(info))
         falls += info.get("fell", False)
         carries += info.get("carried_back", False)
+        sunk += info.get("sunk", False)
         implausible += info.get("implausible", False)
     record = {
         "episode": e,
@@ -206,6 +208,7 @@ def run_episode(run: Run) -> dict[str, Any]:
     record.update(learner.end_episode(learn=not implausible))
     record["env/falls"] = falls
     record["env/carried_back"] = carries
+    record["env/sunk"] = sunk
     record["env/implausible"] = implausible
     record.update(link_record(links))
     record["time/episode_s"] = time.perf_counter() - t0

@@ -111,8 +111,8 @@ class MorfEnv(MujocoEnv):
     ``forward`` (m/s) and ``yaw_rate`` (rad/s),
     ``joint_torque`` and ``joint_velocity`` (per joint, last physics step),
     ``power`` (electrical W per motor, mean over the step, no credit for
-    regeneration), ``terrain``, ``slope_deg``, ``frozen``, ``legs_lost``, ``command``, ``fell`` and
-    ``carried_back`` (events of this step), ``reward_terms``.
+    regeneration), ``terrain``, ``slope_deg``, ``frozen``, ``legs_lost``, ``command``, ``fell``,
+    ``carried_back`` and ``sunk`` (events of this step), ``reward_terms``.
 
     ## Conditions and the test area
     ``terrain``, ``slope_deg``, ``frozen``, ``legs_lost`` and ``command``
@@ -128,8 +128,10 @@ class MorfEnv(MujocoEnv):
     across: when the body leaves it, or, walking forward or backward, turns
     more than 90° away from the up-slope direction, the robot is carried
     back to its start (:data:`START_S`), facing up, joints untouched; a
-    robot that falls over is set back upright where it lies. Both are
-    reported in ``info``.
+    robot that falls over is set back upright where it lies, and so is one
+    with a foot sunk into a rigid height field (a fault of MuJoCo's
+    height-field contacts that holds the foot, :meth:`Ground.sunk
+    <gollum.envs.ground.Ground.sunk>`). All three are reported in ``info``.
 
     ## Episodes
     The env never terminates: continual learners run it without resets
@@ -199,6 +201,7 @@ class MorfEnv(MujocoEnv):
         )
         m = self.model
         self._trunk = m.body("trunk").id
+        self._tips = np.array([m.geom(f"{leg}_tip").id for leg in K.LEGS])
         self._qadr = np.array([m.joint(j).qposadr[0] for j in K.JOINTS])
         self._dadr = np.array([m.joint(j).dofadr[0] for j in K.JOINTS])
         self._eq = {j: m.equality(f"freeze_{j}").id for j in K.JOINTS}
@@ -452,22 +455,25 @@ class MorfEnv(MujocoEnv):
         terms = reward_terms(self.mass, progress, power)
         info = self._info(power, terms)
         info["forward"], info["yaw_rate"] = float(forward), yaw_rate
-        info["fell"], info["carried_back"] = self._events(s1, y1, psi1)
+        info["fell"], info["carried_back"], info["sunk"] = self._events(s1, y1, psi1)
         if self.render_mode == "human":
             self.render()
         return observation, float(terms["progress"]), False, False, info
 
-    def _events(self, s: float, y: float, psi: float) -> tuple[bool, bool]:
+    def _events(self, s: float, y: float, psi: float) -> tuple[bool, bool, bool]:
+        """(fell, carried back, a foot sunk into the ground) this step."""
         up = self.data.xmat[self._trunk, [2, 5, 8]]
         fell = bool(up @ self._ground.rotation[:, 2] < FALL_COS)
-        if fell:
+        tips = self._tips[self.model.geom_contype[self._tips] > 0]  # not the lost legs'
+        sunk = self._ground.sunk(self.data.geom_xpos[tips] @ self._ground.rotation)
+        if fell or sunk:
             self._place(s, y, psi)
         command = self._condition.command
         turned = command in ("forward", "backward") and abs(psi) > MAX_HEADING
         outside = s > AREA_LENGTH or s < -AREA_REAR or abs(y) > AREA_HALF_WIDTH or turned
         if outside:
             self._place(START_S[command], 0.0, 0.0)
-        return fell, outside
+        return fell, outside, sunk
 
     def _observe(self) -> np.ndarray:
         pitch = np.arcsin(np.clip(self.data.xmat[self._trunk, 6], -1.0, 1.0))
