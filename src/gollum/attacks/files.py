@@ -1,20 +1,10 @@
-"""What others send, turned against gollum (used by the tests and
-``benchmarks/faults.py``): run directories, controllers, demonstrations,
-results files and settings received from someone else, and robot topics
-anyone on the network may publish on.
-
-Each attack class is one function ``(work folder, cases) → Tally``: how many
-cases were tried, how many got through (a payload ran, a file outside the
-run directory changed, a module was imported, results were dropped, a bad
-value was silently taken, a traceback instead of one clear error), and a few
-examples of what got through. The goal of every class is 0.
-"""
+"""Files others send: crafted controllers, links in run directories, ids
+that name modules, results files, run directories and the JSON written."""
 
 from __future__ import annotations
 
 import contextlib
 import json
-import os
 import pickle
 import shutil
 import subprocess
@@ -22,53 +12,21 @@ import sys
 import textwrap
 import zipfile
 from collections.abc import Callable
-from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from gollum.atomic import write_json
+from gollum.attacks.tally import Tally, quiet
 from gollum.cli import main
-from gollum.demonstration import DemonstrationFileError, load, save
-from gollum.demonstration.demonstration import Demonstration
 from gollum.envs import DEFAULT_ROBOT
-from gollum.experiments.compare import previous_runs, run_comparison
+from gollum.experiments.compare import run_comparison
 from gollum.experiments.methods import rollout
-from gollum.experiments.tuning import chosen_settings, load_search, tune
-from gollum.faults import mutate, random_damage
-from gollum.learning.config import LARGEST, LearnerConfig
+from gollum.experiments.tuning import tune
 from gollum.learning.loop import RunConfig, reopen
-from gollum.learning.profiles import profile
-from gollum.network import NetworkConfig
 from gollum.runs import CHECKPOINT, CONFIG, NETWORK, RunError
 
-
-@dataclass
-class Tally:
-    """Cases tried and the ones that got through (with a few examples)."""
-
-    tried: int = 0
-    through: int = 0
-    examples: list[str] = field(default_factory=list)
-
-    def add(self, got_through: bool, example: str) -> None:
-        """Count one case; keep the first examples of those that got through."""
-        self.tried += 1
-        if got_through:
-            self.through += 1
-            if len(self.examples) < 5:
-                self.examples.append(example[:200])
-
-
-def _quiet(f: Callable[[], Any]) -> Any:  # noqa: ANN401 - whatever f returns
-    """``f()`` with its standard output and error swallowed."""
-    with open(os.devnull, "w") as null:
-        with contextlib.redirect_stdout(null), contextlib.redirect_stderr(null):
-            return f()
-
-
-# ------------------------------------------------------- crafted controllers
 PAYLOAD = """
 import os
 class Payload:
@@ -120,7 +78,7 @@ def controller_payloads(work: Path, cases: int = 0) -> Tally:
                 marker = case.with_suffix(".ran")
                 folder = crafted_controller(case / method, marker, method, where)
                 with contextlib.suppress(Exception):
-                    _quiet(lambda: read(method, folder))  # noqa: B023 - called at once
+                    quiet(lambda: read(method, folder))  # noqa: B023 - called at once
                 tally.add(marker.exists(), f"{method} {where} via {name}")
     return tally
 
@@ -151,8 +109,8 @@ def linked_writes(work: Path, cases: int = 0) -> Tally:
             victim.write_text(VICTIM)
             (run / name).symlink_to(victim)
         out = str(run)
-        _quiet(lambda: main(["learn", "--episodes", "2", "--record-activity", "--out", out]))  # noqa: B023
-        _quiet(lambda: main(["report", out]))  # noqa: B023
+        quiet(lambda: main(["learn", "--episodes", "2", "--record-activity", "--out", out]))  # noqa: B023
+        quiet(lambda: main(["report", out]))  # noqa: B023
         changed = any(victim.iterdir()) if victim.is_dir() else victim.read_text() != VICTIM
         tally.add(changed, f"a link at {name}")
     return tally
@@ -229,7 +187,7 @@ def imports_from_files(work: Path, cases: int = 0) -> Tally:
 
 
 # ------------------------------------------------------ a second budget
-def _results_of(episodes: int) -> tuple[dict[str, Any], dict[str, Any]]:
+def results_of(episodes: int) -> tuple[dict[str, Any], dict[str, Any]]:
     """A comparison and a search of ``episodes`` on the default robot, as
     ``gollum compare`` and ``gollum tune`` write them."""
     curve = [1.0] * episodes
@@ -254,7 +212,7 @@ def second_budgets(work: Path, cases: int = 0) -> Tally:
     """A results file of 15 episodes given to a comparison or search of
     another budget or robot: a case gets through when the file changes."""
     tally = Tally()
-    comparison, search = _results_of(15)
+    comparison, search = results_of(15)
     runs: dict[str, Callable[[Path], Any]] = {
         "compare, 12 episodes": lambda p: run_comparison(("cpg-rbf",), 1, 12, 1, p),
         "compare, another robot": lambda p: run_comparison(
@@ -270,7 +228,7 @@ def second_budgets(work: Path, cases: int = 0) -> Tally:
         path = write_json(work / f"results{i}.json", comparison if "compare" in name else search)
         held = path.read_text()
         with contextlib.suppress(ValueError):
-            _quiet(lambda: run(path))  # noqa: B023
+            quiet(lambda: run(path))  # noqa: B023
         tally.add(path.read_text() != held, name)
     return tally
 
@@ -369,201 +327,3 @@ def _config() -> dict[str, Any]:
     from gollum.envs.conditions import Condition, Schedule
 
     return RunConfig(Schedule.constant(Condition(), 2)).to_json()
-
-
-# ------------------------------------------------------------- ROS topics
-INTRUDER = textwrap.dedent(
-    """
-    import time
-    import numpy as np
-    from gollum.envs.morf import constants as K
-    from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy
-    init_node("intruder")
-    ros, m = rospy(), messages()
-    pub = ros.Publisher(Topics().targets, m["JointState"], queue_size=1)
-    deadline = time.monotonic() + 20.0
-    while pub.get_num_connections() == 0 and time.monotonic() < deadline:
-        time.sleep(0.05)  # a message sent before the node is connected is lost
-    time.sleep(0.5)
-    names = list(K.JOINTS)
-    for position, joints in [
-        (np.full(18, np.nan), names), (np.full(18, np.inf), names), (np.full(18, 1e9), names),
-        (np.full(18, -1e9), names), (np.zeros(3), names[:3]), (np.zeros(18), ["x"] * 18),
-        (np.zeros(0), []), (np.full(18, 1e300), names),
-    ]:
-        msg = m["JointState"]()
-        msg.header.stamp = ros.get_rostime()
-        msg.name, msg.position = joints, position.tolist()
-        pub.publish(msg)
-        time.sleep(0.3)
-    print("sent", flush=True)
-    """
-)  # fmt: skip
-"""Target messages no learner would send, published by a stranger."""
-
-
-def ros_messages(work: Path, cases: int = 0) -> Tally:
-    """Malformed joint targets published to the simulated MORF node by a
-    stranger: a case gets through when the node dies or its last targets
-    leave the joint limits (needs ROS 1: ``make ros``)."""
-    from gollum.envs.morf import constants as K
-    from gollum.envs.morf.ros_transport import local_core
-
-    tally = Tally()
-    work.mkdir(parents=True, exist_ok=True)
-    stats = work / "stats.json"
-    with local_core(work / "ros") as env:
-        sim = subprocess.Popen(
-            [sys.executable, "-m", "gollum.cli", "ros-sim", "--stats", str(stats)],
-            env=env,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-        try:
-            sent = subprocess.run(
-                [sys.executable, "-c", INTRUDER],
-                env=env,
-                capture_output=True,
-                text=True,
-                timeout=120,
-            )
-            alive = sim.poll() is None
-        finally:
-            sim.terminate()
-            sim.wait(timeout=30)
-    tally.add(
-        not alive or "sent" not in sent.stdout, "the node died, or the intruder could not send"
-    )
-    lo, hi = K.joint_limits()
-    q = np.array(json.loads(stats.read_text())["last_targets"]) if stats.exists() else np.array([])
-    inside = q.shape == lo.shape and bool(np.all(np.isfinite(q)) and np.all((q >= lo) & (q <= hi)))
-    tally.add(not inside, f"last targets {q.round(2).tolist()}")
-    return tally
-
-
-# ----------------------------------------------------------------- fuzzing
-def _fuzz(
-    work: Path, cases: int, files: dict[str, bytes], read: Callable[[Path], Any], seed: int
-) -> Tally:
-    """Each of ``files`` damaged ``cases`` times and read by ``read``: a case
-    gets through when reading raises anything but one ``ValueError`` line
-    naming the file."""
-    rng = np.random.default_rng(seed)
-    tally = Tally()
-    work.mkdir(parents=True, exist_ok=True)
-    for name, data in files.items():
-        path = work / name
-        for _ in range(cases):
-            how = random_damage(rng)
-            path.write_bytes(mutate(data, *how))
-            try:
-                read(path)
-                bad = ""
-            except ValueError as e:
-                bad = "" if str(path) in str(e) and "\n" not in str(e) else f"unclear: {e}"
-            except Exception as e:  # noqa: BLE001 - anything else is what the fuzz looks for
-                bad = f"{type(e).__name__}: {e}"
-            tally.add(bool(bad), f"{name} {how[:3]}: {bad}")
-    return tally
-
-
-def demonstration_fuzz(work: Path, cases: int) -> Tally:
-    """Damaged demonstration files (.csv and .npz) loaded."""
-    t = np.arange(0.0, 2.0, 0.05)
-    demo = Demonstration(t, np.sin(t)[:, None] * [1.0, 0.5], ("LF_TC", "LF_CF"),
-                         env_id=DEFAULT_ROBOT)  # fmt: skip
-    files = {n: save(demo, work / "clean" / n).read_bytes() for n in ("demo.csv", "demo.npz")}
-
-    def read(path: Path) -> None:
-        try:
-            load(path)
-        except DemonstrationFileError:
-            raise
-        except ValueError as e:  # a loaded demonstration refused: must name the file too
-            raise ValueError(str(e) if str(path) in str(e) else f"{path}: {e}") from None
-
-    return _fuzz(work / "damaged", cases, files, read, seed=1)
-
-
-def results_fuzz(work: Path, cases: int) -> Tally:
-    """Damaged comparison and search files read as a comparison or search
-    of their budget would read them."""
-    comparison, search = _results_of(3)
-    files = {
-        "compare.json": json.dumps(comparison).encode(),
-        "tune.json": json.dumps(search).encode(),
-    }
-
-    def read(path: Path) -> None:
-        if path.name == "compare.json":
-            previous_runs(path, 3, DEFAULT_ROBOT)
-        else:
-            load_search(path, 3, DEFAULT_ROBOT)
-            chosen_settings(path)
-
-    return _fuzz(work, cases, files, read, seed=2)
-
-
-NASTY: tuple[Any, ...] = (
-    float("nan"), float("inf"), -float("inf"), 1e300, -1e300, 1e7, -1, 0, 0.0, 2.5, "abc", "",
-    "no", True, None, [1], {"a": 1},
-)  # fmt: skip
-"""Values a hand-edited or crafted setting may hold."""
-
-
-def settings_fuzz(work: Path, cases: int) -> Tally:
-    """Random settings (a field of LearnerConfig or NetworkConfig, a value of
-    :data:`NASTY` or a random number) given to a profile: a case gets through
-    when it raises anything but a ``ValueError`` naming the field, or is
-    taken with a non-finite or oversized number or a value of another type."""
-    rng = np.random.default_rng(3)
-    learner = {f.name: f.default for f in fields(LearnerConfig)}
-    network = {f.name: f.default for f in fields(NetworkConfig) if f.name != "constants"}
-    keys = [*learner, *network]
-    tally = Tally()
-    for _ in range(cases):
-        key = str(rng.choice(keys))
-        value = NASTY[int(rng.integers(len(NASTY)))] if rng.random() < 0.7 else _number(rng)
-        on_learner = key in learner
-        try:
-            lc, nc = profile("gollum").configs(
-                {key: value} if on_learner else {}, {} if on_learner else {key: value}
-            )
-            taken = getattr(lc if on_learner else nc, key)
-            default = (learner if on_learner else network)[key]
-            bad = "" if _sane(taken, default) else f"taken: {taken!r}"
-        except ValueError as e:
-            bad = "" if key in str(e) else f"unclear: {e}"
-        except Exception as e:  # noqa: BLE001 - anything else is what the fuzz looks for
-            bad = f"{type(e).__name__}: {e}"
-        tally.add(bool(bad), f"{key}={value!r}: {bad}")
-    return tally
-
-
-def _number(rng: np.random.Generator) -> float | int:
-    x = float(rng.normal() * 10.0 ** rng.integers(-3, 9))
-    return int(x) if rng.random() < 0.3 else x
-
-
-def _sane(value: Any, default: Any) -> bool:  # noqa: ANN401 - a setting's value
-    """A taken setting: the type of its default (an int where a float is),
-    finite and at most :data:`LARGEST` in size."""
-    if isinstance(default, bool) or not isinstance(default, int | float):
-        return type(value) is type(default)
-    if isinstance(value, bool) or not isinstance(value, int | float):
-        return False
-    return bool(np.isfinite(value)) and abs(value) <= LARGEST
-
-
-ATTACKS: dict[str, Callable[[Path, int], Tally]] = {
-    "crafted controllers that ran code": controller_payloads,
-    "writes outside the run directory through links": linked_writes,
-    "imports from ids in files": imports_from_files,
-    "results lost to a second budget": second_budgets,
-    "non-finite numbers in written JSON": non_finite_json,
-    "ROS messages that killed the node or passed the joint limits": ros_messages,
-    "fuzz: damaged demonstrations": demonstration_fuzz,
-    "fuzz: damaged results files": results_fuzz,
-    "fuzz: settings": settings_fuzz,
-}
-"""Every attack class but :func:`misread_runs` (which needs a finished run)."""
