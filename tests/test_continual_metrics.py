@@ -114,7 +114,7 @@ def test_speed_versions_of_average_performance_and_forgetting_read_the_progress_
 def test_the_continual_results_show_every_method_s_matrix_and_the_league_figure(tmp_path):
     from pathlib import Path
 
-    from gollum.experiments.results import benchmark_sections
+    from gollum.experiments.benchmark_results import benchmark_sections
 
     bench = tmp_path / "benchmarks"
     bench.mkdir()

@@ -286,7 +286,8 @@ def _results_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def _results(args: argparse.Namespace) -> int:
-    from gollum.experiments.results import refresh_benchmark_sections, write_results
+    from gollum.experiments.benchmark_results import refresh_benchmark_sections
+    from gollum.experiments.results import write_results
 
     runs = Path(args.runs)
     out = Path(args.out) if args.out else runs / "results.md"
