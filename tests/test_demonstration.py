@@ -21,8 +21,8 @@ from gollum.demonstration import (
     record,
     save,
 )
-from gollum.demonstration.fit import demo_period, match_tau
 from gollum.demonstration.motions import MORF_WAVE, WALK
+from gollum.demonstration.period import demo_period, match_tau
 from gollum.network import GollumNetwork, NetworkConfig, OutputSpec, fit_selection
 from gollum.network.timing import ring_period
 
