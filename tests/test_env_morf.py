@@ -198,6 +198,18 @@ def test_a_foot_sunk_into_the_stones_is_set_back_on_them(terrain):
         assert infos[-1]["pose"][2] > 0.05  # standing on the stones
 
 
+def test_a_lost_legs_foot_passes_through_the_stones_without_sinking():
+    """A lost leg touches nothing: its foot may pass through the ground."""
+    env = fresh(terrain="rough_paver", legs_lost=("LM", "RM"))
+    lower, _ = K.joint_limits()
+    reach = K.standing_pose()
+    down = [K.JOINTS.index(f"{leg}_{j}") for leg in ("LM", "RM") for j in ("CF", "FT")]
+    reach[down] = lower[down]  # the lost legs stretched down, through the stones
+    _, infos = walk(env, 2.0, gait=lambda t: reach)
+    assert min(i["pose"][2] for i in infos) > 0.05  # the body stands on four legs
+    assert not any(i["sunk"] for i in infos)
+
+
 def test_condition_change_keeps_joint_state():
     env = fresh()
     walk(env, 0.5)
