@@ -51,6 +51,7 @@ C = "src/gollum/learning/critics.py"
 S = "src/gollum/network/structure.py"
 P = "src/gollum/network/control.py"
 H = "src/gollum/learning/health.py"
+T = "src/gollum/learning/timing.py"
 CFG = "src/gollum/learning/config.py"
 EWC = "src/gollum/learning/strategies/ewc.py"
 PACK = "src/gollum/learning/strategies/packnet.py"
@@ -370,8 +371,8 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         "the learner skips the strategy's step after each τ update",
         [
             (
-                L,
-                "tau = self.strategy.after_tau_update(np.clip(tau, c.tau_min, c.tau_max))",
+                T,
+                "tau = after(np.clip(tau, c.tau_min, c.tau_max))",
                 "tau = np.clip(tau, c.tau_min, c.tau_max)",
             )
         ],

@@ -226,7 +226,7 @@ def test_tau_is_learned_toward_better_rhythms_within_bounds_and_only_where_activ
     assert learned[-1][0] == pytest.approx(0.4), "climbs to tau_max"
     assert all(0.18 <= t[0] <= 0.4 for t in learned[50:]) and max(t[0] for t in explored) <= 0.4
     assert all(t[1] == 0.18 for t in learned), "the inactive skill keeps its τ"
-    assert cfg.tau_sigma_min <= learner.sigma_tau.min() <= learner.sigma_tau.max() <= 0.05
+    assert cfg.tau_sigma_min <= learner.timing.sigma.min() <= learner.timing.sigma.max() <= 0.05
 
 
 def test_tau_fixed_draws_nothing_and_changes_nothing():

@@ -219,10 +219,10 @@ def test_ewc_holds_a_learned_tau_in_proportion_to_lambda():
             "none" if lam is None else "ewc", tau_sigma=0.06, **({"ewc_lambda": lam} if lam else {})
         )
         play(l, +1.0, task=0)
-        after_a = l.theta_tau.copy()
+        after_a = l.timing.theta.copy()
         assert l.tau_sensitivity(list(l.replay))[0] > 0
         play(l, -1.0, task=1)
-        moved[name] = float(np.abs(l.theta_tau - after_a).sum())
+        moved[name] = float(np.abs(l.timing.theta - after_a).sum())
     assert moved["tuned"] > 1e-3
     assert moved["strong"] < 1e-3 * moved["tuned"]
     assert moved["weak"] == pytest.approx(moved["tuned"], rel=0.05)

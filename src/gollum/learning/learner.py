@@ -22,7 +22,7 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
 
 With ``LearnerConfig.tau_sigma`` > 0 each subnetwork's τ (its walking
 frequency) is explored the same way, one draw per episode, and learned by
-the same rule (:meth:`GollumLearner._learn_tau`), within
+the same rule (:class:`gollum.learning.timing.Timing`), within
 [``tau_min``, ``tau_max``].
 
 Every update is restricted, step by step, to the subnetwork the I layer
@@ -73,6 +73,7 @@ from gollum.learning.neurogenesis import (
 from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
 from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay
 from gollum.learning.strategies import Replayed
+from gollum.learning.timing import Timing, motor_sensitivity
 from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
@@ -145,16 +146,7 @@ class GollumLearner:
             c.supplementary_sigma_min,
             c.supplementary_sigma_max,
         )
-        self.theta_tau = network.taus[:, None]
-        self.sigma_tau = np.full_like(self.theta_tau, c.tau_sigma)
-        self.timing = PGPE(
-            c.tau_lr,
-            c.tau_sigma**2,
-            c.tau_sigma**2,
-            c.tau_sigma / 2,
-            c.tau_sigma_min,
-            c.tau_sigma,
-        )
+        self.timing = Timing(network.taus, c)
         self.episode = 0
         self.pending = Pending.none(network.n_feedback)
         self._capped = False  # warned that growth met max_subnetworks
@@ -193,38 +185,18 @@ class GollumLearner:
         episodes = list(self.replay)
         return Replayed(
             [self._prepared(e).motor for e in episodes],
-            self.theta_tau[:, 0].copy(),
+            self.timing.theta[:, 0].copy(),
             lambda: self.tau_sensitivity(episodes),
         )
 
     def tau_sensitivity(self, episodes: list[Episode], delta: float = 1e-3) -> np.ndarray:
-        """E_t[Σ_j (∂M_j/∂τ_k)²] per subnetwork k over ``episodes``' steps (K;
-        zeros with τ fixed): the frozen network (θ, no noise) walked from a
-        reset on each episode's feedback at τ_k ± ``delta``, central
-        differences of its motor output M. A τ change shifts the whole gait's
-        phase, so it is measured over the trajectory, not one step."""
-        k = self.net.n_subnetworks
-        out = np.zeros(k)
-        if not (self.config.tau_sigma and episodes):
-            return out
-        frozen = copy.deepcopy(self.net)
-        frozen.params.W_M[:] = self.strategy.running(self.theta_M)
-        frozen.params.W_PM[:] = self.theta_PM
-        taus, steps = self.theta_tau[:, 0], 0
-        for e in episodes:
-            paths = []
-            for sign in (1.0, -1.0):
-                for i in range(k):
-                    shifted = taus.copy()
-                    shifted[i] += sign * delta
-                    frozen.set_taus(shifted)
-                    frozen.reset(e.FB[0])
-                    paths.append(np.array([(frozen.step(fb), frozen.signals_M)[1] for fb in e.FB]))
-            for i in range(k):
-                d = (paths[i] - paths[k + i]) / (2 * delta)
-                out[i] += float((d**2).sum())
-            steps += len(e.FB)
-        return out / steps
+        """E_t[Σ_j (∂M_j/∂τ_k)²] per subnetwork k of the network at θ over
+        ``episodes`` (:func:`gollum.learning.timing.motor_sensitivity`;
+        zeros with τ fixed)."""
+        if not self.config.tau_sigma:
+            return np.zeros(self.net.n_subnetworks)
+        weights = (self.strategy.running(self.theta_M), self.theta_PM)
+        return motor_sensitivity(self.net, weights, self.timing.theta[:, 0], episodes, delta)
 
     def network_for(self, task: int) -> GollumNetwork:
         """The network condition ``task`` is evaluated with: the learner's,
@@ -242,12 +214,9 @@ class GollumLearner:
             self.net.reset(fb)
         self._eps_tau = np.zeros(self.net.n_subnetworks)
         if self.config.tau_sigma:
-            c = self.config
-            tau = np.clip(
-                self.theta_tau + self.timing.explore(self.sigma_tau, self.rng), c.tau_min, c.tau_max
-            )
-            self._eps_tau = (tau - self.theta_tau)[:, 0]
-            self.net.set_taus(tau[:, 0])
+            tau = self.timing.explore(self.rng)
+            self._eps_tau = tau - self.timing.theta[:, 0]
+            self.net.set_taus(tau)
         eps_m = self.primary.explore(self.sigma_M, self.rng) * self.strategy.exploration()
         if self.encoding:
             eps_m = self.encoding.draw(eps_m)
@@ -314,7 +283,7 @@ class GollumLearner:
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
         if self.config.tau_sigma:
-            self.net.set_taus(self.theta_tau[:, 0])
+            self.net.set_taus(self.timing.theta[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
         learn = learn and bool(episode.skills().size)  # every step stale: nothing to learn from
         if learn:
@@ -419,15 +388,18 @@ class GollumLearner:
         """:meth:`_learn`, undone with a clear error if any weight it changes
         came out NaN or infinite (nothing non-finite is ever kept)."""
         p = self.net.params
-        names = ("theta_M", "sigma_M", "theta_PM", "sigma_PM", "theta_tau", "sigma_tau")
+        names = ("theta_M", "sigma_M", "theta_PM", "sigma_PM")
         keep = {k: getattr(self, k) for k in names}
+        timing = copy.copy(self.timing)  # its update replaces θ_τ and σ_τ, never edits them
         critics_before = {k: getattr(p, k).copy() for k in ("W_V", "W_Vd", "W_O", "W_Od")}
         self._learn(newest)
         changed = [getattr(self, k) for k in names] + [getattr(p, k) for k in critics_before]
+        changed += [self.timing.theta, self.timing.sigma]
         if all(np.isfinite(a).all() for a in changed):
             if self.config.tau_sigma:
-                self.net.set_taus(self.theta_tau[:, 0])
+                self.net.set_taus(self.timing.theta[:, 0])
             return
+        self.timing = timing
         for k, v in keep.items():
             setattr(self, k, v)
         for k, v in critics_before.items():
@@ -500,35 +472,13 @@ class GollumLearner:
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
         if c.tau_sigma:
-            self._learn_tau(samples, prepared, advantages, active_rows)
+            after = self.strategy.after_tau_update
+            self.timing.update(samples, prepared, advantages, active_rows, after)
 
     def _selected_rows(self, e: Episode) -> np.ndarray:
         """Neurons of the subnetworks the I layer selected in episode ``e``, (N,)."""
         sub = np.arange(self.net.n_neurons) // NEURONS_PER_SUBNETWORK
         return np.isin(sub, e.skills())
-
-    def _learn_tau(
-        self,
-        samples: list[Episode],
-        prepared: list[Prepared],
-        advantages: list[np.ndarray],
-        active_rows: np.ndarray,
-    ) -> None:
-        """Each subnetwork's τ by Eq. (rpg)/(rpg_sigma) with |∇| replaced by
-        its share of the steps it owns, θ = τ, ε = τ' − τ: a skill whose
-        faster (slower) episodes beat its value walks faster (slower). Only
-        the subnetworks active in the newest episode change; τ stays within
-        [tau_min, tau_max] (beyond the paper)."""
-        c = self.config
-        timing = []
-        for e, x, a in zip(samples, prepared, advantages, strict=True):
-            t = len(a)
-            share = x.own[:, ::NEURONS_PER_SUBNETWORK] / t  # T' × K
-            timing.append(Sample(share, np.ones((t, 1)), a, e.eps_tau[:, None]))
-        mask = np.asarray(active_rows.reshape(-1, NEURONS_PER_SUBNETWORK).any(axis=1))[:, None]
-        tau, self.sigma_tau = self.timing.update(self.theta_tau, self.sigma_tau, timing, mask)
-        tau = self.strategy.after_tau_update(np.clip(tau, c.tau_min, c.tau_max))
-        self.theta_tau = np.where(mask, tau, self.theta_tau)
 
     def _grow(self, source: int, newest: Episode, active: int) -> None:
         """Add a subnetwork copied from ``source`` (or, from :data:`BLANK`, a
@@ -556,8 +506,7 @@ class GollumLearner:
         sigma_pm = np.full((n, n), c.supplementary_sigma)
         sigma_pm[: n - 4, : n - 4] = self.sigma_PM
         self.sigma_PM = sigma_pm
-        self.theta_tau = net.taus[:, None]  # the new skill walks at its source's τ
-        self.sigma_tau = np.append(self.sigma_tau, [[c.tau_sigma]], axis=0)
+        self.timing.grow(net.taus)
         self.replay.clear()
         self._memo = {}
         self.health.grow()
@@ -571,8 +520,8 @@ class GollumLearner:
             "theta_PM": self.theta_PM,
             "sigma_M": self.sigma_M,
             "sigma_PM": self.sigma_PM,
-            "theta_tau": self.theta_tau,
-            "sigma_tau": self.sigma_tau,
+            "theta_tau": self.timing.theta,
+            "sigma_tau": self.timing.sigma,
             "episode": np.array(self.episode),
             "pending": np.array(self.pending.count),
             "pending_feedback": self.pending.feedback,
@@ -598,8 +547,8 @@ class GollumLearner:
         self.sigma_M = np.array(a["sigma_M"])
         self.sigma_PM = np.array(a["sigma_PM"])
         k = self.sigma_PM.shape[0] // NEURONS_PER_SUBNETWORK  # τ absent in older checkpoints
-        self.theta_tau = np.array(a.get("theta_tau", self.net.taus[:, None]))
-        self.sigma_tau = np.array(a.get("sigma_tau", np.full((k, 1), self.config.tau_sigma)))
+        self.timing.theta = np.array(a.get("theta_tau", self.net.taus[:, None]))
+        self.timing.sigma = np.array(a.get("sigma_tau", np.full((k, 1), self.config.tau_sigma)))
         self.episode = int(a["episode"])
         self.pending = Pending.of(a, self.net.n_feedback)
         skills = np.array(a.get("evidence_skills", []), dtype=int)  # absent before evidence
@@ -645,9 +594,9 @@ class GollumLearner:
             "sigma/supplementary": float(self.sigma_PM[self._cross()].mean())
             if self.net.n_subnetworks > 1
             else 0.0,
-            "timing/tau": float(self.theta_tau[active, 0]),
-            "timing/explored_tau": float(self.theta_tau[active, 0] + e.eps_tau[active]),
-            "sigma/tau": float(self.sigma_tau[active, 0]),
+            "timing/tau": float(self.timing.theta[active, 0]),
+            "timing/explored_tau": float(self.timing.theta[active, 0] + e.eps_tau[active]),
+            "sigma/tau": float(self.timing.sigma[active, 0]),
         }
         actual, predicted, band = e.FB.mean(axis=0), o.mean(axis=0), o_delta.mean(axis=0)
         values = np.stack([actual, predicted, predicted + band, predicted - band], axis=1)

@@ -1,0 +1,101 @@
+"""Each skill's walking frequency τ, explored and learned (beyond the paper).
+
+With ``LearnerConfig.tau_sigma`` > 0 every subnetwork's τ is explored with
+one draw per episode, τ' = clip(τ + ε_τ, τ_min, τ_max), and learned by the
+PGPE rule of W_M (Eqs. rpg, rpg_sigma) with |∇| replaced by each skill's
+share of the steps it owns, θ = τ, ε = τ' − τ: a skill whose faster
+(slower) episodes beat its value walks faster (slower). With τ fixed
+(σ_τ = 0) nothing here draws or moves.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+
+import numpy as np
+
+from gollum.learning.config import LearnerConfig
+from gollum.learning.pgpe import PGPE, Sample
+from gollum.learning.replay import Episode, Prepared
+from gollum.network.control import GollumNetwork
+from gollum.network.structure import NEURONS_PER_SUBNETWORK
+
+
+class Timing:
+    """θ_τ (K × 1), σ_τ (K × 1) and the PGPE rule that learns them."""
+
+    def __init__(self, taus: np.ndarray, config: LearnerConfig) -> None:
+        c = self.config = config
+        self.theta = np.asarray(taus, dtype=float)[:, None]
+        self.sigma = np.full_like(self.theta, c.tau_sigma)
+        self.rule = PGPE(
+            c.tau_lr, c.tau_sigma**2, c.tau_sigma**2, c.tau_sigma / 2, c.tau_sigma_min, c.tau_sigma
+        )
+
+    def explore(self, rng: np.random.Generator) -> np.ndarray:
+        """τ' of every skill for one episode (K), within [tau_min, tau_max]."""
+        c = self.config
+        return np.clip(self.theta + self.rule.explore(self.sigma, rng), c.tau_min, c.tau_max)[:, 0]
+
+    def update(
+        self,
+        samples: list[Episode],
+        prepared: list[Prepared],
+        advantages: list[np.ndarray],
+        active_rows: np.ndarray,
+        after: Callable[[np.ndarray], np.ndarray],
+    ) -> None:
+        """One PGPE step on ``samples``; only the skills with neurons in
+        ``active_rows`` (the newest episode's) change; ``after`` (a
+        strategy's) sees τ clipped to its bounds before it is kept."""
+        c = self.config
+        timing = []
+        for e, x, a in zip(samples, prepared, advantages, strict=True):
+            t = len(a)
+            share = x.own[:, ::NEURONS_PER_SUBNETWORK] / t  # T' × K
+            timing.append(Sample(share, np.ones((t, 1)), a, e.eps_tau[:, None]))
+        mask = np.asarray(active_rows.reshape(-1, NEURONS_PER_SUBNETWORK).any(axis=1))[:, None]
+        tau, self.sigma = self.rule.update(self.theta, self.sigma, timing, mask)
+        tau = after(np.clip(tau, c.tau_min, c.tau_max))
+        self.theta = np.where(mask, tau, self.theta)
+
+    def grow(self, taus: np.ndarray) -> None:
+        """One skill more, walking at its source's τ (``taus``: the network's)."""
+        self.theta = np.asarray(taus, dtype=float)[:, None]
+        self.sigma = np.append(self.sigma, [[self.config.tau_sigma]], axis=0)
+
+
+def motor_sensitivity(
+    network: GollumNetwork,
+    weights: tuple[np.ndarray, np.ndarray],
+    taus: np.ndarray,
+    episodes: list[Episode],
+    delta: float = 1e-3,
+) -> np.ndarray:
+    """E_t[Σ_j (∂M_j/∂τ_k)²] per subnetwork k over ``episodes``' steps (K):
+    a copy of ``network`` with ``weights`` (W_M, W_PM; no noise) walked from
+    a reset on each episode's feedback at τ_k ± ``delta``, central
+    differences of its motor output M. A τ change shifts the whole gait's
+    phase, so it is measured over the trajectory, not one step."""
+    k = network.n_subnetworks
+    out = np.zeros(k)
+    if not episodes:
+        return out
+    frozen = copy.deepcopy(network)
+    frozen.params.W_M[:], frozen.params.W_PM[:] = weights
+    steps = 0
+    for e in episodes:
+        paths = []
+        for sign in (1.0, -1.0):
+            for i in range(k):
+                shifted = taus.copy()
+                shifted[i] += sign * delta
+                frozen.set_taus(shifted)
+                frozen.reset(e.FB[0])
+                paths.append(np.array([(frozen.step(fb), frozen.signals_M)[1] for fb in e.FB]))
+        for i in range(k):
+            d = (paths[i] - paths[k + i]) / (2 * delta)
+            out[i] += float((d**2).sum())
+        steps += len(e.FB)
+    return out / steps
