@@ -52,6 +52,7 @@ S = "src/gollum/network/structure.py"
 P = "src/gollum/network/control.py"
 H = "src/gollum/learning/health.py"
 T = "src/gollum/learning/timing.py"
+G = "src/gollum/learning/gate.py"
 CFG = "src/gollum/learning/config.py"
 EWC = "src/gollum/learning/strategies/ewc.py"
 PACK = "src/gollum/learning/strategies/packnet.py"
@@ -110,7 +111,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M9": (
         "growth patience ignored",
-        [(L, "if self.pending.count < c.growth_patience:", "if False:")],
+        [(G, "if self.pending.count < c.growth_patience:", "if False:")],
     ),
     "M10": (
         "the episode waiting for growth is learned",
@@ -146,7 +147,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M15": (
         "a reuse names a skill the I layer does not select (I' not routed to it)",
-        [(L, "            self._route(decision, episode)\n", "")],
+        [(L, "            self.gate.route(decision, episode)\n", "")],
     ),
     "M16": (
         "templates ignored: grow on any observation mismatch",
@@ -171,7 +172,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 L,
-                "        net.params.W_Vd[rows] = 1.0\n        self._fit_selection()\n",
+                "        net.params.W_Vd[rows] = 1.0\n        self.gate.fit_selection()\n",
                 "        net.params.W_Vd[rows] = 1.0\n",
             )
         ],
@@ -233,7 +234,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M26": (
         "a growth request is never forgotten",
-        [(L, "if p.count and self.episode - p.episode > c.growth_memory:", "if False:")],
+        [(G, "if p.count and index - p.episode > c.growth_memory:", "if False:")],
     ),
     "M27": (
         "critics of skills not selected in the newest episode move",
@@ -247,7 +248,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         "patience reset by an episode a known skill serves (requests in a row)",
         [
             (
-                L,
+                G,
                 '        if decision.kind != "grow":\n            return decision\n',
                 '        if decision.kind != "grow":\n'
                 "            self.pending = Pending.none(self.net.n_feedback)\n"
@@ -257,7 +258,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M30": (
         "no warning at max_subnetworks",
-        [(L, 'if decision.kind == "cap" and not self._capped:', "if False:")],
+        [(G, 'if decision.kind == "cap" and not self._capped:', "if False:")],
     ),
     "M31": (
         "templates never anchored (a gradual change drags one skill along)",
@@ -278,7 +279,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 L,
-                "                self._fit_selection()\n                asked = decide(",
+                "                self.gate.fit_selection()\n                asked = decide(",
                 "                asked = decide(",
             )
         ],

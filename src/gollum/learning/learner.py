@@ -48,7 +48,6 @@ from __future__ import annotations
 import copy
 import json
 import math
-import warnings
 from typing import Any
 
 import numpy as np
@@ -58,23 +57,19 @@ from gollum.learning.anchors import TemplateAnchors
 from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution, supplementary_contribution
 from gollum.learning.encoding import GaitEncoding
+from gollum.learning.gate import GrowthGate
 from gollum.learning.health import RingHealth
 from gollum.learning.neurogenesis import (
     BLANK,
     Decision,
     Mismatch,
-    Pending,
     band_of,
     decide,
-    novel_feedback,
-    preferred_subnetwork,
-    same_novelty,
 )
 from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
 from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay
 from gollum.learning.strategies import Replayed
 from gollum.learning.timing import Timing, motor_sensitivity
-from gollum.network.classifier import fit_selection
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
@@ -148,9 +143,7 @@ class GollumLearner:
         )
         self.timing = Timing(network.taus, c)
         self.episode = 0
-        self.pending = Pending.none(network.n_feedback)
-        self._capped = False  # warned that growth met max_subnetworks
-        self.evidence: dict[int, np.ndarray] = {}  # skill → feedback I' must select it for
+        self.gate = GrowthGate(network, c)
         self.health = RingHealth(network)
         self.anchors = self._fresh_anchors()
         self._trace: dict[str, list[Any]] | None = None
@@ -291,10 +284,10 @@ class GollumLearner:
             self.strategy.remember(episode, self.episode)
             asked = decide(self.net, episode, self._returns(episode), active, self.config)
             if asked.kind == "grow":  # I' may be stale: retrain it on today's templates, ask again
-                self._fit_selection()
+                self.gate.fit_selection()
                 asked = decide(self.net, episode, self._returns(episode), active, self.config)
-            decision = self._patient(asked, episode)
-            self._route(decision, episode)
+            decision = self.gate.patient(asked, episode, self.episode)
+            self.gate.route(decision, episode)
         else:  # implausible feedback: recorded, learned from for nothing
             asked = decision = Decision("skipped", active, Mismatch(False, False, 0.0, 0.0))
         record = self._record(episode, active, decision)
@@ -304,59 +297,11 @@ class GollumLearner:
         elif asked.kind == "grow":  # waiting to grow: the foreign episode trains nothing
             self.replay.drop_newest()
         elif learn:
-            self._warn_cap(decision)
+            self.gate.warn_cap(decision, self.episode)
             self._finite_update(episode)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
         self.episode += 1
         return record
-
-    def _patient(self, decision: Decision, episode: Episode) -> Decision:
-        """Grow only once ``growth_patience`` requests were made for the same
-        novel feedback (:func:`gollum.learning.neurogenesis.same_novelty`),
-        each within ``growth_memory`` episodes of the one before: a
-        one-episode excursion or transient is not a new condition, and two
-        novelties alternating with each other do not add up. Episodes served
-        by a known skill in between do not reset the count, so a condition
-        that comes back every other episode still grows its skill."""
-        p, c = self.pending, self.config
-        if p.count and self.episode - p.episode > c.growth_memory:
-            p = self.pending = Pending.none(self.net.n_feedback)
-        if decision.kind != "grow":
-            return decision
-        fb = novel_feedback(episode)
-        same = p.count and same_novelty(self.net, fb, p.feedback)
-        self.pending = Pending(p.count + 1 if same else 1, fb, self.episode)
-        if self.pending.count < c.growth_patience:
-            return Decision("none", decision.subnetwork, decision.mismatch)
-        self.pending = Pending.none(self.net.n_feedback)
-        return decision
-
-    def _route(self, decision: Decision, episode: Episode) -> None:
-        """Make a reuse real: if the I layer would not select the reused (or
-        kept) skill for this feedback, retrain I' with the feedback as a
-        sample of that skill (kept as its evidence for later refits)."""
-        if decision.kind != "reuse":
-            return
-        fb = novel_feedback(episode)
-        if preferred_subnetwork(self.net, fb) != decision.subnetwork:
-            self.evidence[decision.subnetwork] = fb
-            self._fit_selection()
-
-    def _fit_selection(self) -> None:
-        """Retrain I' on the templates and every skill's evidence."""
-        fit_selection(self.net.params, self.net.structure, evidence=self.evidence)
-
-    def _warn_cap(self, decision: Decision) -> None:
-        """Warn once per learner that growth was refused at ``max_subnetworks``."""
-        if decision.kind == "cap" and not self._capped:
-            self._capped = True
-            warnings.warn(
-                f"episode {self.episode}: a new condition was detected but the network is at "
-                f"max_subnetworks={self.config.max_subnetworks}; the active skill learns it "
-                "(recorded as growth/event 'cap')",
-                RuntimeWarning,
-                stacklevel=3,
-            )
 
     # ------------------------------------------------------------ learning
     def _returns(self, e: Episode) -> np.ndarray:
@@ -496,7 +441,7 @@ class GollumLearner:
         net.params.W_O[rows] = newest.FB.mean(axis=0)
         net.params.W_Od[rows] = band
         net.params.W_Vd[rows] = 1.0
-        self._fit_selection()
+        self.gate.fit_selection()
         n = net.n_neurons
         self.theta_M = net.params.W_M.copy()
         self.theta_PM = net.params.W_PM.copy()
@@ -523,16 +468,10 @@ class GollumLearner:
             "theta_tau": self.timing.theta,
             "sigma_tau": self.timing.sigma,
             "episode": np.array(self.episode),
-            "pending": np.array(self.pending.count),
-            "pending_feedback": self.pending.feedback,
-            "pending_episode": np.array(self.pending.episode),
-            "evidence_skills": np.array(sorted(self.evidence), dtype=int),
-            "evidence": np.array([self.evidence[k] for k in sorted(self.evidence)]).reshape(
-                len(self.evidence), self.net.n_feedback
-            ),
             "rng": np.array(json.dumps(self.rng.bit_generator.state)),
             "replay_size": np.array(len(self.replay)),
         }
+        out.update(self.gate.state_arrays())
         out.update({f"health/{k}": v for k, v in self.health.state_arrays().items()})
         out.update({f"anchors/{k}": v for k, v in self.anchors.state_arrays().items()})
         out.update({f"strategy/{k}": v for k, v in self.strategy.state_arrays().items()})
@@ -550,9 +489,7 @@ class GollumLearner:
         self.timing.theta = np.array(a.get("theta_tau", self.net.taus[:, None]))
         self.timing.sigma = np.array(a.get("sigma_tau", np.full((k, 1), self.config.tau_sigma)))
         self.episode = int(a["episode"])
-        self.pending = Pending.of(a, self.net.n_feedback)
-        skills = np.array(a.get("evidence_skills", []), dtype=int)  # absent before evidence
-        self.evidence = {int(k): np.array(a["evidence"][i]) for i, k in enumerate(skills)}
+        self.gate.load_state_arrays(a)
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
         self.health.load_state_arrays({k[7:]: v for k, v in a.items() if k.startswith("health/")})
         self.anchors = self._fresh_anchors()
