@@ -238,7 +238,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M27": (
         "critics of skills not selected in the newest episode move",
-        [(L, "w[rows] = new[rows]", "w[:] = new")],
+        [(C, "w[rows] = new[rows]", "w[:] = new")],
     ),
     "M28": (
         "growth at max_subnetworks recorded as nothing",

@@ -110,7 +110,11 @@ def test_advantages_match_hand_computation():
         np.zeros(4, dtype=int),
         np.zeros(1),
     )
-    (a,) = learner._advantages([learner._prepared(e)])  # V = 0 initially, so R − V = R
+    from gollum.learning import critics
+    from gollum.learning.replay import Prepared
+
+    prepared = Prepared.of(e, cfg, net.output.gains)
+    (a,) = critics.advantages([prepared], net.params.W_V, cfg)  # V = 0, so R − V = R
     r = returns(e.r, "mean_to_end")  # [1, 1, 1.5, 3]
     expected = np.clip(r / np.sqrt(np.mean(r**2)), -1.5, 1.5)
     np.testing.assert_allclose(a, expected)

@@ -26,6 +26,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from gollum.learning.config import LearnerConfig
+from gollum.learning.replay import Prepared
+from gollum.network.parameters import Parameters
 from gollum.network.structure import SPARSE_FROM
 
 
@@ -68,3 +71,39 @@ def deviation_targets(errors: list[np.ndarray]) -> np.ndarray:
             -1, *stacked.shape[2:]
         )
     return np.concatenate([np.broadcast_to(np.abs(e).max(axis=0), e.shape) for e in errors])
+
+
+def fit(params: Parameters, prepared: list[Prepared], rows: np.ndarray, c: LearnerConfig) -> None:
+    """V, V_δ, O, O_δ fitted on each step's own bases (Eqs. vn, vcn, on,
+    ocn); only ``rows`` (the neurons of the skills selected in the newest
+    episode) change."""
+    p = params
+    bs, rs, fbs = [x.b_own for x in prepared], [x.r for x in prepared], [x.fb for x in prepared]
+    b, r = np.concatenate(bs), np.concatenate(rs)
+    lam = curvature(b)
+
+    def fit_one(w: np.ndarray, target: np.ndarray, lr: float, iterations: int = 1) -> None:
+        new = descend(w, b, target, lr, iterations, lam)
+        w[rows] = new[rows]
+
+    fit_one(p.W_V, r, c.value_lr, c.value_iterations)
+    dev = deviation_targets([ri - bi @ p.W_V for ri, bi in zip(rs, bs, strict=True)])
+    fit_one(p.W_Vd, dev, c.bound_lr)
+    fit_one(p.W_O, np.concatenate(fbs), c.observation_lr)
+    dev_o = deviation_targets([f - bi @ p.W_O for f, bi in zip(fbs, bs, strict=True)])
+    fit_one(p.W_Od, dev_o, c.bound_lr)
+
+
+def advantages(
+    prepared: list[Prepared], w_v: np.ndarray, c: LearnerConfig, scale: int | None = None
+) -> list[np.ndarray]:
+    """A = (R − V) / rms(R − V), clipped, negatives scaled (the authors'
+    code); the rms over the first ``scale`` episodes (the replay's; all
+    by default)."""
+    gaps = [p.r - p.nb @ w_v for p in prepared]
+    rms = np.sqrt(np.mean(np.concatenate(gaps[:scale]) ** 2)) + 1e-12
+    out = []
+    for g in gaps:
+        a = np.clip(g / rms, -c.advantage_clip, c.advantage_clip)
+        out.append(np.where(a < 0, c.negative_advantage_scale * a, a))
+    return out

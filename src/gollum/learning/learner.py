@@ -21,9 +21,7 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
    template, unless the same novelty comes back and a skill grows for it.
 
 With ``LearnerConfig.tau_sigma`` > 0 each subnetwork's τ (its walking
-frequency) is explored the same way, one draw per episode, and learned by
-the same rule (:class:`gollum.learning.timing.Timing`), within
-[``tau_min``, ``tau_max``].
+frequency) is explored and learned the same way (:mod:`gollum.learning.timing`).
 
 Every update is restricted, step by step, to the subnetwork the I layer
 selected at that step (:meth:`gollum.learning.replay.Episode.own`), and as a
@@ -72,7 +70,6 @@ from gollum.learning.strategies import Replayed
 from gollum.learning.timing import Timing, motor_sensitivity
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
-from gollum.network.structure import NEURONS_PER_SUBNETWORK
 
 
 class GollumLearner:
@@ -316,19 +313,6 @@ class GollumLearner:
             hit = self._memo[id(e)] = Prepared.of(e, self.config, self.net.output.gains)
         return hit
 
-    def _advantages(self, prepared: list[Prepared], scale: int | None = None) -> list[np.ndarray]:
-        """A = (R − V) / rms(R − V), clipped, negatives scaled (the authors'
-        code); the rms over the first ``scale`` episodes (the replay's; all
-        by default)."""
-        c = self.config
-        gaps = [p.r - p.nb @ self.net.params.W_V for p in prepared]
-        rms = np.sqrt(np.mean(np.concatenate(gaps[:scale]) ** 2)) + 1e-12
-        out = []
-        for g in gaps:
-            a = np.clip(g / rms, -c.advantage_clip, c.advantage_clip)
-            out.append(np.where(a < 0, c.negative_advantage_scale * a, a))
-        return out
-
     def _finite_update(self, newest: Episode) -> None:
         """:meth:`_learn`, undone with a clear error if any weight it changes
         came out NaN or infinite (nothing non-finite is ever kept)."""
@@ -355,26 +339,6 @@ class GollumLearner:
             "it was undone (check the rewards and learning rates)"
         )
 
-    def _fit_critics(self, prepared: list[Prepared], rows: np.ndarray) -> None:
-        """V, V_δ, O, O_δ fitted on each step's own bases (Eqs. vn, vcn, on,
-        ocn); only ``rows`` (the neurons of the skills selected in the newest
-        episode) change."""
-        c, p = self.config, self.net.params
-        bs, rs, fbs = [x.b_own for x in prepared], [x.r for x in prepared], [x.fb for x in prepared]
-        b, r = np.concatenate(bs), np.concatenate(rs)
-        lam = critics.curvature(b)
-
-        def fit(w: np.ndarray, target: np.ndarray, lr: float, iterations: int = 1) -> None:
-            new = critics.descend(w, b, target, lr, iterations, lam)
-            w[rows] = new[rows]
-
-        fit(p.W_V, r, c.value_lr, c.value_iterations)
-        dev = critics.deviation_targets([ri - bi @ p.W_V for ri, bi in zip(rs, bs, strict=True)])
-        fit(p.W_Vd, dev, c.bound_lr)
-        fit(p.W_O, np.concatenate(fbs), c.observation_lr)
-        dev_o = critics.deviation_targets([f - bi @ p.W_O for f, bi in zip(fbs, bs, strict=True)])
-        fit(p.W_Od, dev_o, c.bound_lr)
-
     def _learn(self, newest: Episode) -> None:
         """Critics, then primary and supplementary PGPE on the replay (and
         on the strategy's rehearsed episodes)."""
@@ -384,9 +348,10 @@ class GollumLearner:
         samples = recent + older
         prepared = [self._prepared(e) for e in samples]
         self._memo = {id(e): x for e, x in zip(samples, prepared, strict=True)}
-        self._fit_critics(prepared[: len(recent)], self._selected_rows(newest))
+        selected = np.isin(self.net.structure.subnetwork_of(), newest.skills())  # their neurons
+        critics.fit(self.net.params, prepared[: len(recent)], selected, c)
         self.anchors.update(self.net.params, newest.skills())
-        advantages = self._advantages(prepared, len(recent))
+        advantages = critics.advantages(prepared, self.net.params.W_V, c, len(recent))
         active_rows = self._prepared(newest).active
         noise = [e.eps_M for e in recent] + [e.W_M - self.theta_M for e in older]
         rho = [1.0] * len(recent) + [
@@ -419,11 +384,6 @@ class GollumLearner:
         if c.tau_sigma:
             after = self.strategy.after_tau_update
             self.timing.update(samples, prepared, advantages, active_rows, after)
-
-    def _selected_rows(self, e: Episode) -> np.ndarray:
-        """Neurons of the subnetworks the I layer selected in episode ``e``, (N,)."""
-        sub = np.arange(self.net.n_neurons) // NEURONS_PER_SUBNETWORK
-        return np.isin(sub, e.skills())
 
     def _grow(self, source: int, newest: Episode, active: int) -> None:
         """Add a subnetwork copied from ``source`` (or, from :data:`BLANK`, a
@@ -465,18 +425,15 @@ class GollumLearner:
             "theta_PM": self.theta_PM,
             "sigma_M": self.sigma_M,
             "sigma_PM": self.sigma_PM,
-            "theta_tau": self.timing.theta,
-            "sigma_tau": self.timing.sigma,
             "episode": np.array(self.episode),
             "rng": np.array(json.dumps(self.rng.bit_generator.state)),
-            "replay_size": np.array(len(self.replay)),
         }
+        out.update(self.timing.state_arrays())
         out.update(self.gate.state_arrays())
         out.update({f"health/{k}": v for k, v in self.health.state_arrays().items()})
         out.update({f"anchors/{k}": v for k, v in self.anchors.state_arrays().items()})
         out.update({f"strategy/{k}": v for k, v in self.strategy.state_arrays().items()})
-        for i, e in enumerate(self.replay):
-            out.update(e.arrays(f"replay/{i}/"))
+        out.update(self.replay.state_arrays())
         return out
 
     def load_state_arrays(self, a: dict[str, Any]) -> None:
@@ -485,9 +442,7 @@ class GollumLearner:
         self.theta_PM = np.array(a["theta_PM"])
         self.sigma_M = np.array(a["sigma_M"])
         self.sigma_PM = np.array(a["sigma_PM"])
-        k = self.sigma_PM.shape[0] // NEURONS_PER_SUBNETWORK  # τ absent in older checkpoints
-        self.timing.theta = np.array(a.get("theta_tau", self.net.taus[:, None]))
-        self.timing.sigma = np.array(a.get("sigma_tau", np.full((k, 1), self.config.tau_sigma)))
+        self.timing.load_state_arrays(a, self.net.taus)
         self.episode = int(a["episode"])
         self.gate.load_state_arrays(a)
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
@@ -498,8 +453,7 @@ class GollumLearner:
             {k[9:]: v for k, v in a.items() if k.startswith("strategy/")}
         )
         self.replay = Replay(self.config.replay)
-        for i in range(int(a["replay_size"])):
-            self.replay.add(Episode.from_arrays(a, f"replay/{i}/"))
+        self.replay.load_state_arrays(a)
 
     # ------------------------------------------------------------ records
     def _record(self, e: Episode, active: int, decision: Decision) -> dict[str, Any]:

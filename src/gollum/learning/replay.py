@@ -130,6 +130,18 @@ class Replay:
     def __iter__(self):  # noqa: ANN204
         return iter(self.episodes)
 
+    def state_arrays(self) -> dict[str, np.ndarray]:
+        """Every episode's arrays (``replay/<i>/…``) and their count."""
+        out = {"replay_size": np.array(len(self.episodes))}
+        for i, e in enumerate(self.episodes):
+            out.update(e.arrays(f"replay/{i}/"))
+        return out
+
+    def load_state_arrays(self, a: dict[str, np.ndarray]) -> None:
+        """Add the episodes of :meth:`state_arrays`, oldest first."""
+        for i in range(int(a["replay_size"])):
+            self.add(Episode.from_arrays(a, f"replay/{i}/"))
+
 
 @dataclass(frozen=True)
 class Prepared:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import copy
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -59,6 +60,16 @@ class Timing:
         tau, self.sigma = self.rule.update(self.theta, self.sigma, timing, mask)
         tau = after(np.clip(tau, c.tau_min, c.tau_max))
         self.theta = np.where(mask, tau, self.theta)
+
+    def state_arrays(self) -> dict[str, np.ndarray]:
+        """θ_τ and σ_τ as named arrays."""
+        return {"theta_tau": self.theta, "sigma_tau": self.sigma}
+
+    def load_state_arrays(self, a: dict[str, Any], taus: np.ndarray) -> None:
+        """Inverse of :meth:`state_arrays`; a checkpoint from before τ was
+        learned gives the network's ``taus`` and the starting σ_τ."""
+        self.theta = np.array(a.get("theta_tau", np.asarray(taus, dtype=float)[:, None]))
+        self.sigma = np.array(a.get("sigma_tau", np.full_like(self.theta, self.config.tau_sigma)))
 
     def grow(self, taus: np.ndarray) -> None:
         """One skill more, walking at its source's τ (``taus``: the network's)."""
