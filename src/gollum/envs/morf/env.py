@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +15,9 @@ from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
 
 from gollum.envs.conditions import COMMANDS, Condition
 from gollum.envs.ground import Ground, apply_ground
+from gollum.envs.morf import commands, legs
 from gollum.envs.morf import constants as K
+from gollum.envs.morf.commands import resolve
 from gollum.envs.morf.gaits import Tripod
 from gollum.envs.morf.model import START_HEIGHT
 from gollum.envs.morf.servo import SERVOS, ServoProfile
@@ -39,14 +40,6 @@ START_S = {"forward": 0.0, "backward": AREA_LENGTH - AREA_REAR, "left": 0.55, "r
 """Where the robot starts and is carried back to, per command: 1.5 m of room
 in the walking direction (forward, backward), the middle of the area for
 turning on the spot."""
-TURN_RADIUS = 0.24
-"""Mean horizontal distance of the six feet from the body centre in the
-standing posture (m, measured in this model): a turn at yaw rate ω moves the
-feet at ω · 0.24 m/s, the progress a turn command is rewarded for (10 cm/s ≙
-0.42 rad/s)."""
-LOST_MASS_FACTOR = 1e-4
-"""A lost leg's femur and tibia keep this share of their mass and inertia
-(the dynamics stay well posed; 4.7 kg robot, ≈ 30 mg left per leg)."""
 MAX_HEADING = np.pi / 2
 """A robot facing more than 90° away from the slope direction is carried back
 and set facing up the slope again: otherwise a heading-relative reward pays
@@ -100,7 +93,7 @@ class MorfEnv(MujocoEnv):
     body's displacement during the step projected on its heading at the start
     of the step, in the ground plane, per second: (Δs cos ψ + Δy sin ψ) / dt
     (a robot that turns earns no negative reward for it); backward: minus
-    that; left / right: ± the yaw rate times :data:`TURN_RADIUS`.
+    that; left / right: ± the yaw rate times :data:`~gollum.envs.morf.commands.TURN_RADIUS`.
     ``info["reward_terms"]`` holds ``progress`` (the reward) and
     ``inverse_cot`` (m g v / Σ P with :attr:`mass`), which
     :mod:`gollum.rewards` picks from.
@@ -120,7 +113,7 @@ class MorfEnv(MujocoEnv):
     :meth:`set_condition` without resetting the joints (a terrain, slope or
     command change carries the robot to the start of the new ground, as in
     the paper). A frozen motor holds its angle; a lost leg's femur and tibia
-    stop touching anything and lose their mass (:data:`LOST_MASS_FACTOR`),
+    stop touching anything and lose their mass (:mod:`gollum.envs.morf.legs`),
     while its motors still take targets and report their states; the
     ``<joint>_dysfunction`` input is 1 for the joints of a lost leg too (the
     robot knows its faults, as the paper's robot knows a frozen motor). The
@@ -212,12 +205,12 @@ class MorfEnv(MujocoEnv):
         self.servo = servo if isinstance(servo, ServoProfile) else SERVOS[servo]
         """The servo profile (:data:`gollum.envs.morf.servo.SERVOS`)."""
         if self.servo != SERVOS["datasheet"]:  # the model is built with the datasheet's servos
-            self._apply_servo()
+            self.servo.apply(m, self._servos, self._dadr)
         self._frozen: dict[str, float] = {}
         self._hold = np.full(len(K.JOINTS), np.nan)  # frozen angle per joint, NaN if free
         self._sync_hold()  # the sensed fault and command inputs
-        self._links = {leg: _lower_links(m, leg) for leg in K.LEGS}
-        self._intact = _link_properties(m)
+        self._links = {leg: legs.lower_links(m, leg) for leg in K.LEGS}
+        self._intact = legs.link_properties(m)
         self._dampers = np.array(
             [[m.actuator(f"{leg}_drag_{a}").id for a in "xyz"] for leg in K.LEGS]
         )
@@ -278,31 +271,11 @@ class MorfEnv(MujocoEnv):
         time (``dof_invweight0``) are left as built: recomputing them
         (``mj_setConst``) would also refresh the ground's bounding boxes and
         so change every soft terrain's contacts."""
-        m, lost = self.model, set(self._condition.legs_lost)
-        for bodies, geoms in self._links.values():
-            for name, values in self._intact.items():
-                rows = bodies if name.startswith("body_") else geoms
-                getattr(m, name)[rows] = values[rows]
-        self.mass = K.PAPER_MASS - sum(
-            float(self._intact["body_mass"][self._links[leg][0]].sum()) for leg in lost
-        )
+        lost = self._condition.legs_lost
+        self.mass = K.PAPER_MASS - legs.apply(self.model, self._links, self._intact, lost)
         """The robot's mass (kg) for the cost of transport: the paper's 4.7 kg
         less the lower links of the legs lost."""
-        for leg in lost:
-            bodies, geoms = self._links[leg]
-            m.body_mass[bodies] *= LOST_MASS_FACTOR
-            m.body_inertia[bodies] *= LOST_MASS_FACTOR
-            m.geom_contype[geoms] = m.geom_conaffinity[geoms] = 0
-            m.geom_rgba[geoms, 3] = 0.0
         self._new_layer()
-
-    def _apply_servo(self) -> None:
-        """The servo profile's torque limit, gains and joint damping."""
-        m, p = self.model, self.servo
-        m.actuator_forcerange[self._servos] = (-p.stall_torque, p.stall_torque)
-        m.actuator_gainprm[self._servos, 0] = p.kp
-        m.actuator_biasprm[self._servos, 1:3] = (-p.kp, -p.kv)
-        m.dof_damping[self._dadr] = p.damping
 
     def _new_layer(self) -> None:
         """The ground's deformable layer acting on the standing legs' feet
@@ -451,7 +424,7 @@ class MorfEnv(MujocoEnv):
         observation = self._observe()
         forward = ((s1 - s0) * np.cos(psi0) + (y1 - y0) * np.sin(psi0)) / self.dt
         yaw_rate = float(np.angle(np.exp(1j * (psi1 - psi0)))) / self.dt
-        progress = _progress(self._condition.command, float(forward), yaw_rate)
+        progress = commands.progress(self._condition.command, float(forward), yaw_rate)
         terms = reward_terms(self.mass, progress, power)
         info = self._info(power, terms)
         info["forward"], info["yaw_rate"] = float(forward), yaw_rate
@@ -520,43 +493,3 @@ class PaperSimMorfEnv(MorfEnv):
 
     def __init__(self, **kwargs: Any) -> None:  # noqa: ANN401 - MorfEnv's options
         super().__init__(servo="paper-sim", **kwargs)
-
-
-def resolve(condition: Condition) -> Condition:
-    """``condition`` with MORF's joint names (the paper's ``RF2`` is ``RF_CF``);
-    a ValueError naming the known joints or legs for any other name."""
-    for leg in condition.legs_lost:
-        if leg not in K.LEGS:
-            raise ValueError(f"unknown leg {leg!r}; choose from {list(K.LEGS)}")
-    frozen = []
-    for name in condition.frozen:
-        if name not in K.JOINTS and name not in K.PAPER_NAMES:
-            raise ValueError(f"unknown joint {name!r}; use e.g. 'RF_CF' or the paper's 'RF2'")
-        frozen.append(K.PAPER_NAMES.get(name, name))
-    return replace(condition, frozen=tuple(frozen))
-
-
-def _progress(command: str, forward: float, yaw_rate: float) -> float:
-    """Progress along ``command`` (m/s): ± forward speed, or ± yaw rate times
-    :data:`TURN_RADIUS` for a turn (left = counter-clockwise = positive)."""
-    if command == "forward":
-        return forward
-    if command == "backward":
-        return -forward
-    return (yaw_rate if command == "left" else -yaw_rate) * TURN_RADIUS
-
-
-def _lower_links(model: Any, leg: str) -> tuple[list[int], list[int]]:
-    """Body ids of ``leg``'s femur and tibia, and the ids of their geoms."""
-    bodies = [model.body(f"{leg}_{part}").id for part in ("femur", "tibia")]
-    geoms = [g for g in range(model.ngeom) if model.geom_bodyid[g] in bodies]
-    return bodies, geoms
-
-
-LINK_FIELDS = ("body_mass", "body_inertia", "geom_contype", "geom_conaffinity", "geom_rgba")
-
-
-def _link_properties(model: Any) -> dict[str, np.ndarray]:
-    """The model's masses, inertias, contact and colour flags as built (only
-    the lower links' rows are ever restored from them)."""
-    return {name: getattr(model, name).copy() for name in LINK_FIELDS}

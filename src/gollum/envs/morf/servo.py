@@ -19,6 +19,7 @@ the second, with the same electrical power model (the same motors).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -72,6 +73,15 @@ class ServoProfile:
     def damping(self) -> float:
         """The joints' damping (N·m·s/rad), stall torque ÷ no-load speed."""
         return self.stall_torque / self.no_load_speed
+
+    def apply(self, model: Any, actuators: slice, dofs: np.ndarray) -> None:  # noqa: ANN401
+        """Give the servos (``actuators``, their joints' ``dofs``) of
+        ``model`` (a mujoco.MjModel) this profile's torque limit, gains and
+        joint damping."""
+        model.actuator_forcerange[actuators] = (-self.stall_torque, self.stall_torque)
+        model.actuator_gainprm[actuators, 0] = self.kp
+        model.actuator_biasprm[actuators, 1:3] = (-self.kp, -self.kv)
+        model.dof_damping[dofs] = self.damping
 
     def power(self, actuator_force: np.ndarray, velocity: np.ndarray) -> np.ndarray:
         """The XM430's electrical power (W) delivering the joint torque
