@@ -95,7 +95,7 @@ class LearnerConfig:
             the five continual sequences and the flat floor,
             benchmarks/tune_continual.py). Learned by
             the rule of Eq. (rpg) with |∇| = 1 on the steps the subnetwork
-            owns (:class:`gollum.learning.timing.Timing`); σ starts here (its upper
+            owns (:class:`gollum.learning.tau.Timing`); σ starts here (its upper
             bound).
         tau_sigma_min: lower bound of that σ.
         tau_lr: lr of τ; effective step η = lr · tau_sigma², each clipped to

@@ -21,7 +21,7 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
    template, unless the same novelty comes back and a skill grows for it.
 
 With ``LearnerConfig.tau_sigma`` > 0 each subnetwork's τ (its walking
-frequency) is explored and learned the same way (:mod:`gollum.learning.timing`).
+frequency) is explored and learned the same way (:mod:`gollum.learning.tau`).
 
 Every update is restricted, step by step, to the subnetwork the I layer
 selected at that step (:meth:`gollum.learning.replay.Episode.own`), and as a
@@ -67,7 +67,7 @@ from gollum.learning.neurogenesis import (
 from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
 from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay
 from gollum.learning.strategies import Replayed
-from gollum.learning.timing import Timing, motor_sensitivity
+from gollum.learning.tau import Timing, motor_sensitivity
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
 
@@ -181,7 +181,7 @@ class GollumLearner:
 
     def tau_sensitivity(self, episodes: list[Episode], delta: float = 1e-3) -> np.ndarray:
         """E_t[Σ_j (∂M_j/∂τ_k)²] per subnetwork k of the network at θ over
-        ``episodes`` (:func:`gollum.learning.timing.motor_sensitivity`;
+        ``episodes`` (:func:`gollum.learning.tau.motor_sensitivity`;
         zeros with τ fixed)."""
         if not self.config.tau_sigma:
             return np.zeros(self.net.n_subnetworks)
