@@ -11,6 +11,7 @@ controller and learning carry on.
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -66,18 +67,32 @@ class Ground:
         paver (terrains, ``full`` seed 4): the healthy gait's deepest foot
         stayed ≥ 2.7 mm above that corner; one step took a foot from 8.7 mm
         above to 1.3 mm below, and it kept sinking to 13 mm at 170 W, stuck
-        for 139 episodes. A loose layer (the gravel) is meant to be sunk into.
+        for 139 episodes.
         """
-        if self.relief is None or self.terrain.layer_top > 0.0:
+        floor = self._cell_floor
+        if floor is None:
             return False
-        ny, nx = self.relief.shape  # samples spanning the arena, corner to corner
-        cols = np.floor((points[:, 0] - ARENA_X[0]) * (nx - 1) / (ARENA_X[1] - ARENA_X[0]))
-        rows = np.floor((points[:, 1] - ARENA_Y[0]) * (ny - 1) / (ARENA_Y[1] - ARENA_Y[0]))
-        inside = (rows >= 0) & (rows < ny - 1) & (cols >= 0) & (cols < nx - 1)
-        r, c = rows[inside].astype(int), cols[inside].astype(int)
+        ny, nx = floor.shape  # cells of the samples spanning the arena, corner to corner
+        (x0, x1), (y0, y1) = ARENA_X, ARENA_Y
+        for x, y, z in points.tolist():  # a few feet: scalars beat array calls
+            c, r = math.floor((x - x0) * nx / (x1 - x0)), math.floor((y - y0) * ny / (y1 - y0))
+            if 0 <= r < ny and 0 <= c < nx and z < floor[r, c]:
+                return True
+        return False
+
+    @property
+    def rigid_relief(self) -> bool:
+        """Whether a foot can sink through this ground (:meth:`sunk`)."""
+        return self._cell_floor is not None
+
+    @functools.cached_property
+    def _cell_floor(self) -> np.ndarray | None:
+        """The lowest corner of each cell of a rigid height field; None on
+        other ground and on a loose layer (the gravel: meant to be sunk into)."""
         h = self.relief
-        lowest = np.minimum.reduce([h[r, c], h[r + 1, c], h[r, c + 1], h[r + 1, c + 1]])
-        return bool(np.any(points[inside, 2] < lowest))
+        if h is None or self.terrain.layer_top > 0.0:
+            return None
+        return np.minimum.reduce([h[:-1, :-1], h[1:, :-1], h[:-1, 1:], h[1:, 1:]])
 
     def surface(self, s: float, y: float, radius: float = 0.25) -> float:
         """Highest ground point (in the ground frame) within ``radius`` of (s, y)."""

@@ -275,18 +275,19 @@ class MorfEnv(MujocoEnv):
         self.mass = K.PAPER_MASS - legs.apply(self.model, self._links, self._intact, lost)
         """The robot's mass (kg) for the cost of transport: the paper's 4.7 kg
         less the lower links of the legs lost."""
+        self._standing = [i for i, leg in enumerate(K.LEGS) if leg not in lost]
+        self._feet = self._tips[self._standing]  # the standing legs' foot geoms
         self._new_layer()
 
     def _new_layer(self) -> None:
         """The ground's deformable layer acting on the standing legs' feet
         (None on ground without one); every foot damper off otherwise."""
-        terrain, lost = self._ground.terrain, self._condition.legs_lost
+        terrain = self._ground.terrain
         self.data.ctrl[self._dampers.ravel()] = 0.0
         self._layer = None
         if terrain.resistance:
-            feet = [i for i, leg in enumerate(K.LEGS) if leg not in lost]
             top = terrain.layer_top + K.TIP_RADIUS
-            self._layer = ResistiveLayer(self._dampers[feet], top, terrain.resistance)
+            self._layer = ResistiveLayer(self._dampers[self._standing], top, terrain.resistance)
 
     def _apply_dysfunction(self) -> None:
         """Freeze newly frozen joints at their angle now; repair the others."""
@@ -435,10 +436,11 @@ class MorfEnv(MujocoEnv):
 
     def _events(self, s: float, y: float, psi: float) -> tuple[bool, bool, bool]:
         """(fell, carried back, a foot sunk into the ground) this step."""
-        up = self.data.xmat[self._trunk, [2, 5, 8]]
-        fell = bool(up @ self._ground.rotation[:, 2] < FALL_COS)
-        tips = self._tips[self.model.geom_contype[self._tips] > 0]  # not the lost legs'
-        sunk = self._ground.sunk(self.data.geom_xpos[tips] @ self._ground.rotation)
+        up, ground = self.data.xmat[self._trunk, [2, 5, 8]], self._ground
+        fell = bool(up @ ground.rotation[:, 2] < FALL_COS)
+        sunk = ground.rigid_relief and ground.sunk(
+            self.data.geom_xpos[self._feet] @ ground.rotation
+        )
         if fell or sunk:
             self._place(s, y, psi)
         command = self._condition.command
