@@ -165,6 +165,17 @@ def _output_spec(env: Any, env_id: str) -> Any:  # noqa: ANN401
     return spec
 
 
+EVENTS = {
+    "fell": "env/falls",
+    "carried_back": "env/carried_back",
+    "sunk": "env/sunk",
+    "implausible": "env/implausible",
+}
+"""The optional per-step events of a robot's ``info`` (docs/robots.md) → the
+record of how many steps of the episode had them; an implausible step's
+episode is learned from for nothing."""
+
+
 def run_episode(run: Run) -> dict[str, Any]:
     """One episode: condition, explore, act, learn; returns its record."""
     e = run.episode
@@ -178,7 +189,7 @@ def run_episode(run: Run) -> dict[str, Any]:
     learner, cfg = run.learner, run.config.learner
     learner.begin_episode(run.obs)
     speeds, powers, activity, links = [], [], [], []
-    falls = carries = sunk = implausible = 0
+    events = dict.fromkeys(EVENTS, 0)
     for _ in range(cfg.steps_per_episode):
         q = learner.act(run.obs)
         if run.config.record_activity:
@@ -189,10 +200,8 @@ def run_episode(run: Run) -> dict[str, Any]:
             links.append(info)
         speeds.append(info["velocity"])
         powers.append(total_power(info))
-        falls += info.get("fell", False)
-        carries += info.get("carried_back", False)
-        sunk += info.get("sunk", False)
-        implausible += info.get("implausible", False)
+        for event in events:
+            events[event] += info.get(event, False)
     record = {
         "episode": e,
         "condition": condition.label,
@@ -205,11 +214,8 @@ def run_episode(run: Run) -> dict[str, Any]:
     if activity:
         arrays = {k: np.array([a[k] for a in activity]) for k in activity[0]}
         write_npz(run.directory / "activity" / f"episode_{e:05d}.npz", arrays, compressed=True)
-    record.update(learner.end_episode(learn=not implausible))
-    record["env/falls"] = falls
-    record["env/carried_back"] = carries
-    record["env/sunk"] = sunk
-    record["env/implausible"] = implausible
+    record.update(learner.end_episode(learn=not events["implausible"]))
+    record.update({EVENTS[event]: n for event, n in events.items()})
     record.update(link_record(links))
     record["time/episode_s"] = time.perf_counter() - t0
     return record
