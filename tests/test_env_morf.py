@@ -156,7 +156,7 @@ def test_reward_terms_and_info_are_complete():
     for info in infos:
         terms = info["reward_terms"]
         assert info["velocity"] == terms["progress"]
-        cot = 4.7 * 9.81 * terms["progress"] / info["power"].sum()
+        cot = 4.7 * 9.81 * terms["progress"] / (info["power"].sum() + 18 * 12 * 0.040)
         assert terms["inverse_cot"] == pytest.approx(cot)
         assert info["power"].shape == (18,) and np.all(info["power"] >= 0)
         for key in ("pose", "ground_pose", "joint_torque", "joint_velocity", "terrain", "frozen"):

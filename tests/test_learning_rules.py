@@ -81,6 +81,8 @@ def test_returns_match_hand_computation():
     info = {"reward_terms": reward_terms(4.7, 0.1, np.full(18, 1.0))}
     assert reward("cot", info) == pytest.approx(4.7 * 9.81 * 0.1 / 18)
     assert reward("speed", info) == 0.1
+    standby = reward_terms(4.7, 0.6, np.full(18, 1e-3), standby=8.64)["inverse_cot"]
+    assert standby == pytest.approx(4.7 * 9.81 * 0.6 / (0.018 + 8.64))  # flight pays no fortune
     with pytest.raises(ValueError, match="no reward term 'inverse_cot'"):
         reward("cot", {"reward_terms": {"progress": 0.1}})
 

@@ -7,9 +7,15 @@ says how its return is formed (:data:`REWARDS`):
 
 - ``speed``: r = v, the progress along the commanded direction (m/s), the
   term ``progress``;
-- ``cot``: the inverse cost of transport r = m g v / Σ_u P_u (m the robot's
-  mass, P_u the electrical power of motor u), the term ``inverse_cot``
-  (:func:`inverse_cot`); its return adds the episode's minimum (paper).
+- ``cot``: the inverse cost of transport r = m g v / (Σ_u P_u + P_s) (m the
+  robot's mass, P_u the electrical power of motor u, P_s what the robot
+  draws at rest), the term ``inverse_cot`` (:func:`inverse_cot`); its return
+  adds the episode's minimum (paper). The paper's r has no P_s; without it
+  a step on which the body flies (the servos carry only their legs, Σ P
+  0.5–1.3 W) pays 20–55 times a walking step, and a learner is paid for
+  lunging (docs/results_analysis.md). MORF's P_s is its 18 XM430s'
+  standby draw, 12 V × 40 mA each = 8.64 W (ROBOTIS e-Manual, XM430-W350:
+  standby current 40 mA); a body without a stated standby draw has P_s = 0.
 
 Returns over an episode of T steps:
 
@@ -33,9 +39,10 @@ RewardName = Literal["speed", "cot"]
 ReturnMode = Literal["horizon", "mean_to_end"]
 
 
-def inverse_cot(mass: float, velocity: float, power: np.ndarray) -> float:
-    """r = m g v / Σ P_u (dimensionless); 0 when no power is drawn."""
-    total = float(np.sum(power))
+def inverse_cot(mass: float, velocity: float, power: np.ndarray, standby: float = 0.0) -> float:
+    """r = m g v / (Σ P_u + P_s) (dimensionless), P_s = ``standby`` (W);
+    0 when no power is drawn."""
+    total = float(np.sum(power)) + standby
     return mass * GRAVITY * float(velocity) / total if total > 1e-6 else 0.0
 
 
@@ -52,10 +59,15 @@ def total_power(info: dict[str, Any]) -> float:
     return float(np.add.reduce(power)) if power is not None else math.nan
 
 
-def reward_terms(mass: float, velocity: float, power: np.ndarray) -> dict[str, float]:
+def reward_terms(
+    mass: float, velocity: float, power: np.ndarray, standby: float = 0.0
+) -> dict[str, float]:
     """The terms every robot env of GOLLUM reports: ``progress`` (m/s) and
-    ``inverse_cot`` (of a robot of ``mass`` kg)."""
-    return {"progress": float(velocity), "inverse_cot": inverse_cot(mass, velocity, power)}
+    ``inverse_cot`` (of a robot of ``mass`` kg drawing ``standby`` W at rest)."""
+    return {
+        "progress": float(velocity),
+        "inverse_cot": inverse_cot(mass, velocity, power, standby),
+    }
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ from gollum.envs.morf import constants as K
 from gollum.envs.morf.commands import resolve
 from gollum.envs.morf.gaits import Tripod
 from gollum.envs.morf.model import START_HEIGHT
-from gollum.envs.morf.servo import SERVOS, ServoProfile
+from gollum.envs.morf.servo import SERVOS, STANDBY_POWER, ServoProfile
 from gollum.envs.physics import VELOCITY_BOUND, joint_state, physics_state, restore_physics
 from gollum.envs.resistance import ResistiveLayer
 from gollum.envs.terrains import get_terrain
@@ -31,6 +31,9 @@ CONTROL_HZ = 20
 FRAME_SKIP = 10  # 10 × 5 ms physics steps per 50 ms control step
 OBSERVATION_NAMES = ("pitch", *(f"{j}_dysfunction" for j in K.JOINTS), "hue_mean", "hue_std")
 COMMAND_NAMES = tuple(f"command_{c}" for c in COMMANDS)
+STANDBY_W = STANDBY_POWER * len(K.JOINTS)
+"""What MORF's 18 servos draw at rest (8.64 W), the P_s of its inverse cost
+of transport (:mod:`gollum.rewards`)."""
 AREA_LENGTH = 1.5
 """Length of the confined test area along the slope (m)."""
 AREA_REAR = 0.4
@@ -95,7 +98,7 @@ class MorfEnv(MujocoEnv):
     (a robot that turns earns no negative reward for it); backward: minus
     that; left / right: ± the yaw rate times :data:`~gollum.envs.morf.commands.TURN_RADIUS`.
     ``info["reward_terms"]`` holds ``progress`` (the reward) and
-    ``inverse_cot`` (m g v / Σ P with :attr:`mass`), which
+    ``inverse_cot`` (m g v / (Σ P + 8.64 W standby) with :attr:`mass`), which
     :mod:`gollum.rewards` picks from.
 
     ## Info
@@ -426,7 +429,7 @@ class MorfEnv(MujocoEnv):
         forward = ((s1 - s0) * np.cos(psi0) + (y1 - y0) * np.sin(psi0)) / self.dt
         yaw_rate = float(np.angle(np.exp(1j * (psi1 - psi0)))) / self.dt
         progress = commands.progress(self._condition.command, float(forward), yaw_rate)
-        terms = reward_terms(self.mass, progress, power)
+        terms = reward_terms(self.mass, progress, power, STANDBY_W)
         info = self._info(power, terms)
         info["forward"], info["yaw_rate"] = float(forward), yaw_rate
         info["fell"], info["carried_back"], info["sunk"] = self._events(s1, y1, psi1)

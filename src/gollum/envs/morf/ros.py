@@ -39,7 +39,7 @@ from gymnasium import spaces
 
 from gollum.envs.conditions import Condition
 from gollum.envs.morf import constants as K
-from gollum.envs.morf.env import CONTROL_HZ, OBSERVATION_NAMES
+from gollum.envs.morf.env import CONTROL_HZ, OBSERVATION_NAMES, STANDBY_W
 from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy, stamp_seconds
 from gollum.envs.morf.servo import electrical_power
 from gollum.rewards import reward_terms
@@ -312,7 +312,7 @@ class RosMorfEnv(gym.Env):
             "fell": bool(abs(obs[0]) > FALL_PITCH or abs(roll) > FALL_PITCH),
             "stale_s": self.stale_s,
             "implausible": bool(why),
-            "reward_terms": reward_terms(K.PAPER_MASS, velocity, power),
+            "reward_terms": reward_terms(K.PAPER_MASS, velocity, power, STANDBY_W),
             "age_s": age,
             "stale": age > self.max_age,
             "readings_dropped": self.readings_dropped - self._reported,

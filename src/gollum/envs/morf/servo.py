@@ -34,6 +34,11 @@ KP = 20.0
 KV = 0.2
 ARMATURE = 0.01
 FRICTIONLOSS = 0.02
+STANDBY_CURRENT = 0.040
+STANDBY_POWER = SUPPLY_V * STANDBY_CURRENT
+"""What one XM430 draws at rest, 12 V × 40 mA = 0.48 W (ROBOTIS e-Manual,
+XM430-W350: standby current 40 mA); the cost of transport's P_s is the
+robot's servos' sum (:mod:`gollum.rewards`)."""
 
 
 def electrical_power(actuator_force: np.ndarray, velocity: np.ndarray) -> np.ndarray:
