@@ -1,6 +1,7 @@
 """The layer contract (pyproject.toml, docs/developer.md): every import
 points down, checked by import-linter on the package's real import graph."""
 
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -13,3 +14,25 @@ def test_every_arrow_points_down():
     done = subprocess.run([str(linter)], cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-2000:]
     assert "Arrows point down KEPT" in done.stdout
+
+
+GENERIC = ("network", "learning", "experiments", "interpret", "viz", "envs")
+"""Packages that hold no method's name and (but for envs/morf itself) no
+MORF import: a method is one module and one registry entry, a robot one env."""
+REGISTRY = Path("experiments") / "methods.py"
+METHOD_NAME = re.compile(r"""["'](ppo|droq|cpg-rbf|cpg_rbf)["']|==\s*["']gollum["']""")
+MORF_IMPORT = re.compile(r"^\s*(from|import) gollum\.envs\.morf")
+
+
+def test_no_method_name_or_morf_import_in_generic_code():
+    package = ROOT / "src" / "gollum"
+    offenders = []
+    for name in GENERIC:
+        for path in sorted((package / name).rglob("*.py")):
+            relative = path.relative_to(package)
+            if relative == REGISTRY or relative.parts[:2] == ("envs", "morf"):
+                continue
+            for number, line in enumerate(path.read_text().splitlines(), 1):
+                if METHOD_NAME.search(line) or MORF_IMPORT.match(line):
+                    offenders.append(f"{relative}:{number}: {line.strip()}")
+    assert not offenders, "\n".join(offenders)

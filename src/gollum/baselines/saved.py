@@ -111,6 +111,18 @@ def _policy(algorithm: str, env: Any, kwargs: dict[str, Any]) -> Any:  # noqa: A
     raise ValueError(f"unknown algorithm {algorithm!r}")
 
 
+def actor(algorithm: str, policy: Any) -> tuple[Any, Callable[[Any], Any]]:  # noqa: ANN401
+    """A loaded policy's actor as (its hidden MLP, a ``Sequential``; the head
+    from the MLP's last activations to the action in [−1, 1]): PPO's mean
+    action clipped, as its rollout clips it; DroQ's mean through tanh, its
+    squashed deterministic action."""
+    import torch
+
+    if algorithm == "ppo":
+        return policy.mlp_extractor.policy_net, lambda z: policy.action_net(z).clamp(-1.0, 1.0)
+    return policy.actor.latent_pi, lambda z: torch.tanh(policy.actor.mu(z))
+
+
 def _normalization(path: Path) -> Callable[[np.ndarray], np.ndarray]:
     """VecNormalize's observation normalisation from ``path`` (the identity
     without one)."""

@@ -27,7 +27,7 @@ from scipy import stats
 from gollum.atomic import locked, write_json
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.experiments.backends import machine, unordered
-from gollum.experiments.methods import METHODS, Episodes, method
+from gollum.experiments.methods import METHODS, REFERENCE, Episodes, method
 from gollum.experiments.summary import (
     WINDOW,
     at_marks,
@@ -310,10 +310,10 @@ def summarise(arrays: dict[str, np.ndarray], seeds: int, episodes: int) -> dict[
     """speed_cm_s (method → episode → stats), t-tests vs GOLLUM."""
     table = {m: at_marks(a, marks(episodes)) for m, a in arrays.items()}
     p: dict[str, Any] = {}
-    if "gollum" in arrays:
-        g = arrays["gollum"]
+    if REFERENCE in arrays:
+        g = arrays[REFERENCE]
         for m, a in arrays.items():
-            if m == "gollum":
+            if m == REFERENCE:
                 continue
             p[m] = {}
             for mark in marks(episodes):

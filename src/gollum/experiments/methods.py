@@ -200,6 +200,8 @@ DROQ = Method(
     45.0,  # 20 critic updates per step: 17–75 CPU minutes as measured (docs/baselines.md)
 )
 METHODS: dict[str, Method] = {m.name: m for m in (GOLLUM, CPG_RBF, PPO, DROQ)}
+REFERENCE = GOLLUM.name
+"""The method every other is tested against (``p_vs_gollum``): this project's."""
 """Every method, in the order of tables and figures (fixed colours)."""
 
 

@@ -23,7 +23,7 @@ from scipy import stats
 from gollum.atomic import write_figure, write_json
 from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import announce, controller_dir, progress, train
-from gollum.experiments.methods import METHODS, method, rollout
+from gollum.experiments.methods import METHODS, REFERENCE, method, rollout
 from gollum.experiments.summary import read_results, reading
 from gollum.interpret.metrics import as_dict, evaluate
 
@@ -67,8 +67,8 @@ def compare(
         method(m)  # a clear error for an unknown one
     root = controllers or out / "controllers"
     kept, sources = _previous(out / "xai_compare.json", seeds, episodes, methods, env_id)
-    if "gollum" not in methods and METHODS["gollum"].display not in kept:
-        raise ValueError("the comparison is against GOLLUM: include 'gollum' in methods")
+    if REFERENCE not in methods and METHODS[REFERENCE].display not in kept:
+        raise ValueError(f"the comparison is against GOLLUM: include {REFERENCE!r} in methods")
     jobs = [(m, s) for m in methods for s in range(seeds)]
     missing = [
         m for m, s in jobs if not (controller_dir(root, m, s) / METHODS[m].controller).exists()
@@ -92,10 +92,11 @@ def compare(
     both = {**kept, **measured}
     table = {n: both[n] for n in order if n in both}
     tests: dict[str, dict[str, float]] = {}
-    for name in list(table)[1:]:
+    reference = METHODS[REFERENCE].display
+    for name in (n for n in table if n != reference):
         tests[name] = {}
         for f in FIELDS:
-            a, b = table["GOLLUM"][f], table[name][f]
+            a, b = table[reference][f], table[name][f]
             tests[name][f] = _ttest(a, b)
     result = {
         "seeds": seeds,

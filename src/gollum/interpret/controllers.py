@@ -114,6 +114,7 @@ def dnn_rollout(
     from gollum.baselines.wrappers import ProprioceptiveObservation, baseline_env
 
     policy, normalize = saved.load(Path(folder), method, baseline_env(env_id=env_id))
+    body, head = saved.actor(method, policy)
 
     def make() -> tuple[Any, Step]:
         robot = make_env(env_id)
@@ -123,12 +124,8 @@ def dnn_rollout(
         def step(obs: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
             x = torch.as_tensor(normalize(obs), dtype=torch.float32)[None]
             with torch.no_grad():
-                if method == "ppo":
-                    latent, hidden = _layers(policy.mlp_extractor.policy_net, x)
-                    a = np.clip(policy.action_net(latent).numpy()[0], -1.0, 1.0)
-                else:
-                    latent, hidden = _layers(policy.actor.latent_pi, x)
-                    a = torch.tanh(policy.actor.mu(latent)).numpy()[0]
+                latent, hidden = _layers(body, x)
+                a = head(latent).numpy()[0]
             return np.concatenate(hidden), hidden[-1], stance_targets(a)
 
         # the policy sees the training observation; the env takes joint targets
