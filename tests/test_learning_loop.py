@@ -197,3 +197,47 @@ def test_a_checkpoint_whose_episode_is_out_of_range_is_refused(tmp_path, episode
     np.savez(path, **arrays)
     with pytest.raises(RunError, match="episode count"):
         reopen(tmp_path / "run")
+
+
+def test_a_robot_in_real_time_holds_while_the_episode_is_learned(tmp_path):
+    """After an episode's steps the loop sends the robot a hold, and only
+    then updates, records and checkpoints; the next episode starts from the
+    hold's answer: no command waits for learning."""
+    import gymnasium as gym
+
+    from gollum.envs.morf.env import MorfEnv
+    from gollum.runs import Records
+
+    log: list[str] = []
+    run = tmp_path / "run"
+
+    class Holding(MorfEnv):
+        def step(self, action):  # noqa: ANN001, ANN201
+            log.append("step")
+            out = super().step(action)
+            self.last = out[0]
+            return out
+
+        def hold(self) -> None:
+            log.append("hold")
+
+        def settle(self) -> np.ndarray:
+            log.append(f"settle with {len(Records.load(run).column('episode'))} records")
+            return self.last
+
+    gym.register("test/HoldingMORF-v0", entry_point=Holding)
+    config = RunConfig(
+        Schedule.constant(Condition(), 3), seed=0, env_id="test/HoldingMORF-v0", evaluation_steps=0
+    )
+    learn(config, run, progress=False)
+    steps = ["step"] * config.learner.steps_per_episode
+    assert log == [
+        *steps,
+        "hold",
+        "settle with 1 records",
+        *steps,
+        "hold",
+        "settle with 2 records",
+        *steps,
+        "hold",
+    ]

@@ -76,6 +76,8 @@ class Run:
     obs: np.ndarray
     lock: RunLock
     evaluations: Evaluations
+    held: bool = False
+    """The robot executes a :meth:`hold` that the next episode settles."""
 
     @property
     def episode(self) -> int:
@@ -177,7 +179,11 @@ episode is learned from for nothing."""
 
 
 def run_episode(run: Run) -> dict[str, Any]:
-    """One episode: condition, explore, act, learn; returns its record."""
+    """One episode: condition, explore, act, learn; returns its record. A
+    robot in real time that can ``hold`` (docs/robots.md) is sent its last
+    targets again once the episode's steps are done, so the update, the
+    record and the checkpoint run while it executes them, and no command
+    waits for learning; the next episode starts from that hold's answer."""
     e = run.episode
     condition = run.config.schedule.at(e)
     if condition != getattr(run.env, "condition", Condition()):
@@ -187,6 +193,8 @@ def run_episode(run: Run) -> dict[str, Any]:
     run.learner.set_task(tasks.index(condition), len(tasks), left)
     t0 = time.perf_counter()
     learner, cfg = run.learner, run.config.learner
+    if run.held:
+        run.obs, run.held = run.env.settle(), False
     learner.begin_episode(run.obs)
     speeds, powers, activity, links = [], [], [], []
     events = dict.fromkeys(EVENTS, 0)
@@ -202,6 +210,9 @@ def run_episode(run: Run) -> dict[str, Any]:
         powers.append(total_power(info))
         for event in events:
             events[event] += info.get(event, False)
+    if hasattr(run.env, "hold"):  # a robot in real time keeps its rhythm while we learn
+        run.env.hold()
+        run.held = True
     record = {
         "episode": e,
         "condition": condition.label,

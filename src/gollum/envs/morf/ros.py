@@ -168,6 +168,7 @@ class RosMorfEnv(gym.Env):
         self._reported = 0
         self._sent: Any = None  # the stamp of the reading the last targets answered
         self._left = -np.inf  # when the last targets left (monotonic s)
+        self._age = 0.0  # how old the reading they answered was when they left (s)
         self._obs = np.zeros(n)
         m = self._msg
         self._pub = self._ros.Publisher(
@@ -281,11 +282,34 @@ class RosMorfEnv(gym.Env):
             raise ValueError(
                 f"action must be {spec.n_joints} finite joint targets, got shape {target.shape}"
             )
-        self._last_targets = np.clip(target, spec.lower, spec.upper)
+        self._send(np.clip(target, spec.lower, spec.upper))
+        return self._answer()
+
+    def hold(self) -> None:
+        """Answer the newest reading with the last targets, now: a step of the
+        robot's rhythm that nothing learns from, during which the learner
+        updates (docs/robots.md, ``hold``); :meth:`settle` waits for it."""
+        self._send(self._last_targets)
+
+    def settle(self) -> np.ndarray:
+        """The observation that answers a :meth:`hold` (its progress and power
+        are not recorded; readings dropped meanwhile count in the next step's)."""
+        reported = self._reported
+        obs = self._answer()[0]
+        self._reported = reported
+        return obs
+
+    def _send(self, targets: np.ndarray) -> None:
+        """Publish ``targets`` answering the newest joint states."""
+        self._last_targets = targets
         self._sent = self._latest["joint_states"][0].header.stamp
-        self.publish(self._last_targets, self._sent)
+        self.publish(targets, self._sent)
         self._left = time.monotonic()
-        age = (self._ros.Time.now() - self._sent).to_sec()
+        self._age = (self._ros.Time.now() - self._sent).to_sec()
+
+    def _answer(self) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Wait for the readings after the targets sent; progress, power, events."""
+        age = self._age
         self._next_sensors()
         js = self._latest["joint_states"][0]
         dt, self._answered = stamp_seconds(js) - self._answered, stamp_seconds(js)
