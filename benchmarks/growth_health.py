@@ -8,7 +8,9 @@ Four measurements (JSON keys in brackets):
   seeds: per run the total of the ``health/stalled_steps`` record (steps on
   which the leading C neuron had led for more than a ring period) and the
   final ``health/never_active`` (grown subnetworks that never led the ring);
-  mean over seeds per experiment. Also ``growths`` (mean per run).
+  mean over seeds per experiment. Also ``growths`` (mean per run). With
+  ``--runs`` the league's finished runs of the full method are read
+  (``benchmarks/continual.py --runs``: the same settings and seeds).
 - [``supplementary_synthetic``] the synthetic task whose optimum is reachable
   only through the cross-subnetwork W_PM (two skills; reward = −distance of M
   to the cycle skill 1 would draw if it borrowed skill 0's patterns with
@@ -35,7 +37,7 @@ from gollum.atomic import write_json
 from gollum.experiments.backends import machine, start_all, sweep_parser
 from gollum.experiments.presets import default_config
 from gollum.learning import critics
-from gollum.learning.loop import learn
+from gollum.learning.loop import finish
 from gollum.learning.synthetic import FROZEN_PRIMARY, supplementary_task_reward
 from gollum.network import GollumNetwork, OutputSpec
 from gollum.runs import Records
@@ -43,12 +45,16 @@ from gollum.runs import Records
 SEQUENCES = ("slopes", "slopes-dysfunction", "terrains")
 
 
-def one_run(args: tuple[str, int]) -> dict[str, Any]:
-    """One full-method run of a sequence; its health totals."""
-    experiment, seed = args
+def one_run(args: tuple[str, int, Path | None]) -> dict[str, Any]:
+    """One full-method run of a sequence; its health totals. Under ``runs``
+    it is the league's run (``benchmarks/continual.py``'s layout, variant
+    ``full``): reused when finished with these settings, else run there."""
+    experiment, seed, runs = args
+    config = default_config(experiment, "none", seed)
     with tempfile.TemporaryDirectory() as tmp:
-        learn(default_config(experiment, "none", seed), tmp, progress=False)
-        rec = Records.load(Path(tmp))
+        directory = Path(tmp) if runs is None else runs / experiment / "full" / f"seed{seed}"
+        finish(config, directory, progress=False)
+        rec = Records.load(directory)
         stalled = rec.column("health/stalled_steps")
         never = rec.column("health/never_active")
         events = [g for g in rec.growth() if g[1] == "grow"]
@@ -94,8 +100,14 @@ def _synthetic(job: tuple[str, dict[str, Any], int]) -> float:
 
 def main() -> None:
     parser = sweep_parser(__doc__, episodes=None)
+    parser.add_argument(
+        "--runs",
+        type=Path,
+        help="the league's runs (benchmarks/continual.py --runs): its finished full runs "
+        "are read, not run again (default: each run in a temporary directory)",
+    )
     args = parser.parse_args()
-    jobs = [(e, s) for e in SEQUENCES for s in range(args.seeds)]
+    jobs = [(e, s, args.runs) for e in SEQUENCES for s in range(args.seeds)]
     cases = {"on": ({}, True), "off": ({"supplementary": False}, True)}
     cases.update({"frozen_on": (FROZEN_PRIMARY, False)})
     cases["frozen_off"] = ({**FROZEN_PRIMARY, "supplementary": False}, False)
