@@ -1,8 +1,9 @@
 """How hard each condition is for the gait learned on the flat floor.
 
-Per seed: learn the flat floor for 200 episodes (inverse-CoT reward, as the
-paper's continual experiments start), then walk the frozen gait (learning and
-exploration off, 10 s on a separate env) on the flat floor and on every
+Per seed: learn the flat floor for 200 episodes (the paper's inverse-CoT
+reward, :data:`REWARD`, as the paper's continual experiments start), then
+walk the frozen gait (learning and exploration off, 10 s on a separate env)
+on the flat floor and on every
 condition below. ``transfer_ratio`` = frozen reward on the condition ÷ frozen
 reward on flat; ``speed_ratio`` the same for forward speed; ``progress_m_25``
 the mean forward progress (m) on 25° in those 10 s. With ``--after`` the
@@ -61,6 +62,10 @@ CALIBRATION = PAPER_MOTOR
 """The learner the bands are calibrated with: the paper's motor layer, as
 the paper's robot learned it (the conditions are the simulator's physics;
 GOLLUM's default learner then meets them in benchmarks/continual.py)."""
+REWARD = "paper-cot"
+"""The paper's inverse cost of transport, the motors' power alone: what the
+bands were measured in (:mod:`gollum.rewards`; the league's ``cot`` adds
+MORF's standby draw)."""
 STEPS = 200
 """10 s of frozen walking at 20 Hz."""
 
@@ -69,7 +74,7 @@ def flat_network(seed: int, networks: Path) -> Path:
     """The seed's network after 200 flat episodes (learned once, then kept)."""
     path = networks / f"flat_seed{seed}.npz"
     if not path.exists():
-        learner = LearnerConfig(reward="cot", **CALIBRATION)
+        learner = LearnerConfig(reward=REWARD, **CALIBRATION)
         config = RunConfig(Schedule.constant(Condition(), 200), learner, seed=seed)
         with tempfile.TemporaryDirectory() as tmp:
             run = learn(config, tmp, progress=False)
@@ -82,11 +87,11 @@ def one_seed(args: tuple[int, Path, bool, list[str]]) -> dict[str, Any]:
     """Frozen transfer (and optionally learning) on the conditions ``keys``."""
     seed, networks, after, keys = args
     net = load(flat_network(seed, networks))
-    base = frozen(net, Condition(), "cot", steps=STEPS, seed=seed)
+    base = frozen(net, Condition(), REWARD, steps=STEPS, seed=seed)
     out: dict[str, Any] = {"seed": seed, "flat_reward": base.reward, "flat_speed": base.speed_cm_s}
     for key in keys:
         c = PAPER_CONDITIONS[key]
-        e = frozen(net, c, "cot", steps=STEPS, seed=seed)
+        e = frozen(net, c, REWARD, steps=STEPS, seed=seed)
         out[key] = {
             "reward": e.reward,
             "speed_cm_s": e.speed_cm_s,
@@ -100,7 +105,7 @@ def one_seed(args: tuple[int, Path, bool, list[str]]) -> dict[str, Any]:
 
 def learned_on(net: Any, condition: Condition, seed: int) -> float:  # noqa: ANN401
     """Frozen reward after 150 episodes of learning on ``condition`` from ``net``."""
-    learner = LearnerConfig(reward="cot", **CALIBRATION)
+    learner = LearnerConfig(reward=REWARD, **CALIBRATION)
     config = RunConfig(Schedule.constant(condition, 150), learner, seed=seed)
     with tempfile.TemporaryDirectory() as tmp:
         run = start(config, tmp, network=net)
@@ -108,7 +113,7 @@ def learned_on(net: Any, condition: Condition, seed: int) -> float:  # noqa: ANN
             advance(run, progress=False)
         finally:
             run.close()
-        return frozen(run.learner.net, condition, "cot", steps=STEPS, seed=seed).reward
+        return frozen(run.learner.net, condition, REWARD, steps=STEPS, seed=seed).reward
 
 
 def merged(kept: list[dict[str, Any]], new: list[dict[str, Any]]) -> list[dict[str, Any]]:

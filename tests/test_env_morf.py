@@ -158,6 +158,8 @@ def test_reward_terms_and_info_are_complete():
         assert info["velocity"] == terms["progress"]
         cot = 4.7 * 9.81 * terms["progress"] / (info["power"].sum() + 18 * 12 * 0.040)
         assert terms["inverse_cot"] == pytest.approx(cot)
+        paper = 4.7 * 9.81 * terms["progress"] / info["power"].sum()
+        assert terms["inverse_cot_paper"] == pytest.approx(paper)
         assert info["power"].shape == (18,) and np.all(info["power"] >= 0)
         for key in ("pose", "ground_pose", "joint_torque", "joint_velocity", "terrain", "frozen"):
             assert key in info

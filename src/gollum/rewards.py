@@ -15,7 +15,11 @@ says how its return is formed (:data:`REWARDS`):
   0.5–1.3 W) pays 20–55 times a walking step, and a learner is paid for
   lunging (docs/results_analysis.md). MORF's P_s is its 18 XM430s'
   standby draw, 12 V × 40 mA each = 8.64 W (ROBOTIS e-Manual, XM430-W350:
-  standby current 40 mA); a body without a stated standby draw has P_s = 0.
+  standby current 40 mA); a body without a stated standby draw has P_s = 0;
+- ``paper-cot``: the paper's r = m g v / Σ_u P_u, without P_s (the term
+  ``inverse_cot_paper``; its return adds the minimum as ``cot``'s): what
+  the paper's robot was scored by, so what the conditions are calibrated
+  against (``benchmarks/conditions.py``).
 
 Returns over an episode of T steps:
 
@@ -35,7 +39,7 @@ from typing import Any, Literal
 import numpy as np
 
 GRAVITY = 9.81
-RewardName = Literal["speed", "cot"]
+RewardName = Literal["speed", "cot", "paper-cot"]
 ReturnMode = Literal["horizon", "mean_to_end"]
 
 
@@ -62,11 +66,13 @@ def total_power(info: dict[str, Any]) -> float:
 def reward_terms(
     mass: float, velocity: float, power: np.ndarray, standby: float = 0.0
 ) -> dict[str, float]:
-    """The terms every robot env of GOLLUM reports: ``progress`` (m/s) and
-    ``inverse_cot`` (of a robot of ``mass`` kg drawing ``standby`` W at rest)."""
+    """The terms every robot env of GOLLUM reports: ``progress`` (m/s),
+    ``inverse_cot`` (of a robot of ``mass`` kg drawing ``standby`` W at rest)
+    and ``inverse_cot_paper`` (the paper's, the motors' power alone)."""
     return {
         "progress": float(velocity),
         "inverse_cot": inverse_cot(mass, velocity, power, standby),
+        "inverse_cot_paper": inverse_cot(mass, velocity, power),
     }
 
 
@@ -82,6 +88,7 @@ class Reward:
 REWARDS: dict[str, Reward] = {
     "speed": Reward("progress"),
     "cot": Reward("inverse_cot", with_min=True),
+    "paper-cot": Reward("inverse_cot_paper", with_min=True),
 }
 
 
