@@ -97,7 +97,11 @@ def test_every_robot_reports_its_reward_terms_with_its_own_mass():
         info = env.step(env.output_spec.offsets + 0.1)[4]
         terms = info["reward_terms"]
         power = float(np.sum(info["power"]))
-        assert terms["inverse_cot"] == pytest.approx(env.mass * GRAVITY * terms["progress"] / power)
+        standby = getattr(env, "standby_w", 0.0)  # MORF's 18 servos at rest: 8.64 W
+        assert standby == (8.64 if env_id.startswith("gollum/MORF") else 0.0)
+        cot = env.mass * GRAVITY * terms["progress"]
+        assert terms["inverse_cot"] == pytest.approx(cot / (power + standby))
+        assert terms["inverse_cot_paper"] == pytest.approx(cot / power)
         assert reward("speed", info) == terms["progress"] == info["velocity"]
         if not env_id.startswith("gollum/MORF"):  # the body's mass, from its model
             assert 0 < env.mass <= float(env.model.body_mass.sum())

@@ -152,6 +152,8 @@ class MorfEnv(MujocoEnv):
     """The legs' two anti-phase groups, for a baseline's indirect encoding."""
     sides: tuple[tuple[str, ...], tuple[str, ...]] = K.SIDES
     """The left and the right legs, for GOLLUM's ``encoding="sided"``."""
+    standby_w: float = STANDBY_W
+    """What the robot draws at rest (W), the P_s of its inverse cost of transport."""
 
     def __init__(
         self,
@@ -429,7 +431,7 @@ class MorfEnv(MujocoEnv):
         forward = ((s1 - s0) * np.cos(psi0) + (y1 - y0) * np.sin(psi0)) / self.dt
         yaw_rate = float(np.angle(np.exp(1j * (psi1 - psi0)))) / self.dt
         progress = commands.progress(self._condition.command, float(forward), yaw_rate)
-        terms = reward_terms(self.mass, progress, power, STANDBY_W)
+        terms = reward_terms(self.mass, progress, power, self.standby_w)
         info = self._info(power, terms)
         info["forward"], info["yaw_rate"] = float(forward), yaw_rate
         info["fell"], info["carried_back"], info["sunk"] = self._events(s1, y1, psi1)

@@ -123,6 +123,8 @@ class RosMorfEnv(gym.Env):
     """The robot envs of this process (to leave each standing on exit)."""
     gait = K.TRIPODS
     """The robot's legs in two anti-phase tripods, as the simulated MORF's."""
+    standby_w = STANDBY_W
+    """Its 18 servos at rest (W), the P_s of its inverse cost of transport."""
     sides = K.SIDES
     """Its left and right legs, as the simulated MORF's."""
 
@@ -336,7 +338,7 @@ class RosMorfEnv(gym.Env):
             "fell": bool(abs(obs[0]) > FALL_PITCH or abs(roll) > FALL_PITCH),
             "stale_s": self.stale_s,
             "implausible": bool(why),
-            "reward_terms": reward_terms(K.PAPER_MASS, velocity, power, STANDBY_W),
+            "reward_terms": reward_terms(K.PAPER_MASS, velocity, power, self.standby_w),
             "age_s": age,
             "stale": age > self.max_age,
             "readings_dropped": self.readings_dropped - self._reported,
