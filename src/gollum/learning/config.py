@@ -29,7 +29,8 @@ class LearnerConfig:
     Attributes:
         steps_per_episode: control steps per episode (paper: 30 at 20 Hz).
         replay: N, episodes kept and replayed by every update.
-        reward: ``speed`` (r = v) or ``cot`` (inverse cost of transport).
+        reward: ``speed`` (r = v), ``cot`` (inverse cost of transport with the
+            robot's standby draw) or ``paper-cot`` (the paper's, the motors alone).
         return_mode: ``mean_to_end`` (authors' code) or ``horizon`` (paper).
         horizon: H of the paper's return.
         cut: last steps of an episode left out (returns cut short).
