@@ -386,7 +386,7 @@ def test_wandb_gets_every_record_field_offline(tmp_path, monkeypatch):
     assert "contrib/primary/0" in rows[0] and "condition" not in rows[0]
 
 
-def test_results_refresh_only_the_benchmark_sections(tmp_path):
+def test_results_refresh_only_the_benchmark_sections(tmp_path, capsys):
     """`gollum results --benchmarks-only` rewrites the sections read from the
     benchmark JSONs and keeps the ones read from runs that are not here."""
     bench = tmp_path / "benchmarks"
@@ -407,6 +407,8 @@ def test_results_refresh_only_the_benchmark_sections(tmp_path):
     assert text.endswith(pointer)
     (tmp_path / "empty.md").write_text("# nothing here\n")
     assert main([*args[:1], "--out", str(tmp_path / "empty.md"), *args[3:]]) == 2
+    assert main([*args[:1], "--out", str(tmp_path / "missing" / "results.md"), *args[3:]]) == 2
+    assert "run `gollum results` without it first" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

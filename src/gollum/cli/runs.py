@@ -293,6 +293,11 @@ def _results(args: argparse.Namespace) -> int:
     out = Path(args.out) if args.out else runs / "results.md"
     bench = Path(args.benchmarks) if args.benchmarks else None
     if args.benchmarks_only:
+        if not out.is_file():
+            raise ValueError(
+                f"{out} does not exist: --benchmarks-only rewrites the benchmark sections of a "
+                "results file written before (run `gollum results` without it first)"
+            )
         path = refresh_benchmark_sections(out, bench or runs.parent / "benchmarks" / "results")
     else:
         path = write_results(runs, out, bench)
