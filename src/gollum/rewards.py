@@ -43,11 +43,11 @@ RewardName = Literal["speed", "cot", "paper-cot"]
 ReturnMode = Literal["horizon", "mean_to_end"]
 
 
-def inverse_cot(mass: float, velocity: float, power: np.ndarray, standby: float = 0.0) -> float:
-    """r = m g v / (Σ P_u + P_s) (dimensionless), P_s = ``standby`` (W);
-    0 when no power is drawn."""
-    total = float(np.sum(power)) + standby
-    return mass * GRAVITY * float(velocity) / total if total > 1e-6 else 0.0
+def inverse_cot(mass: float, velocity: float, power: float) -> float:
+    """r = m g v / P (dimensionless) of a robot of ``mass`` kg drawing
+    ``power`` W in all (Σ P_u + P_s, or the motors' Σ P_u alone); 0 when
+    nothing is drawn."""
+    return mass * GRAVITY * float(velocity) / power if power > 1e-6 else 0.0
 
 
 def cost_of_transport(mass: float, velocity: float, power: float) -> float | None:
@@ -69,10 +69,11 @@ def reward_terms(
     """The terms every robot env of GOLLUM reports: ``progress`` (m/s),
     ``inverse_cot`` (of a robot of ``mass`` kg drawing ``standby`` W at rest)
     and ``inverse_cot_paper`` (the paper's, the motors' power alone)."""
+    motors = float(np.sum(power))  # once a step, for both terms
     return {
         "progress": float(velocity),
-        "inverse_cot": inverse_cot(mass, velocity, power, standby),
-        "inverse_cot_paper": inverse_cot(mass, velocity, power),
+        "inverse_cot": inverse_cot(mass, velocity, motors + standby),
+        "inverse_cot_paper": inverse_cot(mass, velocity, motors),
     }
 
 
