@@ -398,3 +398,32 @@ def test_a_grown_network_learns_on_its_active_skill_as_on_the_whole_matrix(monke
     whole = learned()
     for k in sparse:
         np.testing.assert_allclose(sparse[k], whole[k], rtol=1e-9, atol=1e-12, err_msg=k)
+
+
+def test_a_learned_tau_stays_within_the_robots_shortest_cycle():
+    """A robot that declares its shortest gait cycle (the env's
+    ``shortest_cycle``, in control steps) bounds each skill's τ below
+    tau_max: with a reward that pays for a faster rhythm τ climbs to the
+    cycle's τ and stops there, and the ring at that τ takes the cycle's
+    steps; a cycle no τ above tau_min reaches is a clear error."""
+    from gollum.network.timing import cycle_steps, ring_period, tau_for_cycle
+
+    bound = tau_for_cycle(16.0)
+    assert cycle_steps(bound) == pytest.approx(16.0)
+    assert ring_period(bound, 2) == pytest.approx(16.0, abs=1.0)
+    net = two_skill_network()
+    cfg = LearnerConfig(neurogenesis=False, tau_sigma=0.05, tau_lr=1.0)
+    learner = GollumLearner(net, cfg, seed=0, shortest_cycle=16.0)
+    net.reset(np.array([LEVEL]))
+    fb, explored = np.array([LEVEL]), []
+    for _ in range(150):
+        learner.begin_episode(fb)
+        explored.append(net.taus[0])
+        for _ in range(cfg.steps_per_episode):
+            learner.act(fb)
+            learner.reward(explored[-1])  # faster is better
+        learner.end_episode()
+    assert net.taus[0] == pytest.approx(bound) and max(explored) <= bound < cfg.tau_max
+    assert GollumLearner(two_skill_network(), cfg, shortest_cycle=11.0).timing.tau_max == 0.5
+    with pytest.raises(ValueError, match="no gait cycle shorter than 40.0 steps"):
+        GollumLearner(two_skill_network(), cfg, shortest_cycle=40.0)

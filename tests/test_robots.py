@@ -221,3 +221,32 @@ def test_a_body_the_adapter_cannot_drive_is_refused_saying_why(env_id, reason, t
     err = capsys.readouterr().err.strip()
     assert reason in err and "\n" not in err, err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("env_id", ["Ant-v5", "HalfCheetah-v5", "Walker2d-v5"])
+def test_the_adapter_bounds_the_gait_where_its_slowest_pd_law_follows_80_percent(env_id):
+    """The generic adapter's shortest gait cycle is where the slowest
+    joint's PD law (on its own inertia, undisturbed) still follows 80 % of
+    a sine's swing."""
+    from scipy.integrate import solve_ivp
+
+    from gollum.envs import make_env
+
+    env = make_env(env_id)
+    m, spec, body = env.model, env.output_spec, env.derived
+    actuators = [i for i in range(m.nu) if m.joint(int(m.actuator_trnid[i, 0])).name in spec.names]
+    dofs = [m.joint(name).dofadr[0] for name in spec.names]
+    inertia, gear = m.dof_M0[dofs], m.actuator_gear[actuators, 0]
+    kp, kd = np.array(body["pd_per_rad"]), np.array(body["pd_per_rad_s"])
+    slowest = int(np.argmin(kp * gear / inertia))
+    omega = 2 * np.pi / (body["shortest_cycle_steps"] * env.dt)
+
+    def joint(t, x):
+        error = np.sin(omega * t) - x[0]
+        return [x[1], gear[slowest] * (kp[slowest] * error - kd[slowest] * x[1]) / inertia[slowest]]
+
+    period = 2 * np.pi / omega
+    t = np.linspace(10 * period, 12 * period, 400)
+    q = solve_ivp(joint, (0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-9, atol=1e-12).y[0]
+    assert (q.max() - q.min()) / 2 == pytest.approx(0.8, abs=0.01)
+    env.close()

@@ -13,6 +13,8 @@ derived from the body's MuJoCo model.
   (a natural frequency of :data:`BANDWIDTH_HZ` on the joint's inertia at
   ``qpos0``, ``dof_M0``) and to hold a load (the whole command for an error
   of :data:`HOLD_SHARE` of the joint's range); damped critically.
+- **The fastest gait**: the shortest cycle the PD-tracked joints follow
+  (:func:`shortest_cycle`), which bounds each skill's learned τ.
 - **Progress**: the root body's displacement per second along its heading
   in the ground plane (a body that cannot turn — the planar ones —: along
   +x, as Gymnasium's own reward).
@@ -116,6 +118,30 @@ def pd_gains(
     return kp, 2 * np.sqrt(kp * gear * inertia) / gear
 
 
+FOLLOWED = 0.8
+"""The least share of a target's swing a joint must follow for its gait to count."""
+
+
+def shortest_cycle(
+    model: Any,  # noqa: ANN401 - MjModel
+    actuators: np.ndarray,
+    dofs: np.ndarray,
+    kp: np.ndarray | float,
+    dt: float,
+) -> float:
+    """The fewest control steps a gait cycle may take on this body: every
+    joint's PD law must follow its targets' swing at the cycle's frequency.
+
+    A PD law critically damped at ω_n = √(kp gear / I) (I the joint's
+    inertia at ``qpos0``) follows a sine at ω with the share
+    ω_n² / (ω_n² + ω²) of its swing: at least :data:`FOLLOWED` up to
+    ω = ω_n √(1/FOLLOWED − 1) (ω_n / 2). The slowest joint sets the cycle."""
+    inertia, gear = model.dof_M0[dofs], model.actuator_gear[actuators, 0]
+    stiffness = np.broadcast_to(kp, inertia.shape)
+    omega = float(np.min(np.sqrt(stiffness * gear / inertia))) * np.sqrt(1 / FOLLOWED - 1)
+    return 2 * np.pi / (omega * dt)
+
+
 def root_joints(model: Any) -> range:  # noqa: ANN401 - MjModel
     """The joints of the body's root (the world's first child)."""
     return range(model.body_jntadr[1], model.body_jntadr[1] + model.body_jntnum[1])
@@ -191,6 +217,11 @@ class Body(gym.Env):
         self._gains = settings.pd or pd_gains(
             m, self._actuators, self._joints[1], high - low, self._limits
         )
+        self.shortest_cycle = shortest_cycle(
+            m, self._actuators, self._joints[1], self._gains[0], self.dt
+        )
+        """The fewest control steps a gait cycle may take (the env contract's
+        optional bound on each skill's τ; :func:`shortest_cycle`)."""
         self._health = settings.upright is None and hasattr(type(sim), "is_healthy")
         """Falls are the env's own health test (a property: looked up on the
         class, so deciding this does not run the test)."""
@@ -227,6 +258,7 @@ class Body(gym.Env):
             "range_rad": [spec.lower.tolist(), spec.upper.tolist()],
             "posture_rad": spec.offsets.tolist(),
             "gain": self.settings.gain,
+            "shortest_cycle_steps": self.shortest_cycle,
             "pd_per_rad": np.broadcast_to(kp, len(spec.names)).tolist(),
             "pd_per_rad_s": np.broadcast_to(kd, len(spec.names)).tolist(),
             "physics_steps_per_step": self._substeps,

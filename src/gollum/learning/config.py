@@ -102,10 +102,13 @@ class LearnerConfig:
         tau_lr: lr of τ; effective step η = lr · tau_sigma², each clipped to
             ±tau_sigma / 2.
         tau_min: the slowest τ (0.08: a 35-step, 0.56 Hz gait cycle at 20 Hz).
-        tau_max: the fastest τ (0.5: a 13-step, 1.5 Hz cycle, where a joint
-            swinging ±0.5 rad peaks at 2π·0.5·1.5 ≈ 4.7 rad/s, the XM430's
-            no-load speed of 4.8 rad/s (ROBOTIS e-Manual, XM430-W350):
-            faster than that its servos do not follow).
+        tau_max: the fastest τ (0.5: a 13.6-step, 1.47 Hz cycle, the end of
+            the range over which the ring's timing is measured,
+            :func:`gollum.network.timing.cycle_steps`). A robot whose joints
+            cannot follow that fast declares its ``shortest_cycle`` (control
+            steps) and τ stays at that cycle's, lower (MORF: 13.0 steps, its
+            XM430s' no-load speed; a Gymnasium body: its PD law's bandwidth;
+            :class:`gollum.learning.tau.Timing`).
         encoding: ``joint`` (the paper: one W_M column per joint, learned
             entry by entry) or ``gait`` (the default, beyond the paper: the joints of a
             type share one column per ring, the second leg group of the

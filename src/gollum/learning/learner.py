@@ -84,6 +84,9 @@ class GollumLearner:
             ``gait``), read by ``config.encoding = "gait"`` and ``"sided"``.
         sides: the robot's left and right legs (the env's ``sides``), read
             by ``config.encoding = "sided"``.
+        shortest_cycle: the fewest control steps a gait cycle may take on
+            the robot (the env's ``shortest_cycle``): a learned τ stays at
+            or below that cycle's (:class:`gollum.learning.tau.Timing`).
     """
 
     def __init__(
@@ -94,6 +97,7 @@ class GollumLearner:
         observation_names: tuple[str, ...] | None = None,
         gait: Gait | None = None,
         sides: Sides | None = None,
+        shortest_cycle: float | None = None,
     ) -> None:
         self.net = network
         self.config = c = config or LearnerConfig()
@@ -138,7 +142,7 @@ class GollumLearner:
             c.supplementary_sigma_min,
             c.supplementary_sigma_max,
         )
-        self.timing = Timing(network.taus, c)
+        self.timing = Timing(network.taus, c, shortest_cycle)
         self.episode = 0
         self.gate = GrowthGate(network, c)
         self.health = RingHealth(network)

@@ -140,12 +140,13 @@ def _fresh(
 
 
 def _learner(env: Any, net: GollumNetwork, config: RunConfig) -> GollumLearner:  # noqa: ANN401
-    """The run's learner, with the env's feedback names and leg groups
-    (the env contract's optional ``observation_structure``, ``gait`` and
-    ``sides``)."""
+    """The run's learner, with the env's feedback names, leg groups and
+    fastest gait (the env contract's optional ``observation_structure``,
+    ``gait``, ``sides`` and ``shortest_cycle``)."""
     names = feedback_names(getattr(env, "observation_structure", {}) or {}, net.n_feedback)
     gait, sides = getattr(env, "gait", None), getattr(env, "sides", None)
-    return GollumLearner(net, config.learner, config.seed, names or None, gait, sides)
+    cycle = getattr(env, "shortest_cycle", None)
+    return GollumLearner(net, config.learner, config.seed, names or None, gait, sides, cycle)
 
 
 def _derived(env: Any) -> dict[str, Any]:  # noqa: ANN401

@@ -21,13 +21,27 @@ from gollum.learning.pgpe import PGPE, Sample
 from gollum.learning.replay import Episode, Prepared
 from gollum.network.control import GollumNetwork
 from gollum.network.structure import NEURONS_PER_SUBNETWORK
+from gollum.network.timing import tau_for_cycle
 
 
 class Timing:
-    """θ_τ (K × 1), σ_τ (K × 1) and the PGPE rule that learns them."""
+    """θ_τ (K × 1), σ_τ (K × 1) and the PGPE rule that learns them, within
+    [tau_min, τ_max]: τ_max is ``LearnerConfig.tau_max`` or, lower, the τ of
+    the shortest gait cycle the robot's joints follow (``shortest_cycle``
+    control steps, the env contract's optional bound)."""
 
-    def __init__(self, taus: np.ndarray, config: LearnerConfig) -> None:
+    def __init__(
+        self, taus: np.ndarray, config: LearnerConfig, shortest_cycle: float | None = None
+    ) -> None:
         c = self.config = config
+        bound = tau_for_cycle(shortest_cycle) if shortest_cycle else float("inf")
+        self.tau_max = min(c.tau_max, bound)
+        if c.tau_sigma and self.tau_max <= c.tau_min:
+            raise ValueError(
+                f"this robot's joints follow no gait cycle shorter than {shortest_cycle:.1f} "
+                f"steps (τ {bound:.3f}), at or below LearnerConfig.tau_min {c.tau_min}: "
+                "learn with τ fixed (tau_sigma=0) or a smaller tau_min"
+            )
         self.theta = np.asarray(taus, dtype=float)[:, None]
         self.sigma = np.full_like(self.theta, c.tau_sigma)
         self.rule = PGPE(
@@ -35,9 +49,11 @@ class Timing:
         )
 
     def explore(self, rng: np.random.Generator) -> np.ndarray:
-        """τ' of every skill for one episode (K), within [tau_min, tau_max]."""
+        """τ' of every skill for one episode (K), within [tau_min, τ_max]."""
         c = self.config
-        return np.clip(self.theta + self.rule.explore(self.sigma, rng), c.tau_min, c.tau_max)[:, 0]
+        return np.clip(self.theta + self.rule.explore(self.sigma, rng), c.tau_min, self.tau_max)[
+            :, 0
+        ]
 
     def update(
         self,
@@ -58,7 +74,7 @@ class Timing:
             timing.append(Sample(share, np.ones((t, 1)), a, e.eps_tau[:, None]))
         mask = np.asarray(active_rows.reshape(-1, NEURONS_PER_SUBNETWORK).any(axis=1))[:, None]
         tau, self.sigma = self.rule.update(self.theta, self.sigma, timing, mask)
-        tau = after(np.clip(tau, c.tau_min, c.tau_max))
+        tau = after(np.clip(tau, c.tau_min, self.tau_max))
         self.theta = np.where(mask, tau, self.theta)
 
     def state_arrays(self) -> dict[str, np.ndarray]:

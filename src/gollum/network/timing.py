@@ -50,6 +50,13 @@ def cycle_steps(tau: float) -> float:
     return 9.3 + 2.16 / tau
 
 
+def tau_for_cycle(steps: float) -> float:
+    """The τ whose cycle takes ``steps`` control steps, the inverse of
+    :func:`cycle_steps` (inf where no τ < 1 is that fast: the ring's own
+    cycle is then the shorter)."""
+    return 2.16 / (steps - 9.3) if steps > 9.3 + 2.16 else float("inf")
+
+
 def ring_period(tau: float, rings: int, cycles: int = 8) -> float:
     """Mean steps per ring cycle at ``tau`` (after two settling cycles)."""
     starts = ring_run(tau, rings, int((cycles + 3) * 1.3 * cycle_steps(tau)))[1]

@@ -20,7 +20,7 @@ from gollum.envs.morf import constants as K
 from gollum.envs.morf.commands import resolve
 from gollum.envs.morf.gaits import Tripod
 from gollum.envs.morf.model import START_HEIGHT
-from gollum.envs.morf.servo import SERVOS, STANDBY_POWER, ServoProfile
+from gollum.envs.morf.servo import NO_LOAD_SPEED, SERVOS, STANDBY_POWER, ServoProfile
 from gollum.envs.physics import VELOCITY_BOUND, joint_state, physics_state, restore_physics
 from gollum.envs.resistance import ResistiveLayer
 from gollum.envs.terrains import get_terrain
@@ -34,6 +34,16 @@ COMMAND_NAMES = tuple(f"command_{c}" for c in COMMANDS)
 STANDBY_W = STANDBY_POWER * len(K.JOINTS)
 """What MORF's 18 servos draw at rest (8.64 W), the P_s of its inverse cost
 of transport (:mod:`gollum.rewards`)."""
+GAIT_SWING = 0.5
+"""A joint's swing in a gait (±rad) for the fastest cycle's bound."""
+SHORTEST_CYCLE = CONTROL_HZ * 2 * math.pi * GAIT_SWING / NO_LOAD_SPEED
+"""The fewest control steps a gait cycle may take on MORF (13.0): a joint
+swinging ±0.5 rad in a cycle of f Hz peaks at 2π · 0.5 · f rad/s, at most
+the XM430-W350's no-load speed 4.817 rad/s (ROBOTIS e-Manual), so f ≤
+1.53 Hz. The bound of each skill's learned τ (the env contract's
+``shortest_cycle``): τ ≈ 0.58, above ``LearnerConfig.tau_max`` 0.5, which
+therefore binds. The XM430's figure on every servo profile: ``paper-sim``
+models the paper's simulator of the same robot."""
 AREA_LENGTH = 1.5
 """Length of the confined test area along the slope (m)."""
 AREA_REAR = 0.4
@@ -154,6 +164,8 @@ class MorfEnv(MujocoEnv):
     """The left and the right legs, for GOLLUM's ``encoding="sided"``."""
     standby_w: float = STANDBY_W
     """What the robot draws at rest (W), the P_s of its inverse cost of transport."""
+    shortest_cycle: float = SHORTEST_CYCLE
+    """The fewest control steps a gait cycle may take (:data:`SHORTEST_CYCLE`)."""
 
     def __init__(
         self,

@@ -39,7 +39,7 @@ from gymnasium import spaces
 
 from gollum.envs.conditions import Condition
 from gollum.envs.morf import constants as K
-from gollum.envs.morf.env import CONTROL_HZ, OBSERVATION_NAMES, STANDBY_W
+from gollum.envs.morf.env import CONTROL_HZ, OBSERVATION_NAMES, SHORTEST_CYCLE, STANDBY_W
 from gollum.envs.morf.ros_transport import Topics, init_node, messages, rospy, stamp_seconds
 from gollum.envs.morf.servo import electrical_power
 from gollum.rewards import reward_terms
@@ -125,6 +125,8 @@ class RosMorfEnv(gym.Env):
     """The robot's legs in two anti-phase tripods, as the simulated MORF's."""
     standby_w = STANDBY_W
     """Its 18 servos at rest (W), the P_s of its inverse cost of transport."""
+    shortest_cycle = SHORTEST_CYCLE
+    """The fewest control steps a gait cycle of its XM430s may take."""
     sides = K.SIDES
     """Its left and right legs, as the simulated MORF's."""
 
