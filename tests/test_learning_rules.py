@@ -405,25 +405,32 @@ def test_a_learned_tau_stays_within_the_robots_shortest_cycle():
     ``shortest_cycle``, in control steps) bounds each skill's τ below
     tau_max: with a reward that pays for a faster rhythm τ climbs to the
     cycle's τ and stops there, and the ring at that τ takes the cycle's
-    steps; a cycle no τ above tau_min reaches is a clear error."""
+    steps; a robot slower than tau_min's cycle walks at its own bound."""
     from gollum.network.timing import cycle_steps, ring_period, tau_for_cycle
 
     bound = tau_for_cycle(16.0)
     assert cycle_steps(bound) == pytest.approx(16.0)
     assert ring_period(bound, 2) == pytest.approx(16.0, abs=1.0)
-    net = two_skill_network()
     cfg = LearnerConfig(neurogenesis=False, tau_sigma=0.05, tau_lr=1.0)
-    learner = GollumLearner(net, cfg, seed=0, shortest_cycle=16.0)
-    net.reset(np.array([LEVEL]))
-    fb, explored = np.array([LEVEL]), []
-    for _ in range(150):
-        learner.begin_episode(fb)
-        explored.append(net.taus[0])
-        for _ in range(cfg.steps_per_episode):
-            learner.act(fb)
-            learner.reward(explored[-1])  # faster is better
-        learner.end_episode()
-    assert net.taus[0] == pytest.approx(bound) and max(explored) <= bound < cfg.tau_max
-    assert GollumLearner(two_skill_network(), cfg, shortest_cycle=11.0).timing.tau_max == 0.5
-    with pytest.raises(ValueError, match="no gait cycle shorter than 40.0 steps"):
-        GollumLearner(two_skill_network(), cfg, shortest_cycle=40.0)
+
+    def faster_is_better(cycle):
+        net = two_skill_network()
+        learner = GollumLearner(net, cfg, seed=0, shortest_cycle=cycle)
+        net.reset(np.array([LEVEL]))
+        fb, explored = np.array([LEVEL]), []
+        for _ in range(150):
+            learner.begin_episode(fb)
+            explored.append(net.taus[0])
+            for _ in range(cfg.steps_per_episode):
+                learner.act(fb)
+                learner.reward(explored[-1])
+            learner.end_episode()
+        return net.taus, max(explored)
+
+    taus, fastest = faster_is_better(16.0)
+    assert taus[0] == pytest.approx(bound) and fastest <= bound < cfg.tau_max
+    assert taus[1] == 0.18, "the inactive skill keeps its τ"
+    slow = tau_for_cycle(40.0)
+    assert slow < cfg.tau_min
+    assert faster_is_better(40.0)[0].tolist() == [slow, slow]
+    assert faster_is_better(11.0)[1] == cfg.tau_max, "a faster robot: tau_max binds"

@@ -250,3 +250,40 @@ def test_the_adapter_bounds_the_gait_where_its_slowest_pd_law_follows_80_percent
     q = solve_ivp(joint, (0, t[-1]), [0.0, 0.0], t_eval=t, rtol=1e-9, atol=1e-12).y[0]
     assert (q.max() - q.min()) / 2 == pytest.approx(0.8, abs=0.01)
     env.close()
+
+
+def test_an_arm_on_a_fixed_base_is_the_adapter_with_a_task():
+    """gollum/Pusher-v0 goes through the generic adapter with a task: its
+    reset keeps the object and goal where the seed placed them, its
+    progress is the object's approach to the goal per second, its
+    feedback the fingertip's offset from the object, and it never falls."""
+    import mujoco
+
+    from gollum.envs import make_env
+    from gollum.envs.pusher import object_to_goal
+
+    env = make_env("gollum/Pusher-v0")
+    places = []
+    for seed in (0, 1):
+        obs, _ = env.reset(seed=seed)
+        places.append(env.data.body("object").xpos[:2].copy())
+        np.testing.assert_allclose(env.data.qpos[:7], env.output_spec.offsets)
+    assert not np.allclose(*places), "the seed places the object"
+    m, d = env.model, env.data
+    tip, held = d.body("tips_arm").xpos, d.body("object").xpos
+    d.qpos[m.joint("obj_slidex").qposadr[0]] += tip[0] - held[0] + 0.03  # just ahead of the tip
+    d.qpos[m.joint("obj_slidey").qposadr[0]] += tip[1] - held[1]
+    mujoco.mj_forward(m, d)
+    moved = []
+    for t in range(40):  # lift the shoulder and open the elbow: the tip sweeps into the object
+        q = env.output_spec.offsets.copy()
+        q[1], q[3] = 0.02 * t, min(0.0, -1.0 + 0.03 * t)
+        before = object_to_goal(d)
+        obs, r, *_, info = env.step(q)
+        assert r == info["velocity"] == pytest.approx((before - object_to_goal(d)) / 0.05)
+        np.testing.assert_allclose(obs, d.body("tips_arm").xpos - d.body("object").xpos)
+        assert not info["fell"] and info["joint_position"].shape == (7,)
+        moved.append(abs(r) > 1e-3)
+    assert any(moved), "the arm pushed the object"
+    assert env.derived["fall"].startswith("none: a fixed base")
+    env.close()

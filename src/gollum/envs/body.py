@@ -31,11 +31,14 @@ derived from the body's MuJoCo model.
   ``config.json``). No conditions: the level floor, walking forward.
 
 A documented adapter (``gollum/Ant-v0``, ``gollum/HalfCheetah-v0``) is this
-one with :class:`Settings` that fix what it would derive.
+one with :class:`Settings` that fix what it would derive. An arm on a fixed
+base (``gollum/Pusher-v0``) has nothing to walk: its :class:`Task` says what
+its progress and feedback are instead (it never falls).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -66,6 +69,26 @@ FREE = int(mujoco.mjtJoint.mjJNT_FREE)
 
 
 @dataclass(frozen=True)
+class Task:
+    """What an arm on a fixed base does in place of walking.
+
+    Attributes:
+        name: the task, for the run's config.json.
+        feedback: the observation's parts by name (``observation_structure``).
+        observe: the observation from the simulation's data.
+        to_go: what is left to do (m) from the data: progress is its
+            decrease per second.
+        mass_body: the body whose subtree is the arm's mass (kg).
+    """
+
+    name: str
+    feedback: dict[str, int | slice]
+    observe: Callable[[Any], np.ndarray]
+    to_go: Callable[[Any], float]
+    mass_body: str
+
+
+@dataclass(frozen=True)
 class Settings:
     """What a documented adapter fixes where the generic one derives.
 
@@ -80,6 +103,7 @@ class Settings:
         area: behind, ahead and half width (m) of a test area around the
             start; a body that leaves it or turns more than 90° is carried
             back to the start (``carried_back``; None: no area).
+        task: an arm's task on a fixed base (None: a body that walks).
     """
 
     gain: float = 1.0
@@ -87,6 +111,7 @@ class Settings:
     pd: tuple[float, float] | None = None
     upright: float | None = None
     area: tuple[float, float, float] | None = None
+    task: Task | None = None
 
 
 def command_limits(model: Any, actuators: np.ndarray) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN401
@@ -164,11 +189,12 @@ def horizontal(model: Any) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN401 - M
     return np.array(addresses, dtype=int), np.array(axes).reshape(-1, 2).T
 
 
-def driven(model: Any, env_id: str) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN401
-    """The actuators that drive a hinge joint outside the root, and those
-    joints; a ``ValueError`` saying why when there is none."""
-    roots = set(root_joints(model))
-    if not any(model.jnt_type[j] in (FREE, SLIDE) for j in roots):
+def driven(model: Any, env_id: str, fixed: bool = False) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN401
+    """The actuators that drive a hinge joint outside the root (of a
+    ``fixed`` base: any hinge joint), and those joints; a ``ValueError``
+    saying why when there is none."""
+    roots = set() if fixed else set(root_joints(model))
+    if not fixed and not any(model.jnt_type[j] in (FREE, SLIDE) for j in roots):
         raise ValueError(
             f"{env_id}: its root neither floats nor slides (a fixed base): nothing to walk"
         )
@@ -193,7 +219,7 @@ class Body(gym.Env):
     Action: the driven joints' targets (rad). Observation: pitch and roll,
     or the planar root's hinge angles (rad). Info: ``velocity`` (progress,
     m/s), ``power`` (mechanical |τ q̇| per motor, W, mean over the step),
-    ``fell``, ``carried_back``.
+    ``fell``, ``carried_back``, ``joint_position`` (rad, action order).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 20}
@@ -202,7 +228,8 @@ class Body(gym.Env):
         self.sim, self.env_id, self.settings = sim, env_id, settings
         m = self.model = sim.model
         self.data = sim.data
-        self._actuators, joints = driven(m, env_id)
+        self._task = settings.task
+        self._actuators, joints = driven(m, env_id, fixed=self._task is not None)
         self._joints = (m.jnt_qposadr[joints], m.jnt_dofadr[joints])
         limited = m.jnt_limited[joints].astype(bool)
         low = np.where(limited, m.jnt_range[joints, 0], -UNLIMITED)
@@ -227,17 +254,20 @@ class Body(gym.Env):
         class, so deciding this does not run the test)."""
         self._upright = 0.0 if settings.upright is None else settings.upright
         """Else: the least cosine of the root's tilt from upright."""
-        self.mass = float(m.body_subtreemass[0])
+        self.mass = float(m.body_subtreemass[m.body(self._task.mass_body).id if self._task else 0])
         """The body's mass (kg, from the model), for the cost of transport."""
-        roots = list(root_joints(m))
+        roots = [] if self._task else list(root_joints(m))
         self._free = any(m.jnt_type[j] == FREE for j in roots)
         self._planar_hinges = [j for j in roots if m.jnt_type[j] == HINGE]
         self._turns = self._free or any(abs(m.jnt_axis[j][2]) > 0.5 for j in self._planar_hinges)
         names_fb = (
             ("pitch", "roll") if self._free else tuple(m.joint(j).name for j in self._planar_hinges)
         )
-        self.observation_structure = {name: i for i, name in enumerate(names_fb)}
-        self.observation_space = spaces.Box(-np.inf, np.inf, (len(names_fb),), dtype=np.float64)
+        self.observation_structure: dict[str, int | slice] = (
+            dict(self._task.feedback) if self._task else {n: i for i, n in enumerate(names_fb)}
+        )
+        size = len(self._observe()) if self._task else len(names_fb)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (size,), dtype=np.float64)
         self.action_space = spaces.Box(low, high, dtype=np.float64)
         self.render_mode = sim.render_mode
         self._heading = np.array([1.0, 0.0])
@@ -253,6 +283,8 @@ class Body(gym.Env):
         """What this adapter derived or was set, JSON-ready (a run's config.json)."""
         spec, (kp, kd) = self.output_spec, self._gains
         health = "is_healthy" if self._health else f"upright cos >= {self._upright:g}"
+        if self._task:
+            health = f"none: a fixed base ({self._task.name})"
         return {
             "joints": list(spec.names),
             "range_rad": [spec.lower.tolist(), spec.upper.tolist()],
@@ -316,7 +348,7 @@ class Body(gym.Env):
                 f"action must be {len(spec.names)} finite joint targets, got shape {target.shape}"
             )
         target = np.clip(target, spec.lower, spec.upper)
-        start = self._place()
+        start, to_go = self._place(), self._task.to_go(self.data) if self._task else 0.0
         power = pd_track(
             self.model,
             self.data,
@@ -331,7 +363,10 @@ class Body(gym.Env):
         fell = self._fallen()
         if fell:
             self._stand(at=self._trail[0])
-        forward = float((self._place() - start) @ heading) / self.dt
+        if self._task:
+            forward = (to_go - self._task.to_go(self.data)) / self.dt
+        else:
+            forward = float((self._place() - start) @ heading) / self.dt
         outside = self._outside()
         if outside:
             self._stand(at=self._start[:-1], yaw=float(self._start[-1]))
@@ -343,6 +378,7 @@ class Body(gym.Env):
             "power": power,
             "fell": fell,
             "carried_back": outside,
+            "joint_position": self.data.qpos[self._joints[0]].copy(),
             "reward_terms": reward_terms(self.mass, forward, power),
         }
         return self._observe(), forward, False, False, info
@@ -360,7 +396,10 @@ class Body(gym.Env):
 
     # ------------------------------------------------------------ helpers
     def _fallen(self) -> bool:
-        """The env's health test, or the root tilted past :attr:`Settings.upright`."""
+        """The env's health test, or the root tilted past :attr:`Settings.upright`
+        (never, on a fixed base)."""
+        if self._task:
+            return False
         if self._health:
             return not bool(self.sim.is_healthy)
         return bool(self.data.xmat[1, 8] < self._upright)
@@ -385,6 +424,11 @@ class Body(gym.Env):
         """Every joint at ``qpos0`` but the root's place (or ``at``) and
         heading (or ``yaw``, a free root's), the limbs at the posture, at rest."""
         m, d = self.model, self.data
+        if self._task:  # a fixed base: the arm at its posture, the rest as it is
+            d.qpos[self._joints[0]] = self.output_spec.offsets
+            d.qvel[self._joints[1]] = 0.0
+            mujoco.mj_forward(m, d)
+            return
         keep = {}
         for j in root_joints(m):
             adr = m.jnt_qposadr[j]
@@ -425,6 +469,8 @@ class Body(gym.Env):
         return forward / norm if norm > 1e-6 else self._heading
 
     def _observe(self) -> np.ndarray:
+        if self._task:
+            return np.asarray(self._task.observe(self.data), dtype=float)
         if self._free:
             r = self.data.xmat[1].reshape(3, 3)
             return np.array([np.arcsin(np.clip(-r[2, 0], -1.0, 1.0)), np.arctan2(r[2, 1], r[2, 2])])

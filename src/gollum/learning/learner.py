@@ -143,6 +143,8 @@ class GollumLearner:
             c.supplementary_sigma_max,
         )
         self.timing = Timing(network.taus, c, shortest_cycle)
+        if not np.array_equal(self.timing.theta[:, 0], network.taus):  # τ beyond the robot's bound
+            network.set_taus(self.timing.theta[:, 0])
         self.episode = 0
         self.gate = GrowthGate(network, c)
         self.health = RingHealth(network)

@@ -26,34 +26,31 @@ from gollum.network.timing import tau_for_cycle
 
 class Timing:
     """θ_τ (K × 1), σ_τ (K × 1) and the PGPE rule that learns them, within
-    [tau_min, τ_max]: τ_max is ``LearnerConfig.tau_max`` or, lower, the τ of
-    the shortest gait cycle the robot's joints follow (``shortest_cycle``
-    control steps, the env contract's optional bound)."""
+    [τ_lo, τ_hi]: ``LearnerConfig.tau_min`` and ``tau_max``, the latter
+    lowered to the τ of the shortest gait cycle the robot's joints follow
+    (``shortest_cycle`` control steps, the env contract's optional bound).
+    A robot slower than ``tau_min``'s cycle (an arm whose PD law follows
+    nothing faster than 2.7 s) walks at its bound's τ, held there."""
 
     def __init__(
         self, taus: np.ndarray, config: LearnerConfig, shortest_cycle: float | None = None
     ) -> None:
         c = self.config = config
         bound = tau_for_cycle(shortest_cycle) if shortest_cycle else float("inf")
-        self.tau_max = min(c.tau_max, bound)
-        if c.tau_sigma and self.tau_max <= c.tau_min:
-            raise ValueError(
-                f"this robot's joints follow no gait cycle shorter than {shortest_cycle:.1f} "
-                f"steps (τ {bound:.3f}), at or below LearnerConfig.tau_min {c.tau_min}: "
-                "learn with τ fixed (tau_sigma=0) or a smaller tau_min"
-            )
+        self.tau_hi = min(c.tau_max, bound)
+        self.tau_lo = min(c.tau_min, self.tau_hi)
         self.theta = np.asarray(taus, dtype=float)[:, None]
+        if c.tau_sigma:
+            self.theta = np.clip(self.theta, self.tau_lo, self.tau_hi)
         self.sigma = np.full_like(self.theta, c.tau_sigma)
         self.rule = PGPE(
             c.tau_lr, c.tau_sigma**2, c.tau_sigma**2, c.tau_sigma / 2, c.tau_sigma_min, c.tau_sigma
         )
 
     def explore(self, rng: np.random.Generator) -> np.ndarray:
-        """τ' of every skill for one episode (K), within [tau_min, τ_max]."""
-        c = self.config
-        return np.clip(self.theta + self.rule.explore(self.sigma, rng), c.tau_min, self.tau_max)[
-            :, 0
-        ]
+        """τ' of every skill for one episode (K), within [τ_lo, τ_hi]."""
+        tau = self.theta + self.rule.explore(self.sigma, rng)
+        return np.clip(tau, self.tau_lo, self.tau_hi)[:, 0]
 
     def update(
         self,
@@ -66,7 +63,6 @@ class Timing:
         """One PGPE step on ``samples``; only the skills with neurons in
         ``active_rows`` (the newest episode's) change; ``after`` (a
         strategy's) sees τ clipped to its bounds before it is kept."""
-        c = self.config
         timing = []
         for e, x, a in zip(samples, prepared, advantages, strict=True):
             t = len(a)
@@ -74,7 +70,7 @@ class Timing:
             timing.append(Sample(share, np.ones((t, 1)), a, e.eps_tau[:, None]))
         mask = np.asarray(active_rows.reshape(-1, NEURONS_PER_SUBNETWORK).any(axis=1))[:, None]
         tau, self.sigma = self.rule.update(self.theta, self.sigma, timing, mask)
-        tau = after(np.clip(tau, c.tau_min, self.tau_max))
+        tau = after(np.clip(tau, self.tau_lo, self.tau_hi))
         self.theta = np.where(mask, tau, self.theta)
 
     def state_arrays(self) -> dict[str, np.ndarray]:
