@@ -373,14 +373,18 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 T,
-                "tau = after(np.clip(tau, c.tau_min, c.tau_max))",
-                "tau = np.clip(tau, c.tau_min, c.tau_max)",
+                "tau = after(np.clip(tau, self.tau_lo, self.tau_hi))",
+                "tau = np.clip(tau, self.tau_lo, self.tau_hi)",
             )
         ],
     ),
     "M49": (
         "the deadlocks not recorded per episode",
         [(H, '"health/deadlocks": int(deadlocks),', '"health/deadlocks": 0,')],
+    ),
+    "M52": (
+        "a learned τ ignores the robot's shortest gait cycle",
+        [(T, "self.tau_hi = min(c.tau_max, bound)", "self.tau_hi = c.tau_max")],
     ),
 }
 
