@@ -130,7 +130,10 @@ class LearnerConfig:
             default one, with τ held).
         rehearsal_memory: episodes the rehearsal's reservoir keeps.
         rehearsal_samples: of them, rehearsed by each update.
-        rehearsal_cloning: β of the rehearsal's behaviour cloning (0: none).
+        rehearsal_cloning: β of the rehearsal's behaviour cloning (0: none;
+            0.003 chosen by benchmarks/tune_continual.py among 0, 0.0003,
+            0.001 and 0.003 on the five continual sequences, under the
+            default motor layer and the standby-counting reward).
         packnet_retrain: share of a task's first segment PackNet retrains
             its kept weights after pruning (the segment's last episodes).
     """
@@ -180,7 +183,7 @@ class LearnerConfig:
     ewc_lambda: float = 0.001
     rehearsal_memory: int = 64
     rehearsal_samples: int = 8
-    rehearsal_cloning: float = 0.001
+    rehearsal_cloning: float = 0.003
     packnet_retrain: float = 0.2
 
     def __post_init__(self) -> None:
