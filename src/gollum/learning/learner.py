@@ -84,9 +84,8 @@ class GollumLearner:
             ``gait``), read by ``config.encoding = "gait"`` and ``"sided"``.
         sides: the robot's left and right legs (the env's ``sides``), read
             by ``config.encoding = "sided"``.
-        shortest_cycle: the fewest control steps a gait cycle may take on
-            the robot (the env's ``shortest_cycle``): a learned τ stays at
-            or below that cycle's (:class:`gollum.learning.tau.Timing`).
+        shortest_cycle: the robot's fewest control steps per gait cycle
+            (the env's), which bounds a learned τ (:class:`Timing`).
     """
 
     def __init__(
