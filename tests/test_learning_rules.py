@@ -212,16 +212,15 @@ def test_learns_a_synthetic_target():
     assert np.mean(curve[-20:]) > 0.25 * np.mean(curve[:20])  # error at least 4× smaller
 
 
-def test_tau_is_learned_toward_better_rhythms_within_bounds_and_only_where_active():
-    """Learned frequency: with a reward that pays for a faster rhythm, the
-    active skill's τ climbs to tau_max and stops there, σ_τ stays within its
-    bounds, and the inactive skill keeps its τ exactly."""
+def faster_is_better(cfg, shortest_cycle=None, episodes=150):
+    """A two-skill learner paid for a faster rhythm (each step's reward is
+    the active skill's explored τ): the learner, each episode's explored
+    τ' and the τ after each update."""
     net = two_skill_network()
-    cfg = LearnerConfig(neurogenesis=False, tau_sigma=0.05, tau_lr=1.0, tau_max=0.4)
-    learner = GollumLearner(net, cfg, seed=0)
+    learner = GollumLearner(net, cfg, seed=0, shortest_cycle=shortest_cycle)
     net.reset(np.array([LEVEL]))
     fb, explored, learned = np.array([LEVEL]), [], []
-    for _ in range(150):
+    for _ in range(episodes):
         learner.begin_episode(fb)
         explored.append(net.taus)  # τ' of this episode
         for _ in range(cfg.steps_per_episode):
@@ -229,6 +228,15 @@ def test_tau_is_learned_toward_better_rhythms_within_bounds_and_only_where_activ
             learner.reward(float(explored[-1][0]))  # faster is better
         learner.end_episode()
         learned.append(net.taus)  # τ after the update
+    return learner, explored, learned
+
+
+def test_tau_is_learned_toward_better_rhythms_within_bounds_and_only_where_active():
+    """Learned frequency: with a reward that pays for a faster rhythm, the
+    active skill's τ climbs to tau_max and stops there, σ_τ stays within its
+    bounds, and the inactive skill keeps its τ exactly."""
+    cfg = LearnerConfig(neurogenesis=False, tau_sigma=0.05, tau_lr=1.0, tau_max=0.4)
+    learner, explored, learned = faster_is_better(cfg)
     assert learned[-1][0] == pytest.approx(0.4), "climbs to tau_max"
     assert all(0.18 <= t[0] <= 0.4 for t in learned[50:]) and max(t[0] for t in explored) <= 0.4
     assert all(t[1] == 0.18 for t in learned), "the inactive skill keeps its τ"
@@ -412,25 +420,12 @@ def test_a_learned_tau_stays_within_the_robots_shortest_cycle():
     assert cycle_steps(bound) == pytest.approx(16.0)
     assert ring_period(bound, 2) == pytest.approx(16.0, abs=1.0)
     cfg = LearnerConfig(neurogenesis=False, tau_sigma=0.05, tau_lr=1.0)
-
-    def faster_is_better(cycle):
-        net = two_skill_network()
-        learner = GollumLearner(net, cfg, seed=0, shortest_cycle=cycle)
-        net.reset(np.array([LEVEL]))
-        fb, explored = np.array([LEVEL]), []
-        for _ in range(150):
-            learner.begin_episode(fb)
-            explored.append(net.taus[0])
-            for _ in range(cfg.steps_per_episode):
-                learner.act(fb)
-                learner.reward(explored[-1])
-            learner.end_episode()
-        return net.taus, max(explored)
-
-    taus, fastest = faster_is_better(16.0)
-    assert taus[0] == pytest.approx(bound) and fastest <= bound < cfg.tau_max
-    assert taus[1] == 0.18, "the inactive skill keeps its τ"
+    _, explored, learned = faster_is_better(cfg, 16.0)
+    fastest = max(t[0] for t in explored)
+    assert learned[-1][0] == pytest.approx(bound) and fastest <= bound < cfg.tau_max
+    assert learned[-1][1] == 0.18, "the inactive skill keeps its τ"
     slow = tau_for_cycle(40.0)
     assert slow < cfg.tau_min
-    assert faster_is_better(40.0)[0].tolist() == [slow, slow]
-    assert faster_is_better(11.0)[1] == cfg.tau_max, "a faster robot: tau_max binds"
+    assert faster_is_better(cfg, 40.0)[2][-1].tolist() == [slow, slow]
+    explored = faster_is_better(cfg, 11.0)[1]
+    assert max(t[0] for t in explored) == cfg.tau_max, "a faster robot: tau_max binds"

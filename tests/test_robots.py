@@ -157,6 +157,16 @@ def test_every_gymnasium_locomotion_body_learns_by_its_own_id_and_resumes_exactl
     assert body["fall"] == ("upright cos >= 0" if unhealthy else "is_healthy")
 
 
+def pd_laws(env):
+    """Each driven joint's actuator, inertia at qpos0, gear, and the PD gains
+    the adapter recorded (command per rad, per rad/s)."""
+    m, spec, body = env.model, env.output_spec, env.derived
+    actuators = [i for i in range(m.nu) if m.joint(int(m.actuator_trnid[i, 0])).name in spec.names]
+    dofs = [m.joint(name).dofadr[0] for name in spec.names]
+    kp, kd = np.array(body["pd_per_rad"]), np.array(body["pd_per_rad_s"])
+    return actuators, m.dof_M0[dofs], m.actuator_gear[actuators, 0], kp, kd
+
+
 @pytest.mark.parametrize("env_id", LOCOMOTION)
 def test_the_derived_pd_law_follows_a_gait_and_answers_a_quarter_range_error_in_full(env_id):
     """The generic adapter's stiffness: a joint off its target by a quarter
@@ -166,13 +176,9 @@ def test_the_derived_pd_law_follows_a_gait_and_answers_a_quarter_range_error_in_
     from gollum.envs import make_env
 
     env = make_env(env_id)
-    m, spec, body = env.model, env.output_spec, env.derived
-    actuators = [i for i in range(m.nu) if m.joint(int(m.actuator_trnid[i, 0])).name in spec.names]
-    kp, kd = np.array(body["pd_per_rad"]), np.array(body["pd_per_rad_s"])
-    half = np.diff(m.actuator_ctrlrange[actuators], axis=1)[:, 0] / 2
+    spec, (actuators, inertia, gear, kp, kd) = env.output_spec, pd_laws(env)
+    half = np.diff(env.model.actuator_ctrlrange[actuators], axis=1)[:, 0] / 2
     assert (kp * (spec.upper - spec.lower) / 4 >= half * (1 - 1e-9)).all()
-    dofs = [m.joint(name).dofadr[0] for name in spec.names]
-    inertia, gear = m.dof_M0[dofs], m.actuator_gear[actuators, 0]
     assert (kp * gear >= inertia * (2 * np.pi * 3) ** 2 * (1 - 1e-9)).all()
     np.testing.assert_allclose(kd * gear, 2 * np.sqrt(kp * gear * inertia))
     env.close()
@@ -233,11 +239,7 @@ def test_the_adapter_bounds_the_gait_where_its_slowest_pd_law_follows_80_percent
     from gollum.envs import make_env
 
     env = make_env(env_id)
-    m, spec, body = env.model, env.output_spec, env.derived
-    actuators = [i for i in range(m.nu) if m.joint(int(m.actuator_trnid[i, 0])).name in spec.names]
-    dofs = [m.joint(name).dofadr[0] for name in spec.names]
-    inertia, gear = m.dof_M0[dofs], m.actuator_gear[actuators, 0]
-    kp, kd = np.array(body["pd_per_rad"]), np.array(body["pd_per_rad_s"])
+    body, (_, inertia, gear, kp, kd) = env.derived, pd_laws(env)
     slowest = int(np.argmin(kp * gear / inertia))
     omega = 2 * np.pi / (body["shortest_cycle_steps"] * env.dt)
 

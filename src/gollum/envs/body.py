@@ -282,9 +282,10 @@ class Body(gym.Env):
     def derived(self) -> dict[str, Any]:
         """What this adapter derived or was set, JSON-ready (a run's config.json)."""
         spec, (kp, kd) = self.output_spec, self._gains
-        health = "is_healthy" if self._health else f"upright cos >= {self._upright:g}"
         if self._task:
             health = f"none: a fixed base ({self._task.name})"
+        else:
+            health = "is_healthy" if self._health else f"upright cos >= {self._upright:g}"
         return {
             "joints": list(spec.names),
             "range_rad": [spec.lower.tolist(), spec.upper.tolist()],
