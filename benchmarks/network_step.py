@@ -2,7 +2,8 @@
 MB per learning update (``GollumLearner.end_episode``), vs K.
 
 Prints a table and writes JSON with keys ``us_per_step``,
-``us_per_step_with_grad`` (K → µs), ``ms_per_update`` and
+``us_per_step_with_grad``, ``us_per_step_compiled`` (the same step in
+compiled code, ``GOLLUM_COMPILED=1``; K → µs), ``ms_per_update`` and
 ``mb_per_update`` (the update's peak of new allocations, tracemalloc) and
 ``params_per_subnetwork``. The update is timed on a network whose last
 skill is selected, after 30 steps, with the replay full (issue 38's goal:
@@ -33,9 +34,10 @@ N_FEEDBACK, N_JOINTS = 21, 18
 KS = (1, 4, 16, 64, 256)
 
 
-def build(k: int) -> GollumNetwork:
-    """A K-subnetwork MORF-sized network (each grown from the previous)."""
-    net = GollumNetwork(N_FEEDBACK, OutputSpec.uniform(N_JOINTS))
+def build(k: int, compiled: bool = False) -> GollumNetwork:
+    """A K-subnetwork MORF-sized network (each grown from the previous),
+    stepping in compiled code if ``compiled``."""
+    net = GollumNetwork(N_FEEDBACK, OutputSpec.uniform(N_JOINTS), compiled=compiled)
     rng = np.random.default_rng(0)
     for source in range(k - 1):
         net.grow(source)
@@ -47,31 +49,49 @@ def build(k: int) -> GollumNetwork:
 EPISODE = 30
 
 
-def time_per_step(net: GollumNetwork, grad: str, repeat: int) -> float:
-    """Best-of-5 mean µs per step.
+ROUNDS = 10
+"""Each variant's time is its best of this many rounds, the variants of one K
+taking turns round by round, so a burst of load elsewhere on the machine
+slows one round of each, not all rounds of one."""
+
+
+def time_per_step(net: GollumNetwork, grad: str, steps: int) -> float:
+    """Mean µs per step over ``steps`` steps (whole episodes).
 
     ``grad``: ``"none"``; ``"call"`` = ``motor_gradient()`` after every step;
     ``"episode"`` = what the learner does: keep raw and M each step and take
     |∂M/∂W_M| for the whole 30-step episode in one vectorised call.
     """
     fb = np.random.default_rng(1).normal(size=N_FEEDBACK)
-    best = np.inf
-    repeat -= repeat % EPISODE
-    for _ in range(5):
-        t0 = time.perf_counter()
-        for _ in range(repeat // EPISODE):
-            raws, ms = [], []
-            for _ in range(EPISODE):
-                net.step(fb)
-                if grad == "call":
-                    net.motor_gradient()
-                elif grad == "episode":
-                    raws.append(net.premotor_raw)
-                    ms.append(net.signals_M)
-            if grad == "episode":
-                gradients.motor_gradient(np.array(raws), np.array(ms), net.output.gains)
-        best = min(best, (time.perf_counter() - t0) / repeat)
-    return best * 1e6
+    t0 = time.perf_counter()
+    for _ in range(steps // EPISODE):
+        raws, ms = [], []
+        for _ in range(EPISODE):
+            net.step(fb)
+            if grad == "call":
+                net.motor_gradient()
+            elif grad == "episode":
+                raws.append(net.premotor_raw)
+                ms.append(net.signals_M)
+        if grad == "episode":
+            gradients.motor_gradient(np.array(raws), np.array(ms), net.output.gains)
+    return (time.perf_counter() - t0) / (steps - steps % EPISODE) * 1e6
+
+
+def best_times(k: int, steps: int) -> dict[str, float]:
+    """Best-of-:data:`ROUNDS` µs per step of each variant at ``k``
+    (NumPy step, + gradient per episode, + gradient per call, compiled)."""
+    variants = {
+        "none": (build(k), "none"),
+        "episode": (build(k), "episode"),
+        "call": (build(k), "call"),
+        "compiled": (build(k, compiled=True), "none"),
+    }
+    best = dict.fromkeys(variants, np.inf)
+    for _ in range(ROUNDS):
+        for name, (net, grad) in variants.items():
+            best[name] = min(best[name], time_per_step(net, grad, steps))
+    return best
 
 
 def update_cost(k: int, episodes: int = 14) -> tuple[float, float]:
@@ -119,23 +139,24 @@ def params_per_subnetwork() -> dict[str, int]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", type=Path, help="write results here")
-    parser.add_argument("--repeat", type=int, default=2000)
+    parser.add_argument("--repeat", type=int, default=900, help="steps per round")
     args = parser.parse_args()
     if args.repeat < EPISODE:
         parser.error(f"--repeat must be at least one episode ({EPISODE} steps)")
-    plain, grad, call, update, memory = {}, {}, {}, {}, {}
+    plain, grad, call, fast, update, memory = {}, {}, {}, {}, {}, {}
+    build(1, compiled=True).step(np.zeros(N_FEEDBACK))  # compiled (or read from numba's cache)
     print(
         f"{'K':>5} {'µs/step':>10} {'+grad (episode)':>16} {'+grad (per call)':>17} "
-        f"{'ms/update':>10} {'MB/update':>10}"
+        f"{'compiled':>9} {'ms/update':>10} {'MB/update':>10}"
     )
     for k in KS:
-        net = build(k)
-        plain[k] = time_per_step(net, "none", args.repeat)
-        grad[k] = time_per_step(net, "episode", args.repeat)
-        call[k] = time_per_step(net, "call", args.repeat)
+        best = best_times(k, args.repeat)
+        plain[k], grad[k], call[k], fast[k] = (
+            best[v] for v in ("none", "episode", "call", "compiled")
+        )
         update[k], memory[k] = update_cost(k)
         print(
-            f"{k:>5} {plain[k]:>10.1f} {grad[k]:>16.1f} {call[k]:>17.1f} "
+            f"{k:>5} {plain[k]:>10.1f} {grad[k]:>16.1f} {call[k]:>17.1f} {fast[k]:>9.1f} "
             f"{update[k]:>10.2f} {memory[k]:>10.2f}"
         )
     per_sub = params_per_subnetwork()
@@ -147,7 +168,9 @@ def main() -> None:
             "us_per_step": {str(k): round(v, 2) for k, v in plain.items()},
             "us_per_step_with_grad": {str(k): round(v, 2) for k, v in grad.items()},
             "us_per_step_with_grad_per_call": {str(k): round(v, 2) for k, v in call.items()},
+            "us_per_step_compiled": {str(k): round(v, 2) for k, v in fast.items()},
             "ratio_k256_over_k16": round(ratio, 2),
+            "ratio_k256_over_k16_compiled": round(fast[256] / fast[16], 2),
             "ms_per_update": {str(k): round(v, 3) for k, v in update.items()},
             "mb_per_update": {str(k): round(v, 2) for k, v in memory.items()},
             "params_per_subnetwork": per_sub,

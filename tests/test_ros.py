@@ -62,18 +62,13 @@ def _gollum(ros, *args: str, timeout: float = 300) -> subprocess.CompletedProces
 
 
 def test_gollum_learns_over_ros_and_resumes_after_a_kill(ros, tmp_path):
+    """One run of 30 episodes in real time, killed (SIGKILL) after its fourth
+    episode and resumed: it numbers every episode once and learns."""
     stats = tmp_path / "stats.json"
     sim = _sim(ros, stats)
+    run = tmp_path / "run"
     try:
-        done = _gollum(ros, "ros-learn", "--episodes", "30", "--out", str(tmp_path / "run"))
-        assert done.returncode == 0, done.stderr
-        speeds = Records.load(tmp_path / "run").column("learn/speed_cm_s")
-        assert len(speeds) == 30
-        assert np.mean(speeds[-10:]) > np.mean(speeds[:10])  # it learns
-        assert (tmp_path / "run" / "network.npz").exists()
-
-        run = tmp_path / "killed"
-        learner = _ros_learn(ros, run, 10, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        learner = _ros_learn(ros, run, 30, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         deadline = time.monotonic() + 120
         while time.monotonic() < deadline:
             if (run / "records.csv").exists() and len(Records.load(run).column("episode")) >= 4:
@@ -81,11 +76,16 @@ def test_gollum_learns_over_ros_and_resumes_after_a_kill(ros, tmp_path):
             time.sleep(0.2)
         learner.kill()
         learner.wait()
+        killed_at = len(Records.load(run).column("episode"))
         again = _gollum(ros, "resume", str(run))
         assert again.returncode == 0, again.stderr
-        assert list(Records.load(run).column("episode")) == list(range(10))
     finally:
         out = _stop(sim, stats)
+    assert 4 <= killed_at < 30
+    assert list(Records.load(run).column("episode")) == list(range(30))
+    speeds = Records.load(run).column("learn/speed_cm_s")
+    assert np.mean(speeds[-10:]) > np.mean(speeds[:10])  # it learns
+    assert (run / "network.npz").exists()
     assert out["steps"] > 30 * 30  # every step a command (drops: benchmarks/ros_loop.py)
 
 

@@ -26,14 +26,21 @@ and stall the ring, or two and run two rings at once; docs/network.md).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
 
 from gollum.network import gradients
+from gollum.network.compiled import csr as compiled_csr
+from gollum.network.compiled import kernel as compiled_kernel
+from gollum.network.compiled import requested as compiled_requested
 from gollum.network.layers import (
+    ACTIVE,
     DENSE_LIMIT,
+    SPARSE_SHARE,
+    TINY,
     BasisInhibition,
     NeuronConstants,
     retimed,
@@ -46,16 +53,6 @@ from gollum.network.structure import NEURONS_PER_SUBNETWORK, Structure
 
 SIGNALS = ("FB", "I_prime", "I", "C", "B", "PM", "M", "V", "V_delta", "O", "O_delta")
 """Names of the probeable signals, in layer order."""
-
-_TINY = 1e-9
-ACTIVE = 1e-5
-"""Bases below this are treated as silent when N > DENSE_LIMIT (the sigmoid
-tails of silent C neurons leave B ≈ σ(−13) ≈ 1e-6, never exactly 0)."""
-SPARSE_SHARE = 8
-"""Gather W_PM's active columns only while fewer than 1/8 of the bases are
-active: at a first neuron every ring's second neuron is primed (B ≈ 0.002,
-the forward excitation of the branch), and a gather of that many strided
-columns costs more than the dense product."""
 
 
 def winner(ip: np.ndarray, n_subnetworks: int) -> int:
@@ -135,6 +132,9 @@ class GollumNetwork:
         config: fixed hyper-parameters.
         structure: κ; one ring if omitted.
         params: learnable weights; the paper's initial values if omitted.
+        compiled: step in compiled code (:mod:`gollum.network.compiled`,
+            the same equations, equal to rounding); default: what
+            ``GOLLUM_COMPILED`` asks for (the NumPy step when unset).
     """
 
     def __init__(
@@ -144,6 +144,7 @@ class GollumNetwork:
         config: NetworkConfig | None = None,
         structure: Structure | None = None,
         params: Parameters | None = None,
+        compiled: bool | None = None,
     ) -> None:
         if n_feedback < 1:
             raise ValueError(f"n_feedback must be >= 1, got {n_feedback}")
@@ -154,6 +155,8 @@ class GollumNetwork:
         n = self.structure.n_neurons
         self.params = params or Parameters.initial(n, n_feedback, output.n_joints, self.config.tau)
         self.params.check_shapes(n, n_feedback, output.n_joints)
+        use = compiled_requested() if compiled is None else compiled
+        self._kernel = compiled_kernel() if use else None
         self._x = self._blank_state(n)
         self.fb_bar = np.zeros(n_feedback)
         """FB̄, the low-passed feedback I' sees (NetworkConfig.selection_smoothing)."""
@@ -165,6 +168,11 @@ class GollumNetwork:
         self._clear_outputs()
 
     # ----------------------------------------------------------------- structure
+    @property
+    def compiled(self) -> bool:
+        """Whether :meth:`step` runs in compiled code (:mod:`gollum.network.compiled`)."""
+        return self._kernel is not None
+
     @property
     def n_neurons(self) -> int:
         """N = 4K."""
@@ -196,23 +204,23 @@ class GollumNetwork:
         self._restart = c.constants.restart
         self._smoothing = 1.0 / c.selection_smoothing if c.selection_smoothing else 0.0
         self._n, self._k = self.n_neurons, self.n_subnetworks
-        k = self._k
-        self._onehot = np.repeat(np.eye(k), NEURONS_PER_SUBNETWORK, axis=1)
+        self._onehot = np.repeat(np.eye(self._k), NEURONS_PER_SUBNETWORK, axis=1)
         o = self.output
         # tanh keeps M in (−1, 1): clip only joints whose limits are tighter
         self._clip = bool(np.any(o.offsets - 1 < o.lower) or np.any(o.offsets + 1 > o.upper))
+        self._joints = np.stack([o.gains, o.offsets, o.lower, o.upper])
         self._retime()
 
     def _retime(self) -> None:
         """The τ-dependent part: A = F + diag(τ_rows) T, and τ S of Eq. (ip2)."""
         self._a = retimed(self._parts, self.params.tau)
         self._tau_s = self._onehot * self.params.tau
+        if self._kernel is not None:
+            self._csr = compiled_csr(self._a)
 
     def retime(self, tau: float) -> None:
         """Every subnetwork at propagation speed ``tau`` (its default for new
         ones too), without touching the weights."""
-        from dataclasses import replace
-
         self.config = replace(self.config, tau=tau)
         self.set_taus(np.full(self.n_subnetworks, tau))
 
@@ -299,6 +307,8 @@ class GollumNetwork:
         """Advance one control step with feedback ``fb``; return joint targets
         q (a new array each step)."""
         fb = self._check_feedback(fb)
+        if self._kernel is not None:
+            return self._compiled_step(self._kernel, fb)
         n, x = self._n, self._x
         if self._smoothing:  # FB̄ ← FB̄ + (FB − FB̄)/T, the input of I'
             self.fb_bar += (fb - self.fb_bar) * self._smoothing
@@ -321,6 +331,22 @@ class GollumNetwork:
         self._fb = fb
         self._motor()
         return self._q
+
+    def _compiled_step(self, kernel: Callable[..., Any], fb: np.ndarray) -> np.ndarray:
+        """:meth:`step` in one compiled call (:func:`gollum.network.compiled.step`)."""
+        p = self.params
+        k, check, raw, m, q, ip = kernel(
+            *self._csr, self._x, p.tau, fb, self.fb_bar, self._smoothing, p.W_Ip, p.b_Ip,
+            p.W_PM, p.W_M, self._joints, self._clip, self._restart, self._n > DENSE_LIMIT,
+        )  # fmt: skip
+        self._ip, self._selected = (ip if self._k > 1 else None), k
+        if check and self._deadlocked():
+            self._unlock(k)
+        self._fb, self._raw, self._m = fb, raw, m
+        if not math.isfinite(np.add.reduce(m)):
+            self._not_finite()
+        self._q = q
+        return q
 
     def _deadlocked(self) -> bool:
         """Whether the C layer holds a state no transition leads out of:
@@ -370,15 +396,19 @@ class GollumNetwork:
             self._raw = raw = self.params.W_PM @ b
         s = np.add.reduce(raw)
         o = self.output
-        self._m = np.tanh((raw @ self.params.W_M) * (o.gains / (s if abs(s) > _TINY else _TINY)))
+        self._m = np.tanh((raw @ self.params.W_M) * (o.gains / (s if abs(s) > TINY else TINY)))
         q = o.offsets + self._m
         if not math.isfinite(np.add.reduce(q)):
-            bad = [k for k, v in self.params.arrays().items() if not np.isfinite(v).all()]
-            raise ValueError(
-                "joint targets are not finite: "
-                + (f"parameter(s) {', '.join(bad)} hold NaN or Inf" if bad else "overflow")
-            )
+            self._not_finite()
         self._q = np.minimum(np.maximum(q, o.lower), o.upper) if self._clip else q
+
+    def _not_finite(self) -> None:
+        """Raise the error of a step whose joint targets are not finite."""
+        bad = [k for k, v in self.params.arrays().items() if not np.isfinite(v).all()]
+        raise ValueError(
+            "joint targets are not finite: "
+            + (f"parameter(s) {', '.join(bad)} hold NaN or Inf" if bad else "overflow")
+        )
 
     # ------------------------------------------------------------------ signals
     @property
@@ -399,7 +429,7 @@ class GollumNetwork:
 
     def _normalised_bases(self) -> np.ndarray:
         b = self.B
-        return b / max(b.sum(), _TINY)
+        return b / max(b.sum(), TINY)
 
     def critics(self) -> dict[str, np.ndarray]:
         """V, V_δ, O, O_δ for the current bases (Eqs. vn, vcn, on, ocn)."""
@@ -420,7 +450,7 @@ class GollumNetwork:
             "I": self.I,
             "C": self.C,
             "B": self.B,
-            "PM": self._raw / max(self.B.sum(), _TINY),
+            "PM": self._raw / max(self.B.sum(), TINY),
             "M": self._m,
         }
         out.update(self.critics())

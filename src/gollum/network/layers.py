@@ -31,6 +31,16 @@ BasisInhibition = Literal["paper", "code"]
 DENSE_LIMIT = 48
 """Up to this many neurons the stacked transition matrix is dense (faster for
 tiny N); above it, CSR sparse, so the cost grows linearly with K."""
+ACTIVE = 1e-5
+"""Bases below this are treated as silent when N > DENSE_LIMIT (the sigmoid
+tails of silent C neurons leave B ≈ σ(−13) ≈ 1e-6, never exactly 0)."""
+SPARSE_SHARE = 8
+"""Gather W_PM's active columns only while fewer than 1/8 of the bases are
+active: at a first neuron every ring's second neuron is primed (B ≈ 0.002,
+the forward excitation of the branch), and a gather of that many strided
+columns costs more than the dense product."""
+TINY = 1e-9
+"""The floor of |ΣB| and |Σraw| in the normalisations of Eqs. (pmn), (mn)."""
 
 
 @dataclass(frozen=True)
