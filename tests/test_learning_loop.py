@@ -19,7 +19,7 @@ from gollum.learning.loop import (
     run_episode,
     start,
 )
-from gollum.runs import RunError, append_record
+from gollum.runs import RunError, append_record, read_checkpoint, write_checkpoint
 
 SHORT = RunConfig(Schedule(((0, Condition()), (5, Condition(slope_deg=10))), 10), seed=3)
 
@@ -241,3 +241,36 @@ def test_a_robot_in_real_time_holds_while_the_episode_is_learned(tmp_path):
         *steps,
         "hold",
     ]
+
+
+def _as_an_older_version_wrote_it(directory, **learner) -> None:
+    """Give the run's config.json and its checkpoint's config the learner
+    fields ``learner`` (as a version that still had them recorded them)."""
+    config = json.loads((directory / "config.json").read_text())
+    config["learner"].update(learner)
+    (directory / "config.json").write_text(json.dumps(config))
+    arrays = read_checkpoint(directory)
+    recorded = json.loads(str(arrays["config"]))
+    recorded["learner"].update(learner)
+    arrays["config"] = np.array(json.dumps(recorded))
+    write_checkpoint(directory, arrays)
+
+
+def test_a_run_of_a_version_with_a_retired_field_resumes_and_the_field_is_not_read(tmp_path):
+    """``reset_each_episode`` (retired: the network was never reset between
+    episodes) in an older run's files: at its only value the run resumes to
+    the records of an uninterrupted run; at another, one clear error."""
+    learn(SHORT, tmp_path / "whole", progress=False)
+    run = start(SHORT, tmp_path / "old")
+    advance(run, until=4, progress=False)
+    run.close()
+    _as_an_older_version_wrote_it(tmp_path / "old", reset_each_episode=False)
+    resume(tmp_path / "old", progress=False)
+    assert rows(tmp_path / "whole") == rows(tmp_path / "old")
+
+    run = start(SHORT, tmp_path / "reset")
+    advance(run, until=4, progress=False)
+    run.close()
+    _as_an_older_version_wrote_it(tmp_path / "reset", reset_each_episode=True)
+    with pytest.raises(RunError, match="reset_each_episode=True is no longer supported"):
+        resume(tmp_path / "reset", progress=False)

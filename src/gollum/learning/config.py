@@ -88,7 +88,6 @@ class LearnerConfig:
             ``helpful`` (copy the previously active one if it still earned a
             positive reward on the episode that asked for growth, else start
             blank: a gait walking the wrong way is a worse start than standing).
-        reset_each_episode: reset (warm up) the network at each episode start.
         max_subnetworks: growth stops here.
         tau_sigma: σ of each subnetwork's τ exploration, hence of its walking
             frequency (beyond the paper; 0: τ fixed, the paper's; 0.06 and
@@ -171,7 +170,6 @@ class LearnerConfig:
     template_anchor: int = 30
     supplementary: bool = True
     transfer: str = "helpful"
-    reset_each_episode: bool = False
     max_subnetworks: int = 64
     tau_sigma: float = 0.06
     tau_sigma_min: float = 0.005
@@ -273,7 +271,9 @@ class LearnerConfig:
 
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LearnerConfig:
-        """Build from a mapping; unknown keys are a clear error."""
+        """Build from a mapping; unknown keys are a clear error, and so is a
+        :data:`RETIRED` field at any value but the one it keeps."""
+        values = current(values)
         defaults = {f.name: f.default for f in fields(cls)}
         unknown = sorted(set(values) - set(defaults))
         if unknown:
@@ -286,3 +286,22 @@ class LearnerConfig:
             if not ok:
                 raise ValueError(f"LearnerConfig.{name} must be {kind.__name__}, got {value!r}")
         return cls(**values)
+
+
+RETIRED = {"reset_each_episode": False}
+"""Fields that configs of older versions hold and this one does not, each
+with the only value at which the old run means what a run means now
+(``reset_each_episode``: the network was never reset between episodes
+unless asked to, and no profile or preset asked)."""
+
+
+def current(values: dict[str, Any]) -> dict[str, Any]:
+    """``values`` (a learner config's mapping) without its :data:`RETIRED`
+    fields; a retired field at another value is an error naming it."""
+    for name, kept in RETIRED.items():
+        if name in values and values[name] != kept:
+            raise ValueError(
+                f"LearnerConfig.{name}={values[name]!r} is no longer supported "
+                f"(it was retired; only {kept!r} can be read)"
+            )
+    return {k: v for k, v in values.items() if k not in RETIRED}

@@ -202,11 +202,11 @@ class GollumLearner:
         net.params.W_M[:] = self.strategy.weights_for(task, self.theta_M)
         return net
 
-    def begin_episode(self, fb: np.ndarray | None = None) -> None:
+    def begin_episode(self, fb: np.ndarray | None = None) -> None:  # noqa: ARG002
         """Explore: θ' = θ + ε with one draw ε ~ N(0, σ²) for the episode
-        (and τ' = τ + ε_τ within its bounds, when τ is learned)."""
-        if self.config.reset_each_episode:
-            self.net.reset(fb)
+        (and τ' = τ + ε_τ within its bounds, when τ is learned); the network
+        runs on (the paper's online protocol). ``fb`` is taken for callers of
+        earlier versions, whose ``reset_each_episode`` reset to it."""
         self._eps_tau = np.zeros(self.net.n_subnetworks)
         if self.config.tau_sigma:
             tau = self.timing.explore(self.rng)
