@@ -43,6 +43,7 @@ TESTS = (
     "tests/test_profiles.py",
     "tests/test_strategies.py",
     "tests/test_ros_link.py",
+    "tests/test_network_compiled.py",
 )
 L = "src/gollum/learning/learner.py"
 R = "src/gollum/learning/replay.py"
@@ -58,6 +59,7 @@ EWC = "src/gollum/learning/strategies/ewc.py"
 PACK = "src/gollum/learning/strategies/packnet.py"
 REH = "src/gollum/learning/strategies/rehearsal.py"
 PGPE = "src/gollum/learning/pgpe.py"
+JIT = "src/gollum/network/compiled.py"
 Edit = tuple[str, str, str]
 
 MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
@@ -385,6 +387,14 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M52": (
         "a learned τ ignores the robot's shortest gait cycle",
         [(T, "self.tau_hi = min(c.tau_max, bound)", "self.tau_hi = c.tau_max")],
+    ),
+    "M53": (
+        "the compiled step drives the first ring's selection neurons, not the selected ring's",
+        [(JIT, "drive = tau[i] if i // R == k else 0.0", "drive = tau[i] if i // R == 0 else 0.0")],
+    ),
+    "M54": (
+        "the compiled step never asks for the deadlock test",
+        [(JIT, "        check = True\n", "        check = False\n")],
     ),
 }
 
