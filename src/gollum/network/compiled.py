@@ -50,7 +50,8 @@ weight still stops the step with its error."""
 
 
 def kernel() -> Callable[..., Any]:
-    """The compiled :func:`step` (built on first use, cached on disk by numba)."""
+    """The compiled :func:`step`: built on a process's first use (≈ 3 s),
+    from numba's cache on disk in later processes (≈ 0.5 s)."""
     global _KERNEL
     if _KERNEL is None:
         try:
@@ -92,9 +93,9 @@ def step(  # noqa: PLR0913 - every array of one step, by name
     so is FB̄ ``fb_bar`` when ``smoothing`` > 0).
 
     A = (``a_ptr``, ``a_idx``, ``a_val``) in CSR form; ``joints``: the rows
-    g, q₀, q_lo, q_hi of the output (clipped to the limits if ``clip``). ``gather``: take
-    W_PM's active columns only when fewer than 1/8 of the bases are
-    active (the NumPy step's rule for N above its dense limit). Returns
+    g, q₀, q_lo, q_hi of the output (q clipped to the limits if ``clip``);
+    ``gather``: take W_PM's active columns only when fewer than 1/8 of the
+    bases are active (the NumPy step's rule above its dense limit). Returns
     (the selected subnetwork k, whether the C layer needs the deadlock
     test, raw = W_PM B, M, q, I'), I' empty for one subnetwork.
     """
@@ -145,8 +146,8 @@ def step(  # noqa: PLR0913 - every array of one step, by name
     for col in range(n):
         if bases[col] > ACTIVE:
             active += 1
-    raw = np.zeros(n)  # raw = W_PM B (pmn)
-    if gather and active * SPARSE_SHARE < n:  # the NumPy step's gather of the active columns
+    if gather and active * SPARSE_SHARE < n:  # raw = W_PM B (pmn), the active columns
+        raw = np.zeros(n)
         for col in range(n):
             if bases[col] > ACTIVE:
                 for i in range(n):
