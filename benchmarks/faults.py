@@ -1,7 +1,9 @@
 """Fault injection on run directories: kills, damaged files, NaN, two writers.
 
 - ``kills``: ``--runs`` runs of 600 flat episodes, each SIGKILLed ``--kills``
-  times at random moments (0.5–2.5 s after each start, seeded) and resumed;
+  times at random moments (spread over the run by its progress: each kill
+  after a random number of episodes and a random part of a second, seeded)
+  and resumed;
   a kill *survived* when its run ends with records equal to an uninterrupted
   run's. ``corrupted_checkpoints``: checkpoints left unreadable by a kill.
 - ``fuzz_cases`` / ``tracebacks`` / ``changed_files``: random damage (bit
@@ -55,7 +57,8 @@ def kills(runs: int, per_run: int, tmp: Path) -> dict:
     learn(config, reference, progress=False)
     tried = survived = mid = corrupted = 0
     for i in range(runs):
-        r = kill_and_resume(config, tmp / f"killed{i}", per_run, seed=i, reference=reference)
+        apart = config.schedule.episodes // (per_run + 1)  # kills spread over the whole run
+        r = kill_and_resume(config, tmp / f"killed{i}", per_run, i, reference, apart)
         tried += r.tried
         mid += r.killed_mid_run
         corrupted += r.corrupted_checkpoints

@@ -108,9 +108,15 @@ def test_experiment_over_seeds_and_results(tmp_path):
     assert len(list((seed_run / "activity").glob("episode_*.npz"))) == 4
     assert main(["activity", str(seed_run), "--episodes", "2:3"]) == 0
     assert (parent / "learning_curve.png").exists()
-    bench = str(Path(__file__).parents[1] / "benchmarks" / "results")
+    # the committed benchmarks but the league's (its section and figures:
+    # tests/test_continual_metrics.py)
+    bench = tmp_path / "benchmarks"
+    bench.mkdir()
+    for f in (Path(__file__).parents[1] / "benchmarks" / "results").glob("*.json"):
+        if f.name != "continual.json":
+            (bench / f.name).write_bytes(f.read_bytes())
     assert main(["results", "--runs", str(runs)]) == 2, "no benchmarks folder beside the runs"
-    assert main(["results", "--runs", str(runs), "--benchmarks", bench]) == 0
+    assert main(["results", "--runs", str(runs), "--benchmarks", str(bench)]) == 0
     text = (runs / "results.md").read_text()  # the default: inside the runs directory
     assert "| claim | paper | measured | p |" in text and "| droq |" in text
 

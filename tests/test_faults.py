@@ -99,9 +99,9 @@ def _running(pid):
 
 # -------------------------------------------------------------------- kills
 def test_ten_random_kills_resume_to_the_uninterrupted_records(tmp_path, finished_run):
-    # long enough that no kill lands after the end (ten kills of 0.5–2.5 s,
-    # each starting a fresh interpreter), with a change the resumed run meets
-    config = RunConfig(Schedule(((0, Condition()), (60, Condition(slope_deg=10))), 200), seed=5)
+    # long enough that no kill lands after the end (ten kills at most five
+    # episodes apart), with a change the resumed runs meet
+    config = RunConfig(Schedule(((0, Condition()), (30, Condition(slope_deg=10))), 80), seed=5)
     report = kill_and_resume(config, tmp_path / "killed", kills=10, seed=1)
     assert report.tried == 10 and report.killed_mid_run == 10
     assert report.corrupted_checkpoints == 0 and report.identical

@@ -76,12 +76,43 @@ class KillReport:
     identical: bool
 
 
+def _episodes_done(directory: Path) -> int:
+    """Lines of the records file: the episodes a run has written so far."""
+    try:
+        return (directory / RECORDS).read_bytes().count(b"\n")
+    except FileNotFoundError:
+        return 0
+
+
+def _kill_later(child: subprocess.Popen, directory: Path, episodes: int, delay: float) -> bool:
+    """SIGKILL ``child`` once its run has written ``episodes`` more episodes
+    and ``delay`` seconds more have passed; whether it was still running."""
+    target = _episodes_done(directory) + episodes
+    while child.poll() is None and _episodes_done(directory) < target:
+        time.sleep(0.01)
+    time.sleep(delay)
+    alive = child.poll() is None
+    if alive:
+        os.kill(child.pid, signal.SIGKILL)
+    child.wait()
+    return alive
+
+
 def kill_and_resume(
-    config: RunConfig, directory: Path, kills: int, seed: int = 0, reference: Path | None = None
+    config: RunConfig,
+    directory: Path,
+    kills: int,
+    seed: int = 0,
+    reference: Path | None = None,
+    apart: int = 5,
 ) -> KillReport:
-    """Run ``config`` in a child process, SIGKILL it after a random delay,
+    """Run ``config`` in a child process and SIGKILL it at a random moment,
     ``kills`` times (resuming each time), then run it to the end; compare the
-    records with an uninterrupted run (``reference``, learned here if absent)."""
+    records with an uninterrupted run (``reference``, learned here if absent).
+    Each kill lands after 0 … ``apart`` − 1 more episodes and a random part
+    of a second (while the interpreter starts, inside an episode or while a
+    checkpoint is written), so the run's progress, not the machine's speed,
+    decides where: ``kills`` × ``apart`` episodes must stay below the run's."""
     rng = np.random.default_rng(seed)
     spec = directory.parent / f"{directory.name}.config"
     write_config(spec, config.to_json())
@@ -89,11 +120,7 @@ def kill_and_resume(
     killed = corrupted = 0
     for _ in range(kills):
         child = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(float(rng.uniform(0.5, 2.5)))
-        if child.poll() is None:
-            os.kill(child.pid, signal.SIGKILL)
-            killed += 1
-        child.wait()
+        killed += _kill_later(child, directory, int(rng.integers(apart)), rng.uniform(0, 0.3))
         if (directory / CHECKPOINT).exists():
             try:
                 read_checkpoint(directory, CHECKPOINT_KEYS)

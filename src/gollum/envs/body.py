@@ -61,6 +61,8 @@ SET_BACK_S = 1.0
 """How far back in time a fallen body is set down (s of its trail)."""
 HOLD_SHARE = 0.25
 """A joint's whole command answers an error of this share of its range."""
+SHADOW_MAP = 1024
+"""The largest shadow map a film is drawn with (pixels a side), MORF's."""
 UNLIMITED = np.pi / 2
 """The target range (±rad) of a hinge joint the model leaves unlimited."""
 HINGE = int(mujoco.mjtJoint.mjJNT_HINGE)
@@ -270,6 +272,9 @@ class Body(gym.Env):
         self.observation_space = spaces.Box(-np.inf, np.inf, (size,), dtype=np.float64)
         self.action_space = spaces.Box(low, high, dtype=np.float64)
         self.render_mode = sim.render_mode
+        # a software renderer (llvmpipe, no GPU) spends ≈ 60 % of a frame on
+        # Gymnasium's 4 096² shadow map; at MORF's 1 024² the film looks the same
+        m.vis.quality.shadowsize = min(int(m.vis.quality.shadowsize), SHADOW_MAP)
         self._heading = np.array([1.0, 0.0])
         self._horizontal, self._to_ground = horizontal(m)
         """qpos addresses of the root's place in the ground plane."""

@@ -317,9 +317,12 @@ def evaluation_grid(
     w, h = 1.1 * len(conditions) + 2.6, 0.36 * len(segments) + 1.6
     fig, axes = plt.subplots(rows, cols, figsize=(w * cols, h * rows), squeeze=False)
     bound = _bound(list(ms.values()))
-    for ax, (name, m) in zip(axes.flat, ms.items(), strict=False):
+    for i, (ax, (name, m)) in enumerate(zip(axes.flat, ms.items(), strict=False)):
         im = _heatmap(ax, m, segments, conditions, bound)
         ax.set_title(name, fontsize=9)
+        # every panel has the same rows and columns: label them once, on the
+        # left column and under the lowest panel of each column
+        ax.tick_params(labelleft=i % cols == 0, labelbottom=i + cols >= len(ms))
     for ax in axes.flat[len(ms) :]:
         ax.axis("off")
     if title:
