@@ -36,9 +36,11 @@ ros:
 	      --no-install-recommends $(ROS_PACKAGES) >/dev/null; \
 	  else echo "note: install ROS 1 from Debian (apt-get install $(ROS_PACKAGES)) for the ROS tests"; fi; }
 
-# on every core (pytest-xdist); a file's tests stay on one worker, sharing its roscore, Ray
-# session and finished runs
-TESTS := $(BIN)/python -m pytest -q -n auto --dist loadfile
+# on every core and one worker more (pytest-xdist): the ROS tests run in real time and mostly
+# wait; a file's tests stay on one worker, sharing its roscore, Ray session and finished runs,
+# and the longest files start first (tests/conftest.py)
+WORKERS := $(shell echo $$(( $$(nproc) + 1 )))
+TESTS := $(BIN)/python -m pytest -q -n $(WORKERS) --dist loadfile --no-loadscope-reorder
 
 test: $(STAMP) browser ros
 	$(TESTS)
