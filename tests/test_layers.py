@@ -36,3 +36,17 @@ def test_no_method_name_or_morf_import_in_generic_code():
                 if METHOD_NAME.search(line) or MORF_IMPORT.match(line):
                     offenders.append(f"{relative}:{number}: {line.strip()}")
     assert not offenders, "\n".join(offenders)
+
+
+LONGEST_MODULE = 500
+"""Lines a module of the package may hold (docs/developer.md: one concern a module)."""
+
+
+def test_no_module_is_longer_than_the_house_allows():
+    package = ROOT / "src" / "gollum"
+    long = {
+        str(p.relative_to(package)): n
+        for p in sorted(package.rglob("*.py"))
+        if (n := len(p.read_text().splitlines())) > LONGEST_MODULE
+    }
+    assert not long, long

@@ -8,11 +8,11 @@ import numpy as np
 import pytest
 
 from gollum.envs.conditions import Condition, Schedule
+from gollum.learning.checkpoints import checkpoint
 from gollum.learning.config import LearnerConfig
 from gollum.learning.loop import (
     RunConfig,
     advance,
-    checkpoint,
     learn,
     reopen,
     resume,

@@ -6,7 +6,7 @@ start, the network warms up once, and each episode of ``steps_per_episode``
 control steps ends with the learner's update. Every episode appends one row
 to ``records.csv`` and atomically rewrites ``checkpoint.npz`` (network,
 learner, replay, RNG, env state; written from a background thread while the
-next episode runs, :class:`CheckpointWriter`), so ``resume(run_dir)``
+next episode runs, :class:`gollum.learning.checkpoints.CheckpointWriter`), so ``resume(run_dir)``
 continues a killed run and produces the same records as an uninterrupted
 one. The run directory
 itself (its files, their validation and the lock a run holds while it
@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import copy
 import json
-import threading
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -29,6 +28,7 @@ import numpy as np
 from gollum.atomic import write_npz
 from gollum.envs import feedback_names, make_env
 from gollum.envs.conditions import Condition
+from gollum.learning.checkpoints import CheckpointWriter
 from gollum.learning.evaluate import (
     EVALUATION,
     Evaluations,
@@ -37,9 +37,9 @@ from gollum.learning.evaluate import (
     segment_ends,
 )
 from gollum.learning.learner import GollumLearner
-from gollum.learning.run_config import RunConfig, differences, settings
+from gollum.learning.run_config import RunConfig, differences
 from gollum.network import GollumNetwork
-from gollum.network.io import network_arrays, network_from_arrays, save
+from gollum.network.io import network_from_arrays, save
 from gollum.progress import bar as progress_bar
 from gollum.rewards import reward, total_power
 from gollum.runs import (
@@ -50,12 +50,10 @@ from gollum.runs import (
     RunError,
     RunLock,
     append_record,
-    check_finite,
     keep_records,
     read_checkpoint,
     read_config,
     remove_stale_temporaries,
-    write_checkpoint,
     write_config,
 )
 
@@ -248,73 +246,6 @@ def link_record(infos: list[dict[str, Any]]) -> dict[str, float]:
         "ros/stale_steps": sum(bool(i["stale"]) for i in infos),
         "ros/readings_dropped": sum(int(i["readings_dropped"]) for i in infos),
     }
-
-
-def checkpoint_arrays(run: Run) -> dict[str, np.ndarray]:
-    """The run's whole state as named arrays, copied (a snapshot the run
-    can go on from while it is written)."""
-    arrays: dict[str, Any] = {f"net/{k}": v for k, v in network_arrays(run.learner.net).items()}
-    arrays.update({f"learner/{k}": v for k, v in run.learner.state_arrays().items()})
-    state = run.env.get_state()  # arrays and JSON-able values (docs/robots.md)
-    arrays.update({f"env/{k}": v for k, v in state.items() if isinstance(v, np.ndarray)})
-    meta = {k: v for k, v in state.items() if not isinstance(v, np.ndarray)}
-    arrays["env/meta"] = np.array(json.dumps(meta))
-    arrays["obs"] = run.obs
-    arrays["config"] = np.array(json.dumps(settings(run.config)))
-    return {k: np.array(v, copy=True) for k, v in arrays.items()}
-
-
-def checkpoint(run: Run) -> Path:
-    """Atomically write the run's whole state to ``checkpoint.npz``."""
-    return write_checkpoint(run.directory, checkpoint_arrays(run))
-
-
-WRITE_DELAY = 0.015
-"""Seconds a checkpoint write waits, so that the next control step (on a
-robot: within a few ms of the sensor reading) does not compete with it for
-the interpreter."""
-
-
-class CheckpointWriter:
-    """Writes each episode's checkpoint from a background thread, one at a
-    time, so the next episode does not wait for the disk (the fsync of an
-    atomic write: 8–15 ms here, a third of a 50 ms control step on a robot).
-
-    The snapshot is taken and checked for non-finite numbers at once (the
-    error is the caller's, as before); only the file is written later.
-    :meth:`join` waits for it and re-raises what the write raised. A kill
-    while it writes leaves the previous checkpoint, and resuming from it
-    drops the records after it (:func:`gollum.runs.keep_records`) and
-    repeats the episode, bit for bit."""
-
-    def __init__(self) -> None:
-        self._thread: threading.Thread | None = None
-        self._error: BaseException | None = None
-
-    def submit(self, run: Run) -> None:
-        """Write ``run``'s checkpoint (after the previous one is written)."""
-        arrays = checkpoint_arrays(run)
-        check_finite(run.directory, arrays)
-        self.join()
-        thread = threading.Thread(target=self._write, args=(run.directory, arrays))
-        thread.start()  # kept only once started: a Ctrl-C in between must not leave one to join
-        self._thread = thread
-
-    def _write(self, directory: Path, arrays: dict[str, np.ndarray]) -> None:
-        try:
-            time.sleep(WRITE_DELAY)  # the next control step first
-            write_npz(directory / CHECKPOINT, arrays)  # checked by submit()
-        except BaseException as e:  # noqa: BLE001 - handed to the caller by join()
-            self._error = e
-
-    def join(self) -> None:
-        """Wait for the write in flight; raise its error, if any."""
-        if self._thread is not None:
-            self._thread.join()
-            self._thread = None
-        error, self._error = self._error, None
-        if error is not None:
-            raise error
 
 
 def reopen(directory: str | Path) -> Run:

@@ -15,7 +15,7 @@ from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
 
 from gollum.envs.conditions import COMMANDS, Condition
 from gollum.envs.ground import Ground, apply_ground
-from gollum.envs.morf import commands, legs
+from gollum.envs.morf import area, commands, legs
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.commands import resolve
 from gollum.envs.morf.gaits import Tripod
@@ -44,21 +44,6 @@ the XM430-W350's no-load speed 4.817 rad/s (ROBOTIS e-Manual), so f ≤
 ``shortest_cycle``): τ ≈ 0.58, above ``LearnerConfig.tau_max`` 0.5, which
 therefore binds. The XM430's figure on every servo profile: ``paper-sim``
 models the paper's simulator of the same robot."""
-AREA_LENGTH = 1.5
-"""Length of the confined test area along the slope (m)."""
-AREA_REAR = 0.4
-"""Room behind the start: the area runs from s = −0.4 m to 1.5 m."""
-AREA_HALF_WIDTH = 0.45
-START_S = {"forward": 0.0, "backward": AREA_LENGTH - AREA_REAR, "left": 0.55, "right": 0.55}
-"""Where the robot starts and is carried back to, per command: 1.5 m of room
-in the walking direction (forward, backward), the middle of the area for
-turning on the spot."""
-MAX_HEADING = np.pi / 2
-"""A robot facing more than 90° away from the slope direction is carried back
-and set facing up the slope again: otherwise a heading-relative reward pays
-for turning round and walking downhill."""
-FALL_COS = 0.3
-"""A robot whose up axis leans more than ≈ 72° from the ground normal fell over."""
 
 
 stance_targets = K.output_spec().stance_targets
@@ -279,7 +264,7 @@ class MorfEnv(MujocoEnv):
         if ground_changed or condition.legs_lost != old.legs_lost:
             self._new_renderer()
         if ground_changed or condition.command != old.command:
-            self._place(START_S[condition.command], 0.0, 0.0)
+            self._place(area.START_S[condition.command], 0.0, 0.0)
         self._apply_dysfunction()
 
     def _apply_legs(self) -> None:
@@ -398,7 +383,7 @@ class MorfEnv(MujocoEnv):
         """Stand at the start of the area (joints at the standing posture)."""
         self._frozen.clear()
         self.data.qpos[self._qadr] = K.standing_pose()
-        self._place(START_S[self._condition.command], 0.0, 0.0)
+        self._place(area.START_S[self._condition.command], 0.0, 0.0)
         self._settle()
         self._apply_dysfunction()
         return self._observe()
@@ -454,17 +439,17 @@ class MorfEnv(MujocoEnv):
     def _events(self, s: float, y: float, psi: float) -> tuple[bool, bool, bool]:
         """(fell, carried back, a foot sunk into the ground) this step."""
         up, ground = self.data.xmat[self._trunk, [2, 5, 8]], self._ground
-        fell = bool(up @ ground.rotation[:, 2] < FALL_COS)
+        fell = bool(up @ ground.rotation[:, 2] < area.FALL_COS)
         sunk = ground.rigid_relief and ground.sunk(
             self.data.geom_xpos[self._feet] @ ground.rotation
         )
         if fell or sunk:
             self._place(s, y, psi)
         command = self._condition.command
-        turned = command in ("forward", "backward") and abs(psi) > MAX_HEADING
-        outside = s > AREA_LENGTH or s < -AREA_REAR or abs(y) > AREA_HALF_WIDTH or turned
+        turned = command in ("forward", "backward") and abs(psi) > area.MAX_HEADING
+        outside = s > area.LENGTH or s < -area.REAR or abs(y) > area.HALF_WIDTH or turned
         if outside:
-            self._place(START_S[command], 0.0, 0.0)
+            self._place(area.START_S[command], 0.0, 0.0)
         return fell, outside, sunk
 
     def _observe(self) -> np.ndarray:
