@@ -34,16 +34,16 @@ from gollum.atomic import write_json
 
 ROOT = Path(__file__).resolve().parents[1]
 TESTS = (
-    "tests/test_growth_soundness.py",
-    "tests/test_neurogenesis.py",
-    "tests/test_learning_rules.py",
-    "tests/test_network_dynamics.py",
-    "tests/test_network_outputs.py",
-    "tests/test_learning_loop.py",
-    "tests/test_profiles.py",
-    "tests/test_strategies.py",
-    "tests/test_ros_link.py",
-    "tests/test_network_compiled.py",
+    "tests/learning/test_growth_soundness.py",
+    "tests/learning/test_neurogenesis.py",
+    "tests/learning/test_learning_rules.py",
+    "tests/network/test_network_dynamics.py",
+    "tests/network/test_network_outputs.py",
+    "tests/learning/test_learning_loop.py",
+    "tests/learning/test_profiles.py",
+    "tests/learning/test_strategies.py",
+    "tests/envs/test_ros_link.py",
+    "tests/network/test_network_compiled.py",
 )
 L = "src/gollum/learning/learner.py"
 R = "src/gollum/learning/replay.py"

@@ -50,3 +50,11 @@ def test_no_module_is_longer_than_the_house_allows():
         if (n := len(p.read_text().splitlines())) > LONGEST_MODULE
     }
     assert not long, long
+
+
+def test_the_tests_mirror_the_package():
+    """Every folder of tests/ is named after a package of src/gollum, so the
+    test of a module is where a newcomer looks (docs/developer.md)."""
+    packages = {p.name for p in (ROOT / "src" / "gollum").iterdir() if (p / "__init__.py").exists()}
+    folders = {p.name for p in (ROOT / "tests").iterdir() if p.is_dir() and p.name != "__pycache__"}
+    assert folders <= packages, sorted(folders - packages)

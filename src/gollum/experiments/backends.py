@@ -1,7 +1,7 @@
 """Where the runs of a sweep execute: a local process pool or Ray.
 
 Every run depends only on its job (config, seed), so both give the same
-results (``tests/test_sweeps.py``). ``local`` is a
+results (``tests/experiments/test_sweeps.py``). ``local`` is a
 :class:`multiprocessing.Pool` whose workers die with their parent; ``ray``
 is one Ray task per job (``num_cpus=1``) on a local Ray with ``workers``
 CPUs or on the cluster at ``address`` (the ``ray`` extra; run directories

@@ -109,10 +109,10 @@ def test_experiment_over_seeds_and_results(tmp_path):
     assert main(["activity", str(seed_run), "--episodes", "2:3"]) == 0
     assert (parent / "learning_curve.png").exists()
     # the committed benchmarks but the league's (its section and figures:
-    # tests/test_continual_metrics.py)
+    # tests/experiments/test_continual_metrics.py)
     bench = tmp_path / "benchmarks"
     bench.mkdir()
-    for f in (Path(__file__).parents[1] / "benchmarks" / "results").glob("*.json"):
+    for f in (Path(__file__).parents[2] / "benchmarks" / "results").glob("*.json"):
         if f.name != "continual.json":
             (bench / f.name).write_bytes(f.read_bytes())
     assert main(["results", "--runs", str(runs)]) == 2, "no benchmarks folder beside the runs"
@@ -397,7 +397,7 @@ def test_results_refresh_only_the_benchmark_sections(tmp_path, capsys):
     benchmark JSONs and keeps the ones read from runs that are not here."""
     bench = tmp_path / "benchmarks"
     bench.mkdir()
-    repo = Path(__file__).parents[1] / "benchmarks" / "results"
+    repo = Path(__file__).parents[2] / "benchmarks" / "results"
     for name in ("compare_flat.json", "compare_flat_tuned.json"):  # numbers and names as settings
         (bench / name).write_text((repo / name).read_text())
     out = tmp_path / "results.md"

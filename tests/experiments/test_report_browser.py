@@ -63,4 +63,4 @@ def test_the_report_opens_in_chromium_with_every_image(tmp_path):
 
 
 def test_the_committed_screenshot_exists():
-    assert (Path(__file__).parents[1] / "docs" / "images" / "report.png").stat().st_size > 20_000
+    assert (Path(__file__).parents[2] / "docs" / "images" / "report.png").stat().st_size > 20_000

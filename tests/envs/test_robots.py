@@ -24,7 +24,7 @@ LOCOMOTION = (
 """Gymnasium's MuJoCo bodies with limbs on a free or sliding root (the rest
 of its MuJoCo ids are refused: test_a_body_the_adapter_cannot_drive…)."""
 
-GUIDE = Path(__file__).parents[1] / "docs" / "robots.md"
+GUIDE = Path(__file__).parents[2] / "docs" / "robots.md"
 
 
 def test_a_robot_of_thirty_lines_runs_and_resumes_exactly(tmp_path, monkeypatch):

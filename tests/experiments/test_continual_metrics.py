@@ -118,7 +118,7 @@ def test_the_continual_results_show_every_method_s_matrix_and_the_league_figure(
 
     bench = tmp_path / "benchmarks"
     bench.mkdir()
-    repo = Path(__file__).parents[1] / "benchmarks" / "results" / "continual.json"
+    repo = Path(__file__).parents[2] / "benchmarks" / "results" / "continual.json"
     (bench / "continual.json").write_text(repo.read_text())
     text = "\n".join(benchmark_sections(bench, tmp_path / "images"))
     for sequence in ("directions", "leg-loss", "slopes", "slopes-dysfunction", "terrains"):
@@ -138,7 +138,7 @@ def test_the_league_goes_on_from_its_json_without_the_run_directories(tmp_path):
     import sys
     from pathlib import Path
 
-    script = Path(__file__).parents[1] / "benchmarks" / "continual.py"
+    script = Path(__file__).parents[2] / "benchmarks" / "continual.py"
     out = tmp_path / "league.json"
 
     def league(runs, *extra):
