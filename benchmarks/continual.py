@@ -91,6 +91,7 @@ ABLATION_OF = {
     "ewc": "ewc",
     "packnet": "packnet",
     "rehearsal": "rehearsal",
+    "kin-trials": "kin-trials",
 }
 PROFILE_OF = {"paper": "paper"}
 """Variants that are a named profile (with no ablation)."""

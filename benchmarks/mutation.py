@@ -44,6 +44,7 @@ TESTS = (
     "tests/learning/test_strategies.py",
     "tests/envs/test_ros_link.py",
     "tests/network/test_network_compiled.py",
+    "tests/learning/test_kin_trials.py",
 )
 L = "src/gollum/learning/learner.py"
 R = "src/gollum/learning/replay.py"
@@ -60,6 +61,7 @@ PACK = "src/gollum/learning/strategies/packnet.py"
 REH = "src/gollum/learning/strategies/rehearsal.py"
 PGPE = "src/gollum/learning/pgpe.py"
 JIT = "src/gollum/network/compiled.py"
+KIN = "src/gollum/learning/trials.py"
 Edit = tuple[str, str, str]
 
 MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
@@ -395,6 +397,28 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M54": (
         "the compiled step never asks for the deadlock test",
         [(JIT, "        check = True\n", "        check = False\n")],
+    ),
+    "M55": (
+        "a kin trial adopts weights that beat the skill's own by less than the margin",
+        [(KIN, "self.scores[best] <= own + self.margin * abs(own)", "self.scores[best] <= own")],
+    ),
+    "M56": (
+        "a kin trial's episodes are learned from",
+        [(L, "learn = learn and not trial and bool(", "learn = learn and bool(")],
+    ),
+    "M57": (
+        "a kin trial walks the skill's own weights with every candidate",
+        [
+            (
+                KIN,
+                "net.params.W_M[rows(s)] = theta_M[rows(k)]",
+                "net.params.W_M[rows(s)] = theta_M[rows(s)]",
+            )
+        ],
+    ),
+    "M58": (
+        "a kin trial goes on when the I layer leaves the skill under trial",
+        [(KIN, "if np.mean(e.selected == s) < 0.5:", "if False:")],
     ),
 }
 

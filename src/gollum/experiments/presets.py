@@ -74,6 +74,7 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "ewc": {"neurogenesis": False, "strategy": "ewc"},
     "packnet": {"neurogenesis": False, "strategy": "packnet", **PAPER_MOTOR},
     "rehearsal": {"neurogenesis": False, "strategy": "rehearsal"},
+    "kin-trials": {"kin_trials": True},
 }
 
 

@@ -135,6 +135,14 @@ class LearnerConfig:
             default motor layer and the standby-counting reward).
         packnet_retrain: share of a task's first segment PackNet retrains
             its kept weights after pruning (the segment's last episodes).
+        kin_trials: a skill the I layer hands the robot to walks one
+            episode with each other skill's motor weights and τ and adopts
+            the best if it beats its own (beyond the paper,
+            :mod:`gollum.learning.trials`; off by default until the league
+            measures it).
+        trial_margin: the share of its own mean reward by which another
+            skill's weights must beat it to be adopted.
+        trial_every: episodes between two trials of one skill.
     """
 
     steps_per_episode: int = 30
@@ -183,6 +191,9 @@ class LearnerConfig:
     rehearsal_samples: int = 8
     rehearsal_cloning: float = 0.003
     packnet_retrain: float = 0.2
+    kin_trials: bool = False
+    trial_margin: float = 0.05
+    trial_every: int = 30
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -203,7 +214,7 @@ class LearnerConfig:
             "supplementary_sigma step_scale sigma_step_scale step_clip supplementary_step_clip "
             "advantage_clip "
             "value_lr value_iterations bound_lr observation_lr max_subnetworks growth_patience "
-            "growth_memory ewc_lambda rehearsal_memory rehearsal_samples"
+            "growth_memory ewc_lambda rehearsal_memory rehearsal_samples trial_every"
         ).split()
         for name in positive:
             if not getattr(self, name) > 0:
@@ -251,6 +262,10 @@ class LearnerConfig:
             raise ValueError("LearnerConfig.rehearsal_cloning must be >= 0 (0: no cloning)")
         if self.template_anchor < 0:
             raise ValueError("LearnerConfig.template_anchor must be >= 0 (0: no anchor)")
+        if self.trial_margin < 0:
+            raise ValueError("LearnerConfig.trial_margin must be >= 0")
+        if self.kin_trials and not self.neurogenesis:
+            raise ValueError("LearnerConfig.kin_trials needs neurogenesis (skills to try)")
         if not 0 <= self.negative_advantage_scale <= 1:
             raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")
 
@@ -288,6 +303,10 @@ class LearnerConfig:
         return cls(**values)
 
 
+SWITCHED = {"kin_trials": ("kin_trials", "trial_margin", "trial_every")}
+"""Fields that mean nothing while their switch (the key) is off: left out of
+a run's settings then (:func:`gollum.learning.run_config.settings`), so the
+runs of versions before them keep their settings and resume."""
 RETIRED = {"reset_each_episode": False}
 """Fields that configs of older versions hold and this one does not, each
 with the only value at which the old run means what a run means now

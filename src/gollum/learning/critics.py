@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 
 from gollum.learning.config import LearnerConfig
-from gollum.learning.replay import Prepared
+from gollum.learning.replay import Episode, Prepared
 from gollum.network.parameters import Parameters
 from gollum.network.structure import SPARSE_FROM
 
@@ -107,3 +107,22 @@ def advantages(
         a = np.clip(g / rms, -c.advantage_clip, c.advantage_clip)
         out.append(np.where(a < 0, c.negative_advantage_scale * a, a))
     return out
+
+
+def record(
+    params: Parameters, e: Episode, r: np.ndarray, epsilon: float, keys: list[str]
+) -> tuple[dict[str, float], dict[str, float]]:
+    """What the critics say of episode ``e`` (returns ``r``), for its record:
+    the value, its lowest and its bound; and per feedback (``keys``, four
+    each) the actual mean, its template and the band's upper and lower edges."""
+    b = e.normalised_bases()
+    v, v_delta = b @ params.W_V, np.maximum(epsilon, b @ params.W_Vd)
+    o, o_delta = b @ params.W_O, np.maximum(epsilon, b @ params.W_Od)
+    out = {
+        "learn/value": float(v[: len(r)].mean()),
+        "learn/value_min": float(v[: len(r)].min()),
+        "learn/value_bound": float(v_delta[: len(r)].mean()),
+    }
+    actual, predicted, band = e.FB.mean(axis=0), o.mean(axis=0), o_delta.mean(axis=0)
+    values = np.stack([actual, predicted, predicted + band, predicted - band], axis=1)
+    return out, dict(zip(keys, values.ravel().tolist(), strict=True))

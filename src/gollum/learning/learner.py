@@ -60,6 +60,7 @@ from gollum.learning.health import RingHealth
 from gollum.learning.neurogenesis import (
     BLANK,
     Decision,
+    Kind,
     Mismatch,
     band_of,
     decide,
@@ -68,6 +69,7 @@ from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
 from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay
 from gollum.learning.strategies import Replayed
 from gollum.learning.tau import Timing, motor_sensitivity
+from gollum.learning.trials import KinTrials
 from gollum.network.control import GollumNetwork
 from gollum.network.output import Gait, Sides
 
@@ -125,22 +127,8 @@ class GollumLearner:
         self.sigma_M = np.full((n, na), c.primary_sigma)
         self.sigma_PM = np.full((n, n), c.supplementary_sigma)
         self.replay = Replay(c.replay)
-        self.primary = PGPE(
-            c.primary_lr,
-            c.step_scale,
-            c.sigma_step_scale,
-            c.step_clip,
-            c.primary_sigma_min,
-            c.primary_sigma_max,
-        )
-        self.supplementary = PGPE(
-            c.supplementary_lr,
-            c.step_scale,
-            c.sigma_step_scale,
-            c.supplementary_step_clip,
-            c.supplementary_sigma_min,
-            c.supplementary_sigma_max,
-        )
+        self.primary = PGPE.of(c, "primary")
+        self.supplementary = PGPE.of(c, "supplementary")
         self.timing = Timing(network.taus, c, shortest_cycle)
         if not np.array_equal(self.timing.theta[:, 0], network.taus):  # τ beyond the robot's bound
             network.set_taus(self.timing.theta[:, 0])
@@ -153,6 +141,7 @@ class GollumLearner:
         self._eps_tau = np.zeros(network.n_subnetworks)  # τ' − τ of this episode
         self._memo: dict[int, Prepared] = {}  # id(episode) → what updates read of it
         self.strategy = strategies.make(c, self.theta_M.shape, seed)
+        self.trials = KinTrials(c.trial_every, c.trial_margin)
 
     def _fresh_anchors(self) -> TemplateAnchors:
         c, net = self.config, self.net
@@ -221,6 +210,8 @@ class GollumLearner:
         self.net.params.W_M[:] = self.strategy.running(self.theta_M) + eps_m
         self.net.params.W_PM[:] = self.theta_PM + eps_pm
         self._noise = (eps_m, eps_pm)
+        if self._on_trial():  # another skill's weights, exploration off
+            self.trials.begin(self.net, self.theta_M, self.theta_PM, self.timing.theta[:, 0])
         self._trace = {"B": [], "raw": [], "M": [], "FB": [], "r": [], "S": [], "lead": []}
 
     def act(self, fb: np.ndarray) -> np.ndarray:
@@ -280,7 +271,8 @@ class GollumLearner:
         if self.config.tau_sigma:
             self.net.set_taus(self.timing.theta[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
-        learn = learn and bool(episode.skills().size)  # every step stale: nothing to learn from
+        trial = self._on_trial()
+        learn = learn and not trial and bool(episode.skills().size)  # stale steps: nothing
         if learn:
             self.replay.add(episode)
             self.strategy.remember(episode, self.episode)
@@ -290,20 +282,34 @@ class GollumLearner:
                 asked = decide(self.net, episode, self._returns(episode), active, self.config)
             decision = self.gate.patient(asked, episode, self.episode)
             self.gate.route(decision, episode)
-        else:  # implausible feedback: recorded, learned from for nothing
-            asked = decision = Decision("skipped", active, Mismatch(False, False, 0.0, 0.0))
+        else:  # a trial, or implausible feedback: recorded, learned from for nothing
+            kind: Kind = "trial" if trial else "skipped"
+            asked = decision = Decision(kind, active, Mismatch(False, False, 0.0, 0.0))
         record = self._record(episode, active, decision)
         record.update(health)
-        if decision.kind == "grow":
+        if trial:
+            record.update(self.trials.end(episode, self.theta_M, self.timing.theta, self.net))
+        elif decision.kind == "grow":
             self._grow(decision.subnetwork, episode, active)
+            self._consider_trial(self.net.n_subnetworks - 1)
         elif asked.kind == "grow":  # waiting to grow: the foreign episode trains nothing
             self.replay.drop_newest()
         elif learn:
             self.gate.warn_cap(decision, self.episode)
             self._finite_update(episode)
+            self._consider_trial(active)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
         self.episode += 1
         return record
+
+    # ------------------------------------------------------------ kin trials
+    def _on_trial(self) -> bool:
+        return self.config.kin_trials and self.trials.candidate is not None
+
+    def _consider_trial(self, skill: int) -> None:
+        if self.config.kin_trials:
+            theta, taus, rows = self.theta_M, self.timing.theta[:, 0], self.net.structure.neurons
+            self.trials.consider(skill, self.episode, theta, taus, rows)
 
     # ------------------------------------------------------------ learning
     def _returns(self, e: Episode) -> np.ndarray:
@@ -439,6 +445,7 @@ class GollumLearner:
         out.update({f"anchors/{k}": v for k, v in self.anchors.state_arrays().items()})
         out.update({f"strategy/{k}": v for k, v in self.strategy.state_arrays().items()})
         out.update(self.replay.state_arrays())
+        out.update(self.trials.state_arrays() if self.config.kin_trials else {})
         return out
 
     def load_state_arrays(self, a: dict[str, Any]) -> None:
@@ -459,42 +466,33 @@ class GollumLearner:
         )
         self.replay = Replay(self.config.replay)
         self.replay.load_state_arrays(a)
+        self.trials.load_state_arrays(a)
 
     # ------------------------------------------------------------ records
     def _record(self, e: Episode, active: int, decision: Decision) -> dict[str, Any]:
         """What the paper's logs hold for one episode (before its update)."""
-        p, eps = self.net.params, self.net.config.constants.epsilon
-        b = e.normalised_bases()
-        r = self._prepared(e).r
-        v = b @ p.W_V
-        v_delta = np.maximum(eps, b @ p.W_Vd)
-        o, o_delta = b @ p.W_O, np.maximum(eps, b @ p.W_Od)
-        rec: dict[str, Any] = {
+        p, r = self.net.params, self._prepared(e).r
+        cross = self.sigma_PM[self._cross()] if self.net.n_subnetworks > 1 else np.zeros(1)
+        eps = self.net.config.constants.epsilon
+        value, observed = critics.record(p, e, r, eps, self._observation_keys)
+        return {
             "episode": self.episode,
             "learn/reward": float(e.r.mean()),
             "learn/return": float(r.mean()),
-            "learn/value": float(v[: len(r)].mean()),
-            "learn/value_min": float(v[: len(r)].min()),
-            "learn/value_bound": float(v_delta[: len(r)].mean()),
+            **value,
             "growth/active": active,
             "growth/event": decision.kind,
             "growth/source": decision.subnetwork,
             "growth/value_gap": decision.mismatch.value_gap,
             "growth/observation_gap": decision.mismatch.observation_gap,
             "contrib/primary": primary_contribution(e.B).mean(axis=0).round(4).tolist(),
-            "contrib/supplementary": supplementary_contribution(e.B, p.W_PM)
-            .mean(axis=0)
-            .round(4)
-            .tolist(),
+            "contrib/supplementary": (
+                supplementary_contribution(e.B, p.W_PM).mean(axis=0).round(4).tolist()
+            ),
             "sigma/primary": float(self.sigma_M[self.net.structure.neurons(active)].mean()),
-            "sigma/supplementary": float(self.sigma_PM[self._cross()].mean())
-            if self.net.n_subnetworks > 1
-            else 0.0,
+            "sigma/supplementary": float(cross.mean()),
             "timing/tau": float(self.timing.theta[active, 0]),
             "timing/explored_tau": float(self.timing.theta[active, 0] + e.eps_tau[active]),
             "sigma/tau": float(self.timing.sigma[active, 0]),
+            **observed,
         }
-        actual, predicted, band = e.FB.mean(axis=0), o.mean(axis=0), o_delta.mean(axis=0)
-        values = np.stack([actual, predicted, predicted + band, predicted - band], axis=1)
-        rec.update(zip(self._observation_keys, values.ravel().tolist(), strict=True))
-        return rec

@@ -51,7 +51,7 @@ from gollum.learning.replay import Episode
 from gollum.network.control import GollumNetwork, winner
 from gollum.network.layers import sigmoid
 
-Kind = Literal["none", "reuse", "grow", "cap", "skipped"]
+Kind = Literal["none", "reuse", "grow", "cap", "skipped", "trial"]
 BLANK = -1
 """The source of a skill grown blank (no transfer)."""
 
@@ -76,7 +76,8 @@ class Decision:
     """What neurogenesis did: nothing, reuse subnetwork k, grow from k
     (:data:`BLANK`: a blank skill), or ``cap``: growth was asked for at
     ``max_subnetworks`` and refused (k is the active skill), or ``skipped``:
-    the episode was not learned from (its feedback was implausible)."""
+    the episode was not learned from (its feedback was implausible), or
+    ``trial``: it walked another skill's weights (:mod:`gollum.learning.trials`)."""
 
     kind: Kind
     subnetwork: int

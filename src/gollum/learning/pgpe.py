@@ -17,10 +17,14 @@ each Δθ is clipped to ±step_clip and σ kept within its bounds.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from gollum.network.structure import SPARSE_FROM
+
+if TYPE_CHECKING:
+    from gollum.learning.config import LearnerConfig
 
 
 @dataclass(frozen=True)
@@ -50,6 +54,14 @@ class PGPE:
     step_clip: float
     sigma_min: float
     sigma_max: float
+
+    @classmethod
+    def of(cls, c: LearnerConfig, family: str) -> PGPE:
+        """The ``family`` (``primary``: W_M, ``supplementary``: W_PM) learner
+        of ``c``: its lr, σ bounds and step clip, with the shared step scales."""
+        clip = c.step_clip if family == "primary" else c.supplementary_step_clip
+        lr, lo, hi = (getattr(c, f"{family}_{x}") for x in ("lr", "sigma_min", "sigma_max"))
+        return cls(lr, c.step_scale, c.sigma_step_scale, clip, lo, hi)
 
     def explore(self, sigma: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """One consistent noise draw ε ~ N(0, σ²) for a whole episode."""

@@ -11,7 +11,7 @@ from typing import Any
 
 from gollum.envs import DEFAULT_ROBOT, registered_id
 from gollum.envs.conditions import Condition, Schedule
-from gollum.learning.config import PAPER_GROWTH, PAPER_MOTOR, LearnerConfig, current
+from gollum.learning.config import PAPER_GROWTH, PAPER_MOTOR, SWITCHED, LearnerConfig, current
 from gollum.learning.evaluate import EVALUATION_STEPS
 from gollum.learning.profiles import DEFAULT_PROFILE, profile
 from gollum.learning.strategies import STRATEGIES
@@ -148,7 +148,8 @@ def settings(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
     software versions, which may differ between the start and a resume, and
     without the constants of the continual-learning strategies it does not
     use (:attr:`gollum.learning.strategies.Strategy.constants`: a default
-    of EWC's λ does not change a GOLLUM run), nor the fields older versions
+    of EWC's λ does not change a GOLLUM run) or of a mechanism switched off
+    (:data:`gollum.learning.config.SWITCHED`), nor the fields older versions
     recorded that this one retired (:data:`gollum.learning.config.RETIRED`)."""
     d = config.to_json() if isinstance(config, RunConfig) else config
     learner = current(d["learner"])
@@ -156,6 +157,10 @@ def settings(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
     for name, strategy in STRATEGIES.items():
         if name != used:
             for field_name in strategy.constants:
+                learner.pop(field_name, None)
+    for switch, names in SWITCHED.items():
+        if not learner.get(switch, False):
+            for field_name in names:
                 learner.pop(field_name, None)
     return {k: v for k, v in d.items() if k != "software"} | {"learner": learner}
 
