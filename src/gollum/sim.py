@@ -13,6 +13,7 @@ import numpy as np
 import gollum.envs  # noqa: F401 - registers the robots
 from gollum.envs import DEFAULT_ROBOT, make_env
 from gollum.envs.conditions import Condition
+from gollum.envs.contract import has
 from gollum.envs.rollout import drive, timed
 from gollum.viz.video import Policy, record_policy, write_video
 
@@ -43,7 +44,7 @@ def fixed_policy(name: str, env: Any) -> Policy:  # noqa: ANN401 - a robot env
         return lambda obs, t: posture
     if name != "gait":
         raise ValueError(f"unknown policy {name!r}: {', '.join(FIXED)} or a network .npz")
-    if not hasattr(env, "scripted_gait"):
+    if not has(env, "scripted_gait"):
         name = getattr(env.spec, "id", type(env).__name__)
         raise ValueError(f"{name} has no scripted gait; give --policy stand or a network")
     gait = env.scripted_gait()

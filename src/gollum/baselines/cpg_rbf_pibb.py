@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from gollum.envs import DEFAULT_ROBOT, make_env
+from gollum.envs.contract import optional
 from gollum.envs.rollout import drive
 from gollum.learning.evaluate import EVALUATION_STEPS, Evaluation, Evaluations, segment_ends
 from gollum.network.output import Gait, OutputSpec, gait_encoding
@@ -178,7 +179,7 @@ def initial_weights(spec: OutputSpec, gait: Gait | None = None) -> np.ndarray:
 def for_body(body: Any, period: int, weights: np.ndarray | None = None) -> CpgRbf:  # noqa: ANN401
     """The controller for a robot env: its output spec, and the indirect
     encoding of its ``gait`` where it has leg groups (the direct one otherwise)."""
-    return CpgRbf(body.output_spec, period, weights, getattr(body, "gait", None))
+    return CpgRbf(body.output_spec, period, weights, optional(body, "gait"))
 
 
 def rollout(  # noqa: ANN001

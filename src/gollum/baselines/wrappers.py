@@ -22,6 +22,7 @@ import gymnasium as gym
 import numpy as np
 
 from gollum.envs import DEFAULT_ROBOT
+from gollum.envs.contract import optional
 
 
 class StanceActions(gym.ActionWrapper):
@@ -43,7 +44,7 @@ class ProprioceptiveObservation(gym.ObservationWrapper):
     def __init__(self, env: gym.Env) -> None:
         super().__init__(env)
         base: Any = env.unwrapped
-        self._joints = getattr(base, "joint_state", None)
+        self._joints = optional(base, "joint_state")
         extra = len(self._joints()) if self._joints is not None else 0
         n = int(np.prod(env.observation_space.shape or (0,))) + extra
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), np.float64)

@@ -18,13 +18,14 @@ def _observation_names(target: Path, n: int) -> tuple[str, ...] | None:
     observation parts (``observation_structure``; the default robot for a
     bare network file), with or without the command inputs; None if neither fits."""
     from gollum.envs import feedback_names, make_env
+    from gollum.envs.contract import optional
 
     for commands in (False, True):
         try:
             env = make_env(common.robot_of(target), commands=commands)
         except ValueError:  # a robot without command inputs
             continue
-        names = feedback_names(getattr(env, "observation_structure", {}), n)
+        names = feedback_names(optional(env, "observation_structure", {}), n)
         env.close()
         if names:
             return names

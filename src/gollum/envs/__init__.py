@@ -163,7 +163,9 @@ def make_env(
         if not kwargs or "argument" not in str(e):
             raise
         raise ValueError(f"{env_id} has no condition {sorted(kwargs)} ({e})") from None
-    if getattr(env, "output_spec", None) is None and hasattr(env, "model"):
+    from gollum.envs.contract import is_robot
+
+    if not is_robot(env) and hasattr(env, "model"):
         from gollum.envs.body import Body  # a Gymnasium MuJoCo body by its own id
 
         return Body(env, env_id)

@@ -28,6 +28,7 @@ import numpy as np
 from gollum.atomic import write_npz
 from gollum.envs import feedback_names, make_env
 from gollum.envs.conditions import Condition
+from gollum.envs.contract import Robot, has, optional
 from gollum.learning.checkpoints import CheckpointWriter
 from gollum.learning.evaluate import (
     EVALUATION,
@@ -137,20 +138,20 @@ def _fresh(
     return env, obs, learner
 
 
-def _learner(env: Any, net: GollumNetwork, config: RunConfig) -> GollumLearner:  # noqa: ANN401
+def _learner(env: Robot, net: GollumNetwork, config: RunConfig) -> GollumLearner:
     """The run's learner, with the env's feedback names, leg groups and
     fastest gait (the env contract's optional ``observation_structure``,
     ``gait``, ``sides`` and ``shortest_cycle``)."""
-    names = feedback_names(getattr(env, "observation_structure", {}) or {}, net.n_feedback)
-    gait, sides = getattr(env, "gait", None), getattr(env, "sides", None)
-    cycle = getattr(env, "shortest_cycle", None)
+    names = feedback_names(optional(env, "observation_structure", {}) or {}, net.n_feedback)
+    gait, sides = optional(env, "gait"), optional(env, "sides")
+    cycle = optional(env, "shortest_cycle")
     return GollumLearner(net, config.learner, config.seed, names or None, gait, sides, cycle)
 
 
-def _derived(env: Any) -> dict[str, Any]:  # noqa: ANN401
+def _derived(env: Robot) -> dict[str, Any]:
     """What the env's adapter derived from the body (``body`` in config.json,
     not read back), where it says (:attr:`gollum.envs.body.Body.derived`)."""
-    derived = getattr(env, "derived", None)
+    derived = optional(env, "derived")
     return {} if derived is None else {"body": derived}
 
 
@@ -185,7 +186,7 @@ def run_episode(run: Run) -> dict[str, Any]:
     waits for learning; the next episode starts from that hold's answer."""
     e = run.episode
     condition = run.config.schedule.at(e)
-    if condition != getattr(run.env, "condition", Condition()):
+    if condition != optional(run.env, "condition", Condition()):
         run.env.set_condition(condition)
     tasks = distinct_conditions(run.config.schedule)
     left = next(end for end in segment_ends(run.config.schedule) if end > e) - e
@@ -209,7 +210,7 @@ def run_episode(run: Run) -> dict[str, Any]:
         powers.append(total_power(info))
         for event in events:
             events[event] += info.get(event, False)
-    if hasattr(run.env, "hold"):  # a robot in real time keeps its rhythm while we learn
+    if has(run.env, "hold"):  # a robot in real time keeps its rhythm while we learn
         run.env.hold()
         run.held = True
     record = {
