@@ -112,18 +112,20 @@ def test_kin_trials_left_out_of_the_settings_while_off():
 
 
 def test_a_run_with_trials_trains_nothing_on_them_and_resumes_exactly(tmp_path):
-    config = default_config("directions", seed=1, ablation="kin-trials", scale=0.2)
+    config = default_config("directions", seed=1, ablation="kin-trials", scale=0.1)
     whole = tmp_path / "whole"
     advance(start(config, whole), progress=False)
     records = Records.load(whole)
     events = records.text("growth/event")
     trial = events.index("trial")
     assert events.count("trial") >= 2
-    sigma = records.column("sigma/primary")
-    assert sigma[trial] == sigma[trial + 1]  # a trial episode moves no σ
     cut = tmp_path / "cut"
     run = start(config, cut)
-    advance(run, until=trial + 1, progress=False)
+    advance(run, until=trial, progress=False)
+    before = run.learner.theta_M.copy(), run.learner.sigma_M.copy()
+    advance(run, until=trial + 1, progress=False)  # one trial episode: it trains nothing
+    np.testing.assert_array_equal(run.learner.theta_M, before[0])
+    np.testing.assert_array_equal(run.learner.sigma_M, before[1])
     run.close()
     advance(reopen(cut), progress=False)
     a, b = Records.load(whole), Records.load(cut)
