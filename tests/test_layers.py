@@ -54,7 +54,9 @@ def test_no_module_is_longer_than_the_house_allows():
 
 def test_the_tests_mirror_the_package():
     """Every folder of tests/ is named after a package of src/gollum, so the
-    test of a module is where a newcomer looks (docs/developer.md)."""
+    test of a module is where a newcomer looks (docs/developer.md); ``data``
+    holds files of earlier versions."""
     packages = {p.name for p in (ROOT / "src" / "gollum").iterdir() if (p / "__init__.py").exists()}
+    packages.add("data")
     folders = {p.name for p in (ROOT / "tests").iterdir() if p.is_dir() and p.name != "__pycache__"}
     assert folders <= packages, sorted(folders - packages)
