@@ -42,7 +42,8 @@ def test_an_old_run_is_read_reported_and_its_network_walks(old):
     assert list(records.column("episode")) == list(range(8))
     net = load(old / "finished" / "network.npz")
     assert np.isfinite(net.step(np.zeros(net.n_feedback))).all()
-    for argv in (["report", "finished"], ["summary", "finished", "stopped"], ["explain", "finished"]):
+    commands = (["report", "finished"], ["summary", "finished", "stopped"], ["explain", "finished"])
+    for argv in commands:
         done = gollum(*argv, cwd=old)
         assert done.returncode == 0, (argv, done.stderr)
     assert (old / "finished" / "report.html").stat().st_size > 1000
