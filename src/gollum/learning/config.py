@@ -7,16 +7,16 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from gollum.learning.strategies import STRATEGIES
+from gollum.learning.versions import current
 from gollum.rewards import REWARDS, ReturnMode, RewardName
 
 LARGEST = 1e6
 """No setting is larger in size: a rate, bound or count of 1e300 is a typo,
 and would overflow the update or never end the episode."""
 PAPER_GROWTH: dict[str, Any] = {"growth": "paper", "growth_patience": 1}
-"""The growth constants of the paper (and of configs from before the novelty rule)."""
+"""The growth constants of the paper."""
 PAPER_MOTOR: dict[str, Any] = {"encoding": "joint", "tau_sigma": 0.0}
-"""The paper's motor layer: one W_M column per joint, τ fixed (and that of
-configs from before the gait encoding and learned τ were the default)."""
+"""The paper's motor layer: one W_M column per joint, τ fixed."""
 ENCODINGS = ("joint", "gait", "sided")
 """The motor encodings of W_M (:attr:`LearnerConfig.encoding`)."""
 
@@ -287,8 +287,9 @@ class LearnerConfig:
     @classmethod
     def from_dict(cls, values: dict[str, Any]) -> LearnerConfig:
         """Build from a mapping; unknown keys are a clear error, and so is a
-        :data:`RETIRED` field at any value but the one it keeps."""
-        values = current(values)
+        retired field at any value but the one it keeps
+        (:data:`gollum.learning.versions.RETIRED`)."""
+        values = current(values)  # a retired field is dropped, or an error
         defaults = {f.name: f.default for f in fields(cls)}
         unknown = sorted(set(values) - set(defaults))
         if unknown:
@@ -307,20 +308,3 @@ SWITCHED = {"kin_trials": ("kin_trials", "trial_margin", "trial_every")}
 """Fields that mean nothing while their switch (the key) is off: left out of
 a run's settings then (:func:`gollum.learning.run_config.settings`), so the
 runs of versions before them keep their settings and resume."""
-RETIRED = {"reset_each_episode": False}
-"""Fields that configs of older versions hold and this one does not, each
-with the only value at which the old run means what a run means now
-(``reset_each_episode``: the network was never reset between episodes
-unless asked to, and no profile or preset asked)."""
-
-
-def current(values: dict[str, Any]) -> dict[str, Any]:
-    """``values`` (a learner config's mapping) without its :data:`RETIRED`
-    fields; a retired field at another value is an error naming it."""
-    for name, kept in RETIRED.items():
-        if name in values and values[name] != kept:
-            raise ValueError(
-                f"LearnerConfig.{name}={values[name]!r} is no longer supported "
-                f"(it was retired; only {kept!r} can be read)"
-            )
-    return {k: v for k, v in values.items() if k not in RETIRED}

@@ -11,10 +11,11 @@ from typing import Any
 
 from gollum.envs import DEFAULT_ROBOT, registered_id
 from gollum.envs.conditions import Condition, Schedule
-from gollum.learning.config import PAPER_GROWTH, PAPER_MOTOR, SWITCHED, LearnerConfig, current
+from gollum.learning.config import SWITCHED, LearnerConfig
 from gollum.learning.evaluate import EVALUATION_STEPS
 from gollum.learning.profiles import DEFAULT_PROFILE, profile
 from gollum.learning.strategies import STRATEGIES
+from gollum.learning.versions import current, upgraded
 from gollum.network import NetworkConfig
 from gollum.network.layers import NeuronConstants
 
@@ -92,8 +93,7 @@ class RunConfig:
         net["constants"] = NeuronConstants(**net["constants"])
         return cls(
             schedule=Schedule(changes, _typed(d["schedule"]["episodes"], int, "episodes")),
-            # a config from before the novelty rule ran the paper's: resume it so
-            learner=LearnerConfig.from_dict({**PAPER_GROWTH, **PAPER_MOTOR, **d["learner"]}),
+            learner=LearnerConfig.from_dict(upgraded(d["learner"])),  # a file of any version
             network=NetworkConfig(**net),
             seed=_typed(d["seed"], int, "seed"),
             env_id=registered_id(str(d["env_id"]), "config.json"),
@@ -150,7 +150,7 @@ def settings(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
     use (:attr:`gollum.learning.strategies.Strategy.constants`: a default
     of EWC's λ does not change a GOLLUM run) or of a mechanism switched off
     (:data:`gollum.learning.config.SWITCHED`), nor the fields older versions
-    recorded that this one retired (:data:`gollum.learning.config.RETIRED`)."""
+    recorded that this one retired (:data:`gollum.learning.versions.RETIRED`)."""
     d = config.to_json() if isinstance(config, RunConfig) else config
     learner = current(d["learner"])
     used = learner.get("strategy", "none")
