@@ -61,6 +61,15 @@ def _gollum(ros, *args: str, timeout: float = 300) -> subprocess.CompletedProces
     )
 
 
+def _wait_for_episodes(run, n, timeout=120.0):
+    """Until the run in ``run`` has recorded ``n`` episodes (or ``timeout`` s)."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if (run / "records.csv").exists() and len(Records.load(run).column("episode")) >= n:
+            return
+        time.sleep(0.2)
+
+
 def test_gollum_learns_over_ros_and_resumes_after_a_kill(ros, tmp_path):
     """One run of 30 episodes in real time, killed (SIGKILL) after its fourth
     episode and resumed: it numbers every episode once and learns."""
@@ -69,11 +78,7 @@ def test_gollum_learns_over_ros_and_resumes_after_a_kill(ros, tmp_path):
     run = tmp_path / "run"
     try:
         learner = _ros_learn(ros, run, 30, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        deadline = time.monotonic() + 120
-        while time.monotonic() < deadline:
-            if (run / "records.csv").exists() and len(Records.load(run).column("episode")) >= 4:
-                break
-            time.sleep(0.2)
+        _wait_for_episodes(run, 4)
         learner.kill()
         learner.wait()
         killed_at = len(Records.load(run).column("episode"))
@@ -248,11 +253,7 @@ def test_over_a_poor_link_no_target_is_applied_out_of_order_and_every_loss_is_co
     link = _spawn(ros, "ros-link", "--profile", "poor", "--stats", str(link_stats), **quiet)
     try:
         learner = _ros_learn(ros, run, 8, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-        deadline = time.monotonic() + 120
-        while time.monotonic() < deadline:
-            if (run / "records.csv").exists() and len(Records.load(run).column("episode")) >= 3:
-                break
-            time.sleep(0.2)
+        _wait_for_episodes(run, 3)
         link.send_signal(signal.SIGSTOP)  # every message lost for 0.6 s
         time.sleep(0.6)
         link.send_signal(signal.SIGCONT)
