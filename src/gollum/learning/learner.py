@@ -22,6 +22,8 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
 
 With ``LearnerConfig.tau_sigma`` > 0 each subnetwork's τ (its walking
 frequency) is explored and learned the same way (:mod:`gollum.learning.tau`).
+With ``LearnerConfig.kin_trials`` a skill the I layer hands the robot first
+walks its kin's motor weights and may adopt them (:mod:`gollum.learning.trials`).
 
 Every update is restricted, step by step, to the subnetwork the I layer
 selected at that step (:meth:`gollum.learning.replay.Episode.own`), and as a
