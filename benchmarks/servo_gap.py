@@ -22,11 +22,12 @@ commanded targets under its own profile as a demonstration,
 least squares; rows ``gollum fitted to cpg-rbf <profile>``): can the
 network express that gait, whatever its learner finds?
 
-``--taus`` also trains GOLLUM under paper-sim with the ring fixed at each τ
-(a slower cycle gives the swing more time; rows ``gollum paper-sim τ <τ>``),
-and GOLLUM is trained under paper-sim with the gait encoding too (the
-CPG-RBF's tripod sharing of the motor weights, ``encoding="gait"``; row
-``gollum paper-sim gait encoding``).
+``--taus`` also trains GOLLUM under paper-sim with τ fixed at each value
+(``tau_sigma=0``: a slower cycle gives the swing more time; rows ``gollum
+paper-sim τ <τ>``; the default learns each skill's τ), and GOLLUM is
+trained under paper-sim with the paper's motor layer too (one W_M column
+per joint, τ fixed: ``PAPER_MOTOR``, the default before the defaults
+search; row ``gollum paper-sim paper motor``).
 JSON: ``runs`` (method, profile [, variant] → ``trained``: the speed of the last
 10 training episodes {mean, min, max} over seeds; ``walks``: servo →
 {speed_cm_s, power_w, reach_tc}; ``fastest_target_rad_s``;
@@ -56,6 +57,7 @@ from gollum.experiments.backends import sweep_parser, unordered
 from gollum.experiments.compare import progress, train
 from gollum.experiments.methods import method, saved_cpg_rbf
 from gollum.experiments.summary import WINDOW, spread
+from gollum.learning.config import PAPER_MOTOR
 from gollum.network import NetworkConfig, load
 
 PROFILES = {"datasheet": "gollum/MORF-v0", "paper-sim": "gollum/MORF-papersim-v0"}
@@ -237,9 +239,11 @@ def main() -> None:
     if args.episodes < WINDOW:
         parser.error(f"--episodes must be at least {WINDOW}")
     variants: dict[str, dict[str, Any]] = {
-        f"τ {t}": {"network": NetworkConfig(tau=float(t))} for t in args.taus.split(",") if t
+        f"τ {t}": {"network": NetworkConfig(tau=float(t)), "tau_sigma": 0.0}
+        for t in args.taus.split(",")
+        if t
     }
-    variants["gait encoding"] = {"encoding": "gait"}
+    variants["paper motor"] = dict(PAPER_MOTOR)
     seeds = range(args.seeds)
     jobs: list[Job] = [
         (m, p, s, args.episodes, "", {}) for m in METHODS for p in PROFILES for s in seeds
