@@ -16,6 +16,8 @@ from collections.abc import Sequence
 from types import ModuleType
 from typing import TYPE_CHECKING, Any
 
+from gollum.envs.contract import is_robot
+
 # Headless rendering by default: EGL (Mesa llvmpipe or a GPU) unless the user chose.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
@@ -163,8 +165,6 @@ def make_env(
         if not kwargs or "argument" not in str(e):
             raise
         raise ValueError(f"{env_id} has no condition {sorted(kwargs)} ({e})") from None
-    from gollum.envs.contract import is_robot
-
     if not is_robot(env) and hasattr(env, "model"):
         from gollum.envs.body import Body  # a Gymnasium MuJoCo body by its own id
 

@@ -305,6 +305,17 @@ class LearnerConfig:
 
 
 SWITCHED = {"kin_trials": ("kin_trials", "trial_margin", "trial_every")}
-"""Fields that mean nothing while their switch (the key) is off: left out of
-a run's settings then (:func:`gollum.learning.run_config.settings`), so the
-runs of versions before them keep their settings and resume."""
+"""Fields that mean nothing while their switch (the key) is off."""
+
+
+def idle_fields(values: dict[str, Any]) -> set[str]:
+    """The fields of a learner config's mapping that change nothing in its
+    run: the constants of the continual-learning strategies it does not use
+    (:attr:`gollum.learning.strategies.Strategy.constants`: EWC's λ does not
+    change a GOLLUM run) and those of a mechanism switched off
+    (:data:`SWITCHED`). Left out of a run's settings
+    (:func:`gollum.learning.run_config.settings`), so runs of versions
+    before such a field keep their settings and resume."""
+    used = values.get("strategy", "none")
+    idle = {n for name, s in STRATEGIES.items() if name != used for n in s.constants}
+    return idle | {n for on, names in SWITCHED.items() if not values.get(on, False) for n in names}

@@ -212,7 +212,7 @@ class GollumLearner:
         self.net.params.W_M[:] = self.strategy.running(self.theta_M) + eps_m
         self.net.params.W_PM[:] = self.theta_PM + eps_pm
         self._noise = (eps_m, eps_pm)
-        if self._on_trial():  # another skill's weights, exploration off
+        if self.trials.candidate is not None:  # another skill's weights, exploration off
             self.trials.begin(self.net, self.theta_M, self.theta_PM, self.timing.theta[:, 0])
         self._trace = {"B": [], "raw": [], "M": [], "FB": [], "r": [], "S": [], "lead": []}
 
@@ -273,7 +273,7 @@ class GollumLearner:
         if self.config.tau_sigma:
             self.net.set_taus(self.timing.theta[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
-        trial = self._on_trial()
+        trial = self.trials.candidate is not None
         learn = learn and not trial and bool(episode.skills().size)  # stale steps: nothing
         if learn:
             self.replay.add(episode)
@@ -305,9 +305,6 @@ class GollumLearner:
         return record
 
     # ------------------------------------------------------------ kin trials
-    def _on_trial(self) -> bool:
-        return self.config.kin_trials and self.trials.candidate is not None
-
     def _consider_trial(self, skill: int) -> None:
         if self.config.kin_trials:
             theta, taus, rows = self.theta_M, self.timing.theta[:, 0], self.net.structure.neurons

@@ -28,7 +28,7 @@ import numpy as np
 from gollum.atomic import write_npz
 from gollum.envs import feedback_names, make_env
 from gollum.envs.conditions import Condition
-from gollum.envs.contract import Robot, has, optional
+from gollum.envs.contract import Robot, has, is_robot, optional
 from gollum.learning.checkpoints import CheckpointWriter
 from gollum.learning.evaluate import (
     EVALUATION,
@@ -157,14 +157,13 @@ def _derived(env: Robot) -> dict[str, Any]:
 
 def _output_spec(env: Any, env_id: str) -> Any:  # noqa: ANN401
     """The motor layer's spec from the env (the env contract, docs/robots.md)."""
-    spec = getattr(env, "output_spec", None)
-    if spec is None:
+    if not is_robot(env):
         raise ValueError(
             f"{env_id} has no output_spec (joints, gains, standing posture, limits) and is not a "
             "MuJoCo body GOLLUM's adapter can drive; see docs/robots.md for what a robot env "
             "must provide"
         )
-    return spec
+    return env.output_spec
 
 
 EVENTS = {

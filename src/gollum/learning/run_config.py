@@ -11,10 +11,9 @@ from typing import Any
 
 from gollum.envs import DEFAULT_ROBOT, registered_id
 from gollum.envs.conditions import Condition, Schedule
-from gollum.learning.config import SWITCHED, LearnerConfig
+from gollum.learning.config import LearnerConfig, idle_fields
 from gollum.learning.evaluate import EVALUATION_STEPS
 from gollum.learning.profiles import DEFAULT_PROFILE, profile
-from gollum.learning.strategies import STRATEGIES
 from gollum.learning.versions import current, upgraded
 from gollum.network import NetworkConfig
 from gollum.network.layers import NeuronConstants
@@ -146,22 +145,13 @@ def software() -> dict[str, str]:
 def settings(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
     """What defines the run in ``config`` (or its JSON): its JSON without the
     software versions, which may differ between the start and a resume, and
-    without the constants of the continual-learning strategies it does not
-    use (:attr:`gollum.learning.strategies.Strategy.constants`: a default
-    of EWC's λ does not change a GOLLUM run) or of a mechanism switched off
-    (:data:`gollum.learning.config.SWITCHED`), nor the fields older versions
+    without the learner's fields that change nothing in it
+    (:func:`gollum.learning.config.idle_fields`), nor the fields older versions
     recorded that this one retired (:data:`gollum.learning.versions.RETIRED`)."""
     d = config.to_json() if isinstance(config, RunConfig) else config
     learner = current(d["learner"])
-    used = learner.get("strategy", "none")
-    for name, strategy in STRATEGIES.items():
-        if name != used:
-            for field_name in strategy.constants:
-                learner.pop(field_name, None)
-    for switch, names in SWITCHED.items():
-        if not learner.get(switch, False):
-            for field_name in names:
-                learner.pop(field_name, None)
+    idle = idle_fields(learner)
+    learner = {k: v for k, v in learner.items() if k not in idle}
     return {k: v for k, v in d.items() if k != "software"} | {"learner": learner}
 
 

@@ -65,14 +65,15 @@ class KinTrials:
         k's rows of W_M; ``taus``: each skill's τ)."""
         handed = skill != self.previous
         self.previous = skill
-        due = episode - self.last.get(skill, -self.every) >= self.every
+        if not handed or episode - self.last.get(skill, -self.every) < self.every:
+            return
         own = theta_M[rows(skill)]
         others = [
             k
             for k in range(len(taus))
             if not (np.array_equal(theta_M[rows(k)], own) and taus[k] == taus[skill])
         ]
-        if handed and due and others:
+        if others:
             self.skill, self.queue, self.scores = skill, [skill, *others], {}
             self.last[skill] = episode
 
