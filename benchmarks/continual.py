@@ -20,6 +20,10 @@ Variants, ``--seeds`` seeds each:
   paper's motor layer (one W_M column per joint, τ fixed: the default
   before the defaults search), in place of the default's gait encoding
   with learned τ (:mod:`gollum.experiments.presets`);
+- ``kin-trials``, ``kin-sharing``: GOLLUM with kin trials (a skill handed
+  the robot tries its kin's motor weights, :mod:`gollum.learning.trials`)
+  or kin sharing (skills grown for compatible conditions learn one motor
+  pattern together, :mod:`gollum.learning.kinship`);
 - ``ewc``, ``packnet``, ``rehearsal``: the continual-learning field's
   methods on GOLLUM's one network and learner with neurogenesis off
   (:mod:`gollum.learning.strategies`: EWC, Kirkpatrick et al. 2017, λ from
@@ -92,6 +96,7 @@ ABLATION_OF = {
     "packnet": "packnet",
     "rehearsal": "rehearsal",
     "kin-trials": "kin-trials",
+    "kin-sharing": "kin-sharing",
 }
 PROFILE_OF = {"paper": "paper"}
 """Variants that are a named profile (with no ablation)."""

@@ -45,6 +45,7 @@ TESTS = (
     "tests/envs/test_ros_link.py",
     "tests/network/test_network_compiled.py",
     "tests/learning/test_kin_trials.py",
+    "tests/learning/test_kinship.py",
 )
 L = "src/gollum/learning/learner.py"
 R = "src/gollum/learning/replay.py"
@@ -62,6 +63,7 @@ REH = "src/gollum/learning/strategies/rehearsal.py"
 PGPE = "src/gollum/learning/pgpe.py"
 JIT = "src/gollum/network/compiled.py"
 KIN = "src/gollum/learning/trials.py"
+FAM = "src/gollum/learning/kinship.py"
 Edit = tuple[str, str, str]
 
 MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
@@ -419,6 +421,22 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M58": (
         "a kin trial goes on when the I layer leaves the skill under trial",
         [(KIN, "if np.mean(e.selected == s) < 0.5:", "if False:")],
+    ),
+    "M59": (
+        "a new skill joins its source's family whatever its gait earned",
+        [(FAM, "now >= self.share * reference", "True")],
+    ),
+    "M60": (
+        "a blank skill joins the family of the skill it was not copied from",
+        [(FAM, "kin = source >= 0 and reference > 0", "kin = reference > 0")],
+    ),
+    "M61": (
+        "kin sharing hands on the weights but not τ",
+        [(FAM, "tau[k], sigma_tau[k] = tau[skill], sigma_tau[skill]", "pass")],
+    ),
+    "M62": (
+        "the skill selected on the fewest steps sets its family's pattern",
+        [(FAM, "key=lambda s: (steps[s], s)", "key=lambda s: (-steps[s], s)")],
     ),
 }
 

@@ -75,6 +75,7 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "packnet": {"neurogenesis": False, "strategy": "packnet", **PAPER_MOTOR},
     "rehearsal": {"neurogenesis": False, "strategy": "rehearsal"},
     "kin-trials": {"kin_trials": True},
+    "kin-sharing": {"kin_sharing": True},
 }
 
 

@@ -143,6 +143,14 @@ class LearnerConfig:
         trial_margin: the share of its own mean reward by which another
             skill's weights must beat it to be adopted.
         trial_every: episodes between two trials of one skill.
+        kin_sharing: a skill grown for a condition its source's gait still
+            walks shares its motor weights and τ with that source's family
+            after every update (beyond the paper,
+            :mod:`gollum.learning.kinship`; off by default until the league
+            measures it).
+        kin_share: the share of the source's mean reward on its own
+            condition that the growing episode must still earn for the new
+            skill to join the source's family.
     """
 
     steps_per_episode: int = 30
@@ -194,6 +202,8 @@ class LearnerConfig:
     kin_trials: bool = False
     trial_margin: float = 0.05
     trial_every: int = 30
+    kin_sharing: bool = False
+    kin_share: float = 0.5
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -266,6 +276,10 @@ class LearnerConfig:
             raise ValueError("LearnerConfig.trial_margin must be >= 0")
         if self.kin_trials and not self.neurogenesis:
             raise ValueError("LearnerConfig.kin_trials needs neurogenesis (skills to try)")
+        if self.kin_sharing and not self.neurogenesis:
+            raise ValueError("LearnerConfig.kin_sharing needs neurogenesis (skills to share)")
+        if not 0 < self.kin_share <= 1:
+            raise ValueError(f"LearnerConfig.kin_share must be in (0, 1], got {self.kin_share}")
         if not 0 <= self.negative_advantage_scale <= 1:
             raise ValueError("LearnerConfig.negative_advantage_scale must be in [0, 1]")
 
@@ -304,7 +318,10 @@ class LearnerConfig:
         return cls(**values)
 
 
-SWITCHED = {"kin_trials": ("kin_trials", "trial_margin", "trial_every")}
+SWITCHED = {
+    "kin_trials": ("kin_trials", "trial_margin", "trial_every"),
+    "kin_sharing": ("kin_sharing", "kin_share"),
+}
 """Fields that mean nothing while their switch (the key) is off."""
 
 

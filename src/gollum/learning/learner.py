@@ -59,14 +59,8 @@ from gollum.learning.contributions import primary_contribution, supplementary_co
 from gollum.learning.encoding import GaitEncoding
 from gollum.learning.gate import GrowthGate
 from gollum.learning.health import RingHealth
-from gollum.learning.neurogenesis import (
-    BLANK,
-    Decision,
-    Kind,
-    Mismatch,
-    band_of,
-    decide,
-)
+from gollum.learning.kinship import Kinship
+from gollum.learning.neurogenesis import BLANK, Decision, Kind, Mismatch, band_of, decide
 from gollum.learning.pgpe import PGPE, Sample, truncated_ratio
 from gollum.learning.replay import NO_SKILL, Episode, Prepared, Replay
 from gollum.learning.strategies import Replayed
@@ -144,6 +138,7 @@ class GollumLearner:
         self._memo: dict[int, Prepared] = {}  # id(episode) → what updates read of it
         self.strategy = strategies.make(c, self.theta_M.shape, seed)
         self.trials = KinTrials(c.trial_every, c.trial_margin)
+        self.kinship = Kinship(c.kin_share, network.n_subnetworks)
 
     def _fresh_anchors(self) -> TemplateAnchors:
         c, net = self.config, self.net
@@ -299,12 +294,20 @@ class GollumLearner:
         elif learn:
             self.gate.warn_cap(decision, self.episode)
             self._finite_update(episode)
+            if self.config.kin_sharing:
+                self._share(episode)
             self._consider_trial(active)
         record["growth/n_subnetworks"] = self.net.n_subnetworks
         self.episode += 1
         return record
 
-    # ------------------------------------------------------------ kin trials
+    # ------------------------------------------------------------ kin
+    def _share(self, e: Episode) -> None:
+        motor, rows = (self.theta_M, self.sigma_M), self.net.structure.neurons
+        self.theta_M, self.sigma_M = self.kinship.hand_on(e.selected, motor, self.timing, rows)
+        self.net.params.W_M[:] = self.theta_M
+        self.net.set_taus(self.timing.theta[:, 0])
+
     def _consider_trial(self, skill: int) -> None:
         if self.config.kin_trials:
             theta, taus, rows = self.theta_M, self.timing.theta[:, 0], self.net.structure.neurons
@@ -412,16 +415,12 @@ class GollumLearner:
         net.params.W_Od[rows] = band
         net.params.W_Vd[rows] = 1.0
         self.gate.fit_selection()
-        n = net.n_neurons
         self.theta_M = net.params.W_M.copy()
         self.theta_PM = net.params.W_PM.copy()
-        self.sigma_M = np.concatenate(
-            [self.sigma_M, np.full((4, self.sigma_M.shape[1]), c.primary_sigma)]
-        )
-        sigma_pm = np.full((n, n), c.supplementary_sigma)
-        sigma_pm[: n - 4, : n - 4] = self.sigma_PM
-        self.sigma_PM = sigma_pm
+        self.sigma_M = np.pad(self.sigma_M, ((0, 4), (0, 0)), constant_values=c.primary_sigma)
+        self.sigma_PM = np.pad(self.sigma_PM, (0, 4), constant_values=c.supplementary_sigma)
         self.timing.grow(net.taus)
+        self.kinship.grow(source, list(self.replay))
         self.replay.clear()
         self._memo = {}
         self.health.grow()
@@ -440,9 +439,8 @@ class GollumLearner:
         }
         out.update(self.timing.state_arrays())
         out.update(self.gate.state_arrays())
-        out.update({f"health/{k}": v for k, v in self.health.state_arrays().items()})
-        out.update({f"anchors/{k}": v for k, v in self.anchors.state_arrays().items()})
-        out.update({f"strategy/{k}": v for k, v in self.strategy.state_arrays().items()})
+        for name, part in self._parts().items():
+            out.update({f"{name}/{k}": v for k, v in part.state_arrays().items()})
         out.update(self.replay.state_arrays())
         out.update(self.trials.state_arrays() if self.config.kin_trials else {})
         return out
@@ -457,15 +455,18 @@ class GollumLearner:
         self.episode = int(a["episode"])
         self.gate.load_state_arrays(a)
         self.rng.bit_generator.state = json.loads(str(a["rng"]))
-        self.health.load_state_arrays({k[7:]: v for k, v in a.items() if k.startswith("health/")})
         self.anchors = self._fresh_anchors()
-        self.anchors.load_state_arrays({k[8:]: v for k, v in a.items() if k.startswith("anchors/")})
-        self.strategy.load_state_arrays(
-            {k[9:]: v for k, v in a.items() if k.startswith("strategy/")}
-        )
+        for name, part in self._parts().items():
+            n = len(name) + 1
+            part.load_state_arrays({k[n:]: v for k, v in a.items() if k.startswith(f"{name}/")})
         self.replay = Replay(self.config.replay)
         self.replay.load_state_arrays(a)
         self.trials.load_state_arrays(a)
+
+    def _parts(self) -> dict[str, Any]:
+        """The parts whose state is kept under their name."""
+        parts = {"health": self.health, "anchors": self.anchors, "strategy": self.strategy}
+        return parts | ({"kinship": self.kinship} if self.config.kin_sharing else {})
 
     # ------------------------------------------------------------ records
     def _record(self, e: Episode, active: int, decision: Decision) -> dict[str, Any]:
