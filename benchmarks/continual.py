@@ -23,7 +23,9 @@ Variants, ``--seeds`` seeds each:
 - ``kin-trials``, ``kin-sharing``: GOLLUM with kin trials (a skill handed
   the robot tries its kin's motor weights, :mod:`gollum.learning.trials`)
   or kin sharing (skills grown for compatible conditions learn one motor
-  pattern together, :mod:`gollum.learning.kinship`);
+  pattern together, :mod:`gollum.learning.kinship`); ``blend-links``:
+  W_PM's cross links learned as one blend α per pair of kin
+  (:mod:`gollum.learning.links`);
 - ``ewc``, ``packnet``, ``rehearsal``: the continual-learning field's
   methods on GOLLUM's one network and learner with neurogenesis off
   (:mod:`gollum.learning.strategies`: EWC, Kirkpatrick et al. 2017, λ from
@@ -97,6 +99,7 @@ ABLATION_OF = {
     "rehearsal": "rehearsal",
     "kin-trials": "kin-trials",
     "kin-sharing": "kin-sharing",
+    "blend-links": "blend-links",
 }
 PROFILE_OF = {"paper": "paper"}
 """Variants that are a named profile (with no ablation)."""

@@ -46,6 +46,7 @@ TESTS = (
     "tests/network/test_network_compiled.py",
     "tests/learning/test_kin_trials.py",
     "tests/learning/test_kinship.py",
+    "tests/learning/test_links.py",
 )
 L = "src/gollum/learning/learner.py"
 R = "src/gollum/learning/replay.py"
@@ -64,6 +65,7 @@ PGPE = "src/gollum/learning/pgpe.py"
 JIT = "src/gollum/network/compiled.py"
 KIN = "src/gollum/learning/trials.py"
 FAM = "src/gollum/learning/kinship.py"
+LNK = "src/gollum/learning/links.py"
 Edit = tuple[str, str, str]
 
 MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
@@ -437,6 +439,38 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M62": (
         "the skill selected on the fewest steps sets its family's pattern",
         [(FAM, "key=lambda s: (steps[s], s)", "key=lambda s: (-steps[s], s)")],
+    ),
+    "M63": (
+        "blend links' updates are not tied back to one α per block",
+        [(LNK, "return tied(theta), tied(sigma, np.ones((P, P)))", "return theta, sigma")],
+    ),
+    "M64": (
+        "blend links explore every entry of a block on its own",
+        [(LNK, "first = _blocks(eps)[:, 0, :, 0] * self.kinship.together()", "return eps")],
+    ),
+    "M66": (
+        "blend links learned between skills that are not kin",
+        [
+            (
+                LNK,
+                "open_ = mask & on_diagonals(len(theta)) & kin",
+                "open_ = mask & on_diagonals(len(theta))",
+            )
+        ],
+    ),
+    "M67": (
+        "blend links explored between skills that are not kin",
+        [
+            (
+                LNK,
+                "first = _blocks(eps)[:, 0, :, 0] * self.kinship.together()",
+                "first = _blocks(eps)[:, 0, :, 0]",
+            )
+        ],
+    ),
+    "M65": (
+        "tying a block overwrites the own blocks too",
+        [(LNK, "out[own, :, own, :] = b[own, :, own, :]", "pass")],
     ),
 }
 

@@ -76,6 +76,14 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "rehearsal": {"neurogenesis": False, "strategy": "rehearsal"},
     "kin-trials": {"kin_trials": True},
     "kin-sharing": {"kin_sharing": True},
+    "blend-links": {
+        "supplementary_links": "blend",
+        "supplementary_sigma": 0.1,
+        "supplementary_sigma_min": 0.02,
+        "supplementary_sigma_max": 0.2,
+        "supplementary_lr": 0.3,
+        "supplementary_step_clip": 0.05,
+    },
 }
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -19,6 +20,8 @@ PAPER_MOTOR: dict[str, Any] = {"encoding": "joint", "tau_sigma": 0.0}
 """The paper's motor layer: one W_M column per joint, τ fixed."""
 ENCODINGS = ("joint", "gait", "sided")
 """The motor encodings of W_M (:attr:`LearnerConfig.encoding`)."""
+LINKS = ("weights", "blend")
+"""How W_PM's cross links are learned (:attr:`LearnerConfig.supplementary_links`)."""
 
 
 @dataclass(frozen=True)
@@ -83,6 +86,10 @@ class LearnerConfig:
             gradual change grows new skills instead of dragging one skill's
             template along; 0: no anchor, the paper).
         supplementary: learn the cross-subnetwork W_PM (ablation: False).
+        supplementary_links: ``weights`` (the paper: every cross entry of
+            W_PM learned on its own) or ``blend`` (beyond the paper: one α
+            per pair of kin, the block α I, so the motor output blends
+            the two skills' patterns; :mod:`gollum.learning.links`).
         transfer: ``previous`` (copy the previously active subnetwork, direct
             transfer), ``first`` (naive initialisation: copy subnetwork 0) or
             ``helpful`` (copy the previously active one if it still earned a
@@ -150,7 +157,8 @@ class LearnerConfig:
             measures it).
         kin_share: the share of the source's mean reward on its own
             condition that the growing episode must still earn for the new
-            skill to join the source's family.
+            skill to join the source's family (read by kin sharing and by
+            blend links).
     """
 
     steps_per_episode: int = 30
@@ -185,6 +193,7 @@ class LearnerConfig:
     growth_memory: int = 8
     template_anchor: int = 30
     supplementary: bool = True
+    supplementary_links: str = "weights"
     transfer: str = "helpful"
     max_subnetworks: int = 64
     tau_sigma: float = 0.06
@@ -262,6 +271,11 @@ class LearnerConfig:
                 "LearnerConfig.transfer must be 'previous', 'first' or 'helpful', "
                 f"got {self.transfer!r}"
             )
+        if self.supplementary_links not in LINKS:
+            raise ValueError(
+                f"LearnerConfig.supplementary_links must be one of {LINKS}, "
+                f"got {self.supplementary_links!r}"
+            )
         if self.encoding not in ENCODINGS:
             names = ", ".join(repr(e) for e in ENCODINGS[:-1]) + f" or {ENCODINGS[-1]!r}"
             raise ValueError(f"LearnerConfig.encoding must be {names}, got {self.encoding!r}")
@@ -318,21 +332,28 @@ class LearnerConfig:
         return cls(**values)
 
 
-SWITCHED = {
-    "kin_trials": ("kin_trials", "trial_margin", "trial_every"),
-    "kin_sharing": ("kin_sharing", "kin_share"),
+def _on(name: str, default: Any = False) -> Callable[[dict[str, Any]], bool]:
+    return lambda values: values.get(name, default) != default
+
+
+SWITCHED: dict[str, Callable[[dict[str, Any]], bool]] = {
+    **dict.fromkeys(("kin_trials", "trial_margin", "trial_every"), _on("kin_trials")),
+    "kin_sharing": _on("kin_sharing"),
+    "kin_share": lambda v: _on("kin_sharing")(v) or _on("supplementary_links", "weights")(v),
+    "supplementary_links": _on("supplementary_links", "weights"),
 }
-"""Fields that mean nothing while their switch (the key) is off."""
+"""Fields that mean nothing, or what every run did before they existed,
+unless the mechanism that reads them is on (the test, on a config's mapping)."""
 
 
 def idle_fields(values: dict[str, Any]) -> set[str]:
     """The fields of a learner config's mapping that change nothing in its
     run: the constants of the continual-learning strategies it does not use
     (:attr:`gollum.learning.strategies.Strategy.constants`: EWC's λ does not
-    change a GOLLUM run) and those of a mechanism switched off
+    change a GOLLUM run) and those of a mechanism that is off
     (:data:`SWITCHED`). Left out of a run's settings
     (:func:`gollum.learning.run_config.settings`), so runs of versions
     before such a field keep their settings and resume."""
     used = values.get("strategy", "none")
     idle = {n for name, s in STRATEGIES.items() if name != used for n in s.constants}
-    return idle | {n for on, names in SWITCHED.items() if not values.get(on, False) for n in names}
+    return idle | {name for name, read in SWITCHED.items() if not read(values)}

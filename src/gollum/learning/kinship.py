@@ -53,6 +53,11 @@ class Kinship:
         f = self.family[skill]
         return [k for k, g in enumerate(self.family) if g == f and k != skill]
 
+    def together(self) -> np.ndarray:
+        """K × K: True where two skills are of one family (itself included)."""
+        f = np.array(self.family)
+        return f[:, None] == f[None, :]
+
     def hand_on(
         self,
         selected: np.ndarray,

@@ -52,7 +52,7 @@ from typing import Any
 
 import numpy as np
 
-from gollum.learning import critics, strategies
+from gollum.learning import critics, links, strategies
 from gollum.learning.anchors import TemplateAnchors
 from gollum.learning.config import LearnerConfig
 from gollum.learning.contributions import primary_contribution, supplementary_contribution
@@ -124,7 +124,6 @@ class GollumLearner:
         self.sigma_PM = np.full((n, n), c.supplementary_sigma)
         self.replay = Replay(c.replay)
         self.primary = PGPE.of(c, "primary")
-        self.supplementary = PGPE.of(c, "supplementary")
         self.timing = Timing(network.taus, c, shortest_cycle)
         if not np.array_equal(self.timing.theta[:, 0], network.taus):  # τ beyond the robot's bound
             network.set_taus(self.timing.theta[:, 0])
@@ -139,6 +138,7 @@ class GollumLearner:
         self.strategy = strategies.make(c, self.theta_M.shape, seed)
         self.trials = KinTrials(c.trial_every, c.trial_margin)
         self.kinship = Kinship(c.kin_share, network.n_subnetworks)
+        self.supplementary = links.of(c, self.kinship)
 
     def _fresh_anchors(self) -> TemplateAnchors:
         c, net = self.config, self.net
@@ -466,7 +466,8 @@ class GollumLearner:
     def _parts(self) -> dict[str, Any]:
         """The parts whose state is kept under their name."""
         parts = {"health": self.health, "anchors": self.anchors, "strategy": self.strategy}
-        return parts | ({"kinship": self.kinship} if self.config.kin_sharing else {})
+        kin = self.config.kin_sharing or self.config.supplementary_links == "blend"
+        return parts | ({"kinship": self.kinship} if kin else {})
 
     # ------------------------------------------------------------ records
     def _record(self, e: Episode, active: int, decision: Decision) -> dict[str, Any]:
