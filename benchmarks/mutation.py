@@ -46,7 +46,7 @@ TESTS = (
     "tests/network/test_network_compiled.py",
     "tests/learning/test_kin_trials.py",
     "tests/learning/test_kinship.py",
-    "tests/learning/test_links.py",
+    "tests/learning/test_blend_links.py",
 )
 L = "src/gollum/learning/learner.py"
 R = "src/gollum/learning/replay.py"
