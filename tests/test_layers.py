@@ -60,3 +60,10 @@ def test_the_tests_mirror_the_package():
     packages.add("data")
     folders = {p.name for p in (ROOT / "tests").iterdir() if p.is_dir() and p.name != "__pycache__"}
     assert folders <= packages, sorted(folders - packages)
+
+
+def test_no_two_test_files_share_a_name():
+    """The test folders are not packages, so pytest imports each file by its
+    basename: two files of one name collide ("import file mismatch")."""
+    names = [p.name for p in (ROOT / "tests").rglob("test_*.py")]
+    assert len(names) == len(set(names)), sorted({n for n in names if names.count(n) > 1})

@@ -22,17 +22,18 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
 
 With ``LearnerConfig.tau_sigma`` > 0 each subnetwork's τ (its walking
 frequency) is explored and learned the same way (:mod:`gollum.learning.tau`).
-With ``LearnerConfig.kin_trials`` a skill the I layer hands the robot first
-walks its kin's motor weights and may adopt them (:mod:`gollum.learning.trials`).
+With ``kin_trials`` a skill handed the robot first walks its kin's motor
+weights and may adopt them (:mod:`gollum.learning.trials`); with
+``kin_sharing`` a kin not selected takes the selected skill's W_M, σ_M and τ
+(:mod:`gollum.learning.kinship`); W_PM's cross links: :mod:`gollum.learning.links`.
 
 Every update is restricted, step by step, to the subnetwork the I layer
 selected at that step (:meth:`gollum.learning.replay.Episode.own`), and as a
 whole to the subnetworks selected in the newest episode: a skill learns only
 from its own steps while it is selected, so a skill not selected in an
 episode keeps its W_M, σ_M, W_PM columns, critics, templates and τ exactly
-(older replayed episodes of it do not move it).
-
-Ring health (:mod:`gollum.learning.health`) is recorded per episode.
+(older replayed episodes of it do not move it; under ``kin_sharing`` its
+kin follow it). Ring health (:mod:`gollum.learning.health`) is recorded.
 
 With ``LearnerConfig.strategy`` one of the continual-learning field's
 methods (:mod:`gollum.learning.strategies`, neurogenesis off) shapes the
