@@ -11,8 +11,8 @@
   with α the bases of the selected skill s drive skill k's premotor neuron
   of the same phase, and Eq. (mn)'s ΣPM normalisation makes the motor
   output the blend (1 : α) of the two skills' motor patterns at s's
-  rhythm. Not between conflicting skills: blended with every skill, the
-  walk forward takes in the walk backward (docs/learning.md).
+  rhythm. Not between conflicting skills: blending every pair cost the
+  directions (0.234 → 0.168, forgetting 26 %; docs/learning.md).
 
 Why ``blend``: on the final networks of the default's runs (seed 0,
 frozen 5 s evaluations, every other cross link cleared) a blend with one
