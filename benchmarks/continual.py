@@ -113,6 +113,8 @@ METRICS = (
     "forward_transfer_difference",
     "average_speed_cm_s",
     "forgetting_speed",
+    "forgetting_pooled",
+    "forgetting_pooled_speed",
     "selection_accuracy",
     "recovery",
     "growths",
@@ -278,7 +280,20 @@ def metrics(
         out = out or kept_run(kept, experiment, variant, seed, scale)
     if out is None:
         return None
-    return out | {"seed": seed, "fingerprint": fingerprint(experiment, variant, seed, scale)}
+    mark = {"seed": seed, "fingerprint": fingerprint(experiment, variant, seed, scale)}
+    return out | pooled(out, default_config(experiment, scale=scale).schedule) | mark
+
+
+def pooled(out: dict[str, Any], schedule: Schedule) -> dict[str, float]:
+    """The pooled forgetting of a run's stored matrices (rows kept from
+    before the metric get it as fresh ones do)."""
+    conditions = distinct_conditions(schedule)
+    return {
+        f"forgetting_pooled{suffix}": cl.pooled_forgetting(
+            np.array(out[matrix], dtype=float), schedule, conditions
+        )
+        for suffix, matrix in (("", "matrix_reward"), ("_speed", "matrix_speed_cm_s"))
+    }
 
 
 def variant_metrics(

@@ -55,6 +55,15 @@ def test_conditions_never_learned_are_left_out_of_forgetting():
     assert cl.forgetting(r, ABA, [A, B]) == pytest.approx(0.5)
 
 
+def test_pooled_forgetting_weighs_each_condition_by_what_it_learned():
+    # A learned to 1.0 and kept 0.9; B barely learned (0.01) and lost it all
+    r = np.array([[1.0, 0.0], [0.9, 0.01], [0.9, 0.0]])
+    assert cl.forgetting(r, ABA, [A, B]) == pytest.approx((0.1 + 1.0) / 2)
+    assert cl.pooled_forgetting(r, ABA, [A, B]) == pytest.approx(0.11 / 1.01)
+    r = np.array([[1.0, -0.2], [0.5, 0.8], [0.5, 0.8]])  # bests alike: near the mean of ratios
+    assert cl.pooled_forgetting(r, ABA, [A, B]) == pytest.approx(0.5 / 1.8)
+
+
 def test_selection_accuracy_counts_steps_on_the_skill_that_learned_it():
     e = evaluations(
         [[1, 0], [1, 1], [1, 1]],
@@ -125,7 +134,10 @@ def test_the_continual_results_show_every_method_s_matrix_and_the_league_figure(
         assert f"images/continual_{sequence}.png" in text
         assert (tmp_path / "images" / f"continual_{sequence}.png").stat().st_size > 10_000
     assert "images/continual_league_reward.png" in text
-    assert "| forgetting (speed) | forward transfer | FT difference |" in text
+    assert (
+        "| forgetting (speed) | forgetting pooled | forgetting pooled (speed) | forward transfer |"
+        in text
+    )
 
 
 def test_the_league_goes_on_from_its_json_without_the_run_directories(tmp_path):

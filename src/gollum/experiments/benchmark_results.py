@@ -192,6 +192,8 @@ CONTINUAL_COLUMNS = {
     "average_performance": ("average R", "{:.4f}"),
     "forgetting": ("forgetting", "{:.0%}"),
     "forgetting_speed": ("forgetting (speed)", "{:.0%}"),
+    "forgetting_pooled": ("forgetting pooled", "{:.0%}"),
+    "forgetting_pooled_speed": ("forgetting pooled (speed)", "{:.0%}"),
     "forward_transfer": ("forward transfer", "{:.2f}"),
     "forward_transfer_difference": ("FT difference", "{:+.4f}"),
     "selection_accuracy": ("selection", "{:.2f}"),

@@ -12,6 +12,10 @@ condition (:mod:`gollum.learning.evaluate` writes the matrix to each run's
   (best R at a segment end since its first segment − final R) ÷ that best,
   averaged over those conditions (negative: it got better; a condition whose
   best is not positive is left out: nothing was learned to forget);
+- ``forgetting_pooled`` (``benchmarks/continual.py``, from the stored
+  matrices): the same drops and bests summed before dividing, Σ (best −
+  final) ÷ Σ best, so a condition barely learned cannot dominate the mean
+  of ratios (``forgetting_pooled_speed``: in progress);
 - ``forward_transfer``: per condition, (AUC − AUC_ref) ÷ (R_ref − AUC_ref),
   AUC the mean training reward over the condition's first segment, AUC_ref
   that of a run learning the condition from scratch for as long (the
@@ -79,18 +83,34 @@ def average_performance(r: np.ndarray) -> float:
     return float(np.nanmean(r[-1]))
 
 
-def forgetting(r: np.ndarray, schedule: Schedule, conditions: list[Condition]) -> float:
-    """Mean relative drop from each condition's best to its final R (see module)."""
+def _best_and_final(
+    r: np.ndarray, schedule: Schedule, conditions: list[Condition]
+) -> list[tuple[float, float]]:
+    """(best R at a segment end since its first segment, final R) of every
+    condition met before the last segment whose best is positive."""
     last = len(r) - 1
-    drops = []
+    pairs = []
     for j, c in enumerate(conditions):
         first = first_segment(schedule, c)
-        if first >= last:
-            continue
-        best = float(np.nanmax(r[first:last, j]))
-        if best > 0:
-            drops.append((best - float(r[last, j])) / best)
+        if first < last and (best := float(np.nanmax(r[first:last, j]))) > 0:
+            pairs.append((best, float(r[last, j])))
+    return pairs
+
+
+def forgetting(r: np.ndarray, schedule: Schedule, conditions: list[Condition]) -> float:
+    """Mean relative drop from each condition's best to its final R (see module)."""
+    drops = [(best - final) / best for best, final in _best_and_final(r, schedule, conditions)]
     return float(np.mean(drops)) if drops else float("nan")
+
+
+def pooled_forgetting(r: np.ndarray, schedule: Schedule, conditions: list[Condition]) -> float:
+    """Σ (best − final) ÷ Σ best over the conditions :func:`forgetting`
+    counts: a condition barely learned weighs as little as it was learned,
+    where in the mean of relative drops a best of 1 cm/s lost to 0.2 counts
+    80 %, as much as a gait of 40 cm/s lost to 8."""
+    pairs = _best_and_final(r, schedule, conditions)
+    best = sum(b for b, _ in pairs)
+    return (best - sum(f for _, f in pairs)) / best if pairs else float("nan")
 
 
 def selection_accuracy(evaluations: Evaluations) -> float:
