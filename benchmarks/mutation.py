@@ -453,8 +453,8 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 LNK,
-                "open_ = mask & on_diagonals(len(theta)) & kin",
-                "open_ = mask & on_diagonals(len(theta))",
+                "np.kron(self.kinship.together(), np.eye(P, dtype=bool))",
+                "np.kron(np.ones_like(self.kinship.together()), np.eye(P, dtype=bool))",
             )
         ],
     ),
@@ -470,7 +470,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M65": (
         "tying a block overwrites the own blocks too",
-        [(LNK, "out[own, :, own, :] = b[own, :, own, :]", "pass")],
+        [(LNK, "_blocks(out)[own, :, own, :] = b[own, :, own, :]", "pass")],
     ),
 }
 

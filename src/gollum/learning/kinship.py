@@ -66,10 +66,10 @@ class Kinship:
         rows: Callable[[int], slice],
     ) -> tuple[np.ndarray, np.ndarray]:
         """After an update of the skills ``selected`` on an episode's steps
-        (:attr:`gollum.learning.replay.Episode.selected`): each updated
-        skill's W_M rows and σ_M rows (``motor``: θ_M and σ_M) and its τ and
-        σ_τ given to each of its kin, the skill selected on the most steps
-        last (its family then runs its weights); returns the new θ_M and σ_M
+        (:attr:`gollum.learning.replay.Episode.selected`): in each family
+        that ran, the skill selected on the most steps (a tie: the later
+        skill) gives its W_M rows and σ_M rows (``motor``: θ_M and σ_M) and
+        its τ and σ_τ to the rest of its family; returns the new θ_M and σ_M
         (``timing``'s arrays are replaced)."""
         theta_m, sigma_m = (x.copy() for x in motor)
         tau, sigma_tau = timing.theta.copy(), timing.sigma.copy()

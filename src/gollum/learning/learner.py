@@ -466,9 +466,8 @@ class GollumLearner:
 
     def _parts(self) -> dict[str, Any]:
         """The parts whose state is kept under their name."""
-        parts = {"health": self.health, "anchors": self.anchors, "strategy": self.strategy}
-        kin = self.config.kin_sharing or self.config.supplementary_links == "blend"
-        return parts | ({"kinship": self.kinship} if kin else {})
+        names = ("health", "anchors", "strategy", "kinship")  # each the attribute's
+        return {name: getattr(self, name) for name in names}
 
     # ------------------------------------------------------------ records
     def _record(self, e: Episode, active: int, decision: Decision) -> dict[str, Any]:

@@ -41,13 +41,14 @@ def _blocks(x: np.ndarray) -> np.ndarray:
     return x.reshape(k, P, k, P)
 
 
-def on_diagonals(n: int) -> np.ndarray:
-    """N × N mask of every block's diagonal (the blend's entries)."""
-    k = n // P
-    return np.kron(np.ones((k, k), dtype=bool), np.eye(P, dtype=bool))
-
-
 IDENTITY = np.eye(P)
+
+
+def _spread(alpha: np.ndarray, block: np.ndarray) -> np.ndarray:
+    """K × K values → N × N: each value times ``block`` in its block (as
+    ``np.kron``, but every zero written +0.0)."""
+    k = len(alpha)
+    return np.einsum("ks,ij->kisj", alpha, block).reshape(k * P, k * P)
 
 
 def tied(x: np.ndarray, block: np.ndarray = IDENTITY) -> np.ndarray:
@@ -55,11 +56,10 @@ def tied(x: np.ndarray, block: np.ndarray = IDENTITY) -> np.ndarray:
     ``block`` (I for θ; all ones for σ, whose other entries stay valid
     bounds), the own blocks as they are."""
     b = _blocks(x)
-    alpha = np.einsum("kisi->ks", b) / P
-    out = np.einsum("ks,ij->kisj", alpha, block)
+    out = _spread(np.einsum("kisi->ks", b) / P, block)
     own = np.arange(b.shape[0])
-    out[own, :, own, :] = b[own, :, own, :]
-    return out.reshape(x.shape)
+    _blocks(out)[own, :, own, :] = b[own, :, own, :]
+    return out
 
 
 class BlendLinks:
@@ -73,15 +73,14 @@ class BlendLinks:
         diagonal."""
         eps = self.pgpe.explore(sigma, rng)
         first = _blocks(eps)[:, 0, :, 0] * self.kinship.together()
-        return np.einsum("ks,ij->kisj", first, np.eye(P)).reshape(eps.shape)
+        return _spread(first, IDENTITY)
 
     def update(
         self, theta: np.ndarray, sigma: np.ndarray, samples: list[Sample], mask: np.ndarray
     ) -> tuple[np.ndarray, np.ndarray]:
         """The PGPE step on the diagonals of the kin's blocks, each block
         then tied to the mean of its diagonal's steps."""
-        kin = np.kron(self.kinship.together(), np.ones((P, P), dtype=bool))
-        open_ = mask & on_diagonals(len(theta)) & kin
+        open_ = mask & np.kron(self.kinship.together(), np.eye(P, dtype=bool))
         theta, sigma = self.pgpe.update(theta, sigma, samples, open_)
         return tied(theta), tied(sigma, np.ones((P, P)))
 
