@@ -206,3 +206,26 @@ def test_a_healthy_hand_over_is_not_a_deadlock():
     for theta in np.where(np.arange(1200) % 300 < 150, LEVEL, SLOPE):
         net.step(np.array([theta]))
     assert net.deadlocks == 0
+
+
+@pytest.mark.parametrize("skills", [3, 16])  # 12 neurons: dense; 64: sparse
+@pytest.mark.parametrize("inhibition", ["paper", "code"])
+def test_each_row_of_the_transition_matrix_follows_its_own_tau(skills, inhibition):
+    """A = F + diag(τ_rows) T (Eqs. ip2, zpg, tb): with one τ per subnetwork,
+    each neuron's rows equal those of the whole matrix at that neuron's τ."""
+    from gollum.network.layers import NeuronConstants, transition_matrix
+    from gollum.network.structure import Structure, ring
+
+    rng = np.random.default_rng(skills)
+    n = 4 * skills
+    kappa = ring(skills) | (rng.random((n, n)) < 0.1)
+    np.fill_diagonal(kappa, False)
+    s, k = Structure(kappa), NeuronConstants()
+    taus = rng.uniform(0.05, 0.6, skills)
+    dense = lambda a: a.toarray() if hasattr(a, "toarray") else a  # noqa: E731
+    mixed = dense(transition_matrix(s, np.repeat(taus, 4), k, inhibition))
+    for skill, tau in enumerate(taus):
+        whole = dense(transition_matrix(s, tau, k, inhibition))
+        mine = [layer * n + 4 * skill + j for layer in range(3) for j in range(4)]
+        np.testing.assert_array_equal(mixed[mine], whole[mine])
+    assert np.all(np.diag(mixed)[n:] == 1 - np.tile(np.repeat(taus, 4), 2))  # B and I rows

@@ -151,18 +151,40 @@ def transition_parts(
     )
     f = sp.hstack([fixed, sp.csr_array(bias)], format="csr")
     t = sp.hstack([per_tau, sp.csr_array((3 * n, 1))], format="csr")
-    return (f.toarray(), t.toarray()) if n <= DENSE_LIMIT else (f, t)
+    return (f.toarray(), t.toarray()) if n <= DENSE_LIMIT else _on_one_pattern(f, t)
+
+
+def _on_one_pattern(f: sp.csr_array, t: sp.csr_array) -> tuple[sp.csr_array, sp.csr_array]:
+    """F and T on the entries of F + diag(τ_rows) T, in the order scipy's sum
+    stores them (set by the structure alone, at any τ in (0, 1)), T's absent
+    ones as 0: a retime is then one scaled add on their data, and A's
+    mat-vec sums in the same order as the sum's."""
+    n = f.shape[0] // 3
+    half = np.concatenate([np.zeros(n), np.full(2 * n, 0.5)])
+    pattern = sp.csr_array(f + sp.diags_array(half) @ t)
+    rows = np.repeat(np.arange(pattern.shape[0]), np.diff(pattern.indptr))
+    at = (pattern.indices, pattern.indptr)
+
+    def on_pattern(m: sp.csr_array) -> sp.csr_array:
+        values = np.asarray(m[rows, pattern.indices], dtype=float).ravel()
+        return sp.csr_array((values, *at), shape=pattern.shape)
+
+    return on_pattern(f), on_pattern(t)
 
 
 def retimed(
     parts: tuple[np.ndarray | sp.csr_array, np.ndarray | sp.csr_array], tau: np.ndarray
 ) -> np.ndarray | sp.csr_array:
-    """A = F + diag(τ_rows) T for per-neuron ``tau`` (N)."""
+    """A = F + diag(τ_rows) T for per-neuron ``tau`` (N). Sparse parts share
+    one pattern (:func:`transition_parts`), so A's entries are F's plus τ_row
+    times T's; none of them is 0 (a B or I row's own entry is 1 − τ, the
+    others τ w or fixed), so A holds exactly the entries of F + diag(τ_rows) T."""
     f, t = parts
     rows = np.concatenate([np.zeros(tau.size), tau, tau])
     if isinstance(f, np.ndarray):
         return f + rows[:, None] * t
-    return sp.csr_array(f + sp.diags_array(rows) @ t)
+    data = f.data + np.repeat(rows, np.diff(f.indptr)) * t.data
+    return sp.csr_array((data, f.indices, f.indptr), shape=f.shape)
 
 
 def transition_matrix(
