@@ -74,7 +74,7 @@ def flat_network(seed: int, networks: Path) -> Path:
     """The seed's network after 200 flat episodes (learned once, then kept)."""
     path = networks / f"flat_seed{seed}.npz"
     if not path.exists():
-        learner = LearnerConfig(reward=REWARD, **CALIBRATION)
+        learner = LearnerConfig.from_dict({"reward": REWARD, **CALIBRATION})
         config = RunConfig(Schedule.constant(Condition(), 200), learner, seed=seed)
         with tempfile.TemporaryDirectory() as tmp:
             run = learn(config, tmp, progress=False)
@@ -105,7 +105,7 @@ def one_seed(args: tuple[int, Path, bool, list[str]]) -> dict[str, Any]:
 
 def learned_on(net: Any, condition: Condition, seed: int) -> float:  # noqa: ANN401
     """Frozen reward after 150 episodes of learning on ``condition`` from ``net``."""
-    learner = LearnerConfig(reward=REWARD, **CALIBRATION)
+    learner = LearnerConfig.from_dict({"reward": REWARD, **CALIBRATION})
     config = RunConfig(Schedule.constant(condition, 150), learner, seed=seed)
     with tempfile.TemporaryDirectory() as tmp:
         run = start(config, tmp, network=net)

@@ -108,9 +108,9 @@ def main() -> None:
     )
     args = parser.parse_args()
     jobs = [(e, s, args.runs) for e in SEQUENCES for s in range(args.seeds)]
-    cases = {"on": ({}, True), "off": ({"supplementary": False}, True)}
+    cases = {"on": ({}, True), "off": ({"supplementary.on": False}, True)}
     cases.update({"frozen_on": (FROZEN_PRIMARY, False)})
-    cases["frozen_off"] = ({**FROZEN_PRIMARY, "supplementary": False}, False)
+    cases["frozen_off"] = ({**FROZEN_PRIMARY, "supplementary.on": False}, False)
     runs = start_all(one_run, jobs, args.workers, args.backend, args.address).get()
     synth_jobs = [(name, o, s) for name, (o, _) in cases.items() for s in range(6)]
     rewards = start_all(_synthetic, synth_jobs, args.workers, args.backend, args.address).get()

@@ -119,7 +119,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M9": (
         "growth patience ignored",
-        [(G, "if self.pending.count < c.growth_patience:", "if False:")],
+        [(G, "if self.pending.count < c.growth.patience:", "if False:")],
     ),
     "M10": (
         "the episode waiting for growth is learned",
@@ -170,8 +170,8 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
         [
             (
                 N,
-                'if cfg.transfer == "helpful" and float(np.mean(episode.r)) <= 0:',
-                'if cfg.transfer == "helpful" and float(np.mean(episode.r)) > 0:',
+                'if cfg.growth.transfer == "helpful" and float(np.mean(episode.r)) <= 0:',
+                'if cfg.growth.transfer == "helpful" and float(np.mean(episode.r)) > 0:',
             )
         ],
     ),
@@ -198,8 +198,11 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     "M21": (
         "supplementary constants of the authors' code (lr 0.05, clip 0.1)",
         [
-            (CFG, "supplementary_lr: float = 0.002", "supplementary_lr: float = 0.05"),
-            (CFG, "supplementary_step_clip: float = 0.02", "supplementary_step_clip: float = 0.1"),
+            (
+                CFG,
+                "lr=0.002, sigma=0.02, sigma_min=0.005, sigma_max=0.05, step_clip=0.02",
+                "lr=0.05, sigma=0.02, sigma_min=0.005, sigma_max=0.05, step_clip=0.1",
+            ),
         ],
     ),
     "M22": (
@@ -242,7 +245,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M26": (
         "a growth request is never forgotten",
-        [(G, "if p.count and index - p.episode > c.growth_memory:", "if False:")],
+        [(G, "if p.count and index - p.episode > c.growth.memory:", "if False:")],
     ),
     "M27": (
         "critics of skills not selected in the newest episode move",
@@ -392,7 +395,7 @@ MUTATIONS: dict[str, tuple[str, list[Edit]]] = {
     ),
     "M52": (
         "a learned τ ignores the robot's shortest gait cycle",
-        [(T, "self.tau_hi = min(c.tau_max, bound)", "self.tau_hi = c.tau_max")],
+        [(T, "self.tau_hi = min(c.tau.max, bound)", "self.tau_hi = c.tau.max")],
     ),
     "M53": (
         "the compiled step drives the first ring's selection neurons, not the selected ring's",

@@ -104,7 +104,11 @@ def update_cost(k: int, episodes: int = 14) -> tuple[float, float]:
     fit_selection(net.params, net.structure, max_iter=50)
     fb = net.params.W_O[4 * (k - 1)].copy()
     net.reset(fb)
-    learner = GollumLearner(net, LearnerConfig(neurogenesis=False, max_subnetworks=1024), seed=0)
+    learner = GollumLearner(
+        net,
+        LearnerConfig.from_dict({"neurogenesis": False, "growth.max_subnetworks": 1024}),
+        seed=0,
+    )
     times, peak = [], 0.0
     for e in range(episodes):
         learner.begin_episode(fb)

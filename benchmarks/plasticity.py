@@ -44,8 +44,7 @@ from gollum.runs import Records
 PLASTICITY: dict[str, dict[str, Any]] = {
     "project": {},
     "authors": {
-        "primary_sigma": 0.03,
-        "primary_sigma_max": 0.05,
+        "primary": {"sigma": 0.03, "sigma_max": 0.05},
         "step_scale": 2e-4,
         "negative_advantage_scale": 0.1,
     },
@@ -59,7 +58,7 @@ def one_run(args: tuple[str, str, int]) -> dict[str, Any]:
     """One seed of one variant: recall and learning speed."""
     plasticity, ablation, seed = args
     config = default_config(
-        "slopes", ablation, seed, learner=LearnerConfig(**PLASTICITY[plasticity])
+        "slopes", ablation, seed, learner=LearnerConfig.from_dict(PLASTICITY[plasticity])
     )
     with tempfile.TemporaryDirectory() as tmp:
         learn(config, tmp, progress=False)

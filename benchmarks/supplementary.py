@@ -48,7 +48,7 @@ def config(experiment: str, setting: str, seed: int, scale: float | None) -> Any
     if setting == "off":
         return default_config(experiment, "no-supplementary", seed, scale=scale)
     c = default_config(experiment, "none", seed, scale=scale)
-    return replace(c, learner=replace(c.learner, supplementary_lr=float(setting)))
+    return replace(c, learner=c.learner.updated({"supplementary.lr": float(setting)}))
 
 
 def one_run(job: tuple[str, str, int, str, float | None]) -> dict[str, Any]:

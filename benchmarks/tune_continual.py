@@ -88,7 +88,7 @@ def one(job: Job) -> tuple[str, int, str, int, float]:
     trial = SEARCHES[name].trials[i]
     directory = Path(root) / name / label(trial) / experiment / f"seed{seed}"
     config = default_config(experiment, SEARCHES[name].ablation, seed)
-    config = replace(config, learner=replace(config.learner, **trial))
+    config = replace(config, learner=config.learner.updated(trial))
     finish(config, directory, progress=False)
     m = cl.run_metrics(Evaluations.load(directory), Records.load(directory), config.schedule)
     return name, i, experiment, seed, float(m["average_performance"])

@@ -32,10 +32,10 @@ def gollum(*argv, cwd):
 
 def test_an_old_config_loads_with_the_values_it_was_run_with(old):
     config = RunConfig.from_json(read_config(old / "finished"))
-    assert config.learner.encoding == "joint" and config.learner.tau_sigma == 0.0
-    assert config.learner.growth == "novelty" and config.seed == 3
+    assert config.learner.encoding == "joint" and config.learner.tau.sigma == 0.0
+    assert config.learner.growth.rule == "novelty" and config.seed == 3
     # fields it lacks mean what they meant then (gollum.learning.versions.BEFORE)
-    assert config.learner.template_anchor == 0 and config.learner.growth_memory == 1
+    assert config.learner.growth.template_anchor == 0 and config.learner.growth.memory == 1
     assert [c.slope_deg for _, c in config.schedule.changes] == [0.0, 10.0]
 
 

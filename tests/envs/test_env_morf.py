@@ -334,7 +334,7 @@ def test_calibrated_conditions_stop_the_flat_gait_where_the_robot_stopped(tmp_pa
     from gollum.learning.evaluate import frozen
     from gollum.learning.loop import RunConfig, learn
 
-    learner = LearnerConfig(reward="cot", **PAPER_MOTOR)
+    learner = LearnerConfig.from_dict({"reward": "cot", **PAPER_MOTOR})
     config = RunConfig(Schedule.constant(Condition(), 200), learner, seed=0)
     net = learn(config, tmp_path, progress=False).learner.net
     flat = frozen(net, Condition(), "cot", steps=200)

@@ -1,4 +1,4 @@
-"""Blend links (``LearnerConfig.supplementary_links="blend"``): W_PM's cross
+"""Blend links (``LearnerConfig.supplementary.links="blend"``): W_PM's cross
 blocks stay α I through exploration, updates and growth, only between kin
 (the blocks of skills that are not kin stay 0), own blocks are never
 touched, and the default learns every cross weight as before."""
@@ -79,11 +79,13 @@ def test_an_update_moves_the_blocks_of_kin_only():
 
 
 def test_a_run_keeps_every_cross_block_a_blend_and_learns_it(tmp_path):
-    blend = LearnerConfig(
-        supplementary_links="blend",
-        supplementary_sigma=0.1,
-        supplementary_sigma_max=0.2,
-        supplementary_lr=0.1,
+    blend = LearnerConfig.from_dict(
+        {
+            "supplementary.links": "blend",
+            "supplementary.sigma": 0.1,
+            "supplementary.sigma_max": 0.2,
+            "supplementary.lr": 0.1,
+        }
     )
     config = default_config("slopes-dysfunction", seed=1, scale=0.2, learner=blend)
     run = start(config, tmp_path)
@@ -101,7 +103,7 @@ def test_a_run_keeps_every_cross_block_a_blend_and_learns_it(tmp_path):
 
 
 def test_the_papers_links_stay_the_default_and_out_of_the_settings():
-    assert LearnerConfig().supplementary_links == "weights"
-    assert "supplementary_links" not in settings(default_config("slopes", seed=0))["learner"]
-    with pytest.raises(ValueError, match="supplementary_links"):
-        LearnerConfig(supplementary_links="mixed")
+    assert LearnerConfig().supplementary.links == "weights"
+    assert "links" not in settings(default_config("slopes", seed=0))["learner"]["supplementary"]
+    with pytest.raises(ValueError, match=r"supplementary\.links"):
+        LearnerConfig.from_dict({"supplementary.links": "mixed"})

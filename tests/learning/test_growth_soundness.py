@@ -84,7 +84,11 @@ def test_growth_from_a_later_skill_enters_and_cycles_the_new_ring():
         net = chain([0], seed=1)
         net.reset(TEMPLATES[0])
         leads(net, TEMPLATES[1], 100)
-        learner = GollumLearner(net, LearnerConfig(transfer=transfer, growth_patience=1), seed=0)
+        learner = GollumLearner(
+            net,
+            LearnerConfig.from_dict({"growth.transfer": transfer, "growth.patience": 1}),
+            seed=0,
+        )
         learner.begin_episode(new)
         for _ in range(30):
             learner.act(new)
@@ -289,7 +293,7 @@ def test_reuse_picks_the_nearest_of_the_skills_that_hold_the_feedback():
 def test_a_new_skill_band_holds_its_condition_and_no_other():
     net = chain([], seed=6)
     net.reset(TEMPLATES[0])
-    learner = GollumLearner(net, LearnerConfig(growth_patience=1), seed=6)
+    learner = GollumLearner(net, LearnerConfig.from_dict({"growth.patience": 1}), seed=6)
     rng = np.random.default_rng(6)
     learner.begin_episode(TEMPLATES[1])
     for _ in range(30):
@@ -303,7 +307,9 @@ def test_a_new_skill_band_holds_its_condition_and_no_other():
 def test_growth_at_max_subnetworks_is_recorded_and_warned_once():
     net = chain([0], seed=7)
     net.reset(TEMPLATES[0])
-    learner = GollumLearner(net, LearnerConfig(growth_patience=1, max_subnetworks=2), seed=7)
+    learner = GollumLearner(
+        net, LearnerConfig.from_dict({"growth.patience": 1, "growth.max_subnetworks": 2}), seed=7
+    )
     with pytest.warns(RuntimeWarning, match="max_subnetworks=2"):
         record, _ = _episode(learner, TEMPLATES[2], np.full(30, 0.1))
     assert record["growth/event"] == "cap" and net.n_subnetworks == 2
@@ -355,9 +361,9 @@ def test_a_gradual_change_grows_skills_and_leaves_the_old_condition_its_own():
     cfg = LearnerConfig(neurogenesis=True)
     learner = GollumLearner(net, cfg, seed=11)
     rng = np.random.default_rng(11)
-    ramp = [0.0] * (cfg.template_anchor + 10) + list(np.linspace(0.0, 0.3, 150)) + [0.3] * 20
+    ramp = [0.0] * (cfg.growth.template_anchor + 10) + list(np.linspace(0.0, 0.3, 150)) + [0.3] * 20
     for i, x in enumerate(ramp):  # noise wider than a ramp's step: each episode is in the band
-        if i == cfg.template_anchor + 10:
+        if i == cfg.growth.template_anchor + 10:
             home = templates(net)[0][0, 1]
         learner.begin_episode(TEMPLATES[0])
         for _ in range(30):

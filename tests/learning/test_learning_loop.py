@@ -168,8 +168,8 @@ def test_a_sweep_given_other_settings_refuses_the_run_it_would_reuse(tmp_path, s
     advance(run, until=2 if stage == "started" else None, progress=False)
     run.close()
     finish(old, tmp_path / "run", progress=False)  # the same settings: goes on (or nothing)
-    new = replace(old, learner=LearnerConfig(primary_lr=0.25))
-    with pytest.raises(RunError, match="learner.primary_lr"):
+    new = replace(old, learner=LearnerConfig.from_dict({"primary.lr": 0.25}))
+    with pytest.raises(RunError, match="learner.primary.lr"):
         finish(new, tmp_path / "run", progress=False)
 
 
@@ -179,9 +179,9 @@ def test_an_edited_config_is_refused_on_resume_naming_the_fields(tmp_path):
     run.close()
     path = tmp_path / "run" / "config.json"
     config = json.loads(path.read_text())
-    config["seed"], config["learner"]["primary_lr"] = 99, 0.3
+    config["seed"], config["learner"]["primary"]["lr"] = 99, 0.3
     path.write_text(json.dumps(config))
-    with pytest.raises(RunError, match=r"learner\.primary_lr, seed"):
+    with pytest.raises(RunError, match=r"learner\.primary\.lr, seed"):
         reopen(tmp_path / "run")
 
 

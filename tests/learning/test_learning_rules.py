@@ -1,11 +1,11 @@
 """Learning rules: PGPE, returns/advantages, critics, masks (paper §Dual Layer Learning)."""
 
-from dataclasses import fields
+import re
 
 import numpy as np
 import pytest
 
-from gollum.learning.config import LearnerConfig
+from gollum.learning.config import LearnerConfig, leaves
 from gollum.learning.critics import descend
 from gollum.learning.learner import GollumLearner
 from gollum.learning.pgpe import PGPE, Sample
@@ -191,7 +191,9 @@ def test_no_forgetting_of_inactive_subnetworks():
 
 def test_no_supplementary_ablation_keeps_w_pm():
     net = two_skill_network()
-    learner = GollumLearner(net, LearnerConfig(neurogenesis=False, supplementary=False), seed=1)
+    learner = GollumLearner(
+        net, LearnerConfig.from_dict({"neurogenesis": False, "supplementary.on": False}), seed=1
+    )
     before = learner.theta_PM.copy()
     run_episodes(learner, np.array([LEVEL]), 5, np.random.default_rng(0))
     np.testing.assert_array_equal(learner.theta_PM, before)
@@ -235,17 +237,21 @@ def test_tau_is_learned_toward_better_rhythms_within_bounds_and_only_where_activ
     """Learned frequency: with a reward that pays for a faster rhythm, the
     active skill's τ climbs to tau_max and stops there, σ_τ stays within its
     bounds, and the inactive skill keeps its τ exactly."""
-    cfg = LearnerConfig(neurogenesis=False, tau_sigma=0.05, tau_lr=1.0, tau_max=0.4)
+    cfg = LearnerConfig.from_dict(
+        {"neurogenesis": False, "tau.sigma": 0.05, "tau.lr": 1.0, "tau.max": 0.4}
+    )
     learner, explored, learned = faster_is_better(cfg)
     assert learned[-1][0] == pytest.approx(0.4), "climbs to tau_max"
     assert all(0.18 <= t[0] <= 0.4 for t in learned[50:]) and max(t[0] for t in explored) <= 0.4
     assert all(t[1] == 0.18 for t in learned), "the inactive skill keeps its τ"
-    assert cfg.tau_sigma_min <= learner.timing.sigma.min() <= learner.timing.sigma.max() <= 0.05
+    assert cfg.tau.sigma_min <= learner.timing.sigma.min() <= learner.timing.sigma.max() <= 0.05
 
 
 def test_tau_fixed_draws_nothing_and_changes_nothing():
     net = two_skill_network()
-    learner = GollumLearner(net, LearnerConfig(neurogenesis=False, tau_sigma=0.0), seed=1)
+    learner = GollumLearner(
+        net, LearnerConfig.from_dict({"neurogenesis": False, "tau.sigma": 0.0}), seed=1
+    )
     run_episodes(learner, np.array([LEVEL]), 5, np.random.default_rng(0))
     np.testing.assert_array_equal(net.taus, [0.18, 0.18])
 
@@ -335,25 +341,25 @@ def test_gait_encoding_without_a_gait_is_the_joint_encoding_and_names_are_checke
 
 @pytest.mark.parametrize(
     "field, value",
-    [("primary_lr", float("inf")), ("step_clip", 1e400), ("mask_epsilon", float("nan")),
-     ("mask_epsilon", -0.1), ("mismatch_floor", float("nan")), ("tau_max", float("inf")),
-     ("supplementary_sigma", float("nan")), ("primary_lr", 1e300), ("steps_per_episode", 10**9),
+    [("primary.lr", float("inf")), ("primary.step_clip", 1e400), ("mask_epsilon", float("nan")),
+     ("mask_epsilon", -0.1), ("growth.mismatch_floor", float("nan")), ("tau.max", float("inf")),
+     ("supplementary.sigma", float("nan")), ("primary.lr", 1e300), ("steps_per_episode", 10**9),
      ("advantage_clip", -1e300)],
 )  # fmt: skip
 def test_every_setting_out_of_its_range_is_refused_by_name(field, value):
-    with pytest.raises(ValueError, match=f"LearnerConfig.{field}"):
-        LearnerConfig(**{field: value})
+    with pytest.raises(ValueError, match=f"LearnerConfig.{re.escape(field)}"):
+        LearnerConfig.from_dict({field: value})
 
 
-NUMBERS = [f.name for f in fields(LearnerConfig) if type(f.default) in (int, float)]
+NUMBERS = [name for name, v in leaves(LearnerConfig()) if type(v) in (int, float)]
 
 
 @pytest.mark.parametrize("value", [float("nan"), float("inf"), 1e300, -1e300])
 def test_every_number_of_the_learner_is_checked_by_name(value):
-    assert len(NUMBERS) > 30
+    assert len(NUMBERS) > 30 and "growth.patience" in NUMBERS and "tau.sigma" in NUMBERS
     for name in NUMBERS:
-        with pytest.raises(ValueError, match=name):
-            LearnerConfig(**{name: value})
+        with pytest.raises(ValueError, match=re.escape(name)):
+            LearnerConfig.from_dict({name: value})
 
 
 def test_json_the_project_writes_holds_no_nan(tmp_path):
@@ -389,7 +395,11 @@ def test_a_grown_network_learns_on_its_active_skill_as_on_the_whole_matrix(monke
         fit_selection(net.params, net.structure, max_iter=50)
         fb = net.params.W_O[4 * 7]
         net.reset(fb)
-        learner = GollumLearner(net, LearnerConfig(neurogenesis=False, max_subnetworks=64), seed=0)
+        learner = GollumLearner(
+            net,
+            LearnerConfig.from_dict({"neurogenesis": False, "growth.max_subnetworks": 64}),
+            seed=0,
+        )
         run_episodes(learner, fb, 4, rng)
         p = net.params
         return {
@@ -419,13 +429,13 @@ def test_a_learned_tau_stays_within_the_robots_shortest_cycle():
     bound = tau_for_cycle(16.0)
     assert cycle_steps(bound) == pytest.approx(16.0)
     assert ring_period(bound, 2) == pytest.approx(16.0, abs=1.0)
-    cfg = LearnerConfig(neurogenesis=False, tau_sigma=0.05, tau_lr=1.0)
+    cfg = LearnerConfig.from_dict({"neurogenesis": False, "tau.sigma": 0.05, "tau.lr": 1.0})
     _, explored, learned = faster_is_better(cfg, 16.0)
     fastest = max(t[0] for t in explored)
-    assert learned[-1][0] == pytest.approx(bound) and fastest <= bound < cfg.tau_max
+    assert learned[-1][0] == pytest.approx(bound) and fastest <= bound < cfg.tau.max
     assert learned[-1][1] == 0.18, "the inactive skill keeps its τ"
     slow = tau_for_cycle(40.0)
-    assert slow < cfg.tau_min
+    assert slow < cfg.tau.min
     assert faster_is_better(cfg, 40.0)[2][-1].tolist() == [slow, slow]
     explored = faster_is_better(cfg, 11.0)[1]
-    assert max(t[0] for t in explored) == cfg.tau_max, "a faster robot: tau_max binds"
+    assert max(t[0] for t in explored) == cfg.tau.max, "a faster robot: tau_max binds"

@@ -11,7 +11,9 @@ from gollum.network import GollumNetwork, OutputSpec, fit_selection
 from gollum.network.examples import SLOPE, two_skill_network
 
 CFG = LearnerConfig()
-PAPER = LearnerConfig(growth="paper", growth_patience=1, transfer="previous")
+PAPER = LearnerConfig.from_dict(
+    {"growth.rule": "paper", "growth.patience": 1, "growth.transfer": "previous"}
+)
 """The paper's rule: grow on the value AND the observation mismatch, at once."""
 
 
@@ -108,7 +110,7 @@ def test_grows_when_no_template_fits_and_copies_the_right_source():
         net.params.W_Vd[:] = 0.02
         net.params.W_V[:] = 1.0
         e = episode_on(net, 0.6)
-        cfg = LearnerConfig(transfer=transfer)
+        cfg = LearnerConfig.from_dict({"growth.transfer": transfer})
         d = decide(net, e, np.full(25, 0.2), active=1, cfg=cfg)
         assert (d.kind, d.subnetwork) == ("grow", source)
     e.r[:] = 0.1  # the active skill still earns something here: transferred
@@ -163,7 +165,7 @@ def test_a_transient_of_one_episode_grows_nothing_and_trains_nothing():
     _episode(learner, np.array([0.0]), 0.1)
     template = net.params.W_O.copy()
     _episode(learner, np.array([0.3]), 0.1)  # one excursion
-    for _ in range(CFG.growth_memory + 12):
+    for _ in range(CFG.growth.memory + 12):
         _episode(learner, np.array([0.0]), 0.1)
     assert net.n_subnetworks == 1
     # what the skill learned after the excursion is what it learns of 0.0 alone
@@ -189,7 +191,7 @@ def test_a_request_is_forgotten_after_growth_memory_episodes():
     net = trained_single(0.0, 1.0)
     learner = GollumLearner(net, CFG, seed=0)
     _episode(learner, np.array([0.3]), 0.1)
-    for _ in range(CFG.growth_memory + 1):
+    for _ in range(CFG.growth.memory + 1):
         _episode(learner, np.array([0.0]), 0.1)
     assert _episode(learner, np.array([0.3]), 0.1)["growth/event"] == "none"
     assert net.n_subnetworks == 1

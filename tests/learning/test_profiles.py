@@ -35,7 +35,7 @@ def test_under_the_paper_profile_the_learner_grows_a_tree_from_the_active_skill(
     """The new ring hangs from the previously active skill, whichever skill
     its weights were copied from (naive initialisation copies skill 0)."""
     cfg = default_config("slopes", profile="paper")
-    cfg = replace(cfg, learner=replace(cfg.learner, transfer=transfer))
+    cfg = replace(cfg, learner=cfg.learner.updated({"growth.transfer": transfer}))
     net = GollumNetwork(2, OutputSpec.uniform(3), cfg.network)
     templates = np.array([[0.3, 0.0], [0.0, 0.3]])
     net.params.W_O[:4] = templates[0]
@@ -64,7 +64,7 @@ def test_every_profile_builds_and_round_trips_through_config_json():
         again = RunConfig.from_json(json.loads(json.dumps(config.to_json())))
         assert again == config and again.profile == name
     paper = default_config("flat", profile="paper")
-    assert (paper.learner.growth, paper.learner.growth_patience, paper.network.links) == (
+    assert (paper.learner.growth.rule, paper.learner.growth.patience, paper.network.links) == (
         "paper",
         1,
         "tree",
@@ -76,7 +76,8 @@ def test_every_profile_builds_and_round_trips_through_config_json():
 def test_learn_takes_a_profile_and_set_applies_on_top(tmp_path):
     out = tmp_path / "run"
     assert main(["learn", "--profile", "paper", "--episodes", "2", "--set", "tau=0.2",
-                 "--out", str(out)]) == 0  # fmt: skip
+                 "--set", "growth.memory=3", "--out", str(out)]) == 0  # fmt: skip
     config = json.loads((out / "config.json").read_text())
     assert config["profile"] == "paper" and config["network"]["links"] == "tree"
-    assert config["network"]["tau"] == 0.2 and config["learner"]["growth"] == "paper"
+    assert config["network"]["tau"] == 0.2 and config["learner"]["growth"]["rule"] == "paper"
+    assert config["learner"]["growth"]["memory"] == 3  # a learner group's field, dotted

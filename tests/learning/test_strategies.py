@@ -26,7 +26,9 @@ def learner(strategy="none", seed=0, **kw):
     it packs one by one)."""
     net = GollumNetwork(2, OutputSpec.uniform(4))
     kw = {"tau_sigma": 0.0, **(PAPER_MOTOR if strategy == "packnet" else {}), **kw}
-    config = LearnerConfig(neurogenesis=False, strategy=strategy, primary_lr=4.0, **kw)
+    config = LearnerConfig.from_dict(
+        {"neurogenesis": False, "strategy": strategy, "primary.lr": 4.0, **kw}
+    )
     return GollumLearner(net, config, seed=seed)
 
 
@@ -169,7 +171,7 @@ def test_each_strategy_resumes_bit_for_bit_across_a_change_of_task(tmp_path, str
     }.get(strategy, {})
     config = RunConfig(
         schedule,
-        LearnerConfig(neurogenesis=False, strategy=strategy, **extra),
+        LearnerConfig.from_dict({"neurogenesis": False, "strategy": strategy, **extra}),
         seed=2,
         evaluation_steps=20,
     )
@@ -236,7 +238,10 @@ def test_a_strategy_s_constants_belong_only_to_the_runs_that_use_it():
     schedule = Schedule.constant(Condition(), 3)
 
     def runs(**kw):
-        return [RunConfig(schedule, LearnerConfig(ewc_lambda=lam, **kw)) for lam in (0.001, 5.0)]
+        return [
+            RunConfig(schedule, LearnerConfig.from_dict({"ewc_lambda": lam, **kw}))
+            for lam in (0.001, 5.0)
+        ]
 
     assert differences(*runs()) == []
     assert differences(*runs(neurogenesis=False, strategy="ewc")) == ["learner.ewc_lambda"]

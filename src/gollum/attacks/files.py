@@ -238,7 +238,7 @@ EDITS: dict[str, tuple[tuple[str, ...], Any]] = {
     "seed 99": (("seed",), 99),
     "seed '3'": (("seed",), "3"),
     "seed 2.5": (("seed",), 2.5),
-    "primary_lr 0.3": (("learner", "primary_lr"), 0.3),
+    "primary.lr 0.3": (("learner", "primary", "lr"), 0.3),
     "tau 0.3": (("network", "tau"), 0.3),
     "tau 'abc'": (("network", "tau"), "abc"),
     "episodes 5": (("schedule", "episodes"), 5),
@@ -247,7 +247,7 @@ EDITS: dict[str, tuple[tuple[str, ...], Any]] = {
     "record_activity 'no'": (("record_activity",), "no"),
     "evaluation_steps -1": (("evaluation_steps",), -1),
     "mask_epsilon NaN": (("learner", "mask_epsilon"), float("nan")),
-    "primary_lr 1e300": (("learner", "primary_lr"), 1e300),
+    "primary.lr 1e300": (("learner", "primary", "lr"), 1e300),
 }
 """Edits of a checkpointed run's config.json: each must be refused on resume."""
 CHECKPOINT_EDITS: dict[str, Any] = {
@@ -310,7 +310,7 @@ def non_finite_json(work: Path, cases: int = 0) -> Tally:
                 tally.add(False, f"{shape}")
             except ValueError:
                 tally.add(True, f"{shape} written as {path.read_text().strip()}")
-    for name in ("primary_lr", "step_clip", "mask_epsilon", "tau_max"):
+    for name in ("primary.lr", "primary.step_clip", "mask_epsilon", "tau.max"):
         try:
             RunConfig.from_json({**_config(), "learner": {name: float("nan")}})
             tally.add(True, f"config.json with {name} NaN accepted")

@@ -18,7 +18,7 @@ from gollum.envs import DEFAULT_ROBOT
 from gollum.experiments.compare import previous_runs
 from gollum.experiments.tuning import chosen_settings, load_search
 from gollum.faults import mutate, random_damage
-from gollum.learning.config import LARGEST, LearnerConfig
+from gollum.learning.config import LARGEST, LearnerConfig, leaves
 from gollum.learning.profiles import profile
 from gollum.network import NetworkConfig
 
@@ -98,7 +98,7 @@ def settings_fuzz(work: Path, cases: int) -> Tally:
     when it raises anything but a ``ValueError`` naming the field, or is
     taken with a non-finite or oversized number or a value of another type."""
     rng = np.random.default_rng(3)
-    learner = {f.name: f.default for f in fields(LearnerConfig)}
+    learner = dict(leaves(LearnerConfig()))  # dotted names: growth.patience
     network = {f.name: f.default for f in fields(NetworkConfig) if f.name != "constants"}
     keys = [*learner, *network]
     tally = Tally()
@@ -110,7 +110,7 @@ def settings_fuzz(work: Path, cases: int) -> Tally:
             lc, nc = profile("gollum").configs(
                 {key: value} if on_learner else {}, {} if on_learner else {key: value}
             )
-            taken = getattr(lc if on_learner else nc, key)
+            taken = dict(leaves(lc))[key] if on_learner else getattr(nc, key)
             default = (learner if on_learner else network)[key]
             bad = "" if _sane(taken, default) else f"taken: {taken!r}"
         except ValueError as e:

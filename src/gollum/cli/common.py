@@ -214,5 +214,5 @@ def set_arg(p: argparse.ArgumentParser) -> None:
         default=[],
         metavar="KEY=VALUE",
         help="override a LearnerConfig or NetworkConfig field on top of the profile, "
-        "e.g. tau=0.25 (repeatable)",
+        "e.g. tau=0.25 (the network's τ), growth.patience=1, tau.sigma=0 (repeatable)",
     )

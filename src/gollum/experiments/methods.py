@@ -87,7 +87,9 @@ def _train_gollum(
     settings = dict(settings)
     network = settings.pop("network", None) or NetworkConfig()
     schedule = Schedule.constant(Condition(command=settings.pop("command", "forward")), episodes)
-    config = RunConfig(schedule, LearnerConfig(**settings), network, seed=seed, env_id=env_id)
+    config = RunConfig(
+        schedule, LearnerConfig.from_dict(settings), network, seed=seed, env_id=env_id
+    )
     with tempfile.TemporaryDirectory() as tmp:
         run = start(config, tmp)
         records = [run_episode(run) for _ in range(episodes)]
@@ -163,7 +165,8 @@ GOLLUM = Method(
     # LearnerConfig: its walking frequency fixed (the paper's τ 0.18) or
     # learned (σ_τ 0.06, docs/learning.md), and its motor encoding, the
     # paper's one column per joint or the gait encoding (the CPG-RBF's
-    # tripods, gollum.learning.encoding)
+    # tripods, gollum.learning.encoding); tau_sigma is tau.sigma's flat name
+    # of version 1, the name the committed tuning results were recorded under
     {"tau_sigma": (0.06, 0.0), "encoding": ("gait", "joint")},
     "≈ 10",
     0.1,

@@ -39,7 +39,6 @@ on the paper's motor layer.
 
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Any
 
 from gollum.envs import DEFAULT_ROBOT
@@ -64,10 +63,10 @@ SPEED_REWARD = ("flat", "directions", "leg-loss", "held-out")
 ABLATIONS: dict[str, dict[str, Any]] = {
     "none": {},
     "no-neurogenesis": {"neurogenesis": False},
-    "no-supplementary": {"supplementary": False},
-    "naive-init": {"transfer": "first"},
+    "no-supplementary": {"supplementary.on": False},
+    "naive-init": {"growth.transfer": "first"},
     "paper-growth": profiles.PAPER_RULE,
-    "fixed-tau": {"tau_sigma": 0.0},
+    "fixed-tau": {"tau.sigma": 0.0},
     "joint-encoding": {"encoding": "joint"},
     "sided-encoding": {"encoding": "sided"},
     "paper-motor": PAPER_MOTOR,
@@ -77,12 +76,14 @@ ABLATIONS: dict[str, dict[str, Any]] = {
     "kin-trials": {"kin_trials": True},
     "kin-sharing": {"kin_sharing": True},
     "blend-links": {
-        "supplementary_links": "blend",
-        "supplementary_sigma": 0.1,
-        "supplementary_sigma_min": 0.02,
-        "supplementary_sigma_max": 0.2,
-        "supplementary_lr": 0.3,
-        "supplementary_step_clip": 0.05,
+        "supplementary": {
+            "links": "blend",
+            "sigma": 0.1,
+            "sigma_min": 0.02,
+            "sigma_max": 0.2,
+            "lr": 0.3,
+            "step_clip": 0.05,
+        }
     },
 }
 
@@ -125,7 +126,7 @@ def default_config(
         schedule = Schedule(changes, episodes)
     reward: RewardName = "speed" if experiment in SPEED_REWARD else "cot"
     base_learner, base_network = profiles.profile(profile).configs()
-    learner = replace(learner or base_learner, reward=reward, **ABLATIONS[ablation])
+    learner = (learner or base_learner).updated({"reward": reward, **ABLATIONS[ablation]})
     return RunConfig(
         schedule,
         learner,

@@ -42,14 +42,14 @@ class GrowthGate:
         by a known skill in between do not reset the count, so a condition
         that comes back every other episode still grows its skill."""
         p, c = self.pending, self.config
-        if p.count and index - p.episode > c.growth_memory:
+        if p.count and index - p.episode > c.growth.memory:
             p = self.pending = Pending.none(self.net.n_feedback)
         if decision.kind != "grow":
             return decision
         fb = novel_feedback(episode)
         same = p.count and same_novelty(self.net, fb, p.feedback)
         self.pending = Pending(p.count + 1 if same else 1, fb, index)
-        if self.pending.count < c.growth_patience:
+        if self.pending.count < c.growth.patience:
             return Decision("none", decision.subnetwork, decision.mismatch)
         self.pending = Pending.none(self.net.n_feedback)
         return decision
@@ -70,13 +70,13 @@ class GrowthGate:
         fit_selection(self.net.params, self.net.structure, evidence=self.evidence)
 
     def warn_cap(self, decision: Decision, index: int) -> None:
-        """Warn once per learner that growth was refused at ``max_subnetworks``."""
+        """Warn once per learner that growth was refused at ``growth.max_subnetworks``."""
         if decision.kind == "cap" and not self._capped:
             self._capped = True
             warnings.warn(
                 f"episode {index}: a new condition was detected but the network is at "
-                f"max_subnetworks={self.config.max_subnetworks}; the active skill learns it "
-                "(recorded as growth/event 'cap')",
+                f"growth.max_subnetworks={self.config.growth.max_subnetworks}; the active "
+                "skill learns it (recorded as growth/event 'cap')",
                 RuntimeWarning,
                 stacklevel=3,
             )

@@ -20,7 +20,7 @@ Per episode (paper §Dual Layer Learning, §Neurogenesis):
    leaves the replay at once: it trains nothing, no policy, critic or
    template, unless the same novelty comes back and a skill grows for it.
 
-With ``LearnerConfig.tau_sigma`` > 0 each subnetwork's τ (its walking
+With ``LearnerConfig.tau.sigma`` > 0 each subnetwork's τ (its walking
 frequency) is explored and learned the same way (:mod:`gollum.learning.tau`).
 With ``kin_trials`` a skill handed the robot first walks its kin's motor
 weights and may adopt them (:mod:`gollum.learning.trials`); with
@@ -121,8 +121,8 @@ class GollumLearner:
             network.params.W_M[:] = self.encoding.tie(network.params.W_M)
         self.theta_M = network.params.W_M.copy()
         self.theta_PM = network.params.W_PM.copy()
-        self.sigma_M = np.full((n, na), c.primary_sigma)
-        self.sigma_PM = np.full((n, n), c.supplementary_sigma)
+        self.sigma_M = np.full((n, na), c.primary.sigma)
+        self.sigma_PM = np.full((n, n), c.supplementary.sigma)
         self.replay = Replay(c.replay)
         self.primary = PGPE.of(c, "primary")
         self.timing = Timing(network.taus, c, shortest_cycle)
@@ -144,7 +144,7 @@ class GollumLearner:
     def _fresh_anchors(self) -> TemplateAnchors:
         c, net = self.config, self.net
         return TemplateAnchors(
-            net.n_subnetworks, net.n_feedback, c.template_anchor, c.mismatch_floor
+            net.n_subnetworks, net.n_feedback, c.growth.template_anchor, c.growth.mismatch_floor
         )
 
     # ------------------------------------------------------------ episode
@@ -175,7 +175,7 @@ class GollumLearner:
         """E_t[Σ_j (∂M_j/∂τ_k)²] per subnetwork k of the network at θ over
         ``episodes`` (:func:`gollum.learning.tau.motor_sensitivity`;
         zeros with τ fixed)."""
-        if not self.config.tau_sigma:
+        if not self.config.tau.sigma:
             return np.zeros(self.net.n_subnetworks)
         weights = (self.strategy.running(self.theta_M), self.theta_PM)
         return motor_sensitivity(self.net, weights, self.timing.theta[:, 0], episodes, delta)
@@ -195,7 +195,7 @@ class GollumLearner:
         runs on (the paper's online protocol). ``fb`` is taken for callers of
         earlier versions, whose ``reset_each_episode`` reset to it."""
         self._eps_tau = np.zeros(self.net.n_subnetworks)
-        if self.config.tau_sigma:
+        if self.config.tau.sigma:
             tau = self.timing.explore(self.rng)
             self._eps_tau = tau - self.timing.theta[:, 0]
             self.net.set_taus(tau)
@@ -203,7 +203,7 @@ class GollumLearner:
         if self.encoding:
             eps_m = self.encoding.draw(eps_m)
         eps_pm = self.supplementary.explore(self.sigma_PM, self.rng) * self._cross()
-        if not self.config.supplementary:
+        if not self.config.supplementary.on:
             eps_pm[:] = 0.0
         self.net.params.W_M[:] = self.strategy.running(self.theta_M) + eps_m
         self.net.params.W_PM[:] = self.theta_PM + eps_pm
@@ -266,7 +266,7 @@ class GollumLearner:
         self._trace = None
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
-        if self.config.tau_sigma:
+        if self.config.tau.sigma:
             self.net.set_taus(self.timing.theta[:, 0])
         active = int(primary_contribution(episode.B).mean(axis=0).argmax())
         trial = self.trials.candidate is not None
@@ -339,7 +339,7 @@ class GollumLearner:
         changed = [getattr(self, k) for k in names] + [getattr(p, k) for k in critics_before]
         changed += [self.timing.theta, self.timing.sigma]
         if all(np.isfinite(a).all() for a in changed):
-            if self.config.tau_sigma:
+            if self.config.tau.sigma:
                 self.net.set_taus(self.timing.theta[:, 0])
             return
         self.timing = timing
@@ -384,7 +384,7 @@ class GollumLearner:
         self.theta_M = self.strategy.after_update(self.theta_M, rehearsed)
         if self.encoding:
             self.theta_M, self.sigma_M = map(self.encoding.tie, (self.theta_M, self.sigma_M))
-        if c.supplementary and self.net.n_subnetworks > 1:
+        if c.supplementary.on and self.net.n_subnetworks > 1:
             supp = [
                 Sample(*x.premotor, a, e.eps_PM)
                 for e, x, a in zip(samples, prepared, advantages, strict=True)
@@ -395,7 +395,7 @@ class GollumLearner:
             )
         self.net.params.W_M[:] = self.theta_M
         self.net.params.W_PM[:] = self.theta_PM
-        if c.tau_sigma:
+        if c.tau.sigma:
             after = self.strategy.after_tau_update
             self.timing.update(samples, prepared, advantages, active_rows, after)
 
@@ -405,7 +405,7 @@ class GollumLearner:
         supplementary links cleared: a skill learning from standing) with the
         current template."""
         c, net = self.config, self.net
-        band = band_of(net, newest, c.mismatch_floor)  # from the templates before it
+        band = band_of(net, newest, c.growth.mismatch_floor)  # from the templates before it
         new = net.grow(active if source == BLANK else source, parent=active)
         rows = net.structure.neurons(new)
         if source == BLANK:
@@ -418,8 +418,8 @@ class GollumLearner:
         self.gate.fit_selection()
         self.theta_M = net.params.W_M.copy()
         self.theta_PM = net.params.W_PM.copy()
-        self.sigma_M = np.pad(self.sigma_M, ((0, 4), (0, 0)), constant_values=c.primary_sigma)
-        self.sigma_PM = np.pad(self.sigma_PM, (0, 4), constant_values=c.supplementary_sigma)
+        self.sigma_M = np.pad(self.sigma_M, ((0, 4), (0, 0)), constant_values=c.primary.sigma)
+        self.sigma_PM = np.pad(self.sigma_PM, (0, 4), constant_values=c.supplementary.sigma)
         self.timing.grow(net.taus)
         self.kinship.grow(source, list(self.replay))
         self.replay.clear()

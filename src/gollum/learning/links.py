@@ -1,5 +1,5 @@
 """How the supplementary pathway's cross links are learned
-(``LearnerConfig.supplementary_links``).
+(``LearnerConfig.supplementary.links``).
 
 - ``weights`` (the paper): every cross-subnetwork entry of W_PM is a
   parameter of its own, explored and learned by the supplementary PGPE.
@@ -88,4 +88,4 @@ class BlendLinks:
 def of(c: LearnerConfig, kinship: Kinship) -> PGPE | BlendLinks:
     """The supplementary learner of ``c`` (``kinship``: the learner's families)."""
     pgpe = PGPE.of(c, "supplementary")
-    return BlendLinks(pgpe, kinship) if c.supplementary_links == "blend" else pgpe
+    return BlendLinks(pgpe, kinship) if c.supplementary.links == "blend" else pgpe

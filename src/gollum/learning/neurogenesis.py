@@ -1,7 +1,7 @@
 """Subnetwork neurogenesis (paper §Subnetwork Neurogenesis), and the growth
 rule this project uses by default.
 
-The paper's rule (``growth="paper"``): a new condition is detected when BOTH
+The paper's rule (``growth.rule="paper"``): a new condition is detected when BOTH
   - the value falls below its lower bound: mean_t(R − V) < −max(mean_t V_δ, floor), and
   - some sensor leaves its band: mean_t |FB_i − O_i| > max(mean_t O_δi, floor),
 on the newest episode's settled steps (those on which the ring runs in the
@@ -17,7 +17,7 @@ active skill still mismatches is a new subnetwork grown, copied from the
 previously active one (direct transfer) or from the first (naive
 initialisation, an ablation: the structure is the same either way).
 
-The default rule (``growth="novelty"``, measured in docs/learning.md): the
+The default rule (``growth.rule="novelty"``, measured in docs/learning.md): the
 observation mismatch as above, and then the episode's median feedback is
 held by some subnetwork's template (reuse the nearest holder, or nothing if
 it is the active one and the I layer selects it) or by none — then a
@@ -28,7 +28,7 @@ did not select left the winner to run, and be retrained, on the condition).
 The paper's value test cannot see a conflict when the I layer sends a new
 condition to a weak skill (its V − V_δ is near zero, so no reward is "too
 low"), and that skill is then retrained on the conflicting condition. With
-``transfer="helpful"`` the new subnetwork copies the previously active one
+``growth.transfer="helpful"`` the new subnetwork copies the previously active one
 only if it still earned a positive reward on the episode; otherwise it
 starts blank (:data:`BLANK`), standing, since a gait walking the wrong way
 is a worse start than none. The learner grows only after ``growth_patience``
@@ -103,7 +103,7 @@ def mismatch(net: GollumNetwork, episode: Episode, r: np.ndarray, cfg: LearnerCo
     if not keep.any():
         return Mismatch(False, False, 0.0, 0.0)
     b, r, fb = episode.normalised_bases()[:t][keep], r[keep], episode.FB[:t][keep]
-    p, eps, floor = net.params, net.config.constants.epsilon, cfg.mismatch_floor
+    p, eps, floor = net.params, net.config.constants.epsilon, cfg.growth.mismatch_floor
     v = b @ p.W_V
     v_delta = np.maximum(eps, b @ p.W_Vd)
     value_gap = float(np.mean(r - v) + max(float(np.mean(v_delta)), floor))
@@ -175,11 +175,11 @@ def decide(
 ) -> Decision:
     """Nothing, reuse, or grow (see the module docstring)."""
     test = mismatch(net, episode, r, cfg)
-    if cfg.growth == "novelty":
+    if cfg.growth.rule == "novelty":
         if not (cfg.neurogenesis and test.observation):
             return Decision("none", active, test)
         fb = novel_feedback(episode)
-        held = holders(net, fb, cfg.mismatch_floor)
+        held = holders(net, fb, cfg.growth.mismatch_floor)
         if held.any():
             winner = preferred_subnetwork(net, fb)
             best = nearest_holder(net, fb, held, winner)
@@ -190,7 +190,7 @@ def decide(
         return Decision("none", active, test)
     fb = episode.FB.mean(axis=0)
     best = preferred_subnetwork(net, fb)
-    if best != active and holders(net, fb, cfg.mismatch_floor)[best]:
+    if best != active and holders(net, fb, cfg.growth.mismatch_floor)[best]:
         return Decision("reuse", best, test)
     return _grow(net, active, test, cfg, episode)
 
@@ -202,11 +202,11 @@ def _grow(
     (``previous``), the first (``first``), or (``helpful``) the previously
     active one if it still earned a positive reward on this episode, else
     from a blank skill (:data:`BLANK`: zero motor weights, standing)."""
-    if net.n_subnetworks >= cfg.max_subnetworks:
+    if net.n_subnetworks >= cfg.growth.max_subnetworks:
         return Decision("cap", active, test)
-    if cfg.transfer == "first":
+    if cfg.growth.transfer == "first":
         return Decision("grow", 0, test)
-    if cfg.transfer == "helpful" and float(np.mean(episode.r)) <= 0:
+    if cfg.growth.transfer == "helpful" and float(np.mean(episode.r)) <= 0:
         return Decision("grow", BLANK, test)
     return Decision("grow", active, test)
 

@@ -59,9 +59,8 @@ class PGPE:
     def of(cls, c: LearnerConfig, family: str) -> PGPE:
         """The ``family`` (``primary``: W_M, ``supplementary``: W_PM) learner
         of ``c``: its lr, σ bounds and step clip, with the shared step scales."""
-        clip = c.step_clip if family == "primary" else c.supplementary_step_clip
-        lr, lo, hi = (getattr(c, f"{family}_{x}") for x in ("lr", "sigma_min", "sigma_max"))
-        return cls(lr, c.step_scale, c.sigma_step_scale, clip, lo, hi)
+        s = getattr(c, family)
+        return cls(s.lr, c.step_scale, c.sigma_step_scale, s.step_clip, s.sigma_min, s.sigma_max)
 
     def explore(self, sigma: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """One consistent noise draw ε ~ N(0, σ²) for a whole episode."""

@@ -56,7 +56,7 @@ class Profile:
         return lc, nc
 
 
-PAPER_RULE: dict[str, Any] = {**PAPER_GROWTH, "transfer": "previous"}
+PAPER_RULE: dict[str, Any] = {**PAPER_GROWTH, "growth.transfer": "previous"}
 """The paper's growth rule: the double mismatch, at once, a copy of the
 previously active skill (also the ``paper-growth`` ablation)."""
 PROFILES: dict[str, Profile] = {
@@ -65,7 +65,7 @@ PROFILES: dict[str, Profile] = {
         Profile(DEFAULT_PROFILE),
         Profile(
             "paper",
-            {**PAPER_RULE, **PAPER_MOTOR, "template_anchor": 0, "return_mode": "horizon"},
+            {**PAPER_RULE, **PAPER_MOTOR, "growth.template_anchor": 0, "return_mode": "horizon"},
             {"links": "tree", "basis_inhibition": "paper"},
         ),
         Profile(
@@ -73,14 +73,15 @@ PROFILES: dict[str, Profile] = {
             {
                 **PAPER_RULE,
                 **PAPER_MOTOR,
-                "template_anchor": 0,
-                "primary_sigma": 0.03,
-                "primary_sigma_max": 0.05,
-                "supplementary_lr": 0.05,
-                "supplementary_sigma": 0.001,
-                "supplementary_sigma_min": 0.0001,
-                "supplementary_sigma_max": 0.005,
-                "supplementary_step_clip": 0.1,
+                "growth.template_anchor": 0,
+                "primary": {"sigma": 0.03, "sigma_max": 0.05},
+                "supplementary": {
+                    "lr": 0.05,
+                    "sigma": 0.001,
+                    "sigma_min": 0.0001,
+                    "sigma_max": 0.005,
+                    "step_clip": 0.1,
+                },
                 "bound_lr": 1.0,
             },
         ),

@@ -14,7 +14,7 @@ from gollum.envs.conditions import Condition, Schedule
 from gollum.learning.config import LearnerConfig, idle_fields
 from gollum.learning.evaluate import EVALUATION_STEPS
 from gollum.learning.profiles import DEFAULT_PROFILE, profile
-from gollum.learning.versions import current, upgraded
+from gollum.learning.versions import upgraded
 from gollum.network import NetworkConfig
 from gollum.network.layers import NeuronConstants
 
@@ -143,20 +143,24 @@ def software() -> dict[str, str]:
 
 
 def settings(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
-    """What defines the run in ``config`` (or its JSON): its JSON without the
-    software versions, which may differ between the start and a resume, and
-    without the learner's fields that change nothing in it
-    (:func:`gollum.learning.config.idle_fields`), nor the fields older versions
-    recorded that this one retired (:data:`gollum.learning.versions.RETIRED`)."""
+    """What defines the run in ``config`` (or its JSON, of any version): its
+    JSON without the software versions, which may differ between the start
+    and a resume, with the learner's config as this version writes it and
+    without its fields that change nothing in the run
+    (:func:`gollum.learning.config.idle_fields`)."""
     d = config.to_json() if isinstance(config, RunConfig) else config
-    learner = current(d["learner"])
-    idle = idle_fields(learner)
-    learner = {k: v for k, v in learner.items() if k not in idle}
+    learner = asdict(LearnerConfig.from_dict(upgraded(d["learner"])))
+    for path in idle_fields(learner):
+        *groups, leaf = path.split(".")
+        into = learner
+        for g in groups:
+            into = into[g]
+        del into[leaf]
     return {k: v for k, v in d.items() if k != "software"} | {"learner": learner}
 
 
 def differences(a: RunConfig | dict[str, Any], b: RunConfig | dict[str, Any]) -> list[str]:
-    """The settings (dotted names, ``learner.tau_sigma``) that differ between
+    """The settings (dotted names, ``learner.tau.sigma``) that differ between
     two run configurations (or their :func:`settings`)."""
 
     def flat(d: Any, prefix: str = "") -> dict[str, Any]:  # noqa: ANN401 - a JSON value

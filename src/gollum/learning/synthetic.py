@@ -21,10 +21,7 @@ from gollum.learning.learner import GollumLearner
 from gollum.network import GollumNetwork, OutputSpec, fit_selection
 
 FROZEN_PRIMARY: dict[str, Any] = {
-    "primary_lr": 1e-9,
-    "primary_sigma": 1e-3,
-    "primary_sigma_min": 1e-3,
-    "primary_sigma_max": 1e-3,
+    "primary": {"lr": 1e-9, "sigma": 1e-3, "sigma_min": 1e-3, "sigma_max": 1e-3}
 }
 """LearnerConfig overrides that freeze primary learning (W_M stays put)."""
 
@@ -57,9 +54,11 @@ def supplementary_task_reward(
     overrides: dict[str, Any], seed: int, episodes: int = 400, steps: int = 30
 ) -> float:
     """Mean reward of the last 10 episodes of learning the task with
-    ``LearnerConfig(neurogenesis=False, **overrides)``."""
+    ``LearnerConfig.from_dict({"neurogenesis": False, **overrides})``."""
     net, fb, target = supplementary_task(seed)
-    learner = GollumLearner(net, LearnerConfig(neurogenesis=False, **overrides), seed=seed)
+    learner = GollumLearner(
+        net, LearnerConfig.from_dict({"neurogenesis": False, **overrides}), seed=seed
+    )
     rewards = []
     for _ in range(episodes):
         learner.begin_episode(fb)

@@ -1,6 +1,6 @@
 """Each skill's walking frequency τ, explored and learned (beyond the paper).
 
-With ``LearnerConfig.tau_sigma`` > 0 every subnetwork's τ is explored with
+With ``LearnerConfig.tau.sigma`` > 0 every subnetwork's τ is explored with
 one draw per episode, τ' = clip(τ + ε_τ, τ_min, τ_max), and learned by the
 PGPE rule of W_M (Eqs. rpg, rpg_sigma) with |∇| replaced by each skill's
 share of the steps it owns, θ = τ, ε = τ' − τ: a skill whose faster
@@ -26,7 +26,7 @@ from gollum.network.timing import tau_for_cycle
 
 class Timing:
     """θ_τ (K × 1), σ_τ (K × 1) and the PGPE rule that learns them, within
-    [τ_lo, τ_hi]: ``LearnerConfig.tau_min`` and ``tau_max``, the latter
+    [τ_lo, τ_hi]: ``LearnerConfig.tau.min`` and ``tau.max``, the latter
     lowered to the τ of the shortest gait cycle the robot's joints follow
     (``shortest_cycle`` control steps, the env contract's optional bound).
     A robot slower than ``tau_min``'s cycle (an arm whose PD law follows
@@ -37,15 +37,14 @@ class Timing:
     ) -> None:
         c = self.config = config
         bound = tau_for_cycle(shortest_cycle) if shortest_cycle else float("inf")
-        self.tau_hi = min(c.tau_max, bound)
-        self.tau_lo = min(c.tau_min, self.tau_hi)
+        self.tau_hi = min(c.tau.max, bound)
+        self.tau_lo = min(c.tau.min, self.tau_hi)
         self.theta = np.asarray(taus, dtype=float)[:, None]
-        if c.tau_sigma:
+        if c.tau.sigma:
             self.theta = np.clip(self.theta, self.tau_lo, self.tau_hi)
-        self.sigma = np.full_like(self.theta, c.tau_sigma)
-        self.rule = PGPE(
-            c.tau_lr, c.tau_sigma**2, c.tau_sigma**2, c.tau_sigma / 2, c.tau_sigma_min, c.tau_sigma
-        )
+        self.sigma = np.full_like(self.theta, c.tau.sigma)
+        t = c.tau
+        self.rule = PGPE(t.lr, t.sigma**2, t.sigma**2, t.sigma / 2, t.sigma_min, t.sigma)
 
     def explore(self, rng: np.random.Generator) -> np.ndarray:
         """τ' of every skill for one episode (K), within [τ_lo, τ_hi]."""
@@ -81,12 +80,12 @@ class Timing:
         """Inverse of :meth:`state_arrays`; a checkpoint from before τ was
         learned gives the network's ``taus`` and the starting σ_τ."""
         self.theta = np.array(a.get("theta_tau", np.asarray(taus, dtype=float)[:, None]))
-        self.sigma = np.array(a.get("sigma_tau", np.full_like(self.theta, self.config.tau_sigma)))
+        self.sigma = np.array(a.get("sigma_tau", np.full_like(self.theta, self.config.tau.sigma)))
 
     def grow(self, taus: np.ndarray) -> None:
         """One skill more, walking at its source's τ (``taus``: the network's)."""
         self.theta = np.asarray(taus, dtype=float)[:, None]
-        self.sigma = np.append(self.sigma, [[self.config.tau_sigma]], axis=0)
+        self.sigma = np.append(self.sigma, [[self.config.tau.sigma]], axis=0)
 
 
 def motor_sensitivity(
