@@ -38,6 +38,23 @@ def test_no_method_name_or_morf_import_in_generic_code():
     assert not offenders, "\n".join(offenders)
 
 
+CONDITION_FIELD = re.compile(r"\.(terrain|slope_deg|frozen|legs_lost)\b(?!\s*\()")
+"""A read of a MORF condition's own fields (a frozen *evaluation* is a call)."""
+
+
+def test_the_learner_sees_a_condition_only_by_its_label_and_its_own_record():
+    """The layers above the robots take a condition as its label, its dict and
+    the record columns it names (``Condition.record``), never MORF's fields."""
+    package = ROOT / "src" / "gollum"
+    offenders = []
+    for name in ("network", "learning", "experiments", "interpret", "viz", "demonstration"):
+        for path in sorted((package / name).rglob("*.py")):
+            for number, line in enumerate(path.read_text().splitlines(), 1):
+                if CONDITION_FIELD.search(line.split("#")[0]):
+                    offenders.append(f"{path.relative_to(package)}:{number}: {line.strip()}")
+    assert not offenders, "\n".join(offenders)
+
+
 LONGEST_MODULE = 500
 """Lines a module of the package may hold (docs/developer.md: one concern a module)."""
 

@@ -162,7 +162,7 @@ def terrain_gallery(
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from gollum.envs.terrains import TERRAINS
+    from gollum.envs.arena.terrains import TERRAINS
     from gollum.viz.plots import save_figure
 
     fig, axes = plt.subplots(2, 3, figsize=(12, 6.4))

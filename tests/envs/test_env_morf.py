@@ -8,12 +8,12 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import gollum.envs  # noqa: F401 - registers the env
+from gollum.envs.arena.terrains import TERRAINS
 from gollum.envs.conditions import Condition, Schedule
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.env import OBSERVATION_NAMES, MorfEnv
 from gollum.envs.morf.gaits import Tripod
 from gollum.envs.morf.servo import SERVOS
-from gollum.envs.terrains import TERRAINS
 
 
 def walk(env: MorfEnv, seconds: float, gait=None) -> tuple[float, list[dict]]:
@@ -294,7 +294,7 @@ def test_the_sponge_slows_walking_because_it_resists(monkeypatch):
     contact) and the tripod gait keeps most of its speed."""
     from dataclasses import replace
 
-    from gollum.envs import terrains
+    from gollum.envs.arena import terrains
 
     resisting, _ = walk(fresh(terrain="thick_sponge"), 5.0)
     sponge = replace(TERRAINS["thick_sponge"], resistance=0.0)

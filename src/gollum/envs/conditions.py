@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from gollum.envs.terrains import TERRAINS
+from gollum.envs.arena.terrains import TERRAINS
 
 COMMANDS = ("forward", "backward", "left", "right")
 """Commanded directions: walk forward or backward along the heading, or turn
@@ -35,7 +35,7 @@ class Condition:
     """What the robot walks on.
 
     Attributes:
-        terrain: one of :data:`gollum.envs.terrains.TERRAINS`.
+        terrain: one of :data:`gollum.envs.arena.terrains.TERRAINS`.
         slope_deg: platform slope (deg), rising in the walking direction.
         frozen: joints with a motor dysfunction (frozen at their angle), by
             the robot's joint names (the env checks them: MORF also takes
@@ -75,6 +75,11 @@ class Condition:
         text += f" {'+'.join(self.frozen)} frozen" if self.frozen else ""
         text += f" {'+'.join(self.legs_lost)} lost" if self.legs_lost else ""
         return text + (f" {self.command}" if self.command != "forward" else "")
+
+    def record(self) -> dict[str, Any]:
+        """The columns an episode's record carries for this condition (beside
+        its :attr:`label`): the terrain, the slope and the frozen joints."""
+        return {"terrain": self.terrain, "slope_deg": self.slope_deg, "frozen": "+".join(self.frozen)}
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (also the env's constructor arguments)."""

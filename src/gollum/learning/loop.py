@@ -215,9 +215,7 @@ def run_episode(run: Run) -> dict[str, Any]:
     record = {
         "episode": e,
         "condition": condition.label,
-        "terrain": condition.terrain,
-        "slope_deg": condition.slope_deg,
-        "frozen": "+".join(condition.frozen),
+        **condition.record(),
         "learn/speed_cm_s": 100.0 * float(np.mean(speeds)),
         "learn/power_w": float(np.mean(powers)),
     }

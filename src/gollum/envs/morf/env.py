@@ -13,8 +13,10 @@ from gymnasium import spaces
 from gymnasium.envs.mujoco import MujocoEnv
 from gymnasium.envs.mujoco.mujoco_rendering import MujocoRenderer
 
+from gollum.envs.arena.ground import Ground, apply_ground
+from gollum.envs.arena.resistance import ResistiveLayer
+from gollum.envs.arena.terrains import get_terrain
 from gollum.envs.conditions import COMMANDS, Condition
-from gollum.envs.ground import Ground, apply_ground
 from gollum.envs.morf import area, commands, legs
 from gollum.envs.morf import constants as K
 from gollum.envs.morf.commands import resolve
@@ -22,8 +24,6 @@ from gollum.envs.morf.gaits import Tripod
 from gollum.envs.morf.model import START_HEIGHT
 from gollum.envs.morf.servo import NO_LOAD_SPEED, SERVOS, STANDBY_POWER, ServoProfile
 from gollum.envs.physics import VELOCITY_BOUND, joint_state, physics_state, restore_physics
-from gollum.envs.resistance import ResistiveLayer
-from gollum.envs.terrains import get_terrain
 from gollum.rewards import reward_terms
 
 MODEL_PATH = Path(__file__).parent / "assets" / "morf.xml"
@@ -122,7 +122,7 @@ class MorfEnv(MujocoEnv):
     robot that falls over is set back upright where it lies, and so is one
     with a foot sunk into a rigid height field (a fault of MuJoCo's
     height-field contacts that holds the foot, :meth:`Ground.sunk
-    <gollum.envs.ground.Ground.sunk>`). All three are reported in ``info``.
+    <gollum.envs.arena.ground.Ground.sunk>`). All three are reported in ``info``.
 
     ## Episodes
     The env never terminates: continual learners run it without resets

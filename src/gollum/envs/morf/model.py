@@ -19,11 +19,11 @@ decoded from the authors' CoppeliaSim scene) and
 - Deformable ground: three damper actuators per foot (a site at the tip's
   centre against a site at the ground's origin, along the ground's axes)
   carry the resistance of a foam or gravel layer to a foot inside it
-  (:mod:`gollum.envs.resistance`); their controls are 0 on every other
+  (:mod:`gollum.envs.arena.resistance`); their controls are 0 on every other
   ground, so they add no force there.
 - Physics: dt 5 ms (10 sub-steps per 20 Hz control step), implicitfast,
   elliptic cones (each terrain may set its own: pyramidal on the gravel,
-  :mod:`gollum.envs.terrains`), impratio 10 (MuJoCo documentation, solver
+  :mod:`gollum.envs.arena.terrains`), impratio 10 (MuJoCo documentation, solver
   options); solver tolerance 1e-6
   (not 1e-8: ≈ 7 % faster, same gait speed to 0.1 cm/s).
 - Ground: a static body, tilted at run time by the slope (+ the terrain's
@@ -36,9 +36,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from gollum.envs.arena.terrains import ARENA_X, ARENA_Y, grid_shape
 from gollum.envs.morf import constants as K
 from gollum.envs.morf import servo
-from gollum.envs.terrains import ARENA_X, ARENA_Y, grid_shape
 
 TIMESTEP = 0.005
 DRAG_LIMIT = 1e5
@@ -123,7 +123,7 @@ def _ground() -> tuple[str, str]:
     """(asset xml, ground body xml): every ground geom the terrains need.
 
     Which of them is active, its contact parameters, the tilt, the height
-    field and the texture are set at run time by :mod:`gollum.envs.ground`.
+    field and the texture are set at run time by :mod:`gollum.envs.arena.ground`.
     """
     ny, nx = grid_shape()
     cx, hx = (ARENA_X[0] + ARENA_X[1]) / 2, (ARENA_X[1] - ARENA_X[0]) / 2

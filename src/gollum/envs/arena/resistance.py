@@ -12,7 +12,7 @@ d opposes its motion with magnitude ∝ d. Here, per foot,
     F = −k · d · v / max(|v|, V_REF)
 
 with k the layer's resistance (N per metre of depth; calibrated per terrain
-in :mod:`gollum.envs.terrains`), d the depth of the foot's lowest point below
+in :mod:`gollum.envs.arena.terrains`), d the depth of the foot's lowest point below
 the top of the layer, v the tip's velocity. Below ``V_REF`` the force fades
 linearly to zero (viscous: no chatter of a foot at rest).
 

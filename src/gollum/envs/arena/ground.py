@@ -17,7 +17,15 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from gollum.envs.terrains import ARENA_X, ARENA_Y, CELL, GroundCamera, Terrain, heights, texture
+from gollum.envs.arena.terrains import (
+    ARENA_X,
+    ARENA_Y,
+    CELL,
+    GroundCamera,
+    Terrain,
+    heights,
+    texture,
+)
 
 HIDDEN_GROUP = 4
 """Geom group not drawn by the default visual options."""

@@ -20,7 +20,7 @@ it is what renders) and read back by the ground camera of
 |                 | 0.2, a soft contact (≈ 1–2 cm sink) and a resistive     |                   |
 |                 | 1.5 cm layer, k 2500 N/m (calibrated); pyramidal cones  |                   |
 
-Deformable ground resists a foot inside it (:mod:`gollum.envs.resistance`,
+Deformable ground resists a foot inside it (:mod:`gollum.envs.arena.resistance`,
 resistive force theory): MuJoCo's soft contact alone only lets the feet
 sink, and they walk on what lies under the layer. Soft ground is a soft
 plane with priority over a rigid one: MuJoCo gives a
@@ -88,7 +88,7 @@ class Terrain:
         layer: depth of a height field's loose layer (the stones, m); a
             soft terrain's layer is its ``thickness`` (:attr:`layer_top`).
         resistance: the layer's resistance to a foot inside it, k of
-            :mod:`gollum.envs.resistance` (N per metre of depth).
+            :mod:`gollum.envs.arena.resistance` (N per metre of depth).
         cone: MuJoCo's friction cone on this ground (its ``opt.cone``):
             ``elliptic``, or ``pyramidal`` where many contacts make the
             elliptic one slow (the gravel).
@@ -126,7 +126,7 @@ STONE = (0.01, 1.0)
 """The pavers' contact (time constant s, damping ratio): stone, the stiffest
 contact MuJoCo integrates stably at the 5 ms step (time constant ≥ 2 steps,
 MuJoCo documentation "solref"). At MuJoCo's default 0.02 s a learned gait's
-feet sank through the height field's top (:meth:`gollum.envs.ground.Ground.sunk`)
+feet sank through the height field's top (:meth:`gollum.envs.arena.ground.Ground.sunk`)
 in up to 68 of 600 steps (the ten final networks of the terrains' ``full``
 and ``ewc`` runs, 30 s each on the rough paver: 203 steps in all); at 0.01 s
 in 30 (and 13 of 6 000 on the inclined paver)."""
@@ -146,7 +146,7 @@ MAT_RESISTANCE = 1500.0
 GRAVEL_RESISTANCE = 2500.0
 GRAVEL_DEPTH = 0.015
 """Resistance k of each deformable layer (N per metre of depth,
-:mod:`gollum.envs.resistance`) and the loose gravel's depth (its stones are
+:mod:`gollum.envs.arena.resistance`) and the loose gravel's depth (its stones are
 up to 1.5 cm high). Calibrated with the frozen flat-floor gait (5 seeds,
 inverse-CoT reward ratio to flat; docs/environment.md), k in N/m:
 sponge (4 cm) 50 0.68, 150 0.46, 400 0.18, 600 0.09, 800 0.06; mat 2 cm
