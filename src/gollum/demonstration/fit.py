@@ -72,7 +72,7 @@ class ImitationConfig:
         iterations: most replay refinements.
         gain: the share of the replay error added to the targets per refinement.
         patience: windows in a row that no skill holds before one grows
-            (as the locomotion learner's growth_patience).
+            (as the locomotion learner's growth.patience).
         cue_lead: how early the network is given the context, as a share of
             the period (:func:`cues`; 0: at the switching cycle start).
     """

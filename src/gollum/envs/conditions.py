@@ -79,7 +79,11 @@ class Condition:
     def record(self) -> dict[str, Any]:
         """The columns an episode's record carries for this condition (beside
         its :attr:`label`): the terrain, the slope and the frozen joints."""
-        return {"terrain": self.terrain, "slope_deg": self.slope_deg, "frozen": "+".join(self.frozen)}
+        return {
+            "terrain": self.terrain,
+            "slope_deg": self.slope_deg,
+            "frozen": "+".join(self.frozen),
+        }
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (also the env's constructor arguments)."""

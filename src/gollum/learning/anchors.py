@@ -8,10 +8,10 @@ episodes) each episode is inside the band, so the template follows the ramp
 and one skill ends up serving, and being retrained on, everything from flat
 to 25°; the old condition is then no longer its own.
 
-So once a skill has been selected in ``template_anchor`` episodes (its
+So once a skill has been selected in ``growth.template_anchor`` episodes (its
 template and band have settled on its condition), its template W_O and band
 W_Od are anchored: from then on W_O stays within the anchored template ± the
-anchored band (at least ``mismatch_floor``), and the band can narrow but not
+anchored band (at least ``growth.mismatch_floor``), and the band can narrow but not
 widen past it. A condition that moves further reads as novel and grows a
 skill of its own. ``template_anchor = 0``: no anchors (the paper).
 """

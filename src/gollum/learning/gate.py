@@ -2,7 +2,7 @@
 side of :mod:`gollum.learning.neurogenesis`): patience for the same novel
 feedback, a reuse made real by routing the I layer to the reused skill
 (with the feedback kept as that skill's evidence for every later refit of
-I'), and one warning when growth meets ``max_subnetworks``."""
+I'), and one warning when growth meets ``growth.max_subnetworks``."""
 
 from __future__ import annotations
 
@@ -34,9 +34,9 @@ class GrowthGate:
         self._capped = False  # warned that growth met max_subnetworks
 
     def patient(self, decision: Decision, episode: Episode, index: int) -> Decision:
-        """Grow only once ``growth_patience`` requests were made for the same
+        """Grow only once ``growth.patience`` requests were made for the same
         novel feedback (:func:`gollum.learning.neurogenesis.same_novelty`),
-        each within ``growth_memory`` episodes of the one before: a
+        each within ``growth.memory`` episodes of the one before: a
         one-episode excursion or transient is not a new condition, and two
         novelties alternating with each other do not add up. Episodes served
         by a known skill in between do not reset the count, so a condition

@@ -31,9 +31,9 @@ low"), and that skill is then retrained on the conflicting condition. With
 ``growth.transfer="helpful"`` the new subnetwork copies the previously active one
 only if it still earned a positive reward on the episode; otherwise it
 starts blank (:data:`BLANK`), standing, since a gait walking the wrong way
-is a worse start than none. The learner grows only after ``growth_patience``
+is a worse start than none. The learner grows only after ``growth.patience``
 requests for the same novel feedback
-(:class:`gollum.learning.learner.GollumLearner`). At ``max_subnetworks``
+(:class:`gollum.learning.learner.GollumLearner`). At ``growth.max_subnetworks``
 nothing grows: the decision is ``cap`` and the active skill learns the
 condition (the learner warns once).
 """
@@ -75,7 +75,7 @@ class Mismatch:
 class Decision:
     """What neurogenesis did: nothing, reuse subnetwork k, grow from k
     (:data:`BLANK`: a blank skill), or ``cap``: growth was asked for at
-    ``max_subnetworks`` and refused (k is the active skill), or ``skipped``:
+    ``growth.max_subnetworks`` and refused (k is the active skill), or ``skipped``:
     the episode was not learned from (its feedback was implausible), or
     ``trial``: it walked another skill's weights (:mod:`gollum.learning.trials`)."""
 

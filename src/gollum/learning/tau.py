@@ -29,7 +29,7 @@ class Timing:
     [τ_lo, τ_hi]: ``LearnerConfig.tau.min`` and ``tau.max``, the latter
     lowered to the τ of the shortest gait cycle the robot's joints follow
     (``shortest_cycle`` control steps, the env contract's optional bound).
-    A robot slower than ``tau_min``'s cycle (an arm whose PD law follows
+    A robot slower than ``tau.min``'s cycle (an arm whose PD law follows
     nothing faster than 2.7 s) walks at its bound's τ, held there."""
 
     def __init__(

@@ -17,7 +17,7 @@ parameters are a block of 4 rows (and, for W_PM, 4 columns):
 
 F is the number of feedback signals (21 on MORF), N_a the number of joints.
 τ is one value per subnetwork, repeated over its 4 neurons: each skill walks
-at its own frequency (learned when ``LearnerConfig.tau_sigma`` > 0). Change it
+at its own frequency (learned when ``LearnerConfig.tau.sigma`` > 0). Change it
 only through :meth:`gollum.network.control.GollumNetwork.set_taus` (the
 network rebuilds its transition matrix from it).
 """

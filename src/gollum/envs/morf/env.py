@@ -41,7 +41,7 @@ SHORTEST_CYCLE = CONTROL_HZ * 2 * math.pi * GAIT_SWING / NO_LOAD_SPEED
 swinging ±0.5 rad in a cycle of f Hz peaks at 2π · 0.5 · f rad/s, at most
 the XM430-W350's no-load speed 4.817 rad/s (ROBOTIS e-Manual), so f ≤
 1.53 Hz. The bound of each skill's learned τ (the env contract's
-``shortest_cycle``): τ ≈ 0.58, above ``LearnerConfig.tau_max`` 0.5, which
+``shortest_cycle``): τ ≈ 0.58, above ``LearnerConfig.tau.max`` 0.5, which
 therefore binds. The XM430's figure on every servo profile: ``paper-sim``
 models the paper's simulator of the same robot."""
 
