@@ -37,7 +37,7 @@ ROBOTS = {
 """Run name → env id: MORF with either servo profile, the amputated MORF."""
 VARIANTS = {
     f"{e}, {t}": {"encoding": e, **tau}
-    for tau, t in (({"tau_sigma": 0.0}, "fixed τ"), ({"tau_sigma": 0.06}, "learned τ"))
+    for tau, t in (({"tau.sigma": 0.0}, "fixed τ"), ({"tau.sigma": 0.06}, "learned τ"))
     for e in ENCODINGS
 }
 COMMANDS = ("backward", "left")
@@ -55,7 +55,7 @@ def one_command(args: tuple[str, str, int, int]) -> float:
     """Mean speed (cm/s) of the last 10 of ``episodes`` learning one
     commanded direction with one encoding, datasheet MORF, τ fixed."""
     encoding, command, seed, episodes = args
-    settings = {"encoding": encoding, "command": command, "tau_sigma": 0.0}
+    settings = {"encoding": encoding, "command": command, "tau.sigma": 0.0}
     run = train("gollum", seed, episodes, settings=settings, env_id=ROBOTS["datasheet"])
     return float(np.mean(run.speed_cm_s[-WINDOW:]))
 

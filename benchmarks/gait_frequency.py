@@ -31,7 +31,7 @@ CYCLES = {28: 0.10, 22: 0.18, 15: 0.38}
 def one(args: tuple[str, int, int, int, str]) -> tuple[str, int, int, list[float]]:
     """Per-episode speeds of one (method, cycle, seed) on the robot ``env_id``."""
     method, cycle, seed, episodes, env_id = args
-    ring = {"network": NetworkConfig(tau=CYCLES[cycle]), "tau_sigma": 0.0}  # τ held there
+    ring = {"network": NetworkConfig(tau=CYCLES[cycle]), "tau.sigma": 0.0}  # τ held there
     settings = {"period": cycle} if method == "cpg-rbf" else ring
     run = train(method, seed, episodes, settings=settings, env_id=env_id)
     return method, cycle, seed, run.speed_cm_s

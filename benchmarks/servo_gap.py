@@ -23,7 +23,7 @@ least squares; rows ``gollum fitted to cpg-rbf <profile>``): can the
 network express that gait, whatever its learner finds?
 
 ``--taus`` also trains GOLLUM under paper-sim with τ fixed at each value
-(``tau_sigma=0``: a slower cycle gives the swing more time; rows ``gollum
+(``tau.sigma=0``: a slower cycle gives the swing more time; rows ``gollum
 paper-sim τ <τ>``; the default learns each skill's τ), and GOLLUM is
 trained under paper-sim with the paper's motor layer too (one W_M column
 per joint, τ fixed: ``PAPER_MOTOR``, the default before the defaults
@@ -239,7 +239,7 @@ def main() -> None:
     if args.episodes < WINDOW:
         parser.error(f"--episodes must be at least {WINDOW}")
     variants: dict[str, dict[str, Any]] = {
-        f"τ {t}": {"network": NetworkConfig(tau=float(t)), "tau_sigma": 0.0}
+        f"τ {t}": {"network": NetworkConfig(tau=float(t)), "tau.sigma": 0.0}
         for t in args.taus.split(",")
         if t
     }

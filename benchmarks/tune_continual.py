@@ -67,7 +67,7 @@ SEARCHES = {
     ),
     "defaults": Search(
         "none",
-        tuple({"encoding": e, "tau_sigma": t} for t in (0.0, 0.06) for e in ENCODINGS),
+        tuple({"encoding": e, "tau.sigma": t} for t in (0.0, 0.06) for e in ENCODINGS),
         ("flat", *SEQUENCES),
     ),
 }

@@ -409,7 +409,7 @@ def test_results_refresh_only_the_benchmark_sections(tmp_path, capsys):
     text = out.read_text()
     assert text.startswith(kept) and "stale" not in text
     assert "| method | settings | seeds | episode 100 | episode 200 | p (200) | power (W)" in text
-    assert "| gollum | tau_sigma 0.06, encoding gait |" in text
+    assert "| gollum | tau.sigma 0.06, encoding gait |" in text
     assert text.endswith(pointer)
     (tmp_path / "empty.md").write_text("# nothing here\n")
     assert main([*args[:1], "--out", str(tmp_path / "empty.md"), *args[3:]]) == 2

@@ -25,7 +25,7 @@ def learner(strategy="none", seed=0, **kw):
     the tasks are W_M's; PackNet on the paper's motor layer, whose weights
     it packs one by one)."""
     net = GollumNetwork(2, OutputSpec.uniform(4))
-    kw = {"tau_sigma": 0.0, **(PAPER_MOTOR if strategy == "packnet" else {}), **kw}
+    kw = {"tau.sigma": 0.0, **(PAPER_MOTOR if strategy == "packnet" else {}), **kw}
     config = LearnerConfig.from_dict(
         {"neurogenesis": False, "strategy": strategy, "primary.lr": 4.0, **kw}
     )
@@ -218,7 +218,9 @@ def test_ewc_holds_a_learned_tau_in_proportion_to_lambda():
     moved = {}
     for name, lam in (("tuned", None), ("strong", 100.0), ("weak", 1e-6)):
         l = learner(
-            "none" if lam is None else "ewc", tau_sigma=0.06, **({"ewc_lambda": lam} if lam else {})
+            "none" if lam is None else "ewc",
+            **{"tau.sigma": 0.06},
+            **({"ewc_lambda": lam} if lam else {}),
         )
         play(l, +1.0, task=0)
         after_a = l.timing.theta.copy()

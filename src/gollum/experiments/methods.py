@@ -165,9 +165,8 @@ GOLLUM = Method(
     # LearnerConfig: its walking frequency fixed (the paper's τ 0.18) or
     # learned (σ_τ 0.06, docs/learning.md), and its motor encoding, the
     # paper's one column per joint or the gait encoding (the CPG-RBF's
-    # tripods, gollum.learning.encoding); tau_sigma is tau.sigma's flat name
-    # of version 1, the name the committed tuning results were recorded under
-    {"tau_sigma": (0.06, 0.0), "encoding": ("gait", "joint")},
+    # tripods, gollum.learning.encoding)
+    {"tau.sigma": (0.06, 0.0), "encoding": ("gait", "joint")},
     "≈ 10",
     0.1,
 )
