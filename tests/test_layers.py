@@ -16,6 +16,23 @@ def test_every_arrow_points_down():
     assert "Arrows point down KEPT" in done.stdout
 
 
+PACKAGE = ROOT / "src" / "gollum"
+
+
+def offending(packages, found, skip=lambda relative: False):
+    """Each ``file:line: text`` of the ``packages`` where ``found(line)``."""
+    out = []
+    for name in packages:
+        for path in sorted((PACKAGE / name).rglob("*.py")):
+            relative = path.relative_to(PACKAGE)
+            if skip(relative):
+                continue
+            for number, line in enumerate(path.read_text().splitlines(), 1):
+                if found(line):
+                    out.append(f"{relative}:{number}: {line.strip()}")
+    return out
+
+
 GENERIC = ("network", "learning", "experiments", "interpret", "viz", "envs")
 """Packages that hold no method's name and (but for envs/morf itself) no
 MORF import: a method is one module and one registry entry, a robot one env."""
@@ -25,33 +42,25 @@ MORF_IMPORT = re.compile(r"^\s*(from|import) gollum\.envs\.morf")
 
 
 def test_no_method_name_or_morf_import_in_generic_code():
-    package = ROOT / "src" / "gollum"
-    offenders = []
-    for name in GENERIC:
-        for path in sorted((package / name).rglob("*.py")):
-            relative = path.relative_to(package)
-            if relative == REGISTRY or relative.parts[:2] == ("envs", "morf"):
-                continue
-            for number, line in enumerate(path.read_text().splitlines(), 1):
-                if METHOD_NAME.search(line) or MORF_IMPORT.match(line):
-                    offenders.append(f"{relative}:{number}: {line.strip()}")
+    offenders = offending(
+        GENERIC,
+        lambda line: bool(METHOD_NAME.search(line) or MORF_IMPORT.match(line)),
+        skip=lambda relative: relative == REGISTRY or relative.parts[:2] == ("envs", "morf"),
+    )
     assert not offenders, "\n".join(offenders)
 
 
 CONDITION_FIELD = re.compile(r"\.(terrain|slope_deg|frozen|legs_lost)\b(?!\s*\()")
 """A read of a MORF condition's own fields (a frozen *evaluation* is a call)."""
+ABOVE_THE_ROBOTS = ("network", "learning", "experiments", "interpret", "viz", "demonstration")
 
 
 def test_the_learner_sees_a_condition_only_by_its_label_and_its_own_record():
     """The layers above the robots take a condition as its label, its dict and
     the record columns it names (``Condition.record``), never MORF's fields."""
-    package = ROOT / "src" / "gollum"
-    offenders = []
-    for name in ("network", "learning", "experiments", "interpret", "viz", "demonstration"):
-        for path in sorted((package / name).rglob("*.py")):
-            for number, line in enumerate(path.read_text().splitlines(), 1):
-                if CONDITION_FIELD.search(line.split("#")[0]):
-                    offenders.append(f"{path.relative_to(package)}:{number}: {line.strip()}")
+    offenders = offending(
+        ABOVE_THE_ROBOTS, lambda line: bool(CONDITION_FIELD.search(line.split("#")[0]))
+    )
     assert not offenders, "\n".join(offenders)
 
 
@@ -60,10 +69,9 @@ LONGEST_MODULE = 500
 
 
 def test_no_module_is_longer_than_the_house_allows():
-    package = ROOT / "src" / "gollum"
     long = {
-        str(p.relative_to(package)): n
-        for p in sorted(package.rglob("*.py"))
+        str(p.relative_to(PACKAGE)): n
+        for p in sorted(PACKAGE.rglob("*.py"))
         if (n := len(p.read_text().splitlines())) > LONGEST_MODULE
     }
     assert not long, long
@@ -73,7 +81,7 @@ def test_the_tests_mirror_the_package():
     """Every folder of tests/ is named after a package of src/gollum, so the
     test of a module is where a newcomer looks (docs/developer.md); ``data``
     holds files of earlier versions."""
-    packages = {p.name for p in (ROOT / "src" / "gollum").iterdir() if (p / "__init__.py").exists()}
+    packages = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").exists()}
     packages.add("data")
     folders = {p.name for p in (ROOT / "tests").iterdir() if p.is_dir() and p.name != "__pycache__"}
     assert folders <= packages, sorted(folders - packages)
