@@ -12,7 +12,7 @@ from dataclasses import dataclass, fields, is_dataclass, replace
 from typing import Any
 
 from gollum.learning.strategies import STRATEGIES
-from gollum.learning.versions import current
+from gollum.learning.versions import RENAMED, current
 from gollum.rewards import REWARDS, ReturnMode, RewardName
 
 LARGEST = 1e6
@@ -341,8 +341,6 @@ def nested(values: dict[str, Any], flat: bool = True) -> dict[str, Any]:
     """A learner config's mapping with each dotted path, and (``flat``: at
     the top) each flat name of version 1 (:data:`gollum.learning.versions.RENAMED`),
     under its group."""
-    from gollum.learning.versions import RENAMED
-
     out: dict[str, Any] = {}
     for key, value in values.items():
         is_group = isinstance(value, dict)
@@ -387,12 +385,19 @@ def _build(base: Any, values: dict[str, Any], prefix: str) -> Any:  # noqa: ANN4
     return replace(base, **built)
 
 
+def _holder(values: dict[str, Any], path: str) -> tuple[dict[str, Any], str]:
+    """The mapping that holds dotted ``path`` in a nested mapping (empty if
+    its group is absent), and the path's last name."""
+    *groups, leaf = path.split(".")
+    for g in groups:
+        values = values.get(g, {})
+    return values, leaf
+
+
 def _on(path: str, default: Any = False) -> Callable[[dict[str, Any]], bool]:  # noqa: ANN401
     def read(values: dict[str, Any]) -> bool:
-        *groups, leaf = path.split(".")
-        for g in groups:
-            values = values.get(g, {})
-        return values.get(leaf, default) != default
+        holder, leaf = _holder(values, path)
+        return holder.get(leaf, default) != default
 
     return read
 
@@ -419,3 +424,12 @@ def idle_fields(values: dict[str, Any]) -> set[str]:
     used = values.get("strategy", "none")
     idle = {n for name, s in STRATEGIES.items() if name != used for n in s.constants}
     return idle | {name for name, read in SWITCHED.items() if not read(values)}
+
+
+def without_idle(values: dict[str, Any]) -> dict[str, Any]:
+    """A learner config's nested mapping without its :func:`idle_fields`
+    (changed in place, and returned)."""
+    for path in idle_fields(values):
+        holder, leaf = _holder(values, path)
+        holder.pop(leaf, None)
+    return values

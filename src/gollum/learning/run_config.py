@@ -11,7 +11,7 @@ from typing import Any
 
 from gollum.envs import DEFAULT_ROBOT, registered_id
 from gollum.envs.conditions import Condition, Schedule
-from gollum.learning.config import LearnerConfig, idle_fields
+from gollum.learning.config import LearnerConfig, without_idle
 from gollum.learning.evaluate import EVALUATION_STEPS
 from gollum.learning.profiles import DEFAULT_PROFILE, profile
 from gollum.learning.versions import upgraded
@@ -147,15 +147,9 @@ def settings(config: RunConfig | dict[str, Any]) -> dict[str, Any]:
     JSON without the software versions, which may differ between the start
     and a resume, with the learner's config as this version writes it and
     without its fields that change nothing in the run
-    (:func:`gollum.learning.config.idle_fields`)."""
+    (:func:`gollum.learning.config.without_idle`)."""
     d = config.to_json() if isinstance(config, RunConfig) else config
-    learner = asdict(LearnerConfig.from_dict(upgraded(d["learner"])))
-    for path in idle_fields(learner):
-        *groups, leaf = path.split(".")
-        into = learner
-        for g in groups:
-            into = into[g]
-        del into[leaf]
+    learner = without_idle(asdict(LearnerConfig.from_dict(upgraded(d["learner"]))))
     return {k: v for k, v in d.items() if k != "software"} | {"learner": learner}
 
 
